@@ -1,0 +1,80 @@
+# shade: a C++20 renderer of the lecture "Basic Shading Algorithms" (library + CLI).
+cmake_minimum_required(VERSION 3.25)
+project(shade VERSION 0.1.0 DESCRIPTION "Faithful, measurable, fast shading" LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SHADE_BUILD_TESTS "Build the test suite" ON)
+option(SHADE_BUILD_BENCH "Build the benchmarks" ON)
+option(SHADE_SANITIZED_LOADER_TESTS "Also build the loader tests under ASan and UBSan" ON)
+
+include(GNUInstallDirs)
+include(cmake/ShadeDependencies.cmake)
+
+set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+
+set(SHADE_SOURCES
+  src/math/math.cpp
+  src/math/error.cpp
+  src/geometry/mesh.cpp
+  src/geometry/teapot.cpp
+  src/geometry/teapot_data.cpp
+  src/shading/shading.cpp
+  src/image/sensor.cpp
+  src/scene/scene.cpp
+  src/raster/raster.cpp
+  src/io/json.cpp
+  src/io/obj.cpp
+  src/io/scene_json.cpp
+  src/io/image_io.cpp)
+
+configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shade/version.h @ONLY)
+
+# shade_add_library(name [sanitize]) builds the library from SHADE_SOURCES.
+function(shade_add_library name)
+  add_library(${name} STATIC ${SHADE_SOURCES})
+  target_include_directories(${name} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
+  target_compile_features(${name} PUBLIC cxx_std_20)
+  target_compile_options(${name} PRIVATE ${SHADE_WARNINGS})
+  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE OpenEXR::OpenEXR ${SHADE_STB_LIBRARY})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endfunction()
+
+shade_add_library(shade)
+add_library(shade::shade ALIAS shade)
+set_target_properties(shade PROPERTIES EXPORT_NAME shade)
+
+add_executable(shade_cli app/main.cpp)
+set_target_properties(shade_cli PROPERTIES OUTPUT_NAME shade)
+target_compile_options(shade_cli PRIVATE ${SHADE_WARNINGS})
+target_link_libraries(shade_cli PRIVATE shade::shade CLI11::CLI11)
+
+# ---- install: headers, library, CLI and a CMake package config ---------------------------------
+include(CMakePackageConfigHelpers)
+install(TARGETS shade EXPORT shadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS shade_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/shade DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/generated/shade/version.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/shade)
+install(EXPORT shadeTargets NAMESPACE shade:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shade)
+configure_package_config_file(cmake/shade-config.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/shade-config.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shade)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/shade-config-version.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/shade-config.cmake ${CMAKE_CURRENT_BINARY_DIR}/shade-config-version.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/shade)
+
+if(SHADE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHADE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,34 @@
+# The two quick-start commands (README): `make demo` and `make test`. Both install missing
+# Debian packages, configure with the CMake preset "release" and build.
+PRESET ?= release
+BUILD  := build/$(PRESET)
+SCENE  ?= scenes/teapot.json
+OUT    ?= out/teapot.png
+JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
+
+.PHONY: all deps configure build demo test bench clean
+
+all: build
+
+deps:
+	@scripts/install-deps.sh
+
+configure: deps
+	@cmake --preset $(PRESET) >/dev/null
+
+build: configure
+	@cmake --build --preset $(PRESET) -j $(JOBS)
+
+demo: build
+	@mkdir -p $(dir $(OUT))
+	@$(BUILD)/shade render $(SCENE) -o $(OUT)
+	@echo "$(abspath $(OUT))"
+
+test: build
+	@ctest --preset $(PRESET) -j $(JOBS)
+
+bench: build
+	@$(BUILD)/bench/shade_bench
+
+clean:
+	@rm -rf build out

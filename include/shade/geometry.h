@@ -1,0 +1,56 @@
+// Geometry: indexed triangle meshes with per-vertex normals, normal generation, and the
+// built-in shapes (sphere, plane, box and Newell's Bezier teapot). Every mesh that reaches a
+// renderer has one normal per vertex; faces that must look faceted simply do not share vertices.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "shade/math.h"
+
+namespace shade {
+
+/// An indexed triangle mesh in object space. Triangles are counter-clockwise seen from the
+/// front (as OpenGL and glTF); `normals` has one unit normal per position.
+struct Mesh {
+    std::vector<Vec3> positions;
+    std::vector<Vec3> normals;
+    std::vector<std::uint32_t> indices; ///< 3 per triangle
+
+    std::size_t triangle_count() const { return indices.size() / 3; }
+    Bounds3 bounds() const;
+};
+
+/// A triangle soup "corner" before normals are known: a position index and, when the source
+/// gave one, its normal.
+struct MeshCorner {
+    std::uint32_t position;
+    std::optional<Vec3> normal;
+};
+
+/// Builds a `Mesh` from positions and triangle corners (3 per triangle). Corners with a normal
+/// keep it as given; corners without get an angle-weighted average of the face normals around
+/// their position, taken only over faces within `crease_angle` radians of their own face, so a
+/// box stays flat-faced and a sphere smooth (Thürmer & Wüthrich 1998, "Computing vertex
+/// normals from polygonal facets"). Corners with equal position and normal share a vertex.
+/// Degenerate (zero-area) triangles are dropped. Precondition: indices are in range.
+Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners,
+                float crease_angle);
+
+/// Default crease angle for generated normals: 60 degrees (docs/scene-format.md).
+inline constexpr float kDefaultCreaseAngle = radians(60.0f);
+
+/// UV sphere of `radius` centred at the origin, `segments` around (>= 3) and segments / 2 rings,
+/// with exact normals p / radius.
+Mesh make_sphere(float radius, int segments);
+/// Square in the xz-plane centred at the origin, side `size`, normal +y.
+Mesh make_plane(float size);
+/// Axis-aligned box centred at the origin with edge lengths `size`; flat faces.
+Mesh make_box(Vec3 size);
+/// Newell's teapot: 32 bicubic Bezier patches, each tessellated into `subdivisions`^2 quads
+/// (2 triangles each), with exact patch normals (cross product of the partial derivatives).
+/// Converted to +y up; original units (rim radius 1.4, height 3.15). `subdivisions` >= 1.
+Mesh make_teapot(int subdivisions);
+
+} // namespace shade

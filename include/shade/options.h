@@ -1,0 +1,46 @@
+// RenderOptions: every setting of a render, shared by the library and the CLI. A scene file's
+// `image` and `render` blocks fill it, then the CLI's flags override what they name.
+#pragma once
+
+#include <string>
+#include <string_view>
+
+#include "shade/image.h"
+#include "shade/shading.h"
+
+namespace shade {
+
+/// Where the local reflection model is evaluated (lecture, "Shading Algorithms").
+enum class ShadingFrequency {
+    flat,    ///< once per triangle (face normal at the centroid)
+    gouraud, ///< at the vertices, colours interpolated
+    phong,   ///< normals and positions interpolated, lighting per pixel
+};
+inline constexpr std::string_view kShadingNames[] = {"flat", "gouraud", "phong"};
+inline constexpr std::string_view kLightingNames[] = {"lecture", "opengl"};
+
+/// Which faces the rasterizer discards.
+enum class CullMode { none, back };
+inline constexpr std::string_view kCullNames[] = {"none", "back"};
+
+/// All settings of one render. Defaults are documented in docs/scene-format.md#render.
+struct RenderOptions {
+    int width = 800;            ///< pixels, 1..16384
+    int height = 600;           ///< pixels, 1..16384
+    ShadingFrequency shading = ShadingFrequency::phong;
+    LightingEquation lighting = LightingEquation::lecture;
+    int spp = 1;                ///< samples per pixel, 1..256 (docs/rasterizer.md#sampling)
+    int threads = 0;            ///< worker threads; 0 = all hardware threads
+    CullMode cull = CullMode::none;
+    bool two_sided = true;      ///< back faces are lit with the flipped normal
+    SensorSettings sensor;      ///< exposure and tone mapping
+};
+
+/// Index of `name` in `names`, or -1.
+template <std::size_t N> int find_name(std::string_view name, const std::string_view (&names)[N]) {
+    for (std::size_t i = 0; i < N; ++i)
+        if (names[i] == name) return static_cast<int>(i);
+    return -1;
+}
+
+} // namespace shade

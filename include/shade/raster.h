@@ -1,0 +1,43 @@
+// The software rasterizer: homogeneous clipping, a watertight fixed-point edge-function core
+// with the top-left fill rule, a depth buffer, supersampling, and the three shading
+// frequencies (flat, Gouraud, Phong) over any reflection model of the shading core.
+// Multithreaded over screen tiles with oneTBB; the output does not depend on the thread count.
+// docs/rasterizer.md describes the pipeline, the fill rule and the sample pattern.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "shade/image.h"
+#include "shade/options.h"
+#include "shade/scene.h"
+
+namespace shade {
+
+/// Called with the fraction done (0..1), from any thread, at most one call at a time.
+using ProgressFn = std::function<void(float)>;
+
+/// What a render did, for the CLI's summary and the benchmarks.
+struct RasterStats {
+    std::size_t triangles = 0;        ///< triangles submitted
+    std::size_t raster_triangles = 0; ///< after culling and clipping, covering some sample
+};
+
+/// Render `scene` into a linear film of options.width x options.height. The scene must be valid
+/// (`Scene::validate` empty). Pixels no triangle covers are black.
+Film render_raster(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
+                   RasterStats* stats = nullptr);
+
+/// Sample positions inside a pixel, in [0,1)^2 from the pixel's top-left corner, as the
+/// rasterizer uses them (rounded to 1/256 pixel): spp = 1 is the pixel centre, a square spp is
+/// an ordered k x k grid of cell centres, any other spp is a stratified Hammersley set.
+std::vector<Vec2> sample_pattern(int spp);
+
+/// Test hook on the very same edge-function core the renderer uses: how many of `triangles`
+/// (screen coordinates in pixels, y down, either winding) cover each sample of a
+/// width x height x spp grid. Index: (y * width + x) * spp + sample.
+std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles, int width, int height, int spp);
+
+} // namespace shade

@@ -1,0 +1,167 @@
+// Mesh assembly and normal generation (angle-weighted with a crease angle), and the simple
+// built-in shapes. Vertices are shared only where position and normal agree, so flat faces and
+// creases come from the data, not from a shading flag.
+#include <cmath>
+#include <cstring>
+#include <unordered_map>
+
+#include "shade/geometry.h"
+
+namespace shade {
+
+Bounds3 Mesh::bounds() const {
+    Bounds3 b;
+    for (const Vec3& p : positions) b.extend(p);
+    return b;
+}
+
+namespace {
+struct VertexKey {
+    std::uint32_t position;
+    std::uint32_t n[3];
+    bool operator==(const VertexKey&) const = default;
+};
+struct VertexKeyHash {
+    std::size_t operator()(const VertexKey& k) const {
+        std::uint64_t h = k.position * 0x9E3779B97F4A7C15ull;
+        for (std::uint32_t v : k.n) h = (h ^ v) * 0x100000001B3ull;
+        return static_cast<std::size_t>(h ^ (h >> 29));
+    }
+};
+std::uint32_t bits(float f) {
+    if (f == 0.0f) f = 0.0f; // -0 and +0 are one normal
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+}
+float corner_angle(Vec3 p, Vec3 a, Vec3 b) {
+    const Vec3 e1 = normalize(a - p), e2 = normalize(b - p);
+    return std::acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
+}
+} // namespace
+
+Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners,
+                float crease_angle) {
+    const std::size_t tri_count = corners.size() / 3;
+    std::vector<Vec3> face_normal;
+    std::vector<std::uint32_t> faces; // indices of non-degenerate triangles
+    face_normal.reserve(tri_count);
+    faces.reserve(tri_count);
+    for (std::size_t t = 0; t < tri_count; ++t) {
+        const Vec3 a = positions[corners[3 * t].position], b = positions[corners[3 * t + 1].position],
+                   c = positions[corners[3 * t + 2].position];
+        const Vec3 n = cross(b - a, c - a);
+        if (!(dot(n, n) > 0)) continue;
+        faces.push_back(static_cast<std::uint32_t>(t));
+        face_normal.push_back(normalize(n));
+    }
+
+    // Faces around each position (CSR), only needed when some corner lacks a normal.
+    bool need_generated = false;
+    for (std::uint32_t t : faces)
+        for (int k = 0; k < 3; ++k) need_generated |= !corners[3 * t + k].normal.has_value();
+    std::vector<std::uint32_t> start, around;
+    if (need_generated) {
+        start.assign(positions.size() + 1, 0);
+        for (std::uint32_t t : faces)
+            for (int k = 0; k < 3; ++k) ++start[corners[3 * t + k].position + 1];
+        for (std::size_t i = 0; i < positions.size(); ++i) start[i + 1] += start[i];
+        around.resize(start.back());
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::uint32_t f = 0; f < faces.size(); ++f)
+            for (int k = 0; k < 3; ++k) around[fill[corners[3 * faces[f] + k].position]++] = f;
+    }
+    const float cos_crease = std::cos(crease_angle);
+
+    Mesh mesh;
+    mesh.indices.reserve(faces.size() * 3);
+    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> vertex_of;
+    vertex_of.reserve(faces.size() * 2);
+    for (std::uint32_t f = 0; f < faces.size(); ++f) {
+        for (int k = 0; k < 3; ++k) {
+            const MeshCorner& c = corners[3 * faces[f] + k];
+            Vec3 n;
+            if (c.normal) {
+                n = normalize(*c.normal);
+                if (dot(n, n) == 0) n = face_normal[f];
+            } else {
+                for (std::uint32_t i = start[c.position]; i < start[c.position + 1]; ++i) {
+                    const std::uint32_t g = around[i];
+                    if (g != f && dot(face_normal[g], face_normal[f]) < cos_crease) continue;
+                    // The angle of face g at this position weights its normal.
+                    const std::uint32_t t = faces[g];
+                    int at = 0;
+                    while (corners[3 * t + at].position != c.position) ++at;
+                    const Vec3 p = positions[c.position];
+                    const Vec3 a = positions[corners[3 * t + (at + 1) % 3].position];
+                    const Vec3 b = positions[corners[3 * t + (at + 2) % 3].position];
+                    n += face_normal[g] * corner_angle(p, a, b);
+                }
+                n = normalize(n);
+                if (dot(n, n) == 0) n = face_normal[f];
+            }
+            const VertexKey key{c.position, {bits(n.x), bits(n.y), bits(n.z)}};
+            auto [it, inserted] = vertex_of.try_emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
+            if (inserted) {
+                mesh.positions.push_back(positions[c.position]);
+                mesh.normals.push_back(n);
+            }
+            mesh.indices.push_back(it->second);
+        }
+    }
+    return mesh;
+}
+
+Mesh make_sphere(float radius, int segments) {
+    segments = std::max(segments, 3);
+    const int rings = std::max(segments / 2, 2);
+    Mesh m;
+    auto add = [&](Vec3 n) {
+        m.positions.push_back(n * radius);
+        m.normals.push_back(n);
+    };
+    add({0, 1, 0});
+    for (int r = 1; r < rings; ++r) {
+        const float theta = kPi * static_cast<float>(r) / static_cast<float>(rings);
+        for (int s = 0; s < segments; ++s) {
+            const float phi = 2 * kPi * static_cast<float>(s) / static_cast<float>(segments);
+            add({std::sin(theta) * std::sin(phi), std::cos(theta), std::sin(theta) * std::cos(phi)});
+        }
+    }
+    add({0, -1, 0});
+    const auto ring = [&](int r, int s) { return static_cast<std::uint32_t>(1 + (r - 1) * segments + s % segments); };
+    const auto bottom = static_cast<std::uint32_t>(m.positions.size() - 1);
+    for (int s = 0; s < segments; ++s) {
+        m.indices.insert(m.indices.end(), {0u, ring(1, s), ring(1, s + 1)});
+        for (int r = 1; r + 1 < rings; ++r) {
+            m.indices.insert(m.indices.end(), {ring(r, s), ring(r + 1, s), ring(r + 1, s + 1)});
+            m.indices.insert(m.indices.end(), {ring(r, s), ring(r + 1, s + 1), ring(r, s + 1)});
+        }
+        m.indices.insert(m.indices.end(), {ring(rings - 1, s), bottom, ring(rings - 1, s + 1)});
+    }
+    return m;
+}
+
+Mesh make_plane(float size) {
+    const float h = size / 2;
+    Mesh m;
+    m.positions = {{-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}};
+    m.normals.assign(4, Vec3{0, 1, 0});
+    m.indices = {0, 1, 2, 0, 2, 3};
+    return m;
+}
+
+Mesh make_box(Vec3 size) {
+    const Vec3 h = size * 0.5f;
+    std::vector<Vec3> p;
+    for (int i = 0; i < 8; ++i) p.push_back({(i & 1) ? h.x : -h.x, (i & 2) ? h.y : -h.y, (i & 4) ? h.z : -h.z});
+    // Six faces, counter-clockwise seen from outside; flat normals by a zero crease angle.
+    const std::uint32_t quads[6][4] = {{1, 3, 7, 5}, {0, 4, 6, 2}, {2, 6, 7, 3},
+                                       {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
+    std::vector<MeshCorner> corners;
+    for (const auto& q : quads)
+        for (std::uint32_t k : {q[0], q[1], q[2], q[0], q[2], q[3]}) corners.push_back({k, std::nullopt});
+    return build_mesh(p, corners, 0.0f);
+}
+
+} // namespace shade

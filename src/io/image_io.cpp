@@ -1,0 +1,169 @@
+// Image files: PNG (8-bit sRGB through the sensor, via stb_image_write), PFM and OpenEXR (linear
+// float radiance, untouched). Every writer encodes into memory first and then writes the file
+// atomically, so a failed or interrupted render never leaves a half-written image behind.
+#include <atomic>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
+#include <ImfOutputFile.h>
+#include <ImfStdIO.h>
+#include <stb/stb_image_write.h>
+#include <unistd.h>
+
+#include "shade/io.h"
+
+namespace shade {
+
+namespace {
+
+// Write `bytes` to `path` through a temporary file in the same folder and a rename.
+void write_file_atomic(const std::filesystem::path& path, const std::string& bytes) {
+    static std::atomic<unsigned> counter{0};
+    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
+    std::error_code ec;
+    if (!std::filesystem::is_directory(dir, ec))
+        throw IoError(path.string() + ": cannot write: folder '" + dir.string() + "' does not exist");
+    const std::filesystem::path tmp =
+        dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++));
+    {
+        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+        if (!out) throw IoError(path.string() + ": cannot write: cannot create a file in '" + dir.string() + "'");
+        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+        out.flush();
+        if (!out) {
+            out.close();
+            std::filesystem::remove(tmp, ec);
+            throw IoError(path.string() + ": write failed (disk full?)");
+        }
+    }
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) {
+        std::filesystem::remove(tmp, ec);
+        throw IoError(path.string() + ": cannot replace the file: " + ec.message());
+    }
+}
+
+std::string encode_png(const Image8& img) {
+    std::string out;
+    auto sink = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); };
+    if (!stbi_write_png_to_func(sink, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
+        throw IoError("PNG encoding failed");
+    return out;
+}
+
+// PFM (Portable Float Map, P. Debevec's HDRShop format): "PF\n<w> <h>\n<scale>\n" then rows of
+// RGB float32, bottom row first; a negative scale means little-endian.
+std::string encode_pfm(const Film& film) {
+    std::string out = "PF\n" + std::to_string(film.width) + " " + std::to_string(film.height) + "\n-1.0\n";
+    const std::size_t header = out.size();
+    out.resize(header + film.pixels.size() * 12);
+    char* p = out.data() + header;
+    for (int y = film.height - 1; y >= 0; --y)
+        for (int x = 0; x < film.width; ++x) {
+            const Rgb& c = film.at(x, y);
+            const float v[3] = {c.x, c.y, c.z};
+            std::memcpy(p, v, 12); // x86-64 and aarch64 Linux are little-endian
+            p += 12;
+        }
+    return out;
+}
+
+std::string encode_exr(const Film& film) {
+    Imf::StdOSStream stream;
+    Imf::Header header(film.width, film.height);
+    for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
+    Imf::OutputFile file(stream, header);
+    Imf::FrameBuffer fb;
+    char* base = const_cast<char*>(reinterpret_cast<const char*>(film.pixels.data()));
+    const std::size_t xs = sizeof(Rgb), ys = sizeof(Rgb) * film.width;
+    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xs, ys));
+    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xs, ys));
+    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xs, ys));
+    file.setFrameBuffer(fb);
+    file.writePixels(film.height);
+    return stream.str();
+}
+
+std::string lower_extension(const std::filesystem::path& p) {
+    std::string ext = p.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    return ext;
+}
+
+} // namespace
+
+void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor) {
+    const std::string ext = lower_extension(path);
+    std::string bytes;
+    if (ext == ".png") bytes = encode_png(develop(film, sensor));
+    else if (ext == ".pfm") bytes = encode_pfm(film);
+    else if (ext == ".exr") {
+        try {
+            bytes = encode_exr(film);
+        } catch (const std::exception& e) {
+            throw IoError(path.string() + ": EXR encoding failed: " + e.what());
+        }
+    } else
+        throw IoError(path.string() + ": unknown output format '" + ext + "' (expected .png, .pfm or .exr)");
+    write_file_atomic(path, bytes);
+}
+
+Film read_pfm(const std::filesystem::path& path) {
+    const std::string data = read_text_file(path);
+    std::istringstream in(data);
+    std::string magic;
+    int w = 0, h = 0;
+    double scale = 0;
+    in >> magic >> w >> h >> scale;
+    const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
+    if (!in || (magic != "PF" && magic != "Pf")) fail("not a PFM file (expected 'PF' or 'Pf' header)");
+    if (w <= 0 || h <= 0 || w > 65536 || h > 65536 || scale == 0) fail("bad PFM header");
+    in.get(); // the single whitespace after the scale
+    const int channels = magic == "PF" ? 3 : 1;
+    const std::size_t offset = static_cast<std::size_t>(in.tellg());
+    const std::size_t need = static_cast<std::size_t>(w) * h * channels * 4;
+    if (data.size() < offset + need) fail("truncated PFM data");
+    const bool swap = scale > 0; // big-endian data on a little-endian machine
+    Film film(w, h);
+    const char* p = data.data() + offset;
+    for (int y = h - 1; y >= 0; --y)
+        for (int x = 0; x < w; ++x) {
+            float v[3];
+            for (int c = 0; c < channels; ++c, p += 4) {
+                char b[4];
+                std::memcpy(b, p, 4);
+                if (swap) std::swap(b[0], b[3]), std::swap(b[1], b[2]);
+                std::memcpy(&v[c], b, 4);
+            }
+            film.at(x, y) = channels == 3 ? Rgb{v[0], v[1], v[2]} : Rgb{v[0], v[0], v[0]};
+        }
+    return film;
+}
+
+Film read_exr(const std::filesystem::path& path) {
+    try {
+        Imf::InputFile file(path.c_str());
+        const Imath::Box2i dw = file.header().dataWindow();
+        const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+        Film film(w, h);
+        Imf::FrameBuffer fb;
+        char* base = reinterpret_cast<char*>(film.pixels.data()) -
+                     (static_cast<std::ptrdiff_t>(dw.min.x) + static_cast<std::ptrdiff_t>(dw.min.y) * w) * sizeof(Rgb);
+        const std::size_t xs = sizeof(Rgb), ys = sizeof(Rgb) * w;
+        fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xs, ys));
+        fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xs, ys));
+        fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xs, ys));
+        file.setFrameBuffer(fb);
+        file.readPixels(dw.min.y, dw.max.y);
+        return film;
+    } catch (const std::exception& e) {
+        throw InputError(Diagnostic{path.string(), 0, 0, std::string("cannot read EXR: ") + e.what()});
+    }
+}
+
+} // namespace shade

@@ -1,0 +1,42 @@
+// A small strict JSON (RFC 8259) reader that remembers where every value and key starts, so
+// scene-file diagnostics can say file:line:col. We use our own instead of nlohmann-json because
+// Debian 12's 3.11 reports no positions for values, and every later error ("unknown field",
+// "expected 3 numbers") must point at its place in the file.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace shade::json {
+
+struct Position {
+    int line = 0, column = 0;
+};
+
+struct Value {
+    enum class Type { null, boolean, number, string, array, object };
+    Type type = Type::null;
+    Position pos;
+    bool boolean = false;
+    double number = 0;
+    std::string string;
+    std::vector<Value> items;                                    // array
+    std::vector<std::pair<std::string, Value>> members;          // object, in file order
+    std::vector<Position> key_pos;                               // object: where each key starts
+
+    const Value* find(std::string_view key) const;
+    bool is_object() const { return type == Type::object; }
+    bool is_array() const { return type == Type::array; }
+    bool is_number() const { return type == Type::number; }
+    bool is_string() const { return type == Type::string; }
+};
+
+/// Name of a type for messages ("a number", "an object"...).
+const char* type_name(Value::Type t);
+
+/// Parse `text`; throws InputError naming `file`, line and column on the first syntax error.
+Value parse(std::string_view text, const std::string& file);
+
+} // namespace shade::json

@@ -1,0 +1,568 @@
+// The JSON scene format (docs/scene-format.md): camera, image, ambient, lights, materials,
+// objects and render settings. Every field is checked for type and range; unknown fields and
+// names are errors with a "did you mean"; all diagnostics of the file are collected and thrown
+// together. Light types live in one table (kLightTypes) next to the one function that reads them.
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "json.h"
+#include "shade/io.h"
+
+namespace shade {
+
+namespace {
+
+using json::Value;
+
+class Reader {
+public:
+    Reader(std::string file, std::filesystem::path base_dir) : m_file(std::move(file)), m_base(std::move(base_dir)) {}
+
+    std::vector<Diagnostic> errors;
+    Warnings warnings;
+
+    void error(json::Position at, std::string msg) { errors.push_back({m_file, at.line, at.column, std::move(msg)}); }
+    void error(const Value& at, std::string msg) { error(at.pos, std::move(msg)); }
+    const std::string& file() const { return m_file; }
+    const std::filesystem::path& base() const { return m_base; }
+
+    /// Checks that `v` is an object whose keys are all in `allowed`.
+    bool object(const Value& v, const std::string& what, const std::vector<std::string_view>& allowed) {
+        if (!v.is_object()) {
+            error(v, what + ": expected an object, found " + json::type_name(v.type));
+            return false;
+        }
+        for (std::size_t i = 0; i < v.members.size(); ++i) {
+            const std::string& key = v.members[i].first;
+            if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
+                std::string list;
+                for (auto a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+                std::string hint = did_you_mean(key, allowed);
+                error(v.key_pos[i], what + ": unknown field '" + key + "'" +
+                                        (hint.empty() ? " (expected one of: " + list + ")" : hint));
+            }
+        }
+        return true;
+    }
+
+    std::optional<double> number(const Value& v, const std::string& what, double lo, double hi) {
+        if (!v.is_number()) {
+            error(v, what + ": expected a number, found " + json::type_name(v.type));
+            return std::nullopt;
+        }
+        if (v.number < lo || v.number > hi) {
+            std::ostringstream s;
+            s << what << ": " << v.number << " is out of range, expected a number in [" << lo << ", " << hi << "]";
+            error(v, s.str());
+            return std::nullopt;
+        }
+        return v.number;
+    }
+
+    std::optional<int> integer(const Value& v, const std::string& what, int lo, int hi) {
+        const auto d = number(v, what, lo, hi);
+        if (!d) return std::nullopt;
+        if (std::floor(*d) != *d) {
+            error(v, what + ": expected a whole number");
+            return std::nullopt;
+        }
+        return static_cast<int>(*d);
+    }
+
+    std::optional<bool> boolean(const Value& v, const std::string& what) {
+        if (v.type != Value::Type::boolean) {
+            error(v, what + ": expected true or false, found " + json::type_name(v.type));
+            return std::nullopt;
+        }
+        return v.boolean;
+    }
+
+    std::optional<std::string> string(const Value& v, const std::string& what) {
+        if (!v.is_string()) {
+            error(v, what + ": expected a string, found " + json::type_name(v.type));
+            return std::nullopt;
+        }
+        return v.string;
+    }
+
+    template <std::size_t N>
+    std::optional<int> name(const Value& v, const std::string& what, const std::string_view (&names)[N]) {
+        const auto s = string(v, what);
+        if (!s) return std::nullopt;
+        const int i = find_name(*s, names);
+        if (i < 0) {
+            std::string list;
+            for (auto n : names) list += (list.empty() ? "" : ", ") + std::string(n);
+            const std::vector<std::string_view> cands(std::begin(names), std::end(names));
+            error(v, what + ": unknown value '" + *s + "'" + did_you_mean(*s, cands) + ", expected one of: " + list);
+            return std::nullopt;
+        }
+        return i;
+    }
+
+    std::optional<std::vector<float>> numbers(const Value& v, const std::string& what, std::size_t count, double lo, double hi) {
+        if (!v.is_array() || v.items.size() != count) {
+            error(v, what + ": expected an array of " + std::to_string(count) + " numbers, found " +
+                         (v.is_array() ? std::to_string(v.items.size()) + " items" : std::string(json::type_name(v.type))));
+            return std::nullopt;
+        }
+        std::vector<float> out;
+        bool ok = true;
+        for (std::size_t i = 0; i < count; ++i) {
+            const auto d = number(v.items[i], what + "[" + std::to_string(i) + "]", lo, hi);
+            ok &= d.has_value();
+            out.push_back(d ? static_cast<float>(*d) : 0.0f);
+        }
+        return ok ? std::optional(out) : std::nullopt;
+    }
+
+    std::optional<Vec3> vec3(const Value& v, const std::string& what) {
+        const auto n = numbers(v, what, 3, -1e30, 1e30);
+        if (!n) return std::nullopt;
+        return Vec3{(*n)[0], (*n)[1], (*n)[2]};
+    }
+
+    std::optional<Vec3> direction(const Value& v, const std::string& what) {
+        const auto d = vec3(v, what);
+        if (!d) return std::nullopt;
+        if (!(length(*d) > 0)) {
+            error(v, what + ": a direction must not be the zero vector");
+            return std::nullopt;
+        }
+        return normalize(*d);
+    }
+
+    /// An RGB colour: [r, g, b] (each >= 0) or a single number (grey).
+    std::optional<Rgb> color(const Value& v, const std::string& what) {
+        if (v.is_number()) {
+            const auto d = number(v, what, 0, 1e30);
+            if (!d) return std::nullopt;
+            const auto f = static_cast<float>(*d);
+            return Rgb{f, f, f};
+        }
+        const auto n = numbers(v, what, 3, 0, 1e30);
+        if (!n) return std::nullopt;
+        return Rgb{(*n)[0], (*n)[1], (*n)[2]};
+    }
+
+private:
+    std::string m_file;
+    std::filesystem::path m_base;
+};
+
+template <class T, class F> void read_if(const Value& obj, std::string_view key, T& target, F&& read) {
+    if (const Value* v = obj.find(key))
+        if (auto r = read(*v)) target = static_cast<T>(*r);
+}
+
+// ---- camera, image, render -------------------------------------------------------------------
+
+void read_camera(Reader& r, const Value& v, Camera& c) {
+    if (!r.object(v, "camera", {"type", "position", "look_at", "up", "fov", "height", "near", "far"})) return;
+    static constexpr std::string_view kTypes[] = {"perspective", "orthographic"};
+    read_if(v, "type", c.type, [&](const Value& x) { return r.name(x, "camera.type", kTypes); });
+    read_if(v, "position", c.position, [&](const Value& x) { return r.vec3(x, "camera.position"); });
+    read_if(v, "look_at", c.look_at, [&](const Value& x) { return r.vec3(x, "camera.look_at"); });
+    read_if(v, "up", c.up, [&](const Value& x) { return r.direction(x, "camera.up"); });
+    if (const Value* f = v.find("fov")) {
+        if (c.type != Camera::Type::perspective) r.error(*f, "camera.fov: only a perspective camera has a fov (use height)");
+        if (auto d = r.number(*f, "camera.fov", 1e-3, 179.9)) c.fov = radians(static_cast<float>(*d));
+    }
+    if (const Value* h = v.find("height")) {
+        if (c.type != Camera::Type::orthographic) r.error(*h, "camera.height: only an orthographic camera has a height (use fov)");
+        read_if(v, "height", c.height, [&](const Value& x) { return r.number(x, "camera.height", 1e-9, 1e30); });
+    }
+    read_if(v, "near", c.near, [&](const Value& x) { return r.number(x, "camera.near", 0, 1e30); });
+    read_if(v, "far", c.far, [&](const Value& x) { return r.number(x, "camera.far", 0, 1e30); });
+    if (c.near > 0 && c.far > 0 && c.far <= c.near) r.error(v, "camera: far must be greater than near");
+    if (length(c.look_at - c.position) == 0) r.error(v, "camera: look_at must differ from position");
+    else if (length(cross(normalize(c.look_at - c.position), c.up)) < 1e-6f)
+        r.error(v, "camera: up must not be parallel to the viewing direction");
+}
+
+void read_image(Reader& r, const Value& v, RenderOptions& o) {
+    if (!r.object(v, "image", {"width", "height"})) return;
+    read_if(v, "width", o.width, [&](const Value& x) { return r.integer(x, "image.width", 1, 16384); });
+    read_if(v, "height", o.height, [&](const Value& x) { return r.integer(x, "image.height", 1, 16384); });
+}
+
+void read_render(Reader& r, const Value& v, RenderOptions& o) {
+    if (!r.object(v, "render", {"shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap"})) return;
+    read_if(v, "shading", o.shading, [&](const Value& x) { return r.name(x, "render.shading", kShadingNames); });
+    read_if(v, "lighting", o.lighting, [&](const Value& x) { return r.name(x, "render.lighting", kLightingNames); });
+    read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, 256); });
+    read_if(v, "threads", o.threads, [&](const Value& x) { return r.integer(x, "render.threads", 0, 1024); });
+    read_if(v, "cull", o.cull, [&](const Value& x) { return r.name(x, "render.cull", kCullNames); });
+    read_if(v, "two_sided", o.two_sided, [&](const Value& x) { return r.boolean(x, "render.two_sided"); });
+    read_if(v, "exposure", o.sensor.exposure, [&](const Value& x) { return r.number(x, "render.exposure", -64, 64); });
+    read_if(v, "tonemap", o.sensor.tonemap, [&](const Value& x) { return r.name(x, "render.tonemap", kToneMapNames); });
+}
+
+// ---- lights -----------------------------------------------------------------------------------
+
+std::optional<Attenuation> read_attenuation(Reader& r, const Value& v, const std::string& what) {
+    const auto n = r.numbers(v, what, 3, 0, 1e30);
+    if (!n) return std::nullopt;
+    if ((*n)[0] + (*n)[1] + (*n)[2] <= 0) {
+        r.error(v, what + ": kc + kl + kq must be > 0 (the light would be infinitely bright)");
+        return std::nullopt;
+    }
+    return Attenuation{(*n)[0], (*n)[1], (*n)[2]};
+}
+
+LightColor read_light_color(Reader& r, const Value& v, const std::string& what) {
+    Rgb color{1, 1, 1};
+    float intensity = 1;
+    read_if(v, "color", color, [&](const Value& x) { return r.color(x, what + ".color"); });
+    read_if(v, "intensity", intensity, [&](const Value& x) { return r.number(x, what + ".intensity", 0, 1e30); });
+    LightColor c{{0, 0, 0}, color, color};
+    read_if(v, "ambient", c.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
+    read_if(v, "diffuse", c.diffuse, [&](const Value& x) { return r.color(x, what + ".diffuse"); });
+    read_if(v, "specular", c.specular, [&](const Value& x) { return r.color(x, what + ".specular"); });
+    c.ambient *= intensity;
+    c.diffuse *= intensity;
+    c.specular *= intensity;
+    return c;
+}
+
+// One row per light type: its scene-file name, its own fields, and how to read them.
+struct LightType {
+    std::string_view name;
+    std::vector<std::string_view> fields;
+    Light (*read)(Reader&, const Value&, const std::string&, LightColor);
+};
+
+const LightType kLightTypes[] = {
+    {"directional", {"direction"},
+     [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
+         DirectionalLight l;
+         l.color = c;
+         read_if(v, "direction", l.direction, [&](const Value& x) { return r.direction(x, what + ".direction"); });
+         return l;
+     }},
+    {"point", {"position", "attenuation"},
+     [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
+         PointLight l;
+         l.color = c;
+         read_if(v, "position", l.position, [&](const Value& x) { return r.vec3(x, what + ".position"); });
+         read_if(v, "attenuation", l.attenuation, [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
+         return l;
+     }},
+    {"spot", {"position", "direction", "cutoff", "exponent", "attenuation"},
+     [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
+         SpotLight l;
+         l.color = c;
+         read_if(v, "position", l.position, [&](const Value& x) { return r.vec3(x, what + ".position"); });
+         read_if(v, "direction", l.direction, [&](const Value& x) { return r.direction(x, what + ".direction"); });
+         if (const Value* x = v.find("cutoff"))
+             if (auto d = r.number(*x, what + ".cutoff", 0, 90)) l.cutoff = radians(static_cast<float>(*d));
+         read_if(v, "exponent", l.exponent, [&](const Value& x) { return r.number(x, what + ".exponent", 0, 1e6); });
+         read_if(v, "attenuation", l.attenuation, [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
+         return l;
+     }},
+};
+
+void read_lights(Reader& r, const Value& v, Scene& s) {
+    if (!v.is_array()) {
+        r.error(v, std::string("lights: expected an array, found ") + json::type_name(v.type));
+        return;
+    }
+    std::vector<std::string_view> type_names;
+    for (const auto& t : kLightTypes) type_names.push_back(t.name);
+    for (std::size_t i = 0; i < v.items.size(); ++i) {
+        const Value& l = v.items[i];
+        const std::string what = "lights[" + std::to_string(i) + "]";
+        if (!l.is_object()) {
+            r.error(l, what + ": expected an object, found " + json::type_name(l.type));
+            continue;
+        }
+        const Value* type = l.find("type");
+        if (!type) {
+            r.error(l, what + ": missing field 'type' (directional, point or spot)");
+            continue;
+        }
+        const auto name = r.string(*type, what + ".type");
+        if (!name) continue;
+        const LightType* lt = nullptr;
+        for (const auto& t : kLightTypes)
+            if (t.name == *name) lt = &t;
+        if (!lt) {
+            r.error(*type, what + ".type: unknown light type '" + *name + "'" + did_you_mean(*name, type_names) +
+                               ", expected directional, point or spot");
+            continue;
+        }
+        std::vector<std::string_view> allowed = {"type", "color", "intensity", "ambient", "diffuse", "specular"};
+        allowed.insert(allowed.end(), lt->fields.begin(), lt->fields.end());
+        r.object(l, what, allowed);
+        s.lights.push_back(lt->read(r, l, what, read_light_color(r, l, what)));
+    }
+}
+
+// ---- materials --------------------------------------------------------------------------------
+
+void read_materials(Reader& r, const Value& v, Scene& s) {
+    if (!v.is_object()) {
+        r.error(v, std::string("materials: expected an object of named materials, found ") + json::type_name(v.type));
+        return;
+    }
+    static constexpr std::string_view kModels[] = {"lambert", "phong", "blinn-phong"};
+    for (const auto& [name, m] : v.members) {
+        const std::string what = "materials." + name;
+        Material mat;
+        mat.name = name;
+        if (!r.object(m, what, {"model", "emission", "ambient", "diffuse", "specular", "shininess"})) continue;
+        read_if(m, "model", mat.model, [&](const Value& x) { return r.name(x, what + ".model", kModels); });
+        read_if(m, "emission", mat.emission, [&](const Value& x) { return r.color(x, what + ".emission"); });
+        read_if(m, "diffuse", mat.diffuse, [&](const Value& x) { return r.color(x, what + ".diffuse"); });
+        mat.ambient = mat.diffuse; // documented default: ka = kd
+        read_if(m, "ambient", mat.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
+        read_if(m, "specular", mat.specular, [&](const Value& x) { return r.color(x, what + ".specular"); });
+        read_if(m, "shininess", mat.shininess, [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
+        s.materials.push_back(mat);
+    }
+}
+
+// ---- objects ----------------------------------------------------------------------------------
+
+std::optional<Mat4> read_transform(Reader& r, const Value& v, const std::string& what) {
+    if (!r.object(v, what, {"translate", "rotate", "scale", "matrix"})) return std::nullopt;
+    if (const Value* m = v.find("matrix")) {
+        if (v.members.size() > 1) r.error(v, what + ": 'matrix' cannot be combined with translate/rotate/scale");
+        const auto n = r.numbers(*m, what + ".matrix", 16, -1e30, 1e30);
+        if (!n) return std::nullopt;
+        Mat4 t;
+        for (int i = 0; i < 16; ++i) t.m[i / 4][i % 4] = (*n)[i];
+        if (determinant(t) == 0) {
+            r.error(*m, what + ".matrix: the matrix is singular");
+            return std::nullopt;
+        }
+        return t;
+    }
+    Mat4 tr, rot, sc;
+    read_if(v, "translate", tr, [&](const Value& x) -> std::optional<Mat4> {
+        const auto t = r.vec3(x, what + ".translate");
+        return t ? std::optional(translate(*t)) : std::nullopt;
+    });
+    read_if(v, "rotate", rot, [&](const Value& x) -> std::optional<Mat4> {
+        const auto n = r.numbers(x, what + ".rotate", 4, -1e30, 1e30);
+        if (!n) return std::nullopt;
+        const Vec3 axis{(*n)[1], (*n)[2], (*n)[3]};
+        if (!(length(axis) > 0)) {
+            r.error(x, what + ".rotate: [angle, x, y, z] needs a non-zero axis");
+            return std::nullopt;
+        }
+        return rotate(radians((*n)[0]), axis);
+    });
+    read_if(v, "scale", sc, [&](const Value& x) -> std::optional<Mat4> {
+        std::optional<Vec3> s;
+        if (x.is_number()) {
+            if (auto d = r.number(x, what + ".scale", -1e30, 1e30)) s = Vec3{1, 1, 1} * static_cast<float>(*d);
+        } else {
+            s = r.vec3(x, what + ".scale");
+        }
+        if (!s) return std::nullopt;
+        if (s->x == 0 || s->y == 0 || s->z == 0) {
+            r.error(x, what + ".scale: a zero scale flattens the object (singular transform)");
+            return std::nullopt;
+        }
+        return scale(*s);
+    });
+    return tr * rot * sc; // scale first, then rotate, then translate
+}
+
+void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std::uint32_t>& mesh_cache) {
+    if (!v.is_array()) {
+        r.error(v, std::string("objects: expected an array, found ") + json::type_name(v.type));
+        return;
+    }
+    static constexpr std::string_view kShapes[] = {"sphere", "plane", "box", "teapot"};
+    std::vector<std::string_view> material_names;
+    for (const Material& m : s.materials) material_names.push_back(m.name);
+    for (std::size_t i = 0; i < v.items.size(); ++i) {
+        const Value& o = v.items[i];
+        const std::string what = "objects[" + std::to_string(i) + "]";
+        if (!r.object(o, what, {"name", "shape", "mesh", "material", "transform", "radius", "segments", "size",
+                                "subdivisions", "crease_angle"}))
+            continue;
+        Object obj;
+        obj.name = what;
+        read_if(o, "name", obj.name, [&](const Value& x) { return r.string(x, what + ".name"); });
+        const Value* shape = o.find("shape");
+        const Value* mesh = o.find("mesh");
+        if ((shape != nullptr) == (mesh != nullptr)) {
+            r.error(o, what + ": needs exactly one of 'shape' (sphere, plane, box, teapot) or 'mesh' (an OBJ file)");
+            continue;
+        }
+        // Each shape (and a mesh) has its own parameters; any other one is an error.
+        int shape_id = -1;
+        if (shape) {
+            if (auto id = r.name(*shape, what + ".shape", kShapes)) shape_id = *id;
+            else continue;
+        }
+        static const std::vector<std::string_view> kParams[] = {
+            {"radius", "segments"}, {"size"}, {"size"}, {"subdivisions"}, {"crease_angle"}};
+        const auto& params = kParams[shape_id >= 0 ? shape_id : 4];
+        for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle"})
+            if (const Value* p = o.find(key); p && std::find(params.begin(), params.end(), key) == params.end())
+                r.error(*p, what + "." + key + ": not a parameter of " +
+                                (shape_id >= 0 ? "shape '" + std::string(kShapes[shape_id]) + "'" : std::string("a mesh")));
+        if (shape_id >= 0) {
+            Mesh m;
+            if (shape_id == 0) {
+                float radius = 1;
+                int segments = 64;
+                read_if(o, "radius", radius, [&](const Value& x) { return r.number(x, what + ".radius", 1e-9, 1e30); });
+                read_if(o, "segments", segments, [&](const Value& x) { return r.integer(x, what + ".segments", 3, 4096); });
+                m = make_sphere(radius, segments);
+            } else if (shape_id == 1) {
+                float size = 10;
+                read_if(o, "size", size, [&](const Value& x) { return r.number(x, what + ".size", 1e-9, 1e30); });
+                m = make_plane(size);
+            } else if (shape_id == 2) {
+                Vec3 size{1, 1, 1};
+                if (const Value* p = o.find("size")) {
+                    if (p->is_number()) {
+                        if (auto d = r.number(*p, what + ".size", 1e-9, 1e30)) size = Vec3{1, 1, 1} * static_cast<float>(*d);
+                    } else if (auto n = r.numbers(*p, what + ".size", 3, 1e-9, 1e30)) {
+                        size = {(*n)[0], (*n)[1], (*n)[2]};
+                    }
+                }
+                m = make_box(size);
+            } else {
+                int subdivisions = 8;
+                read_if(o, "subdivisions", subdivisions,
+                        [&](const Value& x) { return r.integer(x, what + ".subdivisions", 1, 512); });
+                m = make_teapot(subdivisions);
+            }
+            obj.mesh = static_cast<std::uint32_t>(s.meshes.size());
+            s.meshes.push_back(std::move(m));
+        } else {
+            float crease = kDefaultCreaseAngle;
+            if (const Value* c = o.find("crease_angle"))
+                if (auto d = r.number(*c, what + ".crease_angle", 0, 180)) crease = radians(static_cast<float>(*d));
+            const auto file = r.string(*mesh, what + ".mesh");
+            if (!file) continue;
+            const std::filesystem::path path = r.base() / *file;
+            const std::string key = path.lexically_normal().string() + "#" + std::to_string(crease);
+            if (auto it = mesh_cache.find(key); it != mesh_cache.end()) {
+                obj.mesh = it->second;
+            } else {
+                std::string ext = path.extension().string();
+                std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+                if (ext != ".obj") {
+                    r.error(*mesh, what + ".mesh: '" + *file + "' is not a supported mesh format (expected .obj)");
+                    continue;
+                }
+                try {
+                    s.meshes.push_back(load_obj(path, crease, &r.warnings));
+                } catch (const InputError& e) {
+                    r.error(*mesh, what + ".mesh: cannot load '" + *file + "'");
+                    r.errors.insert(r.errors.end(), e.diagnostics().begin(), e.diagnostics().end());
+                    continue;
+                }
+                obj.mesh = static_cast<std::uint32_t>(s.meshes.size() - 1);
+                mesh_cache[key] = obj.mesh;
+            }
+        }
+        // Material by name; "default" exists implicitly.
+        std::string material = "default";
+        read_if(o, "material", material, [&](const Value& x) { return r.string(x, what + ".material"); });
+        auto it = std::find_if(s.materials.begin(), s.materials.end(), [&](const Material& mt) { return mt.name == material; });
+        if (it == s.materials.end()) {
+            if (material != "default") {
+                r.error(*o.find("material"), what + ".material: no material named '" + material + "'" +
+                                                 did_you_mean(material, material_names));
+                continue;
+            }
+            s.materials.push_back(Material{});
+            it = s.materials.end() - 1;
+        }
+        obj.material = static_cast<std::uint32_t>(it - s.materials.begin());
+        if (const Value* t = o.find("transform")) {
+            if (auto m4 = read_transform(r, *t, what + ".transform")) obj.world_from_object = *m4;
+        }
+        s.objects.push_back(obj);
+    }
+}
+
+} // namespace
+
+std::string read_text_file(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec))
+        throw InputError(Diagnostic{path.string(), 0, 0, "is a directory, expected a file"});
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
+    std::ostringstream s;
+    s << in.rdbuf();
+    if (in.bad()) throw InputError(Diagnostic{path.string(), 0, 0, "read error"});
+    return s.str();
+}
+
+Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
+                  RenderOptions& options, Warnings* warnings) {
+    const Value root = json::parse(text, name);
+    Reader r(name, base_dir);
+    Scene s;
+    if (r.object(root, "scene", {"camera", "image", "ambient", "lights", "materials", "objects", "render", "description"})) {
+        RenderOptions o = options;
+        if (const Value* v = root.find("camera")) read_camera(r, *v, s.camera);
+        if (const Value* v = root.find("image")) read_image(r, *v, o);
+        if (const Value* v = root.find("render")) read_render(r, *v, o);
+        read_if(root, "ambient", s.ambient, [&](const Value& x) { return r.color(x, "ambient"); });
+        if (const Value* v = root.find("lights")) read_lights(r, *v, s);
+        if (const Value* v = root.find("materials")) read_materials(r, *v, s);
+        std::map<std::string, std::uint32_t> mesh_cache;
+        if (const Value* v = root.find("objects")) read_objects(r, *v, s, mesh_cache);
+        if (const Value* v = root.find("description")) r.string(*v, "description");
+        if (r.errors.empty()) options = o;
+    }
+    if (r.errors.empty())
+        for (Diagnostic d : s.validate()) {
+            d.file = name;
+            r.errors.push_back(std::move(d));
+        }
+    if (warnings) warnings->insert(warnings->end(), r.warnings.begin(), r.warnings.end());
+    if (!r.errors.empty()) throw InputError(std::move(r.errors));
+    return s;
+}
+
+namespace {
+// A model given directly: frame its bounds from the front-right, above, with a key light,
+// a fill light and a little ambient (docs/cli.md#rendering-a-model-file).
+Scene scene_for_model(Mesh mesh, RenderOptions&) {
+    Scene s;
+    s.materials.push_back(Material{});
+    s.meshes.push_back(std::move(mesh));
+    s.objects.push_back(Object{"model", 0, 0, Mat4{}});
+    const Bounds3 b = s.bounds();
+    const Vec3 c = b.center();
+    const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
+    s.camera.fov = radians(40);
+    const float distance = radius / std::sin(s.camera.fov / 2) * 1.05f;
+    s.camera.look_at = c;
+    s.camera.position = c + normalize(Vec3{0.6f, 0.45f, 1.0f}) * distance;
+    s.ambient = {0.1f, 0.1f, 0.1f};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-0.5f, -1.0f, -0.6f}), {{0, 0, 0}, {0.9f, 0.9f, 0.9f}, {0.9f, 0.9f, 0.9f}}});
+    s.lights.push_back(DirectionalLight{normalize(Vec3{0.8f, -0.2f, 0.3f}), {{0, 0, 0}, {0.3f, 0.3f, 0.35f}, {0, 0, 0}}});
+    return s;
+}
+} // namespace
+
+Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    if (ext == ".obj") {
+        Scene s = scene_for_model(load_obj(path, kDefaultCreaseAngle, warnings), options);
+        if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
+        return s;
+    }
+    if (ext != ".json")
+        throw InputError(Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json or .obj)"});
+    return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings);
+}
+
+} // namespace shade

@@ -1,0 +1,64 @@
+// Diagnostics formatting and the "did you mean" helper shared by every loader.
+#include "shade/error.h"
+
+#include <algorithm>
+#include <numeric>
+
+namespace shade {
+
+std::string Diagnostic::to_string() const {
+    std::string s = file.empty() ? std::string("<input>") : file;
+    if (line > 0) {
+        s.append(":").append(std::to_string(line));
+        if (column > 0) s.append(":").append(std::to_string(column));
+    }
+    s.append(": ").append(message);
+    return s;
+}
+
+namespace {
+std::string join(const std::vector<Diagnostic>& ds) {
+    std::string s;
+    for (const auto& d : ds) {
+        if (!s.empty()) s.push_back('\n');
+        s.append(d.to_string());
+    }
+    return s;
+}
+} // namespace
+
+InputError::InputError(std::vector<Diagnostic> diagnostics)
+    : std::runtime_error(join(diagnostics)), m_diagnostics(std::move(diagnostics)) {}
+
+int edit_distance(std::string_view a, std::string_view b) {
+    std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
+    std::iota(prev.begin(), prev.end(), 0);
+    for (size_t i = 1; i <= a.size(); ++i) {
+        cur[0] = static_cast<int>(i);
+        for (size_t j = 1; j <= b.size(); ++j) {
+            const int subst = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
+            cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, subst});
+        }
+        std::swap(prev, cur);
+    }
+    return prev[b.size()];
+}
+
+std::string closest_match(std::string_view word, const std::vector<std::string_view>& candidates) {
+    std::string_view best;
+    int best_d = 1 << 30;
+    for (auto c : candidates) {
+        const int d = edit_distance(word, c);
+        if (d < best_d) best_d = d, best = c;
+    }
+    // A typo changes at most a third of the word (and at least one letter may always be off).
+    const int limit = std::max<int>(2, static_cast<int>(word.size()) / 3);
+    return best_d <= limit ? std::string(best) : std::string();
+}
+
+std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates) {
+    const std::string m = closest_match(word, candidates);
+    return m.empty() ? std::string() : " (did you mean '" + m + "'?)";
+}
+
+} // namespace shade

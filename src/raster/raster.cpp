@@ -1,0 +1,478 @@
+// The rasterizer pipeline (docs/rasterizer.md):
+//   1. vertex stage: world position, normal and clip position of every vertex (and the vertex
+//      colours for Gouraud shading), in parallel;
+//   2. triangle setup, in parallel over fixed chunks of triangles: facing and culling,
+//      homogeneous clipping (near, far and a guard band), snapping to 1/256-pixel fixed point,
+//      rejection of triangles that cover no sample, binning into 64x64 tiles;
+//   3. per tile, in parallel: visibility (edge functions with the top-left rule and a depth
+//      test, in submission order), then deferred shading of every covered sample, then the
+//      box-filter resolve of the pixel's samples.
+// Every per-pixel value depends only on the scene and the sample, so the film is identical for
+// any thread count.
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "shade/raster.h"
+
+namespace shade {
+
+namespace {
+
+constexpr int kSubBits = 8;                // sub-pixel precision: 1/256 pixel
+constexpr int kSub = 1 << kSubBits;
+constexpr int kTile = 64;                  // tile edge in pixels
+constexpr std::uint32_t kChunk = 8192;     // triangles per setup chunk
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+constexpr float kGuardPixels = 32768;      // guard band beyond the image centre, pixels
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+
+// A triangle after setup: screen fixed-point vertices, oriented so that its area is positive.
+struct RasterTri {
+    std::int32_t x[3], y[3];
+    float depth[3]; // NDC z mapped to [0, 1]
+    float inv_w[3];
+    float inv_area;
+    std::uint32_t prim;
+    std::uint32_t clip;          // index into Chunk::clip_bary, or kNone
+    std::int16_t px0, py0, px1, py1; // pixel bounding box of its samples, inclusive
+    std::uint8_t swapped;        // raster vertices 1 and 2 are the source's 2 and 1
+    std::uint8_t back;           // back-facing
+};
+
+// The edge function E(p) = A p.x + B p.y + C of the edge a -> b, positive inside, with the
+// top-left rule folded into C: a sample exactly on an edge belongs to the triangle only when
+// that edge is a top or a left edge, so two triangles sharing an edge never both cover it.
+struct Edge {
+    std::int64_t a, b, c;
+};
+Edge make_edge(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int32_t by) {
+    Edge e{static_cast<std::int64_t>(ay) - by, static_cast<std::int64_t>(bx) - ax,
+           static_cast<std::int64_t>(ax) * by - static_cast<std::int64_t>(ay) * bx};
+    const std::int64_t dy = static_cast<std::int64_t>(by) - ay, dx = static_cast<std::int64_t>(bx) - ax;
+    const bool top_left = dy < 0 || (dy == 0 && dx > 0); // y points down, area > 0
+    if (!top_left) e.c -= 1;
+    return e;
+}
+
+struct SampleOffsets {
+    std::vector<std::int32_t> x, y; // fixed point, [0, kSub)
+    std::int32_t min_x = kSub, max_x = 0, min_y = kSub, max_y = 0;
+    explicit SampleOffsets(int spp) {
+        for (Vec2 s : sample_pattern(spp)) {
+            x.push_back(static_cast<std::int32_t>(std::lround(s.x * kSub)));
+            y.push_back(static_cast<std::int32_t>(std::lround(s.y * kSub)));
+            min_x = std::min(min_x, x.back()), max_x = std::max(max_x, x.back());
+            min_y = std::min(min_y, y.back()), max_y = std::max(max_y, y.back());
+        }
+    }
+    int count() const { return static_cast<int>(x.size()); }
+};
+
+// Orient, bound and reject: fills `t` from snapped vertices; false when it covers no sample.
+bool finish_setup(RasterTri& t, int width, int height, const SampleOffsets& so) {
+    const std::int64_t area = (static_cast<std::int64_t>(t.x[1]) - t.x[0]) * (static_cast<std::int64_t>(t.y[2]) - t.y[0]) -
+                              (static_cast<std::int64_t>(t.y[1]) - t.y[0]) * (static_cast<std::int64_t>(t.x[2]) - t.x[0]);
+    if (area == 0) return false;
+    if (area < 0) {
+        std::swap(t.x[1], t.x[2]);
+        std::swap(t.y[1], t.y[2]);
+        std::swap(t.depth[1], t.depth[2]);
+        std::swap(t.inv_w[1], t.inv_w[2]);
+        t.swapped = 1;
+    }
+    t.inv_area = 1.0f / static_cast<float>(area < 0 ? -area : area);
+    const std::int64_t minx = std::min({t.x[0], t.x[1], t.x[2]}), maxx = std::max({t.x[0], t.x[1], t.x[2]});
+    const std::int64_t miny = std::min({t.y[0], t.y[1], t.y[2]}), maxy = std::max({t.y[0], t.y[1], t.y[2]});
+    // Pixels whose samples can fall inside the bounding box.
+    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - so.max_x, kSub));
+    const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_div(maxx - so.min_x, kSub));
+    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - so.max_y, kSub));
+    const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_div(maxy - so.min_y, kSub));
+    if (px0 > px1 || py0 > py1) return false;
+    t.px0 = static_cast<std::int16_t>(px0), t.px1 = static_cast<std::int16_t>(px1);
+    t.py0 = static_cast<std::int16_t>(py0), t.py1 = static_cast<std::int16_t>(py1);
+    return true;
+}
+
+// Visit every sample of `t` inside the pixel rectangle [x0, x1) x [y0, y1):
+// visit(px, py, sample, e1, e2), with e1, e2 the edge functions of edges 1 and 2 (the
+// unnormalised barycentrics of vertices 1 and 2).
+template <class Visit>
+void raster_triangle(const RasterTri& t, int x0, int y0, int x1, int y1, const SampleOffsets& so, Visit&& visit) {
+    const int bx0 = std::max<int>(x0, t.px0), bx1 = std::min<int>(x1 - 1, t.px1);
+    const int by0 = std::max<int>(y0, t.py0), by1 = std::min<int>(y1 - 1, t.py1);
+    if (bx0 > bx1 || by0 > by1) return;
+    const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
+    const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
+    const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
+    for (int s = 0; s < so.count(); ++s) {
+        const std::int64_t sx0 = static_cast<std::int64_t>(bx0) * kSub + so.x[s];
+        for (int py = by0; py <= by1; ++py) {
+            const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so.y[s];
+            std::int64_t w0 = e0.a * sx0 + e0.b * sy + e0.c;
+            std::int64_t w1 = e1.a * sx0 + e1.b * sy + e1.c;
+            std::int64_t w2 = e2.a * sx0 + e2.b * sy + e2.c;
+            for (int px = bx0; px <= bx1; ++px) {
+                if ((w0 | w1 | w2) >= 0) visit(px, py, s, w1, w2);
+                w0 += e0.a * kSub;
+                w1 += e1.a * kSub;
+                w2 += e2.a * kSub;
+            }
+        }
+    }
+}
+
+struct ClipVert {
+    Vec4 p;
+    Vec3 b; // barycentrics with respect to the source triangle
+};
+
+float plane_distance(const Vec4& p, int plane, float gx, float gy) {
+    switch (plane) {
+    case 0: return p.z + p.w; // near
+    case 1: return p.w - p.z; // far
+    case 2: return p.x + gx * p.w;
+    case 3: return gx * p.w - p.x;
+    case 4: return p.y + gy * p.w;
+    default: return gy * p.w - p.y;
+    }
+}
+
+int outcode(const Vec4& p, float gx, float gy) {
+    int code = 0;
+    for (int k = 0; k < 6; ++k)
+        if (plane_distance(p, k, gx, gy) < 0) code |= 1 << k;
+    return code;
+}
+
+// Sutherland-Hodgman against the planes in `mask`, in homogeneous clip space (Blinn & Newell
+// 1978, "Clipping using homogeneous coordinates"). Returns the vertex count (<= 9).
+int clip_polygon(ClipVert (&poly)[9], int n, int mask, float gx, float gy) {
+    ClipVert tmp[9];
+    for (int k = 0; k < 6 && n > 0; ++k) {
+        if (!(mask & (1 << k))) continue;
+        int m = 0;
+        for (int i = 0; i < n; ++i) {
+            const ClipVert& a = poly[i];
+            const ClipVert& b = poly[(i + 1) % n];
+            const float da = plane_distance(a.p, k, gx, gy), db = plane_distance(b.p, k, gx, gy);
+            if (da >= 0) tmp[m++] = a;
+            if ((da >= 0) != (db >= 0)) {
+                const float t = da / (da - db);
+                tmp[m++] = {{a.p.x + t * (b.p.x - a.p.x), a.p.y + t * (b.p.y - a.p.y), a.p.z + t * (b.p.z - a.p.z),
+                             a.p.w + t * (b.p.w - a.p.w)},
+                            lerp(a.b, b.b, t)};
+            }
+        }
+        n = m;
+        std::copy(tmp, tmp + n, poly);
+    }
+    return n;
+}
+
+struct Chunk {
+    std::vector<RasterTri> tris;
+    std::vector<std::array<Vec3, 3>> clip_bary;
+    std::vector<std::uint32_t> tile_counts;
+};
+
+// Screen-space setup of one (clipped) triangle into `chunk`; true when it was kept.
+bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, bool clipped, bool back, int width, int height,
+          const SampleOffsets& so) {
+    RasterTri t{};
+    for (int k = 0; k < 3; ++k) {
+        const float iw = 1.0f / v[k].p.w;
+        const float sx = (v[k].p.x * iw * 0.5f + 0.5f) * static_cast<float>(width);
+        const float sy = (0.5f - v[k].p.y * iw * 0.5f) * static_cast<float>(height);
+        t.x[k] = static_cast<std::int32_t>(std::lround(sx * kSub));
+        t.y[k] = static_cast<std::int32_t>(std::lround(sy * kSub));
+        t.depth[k] = v[k].p.z * iw * 0.5f + 0.5f;
+        t.inv_w[k] = iw;
+    }
+    t.prim = prim;
+    t.back = back;
+    t.clip = kNone;
+    if (!finish_setup(t, width, height, so)) return false;
+    if (clipped) {
+        t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
+        std::array<Vec3, 3> b{v[0].b, v[1].b, v[2].b};
+        if (t.swapped) std::swap(b[1], b[2]);
+        chunk.clip_bary.push_back(b);
+    }
+    chunk.tris.push_back(t);
+    return true;
+}
+
+// Flattened scene: all objects' vertices and triangles in world space.
+struct VertexData {
+    std::vector<Vec4> clip;
+    std::vector<Vec3> position, normal;
+    std::vector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
+};
+
+} // namespace
+
+std::vector<Vec2> sample_pattern(int spp) {
+    spp = std::clamp(spp, 1, 256);
+    std::vector<Vec2> s;
+    const int k = static_cast<int>(std::lround(std::sqrt(static_cast<double>(spp))));
+    if (k * k == spp) {
+        for (int j = 0; j < k; ++j)
+            for (int i = 0; i < k; ++i) s.push_back({(i + 0.5f) / k, (j + 0.5f) / k});
+    } else {
+        for (int i = 0; i < spp; ++i) {
+            // Hammersley: x stratified, y the base-2 radical inverse, both shifted to cell centres.
+            std::uint32_t bits = static_cast<std::uint32_t>(i), rev = 0;
+            for (int b = 0; b < 32; ++b) rev = (rev << 1) | ((bits >> b) & 1u);
+            const float y = static_cast<float>(rev) * 0x1p-32f + 0.5f / spp;
+            s.push_back({(i + 0.5f) / spp, y - std::floor(y)});
+        }
+    }
+    return s;
+}
+
+std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles, int width, int height, int spp) {
+    const SampleOffsets so(spp);
+    std::vector<int> counts(static_cast<std::size_t>(width) * height * so.count(), 0);
+    for (const auto& tri : triangles) {
+        RasterTri t{};
+        for (int k = 0; k < 3; ++k) {
+            t.x[k] = static_cast<std::int32_t>(std::lround(tri[k].x * kSub));
+            t.y[k] = static_cast<std::int32_t>(std::lround(tri[k].y * kSub));
+        }
+        if (!finish_setup(t, width, height, so)) continue;
+        raster_triangle(t, 0, 0, width, height, so, [&](int px, int py, int s, std::int64_t, std::int64_t) {
+            ++counts[(static_cast<std::size_t>(py) * width + px) * so.count() + s];
+        });
+    }
+    return counts;
+}
+
+Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress, RasterStats* stats) {
+    const int width = opt.width, height = opt.height;
+    Film film(width, height);
+    const SampleOffsets so(opt.spp);
+    const int spp = so.count();
+    const bool perspective = scene.camera.type == Camera::Type::perspective;
+    const CameraMatrices cam =
+        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
+    const Vec3 eye = scene.camera.position;
+    const LightingEnvironment env{scene.ambient, scene.lights, opt.lighting};
+    const bool need_vertex_colors = opt.shading == ShadingFrequency::gouraud ||
+                                    (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl);
+    const auto view_dir = [&](Vec3 p) { return perspective ? normalize(eye - p) : -cam.forward; };
+
+    tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        // ---- 1. vertex stage -------------------------------------------------------------
+        std::vector<std::uint32_t> vbase(scene.objects.size() + 1, 0), pbase(scene.objects.size() + 1, 0);
+        for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+            const Mesh& m = scene.meshes[scene.objects[o].mesh];
+            vbase[o + 1] = vbase[o] + static_cast<std::uint32_t>(m.positions.size());
+            pbase[o + 1] = pbase[o] + static_cast<std::uint32_t>(m.triangle_count());
+        }
+        const std::uint32_t nverts = vbase.back(), nprims = pbase.back();
+        VertexData vd;
+        vd.clip.resize(nverts);
+        vd.position.resize(nverts);
+        vd.normal.resize(nverts);
+        if (need_vertex_colors) {
+            vd.color_front.resize(nverts);
+            if (opt.two_sided) vd.color_back.resize(nverts);
+        }
+        std::vector<std::array<std::uint32_t, 3>> prim_vertices(nprims);
+        std::vector<std::uint32_t> prim_material(nprims);
+        for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+            const Object& obj = scene.objects[o];
+            const Mesh& m = scene.meshes[obj.mesh];
+            const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
+            const Material& mat = scene.materials[obj.material];
+            tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
+                              [&](const auto& r) {
+                                  for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
+                                      const std::uint32_t g = vbase[o] + i;
+                                      const Vec3 p = transform_point(obj.world_from_object, m.positions[i]);
+                                      const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
+                                      vd.position[g] = p;
+                                      vd.normal[g] = n;
+                                      vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
+                                      if (need_vertex_colors) {
+                                          vd.color_front[g] = shade(mat, p, n, view_dir(p), env);
+                                          if (opt.two_sided) vd.color_back[g] = shade(mat, p, -n, view_dir(p), env);
+                                      }
+                                  }
+                              });
+            tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.triangle_count()), 8192),
+                              [&](const auto& r) {
+                                  for (std::uint32_t t = r.begin(); t < r.end(); ++t) {
+                                      for (int k = 0; k < 3; ++k) prim_vertices[pbase[o] + t][k] = vbase[o] + m.indices[3 * t + k];
+                                      prim_material[pbase[o] + t] = obj.material;
+                                  }
+                              });
+        }
+
+        // ---- 2. triangle setup and binning -------------------------------------------------
+        const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+        const int ntiles = tiles_x * tiles_y;
+        const std::uint32_t nchunks = (nprims + kChunk - 1) / kChunk;
+        std::vector<Chunk> chunks(nchunks);
+        std::vector<Rgb> flat_color(opt.shading == ShadingFrequency::flat ? nprims : 0);
+        const float gx = kGuardPixels / (0.5f * static_cast<float>(width));
+        const float gy = kGuardPixels / (0.5f * static_cast<float>(height));
+        tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
+            Chunk& chunk = chunks[c];
+            chunk.tile_counts.assign(ntiles, 0);
+            const std::uint32_t end = std::min(nprims, (c + 1) * kChunk);
+            for (std::uint32_t prim = c * kChunk; prim < end; ++prim) {
+                const auto& vi = prim_vertices[prim];
+                const Vec3 p0 = vd.position[vi[0]], p1 = vd.position[vi[1]], p2 = vd.position[vi[2]];
+                const Vec3 ng = cross(p1 - p0, p2 - p0);
+                if (!(dot(ng, ng) > 0)) continue;
+                const bool back = dot(ng, perspective ? eye - p0 : -cam.forward) < 0;
+                if (back && opt.cull == CullMode::back) continue;
+                const int oc0 = outcode(vd.clip[vi[0]], gx, gy), oc1 = outcode(vd.clip[vi[1]], gx, gy),
+                          oc2 = outcode(vd.clip[vi[2]], gx, gy);
+                if (oc0 & oc1 & oc2) continue; // entirely outside one plane
+                const std::size_t first = chunk.tris.size();
+                ClipVert poly[9] = {{vd.clip[vi[0]], {1, 0, 0}}, {vd.clip[vi[1]], {0, 1, 0}}, {vd.clip[vi[2]], {0, 0, 1}}};
+                const int mask = oc0 | oc1 | oc2;
+                if (mask == 0) {
+                    emit(chunk, poly, prim, false, back, width, height, so);
+                } else {
+                    const int n = clip_polygon(poly, 3, mask, gx, gy);
+                    for (int k = 1; k + 1 < n; ++k) {
+                        const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
+                        emit(chunk, fan, prim, true, back, width, height, so);
+                    }
+                }
+                if (chunk.tris.size() == first) continue;
+                if (!flat_color.empty()) {
+                    if (opt.lighting == LightingEquation::opengl) {
+                        // OpenGL flat shading: the provoking (last) vertex's colour.
+                        flat_color[prim] = (back && opt.two_sided ? vd.color_back : vd.color_front)[vi[2]];
+                    } else {
+                        // Once per triangle: the face normal at the centroid.
+                        const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
+                        const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
+                        flat_color[prim] = shade(scene.materials[prim_material[prim]], centroid, n, view_dir(centroid), env);
+                    }
+                }
+                for (std::size_t i = first; i < chunk.tris.size(); ++i) {
+                    const RasterTri& t = chunk.tris[i];
+                    for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
+                        for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) ++chunk.tile_counts[ty * tiles_x + tx];
+                }
+            }
+        });
+        // Bins in tile-major, then chunk, then submission order (compressed rows).
+        std::vector<std::uint32_t> offset(static_cast<std::size_t>(nchunks) * ntiles);
+        std::vector<std::uint32_t> tile_begin(ntiles + 1, 0);
+        std::uint32_t running = 0;
+        std::size_t raster_tris = 0;
+        for (int tile = 0; tile < ntiles; ++tile) {
+            tile_begin[tile] = running;
+            for (std::uint32_t c = 0; c < nchunks; ++c) {
+                offset[static_cast<std::size_t>(c) * ntiles + tile] = running;
+                running += chunks[c].tile_counts[tile];
+            }
+        }
+        tile_begin[ntiles] = running;
+        for (const Chunk& c : chunks) raster_tris += c.tris.size();
+        std::vector<std::uint32_t> bins(running);
+        tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
+            std::uint32_t* off = &offset[static_cast<std::size_t>(c) * ntiles];
+            const auto& tris = chunks[c].tris;
+            for (std::uint32_t i = 0; i < tris.size(); ++i) {
+                const RasterTri& t = tris[i];
+                for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
+                    for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) bins[off[ty * tiles_x + tx]++] = (c << 16) | i;
+            }
+        });
+        if (stats) {
+            stats->triangles = nprims;
+            stats->raster_triangles = raster_tris;
+        }
+
+        // ---- 3. tiles: visibility, deferred shading, resolve -------------------------------
+        std::atomic<int> tiles_done{0};
+        std::mutex progress_mutex;
+        tbb::parallel_for(0, ntiles, [&](int tile) {
+            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+            const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+            const int tw = x1 - x0;
+            const std::size_t nsamples = static_cast<std::size_t>(tw) * (y1 - y0) * spp;
+            std::vector<float> depth(nsamples, INFINITY);
+            std::vector<std::uint32_t> visible(nsamples, kNone);
+            for (std::uint32_t b = tile_begin[tile]; b < tile_begin[tile + 1]; ++b) {
+                const std::uint32_t id = bins[b];
+                const RasterTri& t = chunks[id >> 16].tris[id & 0xFFFF];
+                const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
+                raster_triangle(t, x0, y0, x1, y1, so, [&](int px, int py, int s, std::int64_t w1, std::int64_t w2) {
+                    const float z = t.depth[0] + dz1 * (static_cast<float>(w1) * t.inv_area) +
+                                    dz2 * (static_cast<float>(w2) * t.inv_area);
+                    const std::size_t i = (static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s;
+                    if (z < depth[i]) {
+                        depth[i] = z;
+                        visible[i] = id;
+                    }
+                });
+            }
+            for (int py = y0; py < y1; ++py)
+                for (int px = x0; px < x1; ++px) {
+                    Rgb sum{0, 0, 0};
+                    for (int s = 0; s < spp; ++s) {
+                        const std::uint32_t id = visible[(static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s];
+                        if (id == kNone) continue;
+                        const Chunk& chunk = chunks[id >> 16];
+                        const RasterTri& t = chunk.tris[id & 0xFFFF];
+                        if (!flat_color.empty() && opt.shading == ShadingFrequency::flat) {
+                            sum += flat_color[t.prim];
+                            continue;
+                        }
+                        // Screen-space barycentrics at the sample, then perspective-correct ones.
+                        const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so.x[s];
+                        const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so.y[s];
+                        const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
+                        const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
+                        const float l1 = static_cast<float>(e1.a * sx + e1.b * sy + e1.c) * t.inv_area;
+                        const float l2 = static_cast<float>(e2.a * sx + e2.b * sy + e2.c) * t.inv_area;
+                        const float q0 = (1 - l1 - l2) * t.inv_w[0], q1 = l1 * t.inv_w[1], q2 = l2 * t.inv_w[2];
+                        const float qs = 1.0f / (q0 + q1 + q2);
+                        Vec3 b{q0 * qs, q1 * qs, q2 * qs};
+                        if (t.clip != kNone) {
+                            const auto& cb = chunk.clip_bary[t.clip];
+                            b = cb[0] * b.x + cb[1] * b.y + cb[2] * b.z;
+                        } else if (t.swapped) {
+                            std::swap(b.y, b.z);
+                        }
+                        const auto& vi = prim_vertices[t.prim];
+                        if (opt.shading == ShadingFrequency::gouraud) {
+                            const auto& col = t.back && opt.two_sided ? vd.color_back : vd.color_front;
+                            sum += col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
+                        } else {
+                            const Vec3 p = vd.position[vi[0]] * b.x + vd.position[vi[1]] * b.y + vd.position[vi[2]] * b.z;
+                            Vec3 n = normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
+                            if (t.back && opt.two_sided) n = -n;
+                            sum += shade(scene.materials[prim_material[t.prim]], p, n, view_dir(p), env);
+                        }
+                    }
+                    film.at(px, py) = sum / static_cast<float>(spp);
+                }
+            const int done = ++tiles_done;
+            if (progress) {
+                std::unique_lock lock(progress_mutex, std::try_to_lock);
+                if (lock.owns_lock()) progress(static_cast<float>(done) / static_cast<float>(ntiles));
+            }
+        });
+    });
+    return film;
+}
+
+} // namespace shade
