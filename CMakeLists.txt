@@ -32,6 +32,7 @@ set(SHADE_SOURCES
   src/io/obj.cpp
   src/io/scene_json.cpp
   src/io/image_io.cpp)
+list(TRANSFORM SHADE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 
 configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shade/version.h @ONLY)
 
@@ -40,7 +41,7 @@ function(shade_add_library name)
   add_library(${name} STATIC ${SHADE_SOURCES})
   target_include_directories(${name} PUBLIC
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-    $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/generated>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
   target_compile_features(${name} PUBLIC cxx_std_20)

@@ -171,8 +171,8 @@ struct LightingEnvironment {
 /// Specular is added only where n.l > 0, in both equations (theory.md#lighting-equations).
 ShadingTerms shade_terms(const Material& m, Vec3 p, Vec3 n, Vec3 v, const LightingEnvironment& env);
 
-/// `shade_terms(...).total()`.
-inline Rgb shade(const Material& m, Vec3 p, Vec3 n, Vec3 v, const LightingEnvironment& env) {
+/// The surface colour: `shade_terms(...).total()`.
+inline Rgb surface_color(const Material& m, Vec3 p, Vec3 n, Vec3 v, const LightingEnvironment& env) {
     return shade_terms(m, p, n, v, env).total();
 }
 

@@ -62,7 +62,8 @@ Mesh make_teapot(int subdivisions) {
                 const float u = static_cast<float>(i) / n, v = static_cast<float>(j) / n;
                 const PatchPoint pp = eval_patch(cp, u, v);
                 Vec3 nrm = cross(pp.du, pp.dv);
-                if (dot(nrm, nrm) < 1e-12f) {
+                const float ldu = length(pp.du), ldv = length(pp.dv);
+                if (!(std::min(ldu, ldv) > 1e-4f * std::max(ldu, ldv)) || !(dot(nrm, nrm) > 0)) {
                     // Degenerate corner: take the limit from inside the patch.
                     const float e = 1e-3f;
                     const PatchPoint q = eval_patch(cp, std::clamp(u, e, 1 - e), std::clamp(v, e, 1 - e));

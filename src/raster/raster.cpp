@@ -304,8 +304,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                                       vd.normal[g] = n;
                                       vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
                                       if (need_vertex_colors) {
-                                          vd.color_front[g] = shade(mat, p, n, view_dir(p), env);
-                                          if (opt.two_sided) vd.color_back[g] = shade(mat, p, -n, view_dir(p), env);
+                                          vd.color_front[g] = surface_color(mat, p, n, view_dir(p), env);
+                                          if (opt.two_sided) vd.color_back[g] = surface_color(mat, p, -n, view_dir(p), env);
                                       }
                                   }
                               });
@@ -361,7 +361,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        flat_color[prim] = shade(scene.materials[prim_material[prim]], centroid, n, view_dir(centroid), env);
+                        flat_color[prim] = surface_color(scene.materials[prim_material[prim]], centroid, n, view_dir(centroid), env);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -460,7 +460,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             const Vec3 p = vd.position[vi[0]] * b.x + vd.position[vi[1]] * b.y + vd.position[vi[2]] * b.z;
                             Vec3 n = normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
                             if (t.back && opt.two_sided) n = -n;
-                            sum += shade(scene.materials[prim_material[t.prim]], p, n, view_dir(p), env);
+                            sum += surface_color(scene.materials[prim_material[t.prim]], p, n, view_dir(p), env);
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);

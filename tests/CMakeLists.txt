@@ -1,0 +1,50 @@
+# Tests are organised by what they prove and labelled in CTest: unit (equations and parsers
+# against closed forms), image (renders against closed forms and invariants), cli (the
+# command line's messages and exit codes), sanitize (loaders under ASan+UBSan), slow.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+set(SHADE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Optional real-model assets (tests skip without them)")
+
+function(shade_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE shade::shade GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
+  target_compile_definitions(${name} PRIVATE SHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                             SHADE_ASSETS="${SHADE_ASSETS_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+shade_test(test_unit unit
+  test_math.cpp test_shading.cpp test_sensor.cpp test_geometry.cpp)
+shade_test(test_loaders unit
+  test_json.cpp test_scene.cpp test_obj.cpp test_fuzz.cpp)
+shade_test(test_image image
+  test_raster.cpp test_image_io.cpp)
+target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
+
+# The loaders again, under AddressSanitizer and UndefinedBehaviorSanitizer.
+if(SHADE_SANITIZED_LOADER_TESTS)
+  set(SHADE_SANITIZE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  shade_add_library(shade_sanitized)
+  target_compile_options(shade_sanitized PRIVATE ${SHADE_SANITIZE} -O1)
+  target_link_options(shade_sanitized PUBLIC ${SHADE_SANITIZE})
+  add_executable(test_loaders_sanitized test_json.cpp test_scene.cpp test_obj.cpp test_fuzz.cpp)
+  target_compile_options(test_loaders_sanitized PRIVATE ${SHADE_SANITIZE} -O1)
+  target_link_libraries(test_loaders_sanitized PRIVATE shade_sanitized GTest::gtest_main)
+  target_include_directories(test_loaders_sanitized PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
+  target_compile_definitions(test_loaders_sanitized PRIVATE SHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+                                                             SHADE_ASSETS="${SHADE_ASSETS_DIR}")
+  gtest_discover_tests(test_loaders_sanitized TEST_PREFIX "sanitized." PROPERTIES LABELS sanitize DISCOVERY_TIMEOUT 60
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1:abort_on_error=0;UBSAN_OPTIONS=print_stacktrace=1")
+endif()
+
+# The command line: messages and exit codes (cmake -P driver, tests/cli/run_cli.cmake).
+include(cli/cli_tests.cmake)
+
+# A downstream project finds the installed package and links shade::shade.
+add_test(NAME downstream.find_package
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-work -DGENERATOR=${CMAKE_GENERATOR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
+set_tests_properties(downstream.find_package PROPERTIES LABELS slow TIMEOUT 600)

@@ -1,0 +1,123 @@
+// Geometry: normal generation, built-in shapes and the Bezier teapot.
+#include <gtest/gtest.h>
+
+#include <map>
+
+#include "shade/geometry.h"
+
+using namespace shade;
+
+TEST(BuildMesh, BoxStaysFlatFaced) {
+    const Mesh box = make_box({2, 2, 2});
+    EXPECT_EQ(box.triangle_count(), 12u);
+    EXPECT_EQ(box.positions.size(), 24u); // 4 vertices per face, none shared across faces
+    for (std::size_t t = 0; t < box.triangle_count(); ++t) {
+        const Vec3 a = box.positions[box.indices[3 * t]], b = box.positions[box.indices[3 * t + 1]],
+                   c = box.positions[box.indices[3 * t + 2]];
+        const Vec3 ng = normalize(cross(b - a, c - a));
+        for (int k = 0; k < 3; ++k) EXPECT_NEAR(dot(box.normals[box.indices[3 * t + k]], ng), 1.0f, 1e-6f);
+        EXPECT_GT(dot(ng, (a + b + c) / 3.0f), 0.0f); // outward, counter-clockwise
+    }
+}
+
+TEST(BuildMesh, SmoothAcrossSmallAnglesCreaseAcrossLarge) {
+    // Two triangles folded by 20 degrees share an edge: smooth at a 60-degree crease angle,
+    // split at 10 degrees.
+    const float a = radians(20);
+    const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 0, -1}, {0, std::sin(a), std::cos(a)}};
+    const std::vector<MeshCorner> c = {{0, {}}, {1, {}}, {2, {}}, {0, {}}, {3, {}}, {1, {}}};
+    EXPECT_EQ(build_mesh(p, c, radians(60)).positions.size(), 4u);
+    EXPECT_EQ(build_mesh(p, c, radians(10)).positions.size(), 6u);
+}
+
+TEST(BuildMesh, AngleWeighting) {
+    // A vertex shared by a right-angle corner of face A (normal +z) and a 45-degree corner of
+    // face B (normal +x, within a 100-degree crease): weights pi/2 and pi/4.
+    const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, -1}, {0, 1, -1}};
+    const std::vector<MeshCorner> c = {{0, {}}, {1, {}}, {2, {}}, {0, {}}, {4, {}}, {3, {}}};
+    const Mesh m = build_mesh(p, c, radians(100));
+    const Vec3 n0 = m.normals[m.indices[0]];
+    const Vec3 expect = normalize(Vec3{0, 0, 1} * (kPi / 2) + Vec3{-1, 0, 0} * (kPi / 4));
+    EXPECT_NEAR(n0.x, expect.x, 1e-5f);
+    EXPECT_NEAR(n0.z, expect.z, 1e-5f);
+}
+
+TEST(BuildMesh, GivenNormalsAreKeptAndDegenerateTrianglesDropped) {
+    const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}};
+    const std::vector<MeshCorner> c = {{0, Vec3{0, 0, 2}}, {1, Vec3{1, 0, 1}}, {2, std::nullopt}, {0, {}}, {1, {}}, {3, {}}};
+    const Mesh m = build_mesh(p, c, kDefaultCreaseAngle);
+    EXPECT_EQ(m.triangle_count(), 1u); // the collinear one is gone
+    EXPECT_NEAR(m.normals[m.indices[0]].z, 1.0f, 1e-6f);
+    EXPECT_NEAR(m.normals[m.indices[1]].x, std::sqrt(0.5f), 1e-6f);
+}
+
+TEST(Sphere, NormalsArePositionOverRadius) {
+    const Mesh s = make_sphere(2, 16);
+    for (std::size_t i = 0; i < s.positions.size(); ++i) {
+        EXPECT_NEAR(length(s.positions[i]), 2.0f, 1e-5f);
+        EXPECT_NEAR(dot(s.normals[i], s.positions[i] / 2.0f), 1.0f, 1e-5f);
+    }
+    for (std::size_t t = 0; t < s.triangle_count(); ++t) {
+        const Vec3 a = s.positions[s.indices[3 * t]], b = s.positions[s.indices[3 * t + 1]], c = s.positions[s.indices[3 * t + 2]];
+        EXPECT_GT(dot(cross(b - a, c - a), a + b + c), 0.0f) << "triangle " << t << " faces inwards";
+    }
+}
+
+TEST(Sphere, ClosedSurfaceEveryEdgeSharedTwice) {
+    const Mesh s = make_sphere(1, 12);
+    std::map<std::pair<std::uint32_t, std::uint32_t>, int> directed;
+    for (std::size_t t = 0; t < s.triangle_count(); ++t)
+        for (int k = 0; k < 3; ++k) ++directed[{s.indices[3 * t + k], s.indices[3 * t + (k + 1) % 3]}];
+    for (const auto& [e, count] : directed) {
+        EXPECT_EQ(count, 1);
+        EXPECT_EQ(directed.count({e.second, e.first}), 1u); // the opposite half-edge exists
+    }
+}
+
+TEST(Teapot, SizeOrientationAndNormals) {
+    const int n = 6;
+    const Mesh t = make_teapot(n);
+    // 32 patches x n^2 quads x 2, less the degenerate triangles at the lid tip and the bottom centre.
+    EXPECT_LE(t.triangle_count(), 32u * n * n * 2);
+    EXPECT_GT(t.triangle_count(), 32u * n * n * 2 * 9 / 10);
+    const Bounds3 b = t.bounds();
+    EXPECT_NEAR(b.lo.y, 0.0f, 1e-5f); // sits on y = 0 (z-up data rotated to y-up)
+    EXPECT_NEAR(b.hi.y, 3.15f, 1e-4f);
+    // Bezier patches lie in the convex hull of their control points (x in [-3, 3.525]).
+    EXPECT_GE(b.lo.x, -3.0f - 1e-5f);
+    EXPECT_LE(b.hi.x, 3.525f + 1e-5f);
+    EXPECT_GT(b.hi.x, 3.0f); // the spout reaches past x = 3
+    // Body points (between handle and spout, away from the lid) have outward normals.
+    int body = 0;
+    for (std::size_t i = 0; i < t.positions.size(); ++i) {
+        const Vec3 p = t.positions[i];
+        if (std::abs(p.x) < 1.2f && p.y > 0.3f && p.y < 2.2f) {
+            const Vec3 radial = normalize(Vec3{p.x, 0, p.z});
+            if (std::hypot(p.x, p.z) > 1.2f) {
+                EXPECT_GT(dot(t.normals[i], radial), 0.5f) << "at " << p.x << "," << p.y << "," << p.z;
+                ++body;
+            }
+        }
+    }
+    EXPECT_GT(body, 10);
+    // Winding agrees with the normals everywhere.
+    for (std::size_t k = 0; k < t.triangle_count(); ++k) {
+        const std::uint32_t* i = &t.indices[3 * k];
+        const Vec3 ng = cross(t.positions[i[1]] - t.positions[i[0]], t.positions[i[2]] - t.positions[i[0]]);
+        const Vec3 avg = t.normals[i[0]] + t.normals[i[1]] + t.normals[i[2]];
+        EXPECT_GT(dot(ng, avg), 0.0f);
+    }
+}
+
+TEST(Teapot, ExactNormalsMatchFiniteDifferenceOfTheSurface) {
+    // Normals at fine tessellation agree with the geometric normal of the tiny triangles.
+    const Mesh t = make_teapot(64);
+    int checked = 0;
+    for (std::size_t k = 0; k < t.triangle_count(); k += 97) {
+        const std::uint32_t* i = &t.indices[3 * k];
+        const Vec3 ng = normalize(cross(t.positions[i[1]] - t.positions[i[0]], t.positions[i[2]] - t.positions[i[0]]));
+        EXPECT_GT(dot(ng, t.normals[i[0]]), 0.95f);
+        ++checked;
+    }
+    EXPECT_GT(checked, 1000);
+}

@@ -1,0 +1,70 @@
+// The JSON reader: values, positions, and RFC 8259's rejections with line:column.
+#include <gtest/gtest.h>
+
+#include "io/json.h"
+#include "shade/error.h"
+
+using namespace shade;
+
+namespace {
+Diagnostic parse_error(std::string_view text) {
+    try {
+        json::parse(text, "t.json");
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.diagnostics().size(), 1u);
+        return e.diagnostics()[0];
+    }
+    ADD_FAILURE() << "no error for: " << text;
+    return {};
+}
+} // namespace
+
+TEST(Json, ValuesAndPositions) {
+    const json::Value v = json::parse("{\n  \"a\": [1, -2.5e1, true, null],\n  \"b\": \"x\\u00e9\\n\"\n}", "t.json");
+    ASSERT_TRUE(v.is_object());
+    const json::Value* a = v.find("a");
+    ASSERT_NE(a, nullptr);
+    EXPECT_EQ(a->pos.line, 2);
+    EXPECT_EQ(a->pos.column, 8);
+    EXPECT_EQ(a->items[1].number, -25.0);
+    EXPECT_EQ(a->items[1].pos.column, 12);
+    EXPECT_TRUE(a->items[2].boolean);
+    EXPECT_EQ(a->items[3].type, json::Value::Type::null);
+    EXPECT_EQ(v.find("b")->string, "x\xc3\xa9\n");
+    EXPECT_EQ(v.key_pos[1].line, 3);
+    EXPECT_EQ(v.key_pos[1].column, 3);
+}
+
+TEST(Json, SurrogatePairs) {
+    EXPECT_EQ(json::parse("\"\\ud83d\\ude00\"", "t").string, "\xf0\x9f\x98\x80");
+    EXPECT_NE(parse_error("\"\\ud83d\"").message.find("surrogate"), std::string::npos);
+}
+
+TEST(Json, SyntaxErrorsHaveLineAndColumn) {
+    const Diagnostic d = parse_error("{\n  \"a\": 1,\n  \"b\": ]\n}");
+    EXPECT_EQ(d.file, "t.json");
+    EXPECT_EQ(d.line, 3);
+    EXPECT_EQ(d.column, 8);
+    EXPECT_NE(d.message.find("expected a value"), std::string::npos);
+    EXPECT_EQ(d.to_string().rfind("t.json:3:8: ", 0), 0u);
+}
+
+TEST(Json, Rejections) {
+    for (const char* bad : {"{\"a\": 1,}", "[1, 2,]", "{\"a\" 1}", "[01]", "[1.]", "[.5]", "[+1]", "[1e400]",
+                            "{\"a\": 1, \"a\": 2}", "\"tab\there\"", "[1] [2]", "{'a': 1}", "// c\n{}", "[nul]",
+                            "\"abc", "[1, 2", "", "   ", "{\"a\":\"\\q\"}", "[NaN]", "[Infinity]"}) {
+        SCOPED_TRACE(bad);
+        parse_error(bad);
+    }
+}
+
+TEST(Json, DeepNestingIsAnErrorNotACrash) {
+    const std::string deep(100000, '[');
+    EXPECT_NE(parse_error(deep).message.find("nesting"), std::string::npos);
+}
+
+TEST(Json, DuplicateKeyPointsAtTheSecondKey) {
+    const Diagnostic d = parse_error("{\"a\": 1,\n \"a\": 2}");
+    EXPECT_EQ(d.line, 2);
+    EXPECT_EQ(d.column, 2);
+}

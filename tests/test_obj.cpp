@@ -1,0 +1,117 @@
+// The OBJ reader: faces, indices, normals as given or generated, and strict diagnostics.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "shade/io.h"
+
+using namespace shade;
+
+namespace {
+Diagnostic first_error(std::string_view text) {
+    try {
+        parse_obj(text, "m.obj");
+    } catch (const InputError& e) {
+        return e.diagnostics()[0];
+    }
+    ADD_FAILURE() << "no error for: " << text;
+    return {};
+}
+} // namespace
+
+TEST(Obj, PolygonsAreFanTriangulated) {
+    const Mesh m = parse_obj("v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0.5 1.5 0\nv 0 1 0\nf 1 2 3 4 5\n", "m.obj");
+    EXPECT_EQ(m.triangle_count(), 3u);
+    for (const Vec3& n : m.normals) EXPECT_NEAR(n.z, 1.0f, 1e-6f); // generated from the faces
+}
+
+TEST(Obj, NegativeIndicesAndAllFaceForms) {
+    const Mesh m = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nvn 0 0 1\n"
+                             "f -3 -2 -1\nf 1/1 2/2 3/3\nf 1//1 2//1 3//1\nf 1/1/1 2/2/1 3/3/1\n",
+                             "m.obj");
+    EXPECT_EQ(m.triangle_count(), 4u);
+}
+
+TEST(Obj, NormalsAreUsedPerFaceVertexAsGiven) {
+    const Mesh m = parse_obj("v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 1 0 0\nvn 0 1 0\nf 1//1 2//2 3//3\n", "m.obj");
+    ASSERT_EQ(m.triangle_count(), 1u);
+    EXPECT_EQ(m.normals[m.indices[0]], (Vec3{0, 0, 1}));
+    EXPECT_EQ(m.normals[m.indices[1]], (Vec3{1, 0, 0}));
+    EXPECT_EQ(m.normals[m.indices[2]], (Vec3{0, 1, 0}));
+}
+
+TEST(Obj, CommentsBlankLinesGroupsAndNoFinalNewline) {
+    Warnings w;
+    const Mesh m = parse_obj("# c\n\no a\ng b\ns 1\nusemtl x\nmtllib x.mtl\nv 0 0 0 # trailing\nv 1 0 0\r\nv 0 1 0\n"
+                             "cstype bezier\nf 1 2 3",
+                             "m.obj", kDefaultCreaseAngle, &w);
+    EXPECT_EQ(m.triangle_count(), 1u);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].message.find("cstype"), std::string::npos);
+}
+
+TEST(ObjDiagnostics, BadNumbersIndicesAndNaN) {
+    Diagnostic d = first_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 0\n");
+    EXPECT_EQ(d.line, 4);
+    EXPECT_EQ(d.column, 7);
+    EXPECT_NE(d.message.find("index 0 is invalid"), std::string::npos);
+    d = first_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4\n");
+    EXPECT_NE(d.message.find("out of range"), std::string::npos);
+    d = first_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -4\n");
+    EXPECT_NE(d.message.find("out of range"), std::string::npos);
+    d = first_error("v 0 0 0\nv 1 0x 0\n");
+    EXPECT_EQ(d.line, 2);
+    EXPECT_EQ(d.column, 5);
+    EXPECT_NE(d.message.find("'0x'"), std::string::npos);
+    EXPECT_NE(first_error("v nan 0 0\n").message.find("finite"), std::string::npos);
+    EXPECT_NE(first_error("v inf 0 0\n").message.find("finite"), std::string::npos);
+    EXPECT_NE(first_error("v 1e999 0 0\n").message.find("finite"), std::string::npos);
+    EXPECT_NE(first_error("v 0 0\n").message.find("expected 3 to 7 numbers"), std::string::npos);
+    EXPECT_NE(first_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2\n").message.find("at least 3"), std::string::npos);
+    EXPECT_NE(first_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3/x\n").message.find("integer"), std::string::npos);
+    EXPECT_NE(first_error("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1//2 2 3\n").message.find("normal index"), std::string::npos);
+    EXPECT_NE(first_error("v 0 0 0\n").message.find("no faces"), std::string::npos);
+}
+
+TEST(ObjDiagnostics, AllErrorsCollected) {
+    try {
+        parse_obj("v a 0 0\nv 0 b 0\nv 0 0 c\nf 1 2 3\n", "m.obj");
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_EQ(e.diagnostics().size(), 3u);
+    }
+}
+
+TEST(ObjAssets, ParserCasesLoad) {
+    const std::filesystem::path dir = std::filesystem::path(SHADE_ASSETS) / "obj_mtl" / "parser_cases";
+    if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared assets not found at " << dir << " (optional)";
+    int loaded = 0;
+    for (const auto& e : std::filesystem::directory_iterator(dir)) {
+        if (e.path().extension() != ".obj") continue;
+        SCOPED_TRACE(e.path().string());
+        if (e.path().filename() == "number_formats.obj") {
+            // "3.1+e2" and "3.1-e2" are not numbers: strict parsing names each of them.
+            try {
+                load_obj(e.path());
+                ADD_FAILURE() << "malformed numbers accepted";
+            } catch (const InputError& err) {
+                std::vector<int> lines;
+                for (const auto& d : err.diagnostics()) lines.push_back(d.line);
+                EXPECT_EQ(lines, (std::vector<int>{11, 12, 13, 15, 16, 17}));
+            }
+            continue;
+        }
+        const Mesh m = load_obj(e.path());
+        EXPECT_GT(m.triangle_count(), 0u);
+        ++loaded;
+    }
+    EXPECT_GE(loaded, 5);
+}
+
+TEST(ObjAssets, RealModelsHaveTheirTriangleCounts) {
+    const std::filesystem::path dir = std::filesystem::path(SHADE_ASSETS) / "meshes";
+    if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared assets not found at " << dir << " (optional)";
+    EXPECT_EQ(load_obj(dir / "teapot" / "teapot_npm_tri.obj").triangle_count(), 992u);
+    EXPECT_EQ(load_obj(dir / "bunny" / "bunny_npm_1839v.obj").triangle_count(), 3674u);
+    EXPECT_EQ(load_obj(dir / "suzanne" / "suzanne.obj").triangle_count(), 3872u);
+}

@@ -1,0 +1,475 @@
+// The rasterizer against closed forms and invariants: coverage (watertight, top-left rule),
+// the inverse-square cosine law on a plane, the spot cut-off, the three shading frequencies on
+// a flat triangle, clipping at the near plane, perspective-correct interpolation, culling,
+// two-sided lighting, supersampling, and identical output for any thread count.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "shade/raster.h"
+
+using namespace shade;
+
+namespace {
+
+// A camera straight above the plane y = 0 looking down, +x to the right and -z up in the image;
+// pixel (px, py) sees the world point returned by `ground_point`.
+Scene top_down_scene(float view_height) {
+    Scene s;
+    s.camera.type = Camera::Type::orthographic;
+    s.camera.position = {0, 10, 0};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.up = {0, 0, -1};
+    s.camera.height = view_height;
+    return s;
+}
+Vec3 ground_point(int px, int py, int size, float view_height) {
+    return {((px + 0.5f) / size - 0.5f) * view_height, 0, ((py + 0.5f) / size - 0.5f) * view_height};
+}
+
+std::uint32_t add_material(Scene& s, Material m) {
+    s.materials.push_back(m);
+    return static_cast<std::uint32_t>(s.materials.size() - 1);
+}
+void add_mesh(Scene& s, Mesh m, std::uint32_t material, Mat4 t = {}) {
+    s.meshes.push_back(std::move(m));
+    s.objects.push_back({"o", static_cast<std::uint32_t>(s.meshes.size() - 1), material, t});
+}
+Material lambert_white() {
+    Material m;
+    m.model = ReflectionModel::lambert;
+    m.diffuse = {1, 1, 1};
+    m.ambient = {0, 0, 0};
+    return m;
+}
+RenderOptions options(int w, int h, ShadingFrequency f = ShadingFrequency::phong) {
+    RenderOptions o;
+    o.width = w;
+    o.height = h;
+    o.shading = f;
+    return o;
+}
+
+} // namespace
+
+// ---- coverage -----------------------------------------------------------------------------------
+
+TEST(Coverage, SplitQuadCoversEverySampleOnce) {
+    for (int spp : {1, 4, 5}) {
+        for (bool flip : {false, true}) {
+            const Vec2 a{2.3f, 1.1f}, b{20.7f, 1.9f}, c{19.2f, 17.6f}, d{1.5f, 15.3f};
+            std::vector<std::array<Vec2, 3>> tris = {{a, b, c}, {a, c, d}};
+            if (flip) tris = {{a, c, b}, {a, d, c}};
+            const auto counts = coverage_counts(tris, 24, 20, spp);
+            int covered = 0;
+            for (int c0 : counts) {
+                EXPECT_LE(c0, 1);
+                covered += c0;
+            }
+            // Coverage matches the quad's area within its perimeter's worth of samples.
+            const float area = 0.5f * std::abs((c.x - a.x) * (d.y - b.y) - (d.x - b.x) * (c.y - a.y));
+            EXPECT_NEAR(covered / static_cast<float>(spp), area, 40.0f);
+        }
+    }
+}
+
+TEST(Coverage, JitteredGridMeshIsWatertight) {
+    // A 12 x 10 grid of jittered vertices, two triangles per cell: every sample inside the
+    // grid's hull is covered exactly once.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> jitter(-0.2f, 0.2f);
+    const int nx = 12, ny = 10;
+    const float cell = 3.7f;
+    std::vector<Vec2> v;
+    for (int j = 0; j <= ny; ++j)
+        for (int i = 0; i <= nx; ++i) {
+            const bool border = i == 0 || j == 0 || i == nx || j == ny;
+            v.push_back({2 + i * cell + (border ? 0 : jitter(rng) * cell), 2 + j * cell + (border ? 0 : jitter(rng) * cell)});
+        }
+    std::vector<std::array<Vec2, 3>> tris;
+    for (int j = 0; j < ny; ++j)
+        for (int i = 0; i < nx; ++i) {
+            const Vec2 a = v[j * (nx + 1) + i], b = v[j * (nx + 1) + i + 1], c = v[(j + 1) * (nx + 1) + i + 1],
+                       d = v[(j + 1) * (nx + 1) + i];
+            tris.push_back({a, b, c});
+            tris.push_back({a, c, d});
+        }
+    const int w = 52, h = 44;
+    for (int spp : {1, 16}) {
+        const auto counts = coverage_counts(tris, w, h, spp);
+        const auto pattern = sample_pattern(spp);
+        for (int py = 0; py < h; ++py)
+            for (int px = 0; px < w; ++px)
+                for (int s = 0; s < spp; ++s) {
+                    const float x = px + pattern[s].x, y = py + pattern[s].y;
+                    const bool inside = x > 2 && x < 2 + nx * cell && y > 2 && y < 2 + ny * cell;
+                    const int c = counts[(static_cast<std::size_t>(py) * w + px) * spp + s];
+                    if (inside) EXPECT_EQ(c, 1) << "sample " << px << "," << py << "," << s;
+                    else EXPECT_EQ(c, 0) << "sample " << px << "," << py << "," << s;
+                }
+    }
+}
+
+TEST(Coverage, FanAroundAVertexIsWatertight) {
+    const Vec2 centre{16.5f, 16.5f}; // on a pixel centre: exactly one triangle must own it
+    std::vector<std::array<Vec2, 3>> tris;
+    const int n = 17;
+    for (int k = 0; k < n; ++k) {
+        const float a0 = 2 * kPi * k / n, a1 = 2 * kPi * (k + 1) / n;
+        tris.push_back({centre, Vec2{centre.x + 12 * std::cos(a0), centre.y + 12 * std::sin(a0)},
+                        Vec2{centre.x + 12 * std::cos(a1), centre.y + 12 * std::sin(a1)}});
+    }
+    const auto counts = coverage_counts(tris, 34, 34, 1);
+    EXPECT_EQ(counts[16 * 34 + 16], 1);
+    for (int c : counts) EXPECT_LE(c, 1);
+}
+
+TEST(Coverage, TopLeftFillRule) {
+    // A square whose edges pass exactly through pixel centres: the top and left edges own
+    // their samples, the bottom and right edges do not.
+    const Vec2 a{2.5f, 2.5f}, b{6.5f, 2.5f}, c{6.5f, 6.5f}, d{2.5f, 6.5f};
+    const std::vector<std::array<Vec2, 3>> tris = {{a, b, c}, {a, c, d}};
+    const auto counts = coverage_counts(tris, 10, 10, 1);
+    for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 10; ++x) {
+            const bool expect = x >= 2 && x <= 5 && y >= 2 && y <= 5;
+            EXPECT_EQ(counts[y * 10 + x], expect ? 1 : 0) << x << "," << y;
+        }
+}
+
+TEST(Coverage, SamplePattern) {
+    const auto one = sample_pattern(1);
+    ASSERT_EQ(one.size(), 1u);
+    EXPECT_EQ(one[0].x, 0.5f);
+    EXPECT_EQ(one[0].y, 0.5f);
+    const auto four = sample_pattern(4);
+    EXPECT_EQ(four[0].x, 0.25f);
+    EXPECT_EQ(four[3].y, 0.75f);
+    for (int n : {2, 3, 5, 7, 12}) {
+        const auto p = sample_pattern(n);
+        ASSERT_EQ(p.size(), static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) { // one sample per column stratum
+            EXPECT_GE(p[i].x, static_cast<float>(i) / n);
+            EXPECT_LT(p[i].x, static_cast<float>(i + 1) / n);
+            EXPECT_GE(p[i].y, 0.0f);
+            EXPECT_LT(p[i].y, 1.0f);
+        }
+    }
+}
+
+// ---- shading against closed forms ---------------------------------------------------------------
+
+TEST(RasterImage, PointLightOnPlaneFollowsInverseSquareCosineLaw) {
+    // E = I cos(theta) / d^2 on a Lambert plane with kd = 1 (no 1/pi: the lecture's convention).
+    const int size = 48;
+    const float view = 8;
+    Scene s = top_down_scene(view);
+    const Vec3 light{0.7f, 2.0f, -0.3f};
+    const float I = 3;
+    PointLight pl;
+    pl.position = light;
+    pl.color = {{0, 0, 0}, {I, I, I}, {0, 0, 0}};
+    s.lights.push_back(pl);
+    add_mesh(s, make_plane(20), add_material(s, lambert_white()));
+    const Film f = render_raster(s, options(size, size));
+    for (int py = 0; py < size; ++py)
+        for (int px = 0; px < size; ++px) {
+            const Vec3 p = ground_point(px, py, size, view);
+            const float d = length(light - p);
+            const float expect = I * (light.y / d) / (d * d);
+            ASSERT_NEAR(f.at(px, py).x, expect, 2e-5f * std::max(1.0f, expect)) << px << "," << py;
+        }
+}
+
+TEST(RasterImage, PerspectiveCorrectInterpolationOnATiltedView) {
+    // Phong shading interpolates world positions perspective-correctly: a point light on a
+    // 2-triangle plane seen from an oblique perspective camera matches the closed form at the
+    // ray-plane intersection of every pixel centre (an affine interpolation would not).
+    const int w = 64, h = 48;
+    Scene s;
+    s.camera.position = {3, 4, 5};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.fov = radians(50);
+    const Vec3 light{-0.5f, 1.5f, 0.5f};
+    PointLight pl;
+    pl.position = light;
+    pl.attenuation = {0.2f, 0.1f, 0.5f};
+    s.lights.push_back(pl);
+    add_mesh(s, make_plane(40), add_material(s, lambert_white()));
+    const Film f = render_raster(s, options(w, h));
+    // Independent camera rays from the camera basis.
+    const Vec3 fwd = normalize(s.camera.look_at - s.camera.position);
+    const Vec3 right = normalize(cross(fwd, s.camera.up));
+    const Vec3 up = cross(right, fwd);
+    const float th = std::tan(s.camera.fov / 2), aspect = static_cast<float>(w) / h;
+    int checked = 0;
+    for (int py = 0; py < h; ++py)
+        for (int px = 0; px < w; ++px) {
+            const float sx = (2 * (px + 0.5f) / w - 1) * th * aspect, sy = (1 - 2 * (py + 0.5f) / h) * th;
+            const Vec3 dir = normalize(fwd + right * sx + up * sy);
+            if (dir.y >= -1e-3f) continue;
+            const float t = -s.camera.position.y / dir.y;
+            const Vec3 p = s.camera.position + dir * t;
+            if (std::abs(p.x) > 19 || std::abs(p.z) > 19) continue;
+            const float d = length(light - p);
+            const float expect = (light.y / d) / (0.2f + 0.1f * d + 0.5f * d * d);
+            ASSERT_NEAR(f.at(px, py).y, expect, 1e-3f * expect + 1e-5f) << px << "," << py;
+            ++checked;
+        }
+    EXPECT_GT(checked, w * h / 3);
+}
+
+TEST(RasterImage, SpotIsDarkOutsideItsCutoff) {
+    const int size = 64;
+    const float view = 6;
+    Scene s = top_down_scene(view);
+    SpotLight sp;
+    sp.position = {0, 3, 0};
+    sp.direction = {0, -1, 0};
+    sp.cutoff = radians(20);
+    sp.exponent = 5;
+    s.lights.push_back(sp);
+    s.ambient = {0, 0, 0};
+    add_mesh(s, make_plane(20), add_material(s, lambert_white()));
+    const Film f = render_raster(s, options(size, size));
+    int inside = 0, outside = 0;
+    for (int py = 0; py < size; ++py)
+        for (int px = 0; px < size; ++px) {
+            const Vec3 p = ground_point(px, py, size, view);
+            const float d = length(sp.position - p);
+            const float cos_t = 3 / d;
+            const float angle = degrees(std::acos(cos_t));
+            if (std::abs(angle - 20) < 0.05f) continue;
+            const float v = f.at(px, py).x;
+            if (angle > 20) {
+                ASSERT_EQ(v, 0.0f) << px << "," << py;
+                ++outside;
+            } else {
+                ASSERT_NEAR(v, std::pow(cos_t, 5.0f) * cos_t / (d * d), 1e-5f);
+                ++inside;
+            }
+        }
+    EXPECT_GT(inside, 100);
+    EXPECT_GT(outside, 1000);
+}
+
+TEST(RasterImage, DirectionalLightDoesNotAttenuate) {
+    const int size = 16;
+    Scene s = top_down_scene(1000); // a huge plane region: no falloff anywhere
+    s.lights.push_back(DirectionalLight{normalize(Vec3{0.3f, -1, 0.2f}), {}});
+    add_mesh(s, make_plane(4000), add_material(s, lambert_white()));
+    const Film f = render_raster(s, options(size, size));
+    const float expect = 1 / length(Vec3{0.3f, -1, 0.2f});
+    for (const Rgb& c : f.pixels) EXPECT_NEAR(c.x, expect, 1e-6f);
+}
+
+TEST(RasterImage, FlatGouraudPhongAgreeOnAFlatTriangle) {
+    // One flat triangle, a directional light, an orthographic camera (constant v): every
+    // shading frequency evaluates the same l, n, v and must give the same picture.
+    const int size = 40;
+    Scene s = top_down_scene(4);
+    s.lights.push_back(DirectionalLight{normalize(Vec3{0.2f, -1, 0.4f}), {}});
+    s.ambient = {0.1f, 0.1f, 0.1f};
+    Material m;
+    m.model = ReflectionModel::blinn_phong;
+    m.diffuse = {0.6f, 0.3f, 0.2f};
+    m.specular = {0.5f, 0.5f, 0.5f};
+    m.shininess = 8;
+    const std::vector<Vec3> p = {{-1.7f, 0, 1.5f}, {1.8f, 0, 1.2f}, {0.1f, 0, -1.6f}};
+    add_mesh(s, build_mesh(p, {{0, {}}, {1, {}}, {2, {}}}, 0), add_material(s, m));
+    const Film flat = render_raster(s, options(size, size, ShadingFrequency::flat));
+    const Film gouraud = render_raster(s, options(size, size, ShadingFrequency::gouraud));
+    const Film phong = render_raster(s, options(size, size, ShadingFrequency::phong));
+    int lit = 0;
+    for (std::size_t i = 0; i < flat.pixels.size(); ++i) {
+        EXPECT_NEAR(flat.pixels[i].x, phong.pixels[i].x, 1e-5f);
+        EXPECT_NEAR(gouraud.pixels[i].x, phong.pixels[i].x, 1e-5f);
+        EXPECT_NEAR(gouraud.pixels[i].z, phong.pixels[i].z, 1e-5f);
+        lit += phong.pixels[i].x > 0;
+    }
+    EXPECT_GT(lit, 200);
+}
+
+TEST(RasterImage, OpenGLFlatShadingUsesTheProvokingVertex) {
+    const int size = 24;
+    Scene s = top_down_scene(4);
+    PointLight pl;
+    pl.position = {0.5f, 2, 0.3f};
+    s.lights.push_back(pl);
+    Material m = lambert_white();
+    m.specular = {0.5f, 0.5f, 0.5f};
+    m.model = ReflectionModel::blinn_phong;
+    const std::uint32_t mat = add_material(s, m);
+    const std::vector<Vec3> p = {{-1.5f, 0, 1.5f}, {1.5f, 0, 1.5f}, {0, 0, -1.5f}};
+    const std::vector<MeshCorner> c = {{0, Vec3{-0.3f, 1, 0}}, {1, Vec3{0.3f, 1, 0.2f}}, {2, Vec3{0, 1, -0.5f}}};
+    add_mesh(s, build_mesh(p, c, 0), mat);
+    RenderOptions o = options(size, size, ShadingFrequency::flat);
+    o.lighting = LightingEquation::opengl;
+    const Film f = render_raster(s, o);
+    const LightingEnvironment env{s.ambient, s.lights, LightingEquation::opengl};
+    const Rgb provoking = surface_color(m, p[2], normalize(Vec3{0, 1, -0.5f}), {0, 1, 0}, env);
+    const Rgb centre = f.at(size / 2, size / 2);
+    EXPECT_NEAR(centre.x, provoking.x, 1e-6f);
+    // The lecture's flat shading uses the face normal at the centroid instead.
+    o.lighting = LightingEquation::lecture;
+    const Film g = render_raster(s, o);
+    const Rgb at_centroid = surface_color(m, (p[0] + p[1] + p[2]) / 3.0f, {0, 1, 0}, {0, 1, 0}, {s.ambient, s.lights, LightingEquation::lecture});
+    EXPECT_NEAR(g.at(size / 2, size / 2).x, at_centroid.x, 1e-6f);
+}
+
+TEST(RasterImage, GouraudMissesAHighlightPhongCatches) {
+    // A sharp highlight in the middle of a big triangle: lighting only at the vertices
+    // (Gouraud) cannot show it; per-pixel lighting (Phong) does.
+    const int size = 32;
+    Scene s = top_down_scene(4);
+    PointLight pl;
+    pl.position = {0, 1, 0};
+    pl.attenuation = {1, 0, 0};
+    s.lights.push_back(pl);
+    Material m;
+    m.diffuse = {0, 0, 0};
+    m.specular = {1, 1, 1};
+    m.shininess = 200;
+    add_mesh(s, make_plane(6), add_material(s, m));
+    const Film g = render_raster(s, options(size, size, ShadingFrequency::gouraud));
+    const Film p = render_raster(s, options(size, size, ShadingFrequency::phong));
+    EXPECT_GT(p.at(size / 2, size / 2).x, 0.5f);
+    EXPECT_LT(g.at(size / 2, size / 2).x, 1e-3f);
+}
+
+TEST(RasterImage, BackgroundIsBlackAndSupersamplingAveragesCoverage) {
+    // An emissive square whose right edge is at pixel x = 10.5: with a 2x2 grid, pixel 10 is
+    // half covered and resolves to exactly half the emission.
+    const int size = 16;
+    Scene s = top_down_scene(16); // one world unit per pixel
+    Material m;
+    m.emission = {1, 1, 1};
+    m.diffuse = m.ambient = {0, 0, 0};
+    const std::uint32_t mat = add_material(s, m);
+    // Plane of size 4 spans x in [-2, 2]; move it so its right edge is at world x = 2.5 (pixel 10.5).
+    add_mesh(s, make_plane(4), mat, translate({0.5f, 0, 0}));
+    RenderOptions o = options(size, size);
+    o.spp = 4;
+    const Film f = render_raster(s, o);
+    EXPECT_EQ(f.at(0, 0).x, 0.0f);
+    EXPECT_FLOAT_EQ(f.at(9, 8).x, 1.0f);
+    EXPECT_FLOAT_EQ(f.at(10, 8).x, 0.5f);
+    EXPECT_EQ(f.at(11, 8).x, 0.0f);
+}
+
+TEST(RasterImage, ClipsTrianglesCrossingTheNearPlane) {
+    // Camera 1 unit above an endless floor looking at the horizon: the floor's two triangles
+    // reach behind the camera. Below the horizon every pixel shows the lit floor (radiance 1
+    // under a vertical directional light), above it nothing.
+    const int w = 48, h = 32;
+    Scene s;
+    s.camera.position = {0, 1, 0};
+    s.camera.look_at = {0, 1, -1};
+    s.camera.fov = radians(60);
+    s.lights.push_back(DirectionalLight{{0, -1, 0}, {}});
+    add_mesh(s, make_plane(1000), add_material(s, lambert_white()));
+    const Film f = render_raster(s, options(w, h));
+    for (int py = 0; py < h; ++py)
+        for (int px = 0; px < w; ++px) {
+            if (py < h / 2 - 1) EXPECT_EQ(f.at(px, py).x, 0.0f) << px << "," << py;
+            if (py > h / 2) EXPECT_NEAR(f.at(px, py).x, 1.0f, 1e-6f) << px << "," << py;
+        }
+}
+
+TEST(RasterImage, TriangleBehindTheCameraIsInvisible) {
+    Scene s;
+    s.camera.position = {0, 0, 0};
+    s.camera.look_at = {0, 0, -1};
+    Material m;
+    m.emission = {1, 1, 1};
+    add_mesh(s, make_box({1, 1, 1}), add_material(s, m), translate({0, 0, 5}));
+    add_mesh(s, make_box({0.01f, 0.01f, 0.01f}), 0, translate({0, 0, -50})); // keeps the depth range sane
+    const Film f = render_raster(s, options(16, 16));
+    for (int py = 0; py < 16; ++py)
+        for (int px = 0; px < 16; ++px)
+            if (px < 7 || px > 8 || py < 7 || py > 8) EXPECT_EQ(f.at(px, py).x, 0.0f);
+}
+
+TEST(RasterImage, DepthTestKeepsTheNearestSurface) {
+    const int size = 16;
+    Scene s = top_down_scene(4);
+    Material red, green;
+    red.emission = {1, 0, 0};
+    green.emission = {0, 1, 0};
+    red.diffuse = red.ambient = green.diffuse = green.ambient = {0, 0, 0};
+    const std::uint32_t r = add_material(s, red), g = add_material(s, green);
+    add_mesh(s, make_plane(2), r, translate({0, 1, 0})); // nearer to the camera, drawn first
+    add_mesh(s, make_plane(4), g);
+    const Film f = render_raster(s, options(size, size));
+    EXPECT_EQ(f.at(8, 8), (Rgb{1, 0, 0}));
+    EXPECT_EQ(f.at(1, 1), (Rgb{0, 1, 0}));
+}
+
+TEST(RasterImage, BackFaceCullingOnAClosedBoxChangesNothingVisible) {
+    Scene s;
+    s.camera.position = {2, 1.5f, 3};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -2, -0.5f}), {}});
+    add_mesh(s, make_box({1, 1, 1}), add_material(s, lambert_white()));
+    RenderOptions o = options(40, 30);
+    RasterStats all, culled;
+    const Film a = render_raster(s, o, {}, &all);
+    o.cull = CullMode::back;
+    const Film b = render_raster(s, o, {}, &culled);
+    EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Rgb)), 0);
+    EXPECT_LT(culled.raster_triangles, all.raster_triangles);
+}
+
+TEST(RasterImage, TwoSidedLightingFlipsBackFaceNormals) {
+    // Looking up at a plane from below, lit from below.
+    Scene s;
+    s.camera.type = Camera::Type::orthographic;
+    s.camera.position = {0, -5, 0};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.up = {0, 0, 1};
+    s.lights.push_back(DirectionalLight{{0, 1, 0}, {}});
+    add_mesh(s, make_plane(10), add_material(s, lambert_white()));
+    RenderOptions o = options(8, 8);
+    o.two_sided = true;
+    EXPECT_NEAR(render_raster(s, o).at(4, 4).x, 1.0f, 1e-6f);
+    o.two_sided = false;
+    EXPECT_EQ(render_raster(s, o).at(4, 4).x, 0.0f);
+    o.cull = CullMode::back;
+    EXPECT_EQ(render_raster(s, o).at(4, 4).x, 0.0f);
+}
+
+TEST(RasterImage, IdenticalForAnyThreadCount) {
+    Scene s;
+    s.camera.position = {4, 3, 6};
+    s.camera.look_at = {0, 1, 0};
+    s.ambient = {0.05f, 0.05f, 0.05f};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -1, -1}), {}});
+    PointLight pl;
+    pl.position = {2, 4, 1};
+    s.lights.push_back(pl);
+    Material m;
+    m.specular = {0.6f, 0.6f, 0.6f};
+    add_mesh(s, make_teapot(6), add_material(s, m));
+    add_mesh(s, make_plane(8), 0);
+    for (auto f : {ShadingFrequency::flat, ShadingFrequency::gouraud, ShadingFrequency::phong}) {
+        RenderOptions o = options(150, 110, f); // several tiles, a partial last row and column
+        o.spp = 4;
+        o.threads = 1;
+        const Film ref = render_raster(s, o);
+        for (int t : {2, 3, 8}) {
+            o.threads = t;
+            const Film other = render_raster(s, o);
+            EXPECT_EQ(std::memcmp(ref.pixels.data(), other.pixels.data(), ref.pixels.size() * sizeof(Rgb)), 0)
+                << t << " threads";
+        }
+    }
+}
+
+TEST(RasterImage, ProgressReachesOne) {
+    Scene s = top_down_scene(2);
+    add_mesh(s, make_plane(1), add_material(s, lambert_white()));
+    float last = 0;
+    render_raster(s, options(300, 200), [&](float f) { last = std::max(last, f); });
+    EXPECT_GT(last, 0.5f);
+    EXPECT_LE(last, 1.0f);
+}
