@@ -33,13 +33,20 @@ constexpr float kGuardPixels = 32768;      // guard band beyond the image centre
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
 
+// Round to the nearest 1/256 pixel (half away from zero). Inputs are inside the guard band.
+std::int32_t snap(float pixels) {
+    const float f = pixels * kSub;
+    return static_cast<std::int32_t>(f + (f >= 0 ? 0.5f : -0.5f));
+}
+
 // A triangle after setup: screen fixed-point vertices, oriented so that its area is positive.
 struct RasterTri {
     std::int32_t x[3], y[3];
     float depth[3]; // NDC z mapped to [0, 1]
     float inv_w[3];
     float inv_area;
-    std::uint32_t prim;
+    std::uint32_t prim;          // source triangle, numbered over all objects
+    std::uint32_t v[3];          // its vertices (source order), numbered over all objects
     std::uint32_t clip;          // index into Chunk::clip_bary, or kNone
     std::int16_t px0, py0, px1, py1; // pixel bounding box of its samples, inclusive
     std::uint8_t swapped;        // raster vertices 1 and 2 are the source's 2 and 1
@@ -66,8 +73,8 @@ struct SampleOffsets {
     std::int32_t min_x = kSub, max_x = 0, min_y = kSub, max_y = 0;
     explicit SampleOffsets(int spp) {
         for (Vec2 s : sample_pattern(spp)) {
-            x.push_back(static_cast<std::int32_t>(std::lround(s.x * kSub)));
-            y.push_back(static_cast<std::int32_t>(std::lround(s.y * kSub)));
+            x.push_back(snap(s.x));
+            y.push_back(snap(s.y));
             min_x = std::min(min_x, x.back()), max_x = std::max(max_x, x.back());
             min_y = std::min(min_y, y.back()), max_y = std::max(max_y, y.back());
         }
@@ -177,22 +184,25 @@ int clip_polygon(ClipVert (&poly)[9], int n, int mask, float gx, float gy) {
     return n;
 }
 
+// A run of up to kChunk consecutive triangles of one object.
 struct Chunk {
+    std::uint32_t object = 0, first = 0, end = 0; // object and its local triangle range
     std::vector<RasterTri> tris;
     std::vector<std::array<Vec3, 3>> clip_bary;
     std::vector<std::uint32_t> tile_counts;
 };
 
 // Screen-space setup of one (clipped) triangle into `chunk`; true when it was kept.
-bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, bool clipped, bool back, int width, int height,
-          const SampleOffsets& so) {
+bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, const std::uint32_t (&vi)[3], bool clipped, bool back,
+          int width, int height, const SampleOffsets& so) {
     RasterTri t{};
+    std::copy(vi, vi + 3, t.v);
     for (int k = 0; k < 3; ++k) {
         const float iw = 1.0f / v[k].p.w;
         const float sx = (v[k].p.x * iw * 0.5f + 0.5f) * static_cast<float>(width);
         const float sy = (0.5f - v[k].p.y * iw * 0.5f) * static_cast<float>(height);
-        t.x[k] = static_cast<std::int32_t>(std::lround(sx * kSub));
-        t.y[k] = static_cast<std::int32_t>(std::lround(sy * kSub));
+        t.x[k] = snap(sx);
+        t.y[k] = snap(sy);
         t.depth[k] = v[k].p.z * iw * 0.5f + 0.5f;
         t.inv_w[k] = iw;
     }
@@ -213,6 +223,7 @@ bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, bool clipped, boo
 // Flattened scene: all objects' vertices and triangles in world space.
 struct VertexData {
     std::vector<Vec4> clip;
+    std::vector<std::uint8_t> outcode;
     std::vector<Vec3> position, normal;
     std::vector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
 };
@@ -244,8 +255,8 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
     for (const auto& tri : triangles) {
         RasterTri t{};
         for (int k = 0; k < 3; ++k) {
-            t.x[k] = static_cast<std::int32_t>(std::lround(tri[k].x * kSub));
-            t.y[k] = static_cast<std::int32_t>(std::lround(tri[k].y * kSub));
+            t.x[k] = snap(tri[k].x);
+            t.y[k] = snap(tri[k].y);
         }
         if (!finish_setup(t, width, height, so)) continue;
         raster_triangle(t, 0, 0, width, height, so, [&](int px, int py, int s, std::int64_t, std::int64_t) {
@@ -272,23 +283,27 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
         // ---- 1. vertex stage -------------------------------------------------------------
+        const float gx = kGuardPixels / (0.5f * static_cast<float>(width));
+        const float gy = kGuardPixels / (0.5f * static_cast<float>(height));
         std::vector<std::uint32_t> vbase(scene.objects.size() + 1, 0), pbase(scene.objects.size() + 1, 0);
-        for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+        std::vector<Chunk> chunks;
+        for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
             const Mesh& m = scene.meshes[scene.objects[o].mesh];
             vbase[o + 1] = vbase[o] + static_cast<std::uint32_t>(m.positions.size());
             pbase[o + 1] = pbase[o] + static_cast<std::uint32_t>(m.triangle_count());
+            for (std::uint32_t first = 0; first < m.triangle_count(); first += kChunk)
+                chunks.push_back({o, first, std::min<std::uint32_t>(first + kChunk, static_cast<std::uint32_t>(m.triangle_count())), {}, {}, {}});
         }
         const std::uint32_t nverts = vbase.back(), nprims = pbase.back();
         VertexData vd;
         vd.clip.resize(nverts);
+        vd.outcode.resize(nverts);
         vd.position.resize(nverts);
         vd.normal.resize(nverts);
         if (need_vertex_colors) {
             vd.color_front.resize(nverts);
             if (opt.two_sided) vd.color_back.resize(nverts);
         }
-        std::vector<std::array<std::uint32_t, 3>> prim_vertices(nprims);
-        std::vector<std::uint32_t> prim_material(nprims);
         for (std::size_t o = 0; o < scene.objects.size(); ++o) {
             const Object& obj = scene.objects[o];
             const Mesh& m = scene.meshes[obj.mesh];
@@ -303,17 +318,11 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                                       vd.position[g] = p;
                                       vd.normal[g] = n;
                                       vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
+                                      vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
                                       if (need_vertex_colors) {
                                           vd.color_front[g] = surface_color(mat, p, n, view_dir(p), env);
                                           if (opt.two_sided) vd.color_back[g] = surface_color(mat, p, -n, view_dir(p), env);
                                       }
-                                  }
-                              });
-            tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.triangle_count()), 8192),
-                              [&](const auto& r) {
-                                  for (std::uint32_t t = r.begin(); t < r.end(); ++t) {
-                                      for (int k = 0; k < 3; ++k) prim_vertices[pbase[o] + t][k] = vbase[o] + m.indices[3 * t + k];
-                                      prim_material[pbase[o] + t] = obj.material;
                                   }
                               });
         }
@@ -321,35 +330,35 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         // ---- 2. triangle setup and binning -------------------------------------------------
         const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
         const int ntiles = tiles_x * tiles_y;
-        const std::uint32_t nchunks = (nprims + kChunk - 1) / kChunk;
-        std::vector<Chunk> chunks(nchunks);
+        const auto nchunks = static_cast<std::uint32_t>(chunks.size());
         std::vector<Rgb> flat_color(opt.shading == ShadingFrequency::flat ? nprims : 0);
-        const float gx = kGuardPixels / (0.5f * static_cast<float>(width));
-        const float gy = kGuardPixels / (0.5f * static_cast<float>(height));
         tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
             Chunk& chunk = chunks[c];
             chunk.tile_counts.assign(ntiles, 0);
-            const std::uint32_t end = std::min(nprims, (c + 1) * kChunk);
-            for (std::uint32_t prim = c * kChunk; prim < end; ++prim) {
-                const auto& vi = prim_vertices[prim];
+            chunk.tris.reserve(chunk.end - chunk.first);
+            const Object& obj = scene.objects[chunk.object];
+            const std::uint32_t* indices = scene.meshes[obj.mesh].indices.data();
+            const std::uint32_t vb = vbase[chunk.object];
+            for (std::uint32_t local = chunk.first; local < chunk.end; ++local) {
+                const std::uint32_t prim = pbase[chunk.object] + local;
+                const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1], vb + indices[3 * local + 2]};
+                const int oc0 = vd.outcode[vi[0]], oc1 = vd.outcode[vi[1]], oc2 = vd.outcode[vi[2]];
+                if (oc0 & oc1 & oc2) continue; // entirely outside one plane
                 const Vec3 p0 = vd.position[vi[0]], p1 = vd.position[vi[1]], p2 = vd.position[vi[2]];
                 const Vec3 ng = cross(p1 - p0, p2 - p0);
                 if (!(dot(ng, ng) > 0)) continue;
                 const bool back = dot(ng, perspective ? eye - p0 : -cam.forward) < 0;
                 if (back && opt.cull == CullMode::back) continue;
-                const int oc0 = outcode(vd.clip[vi[0]], gx, gy), oc1 = outcode(vd.clip[vi[1]], gx, gy),
-                          oc2 = outcode(vd.clip[vi[2]], gx, gy);
-                if (oc0 & oc1 & oc2) continue; // entirely outside one plane
                 const std::size_t first = chunk.tris.size();
                 ClipVert poly[9] = {{vd.clip[vi[0]], {1, 0, 0}}, {vd.clip[vi[1]], {0, 1, 0}}, {vd.clip[vi[2]], {0, 0, 1}}};
                 const int mask = oc0 | oc1 | oc2;
                 if (mask == 0) {
-                    emit(chunk, poly, prim, false, back, width, height, so);
+                    emit(chunk, poly, prim, vi, false, back, width, height, so);
                 } else {
                     const int n = clip_polygon(poly, 3, mask, gx, gy);
                     for (int k = 1; k + 1 < n; ++k) {
                         const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
-                        emit(chunk, fan, prim, true, back, width, height, so);
+                        emit(chunk, fan, prim, vi, true, back, width, height, so);
                     }
                 }
                 if (chunk.tris.size() == first) continue;
@@ -361,7 +370,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        flat_color[prim] = surface_color(scene.materials[prim_material[prim]], centroid, n, view_dir(centroid), env);
+                        flat_color[prim] = surface_color(scene.materials[obj.material], centroid, n, view_dir(centroid), env);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -452,7 +461,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         } else if (t.swapped) {
                             std::swap(b.y, b.z);
                         }
-                        const auto& vi = prim_vertices[t.prim];
+                        const std::uint32_t* vi = t.v;
                         if (opt.shading == ShadingFrequency::gouraud) {
                             const auto& col = t.back && opt.two_sided ? vd.color_back : vd.color_front;
                             sum += col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
@@ -460,7 +469,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             const Vec3 p = vd.position[vi[0]] * b.x + vd.position[vi[1]] * b.y + vd.position[vi[2]] * b.z;
                             Vec3 n = normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
                             if (t.back && opt.two_sided) n = -n;
-                            sum += surface_color(scene.materials[prim_material[t.prim]], p, n, view_dir(p), env);
+                            sum += surface_color(scene.materials[scene.objects[chunk.object].material], p, n, view_dir(p), env);
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);

@@ -1,0 +1,78 @@
+// Whole-frame rasterizer benchmarks. The headline case (issue #2): 1920x1080, Newell's teapot
+// tessellated to 1,000,000 triangles, four lights (directional, two points, a spot),
+// per-pixel (Phong) Blinn-Phong shading, 1 sample per pixel. Counters: ms per frame and
+// triangles per second. Scene building is outside the timed loop.
+#include <benchmark/benchmark.h>
+
+#include "shade/raster.h"
+
+using namespace shade;
+
+namespace {
+
+Scene teapot_scene(int subdivisions) {
+    Scene s;
+    s.camera.position = {0, 3.2f, 7.5f};
+    s.camera.look_at = {0, 1.4f, 0};
+    s.camera.fov = radians(40);
+    s.ambient = {0.05f, 0.05f, 0.05f};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-0.4f, -1, -0.3f}), {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.6f, 0.6f}}});
+    PointLight p1, p2;
+    p1.position = {3, 4, 3};
+    p1.attenuation = {1, 0.05f, 0.01f};
+    p2.position = {-4, 2, 2};
+    p2.attenuation = {1, 0.1f, 0.02f};
+    s.lights.push_back(p1);
+    s.lights.push_back(p2);
+    SpotLight sp;
+    sp.position = {0, 6, 1};
+    sp.direction = normalize(Vec3{0, -1, -0.2f});
+    sp.cutoff = radians(35);
+    sp.exponent = 10;
+    sp.attenuation = {1, 0, 0};
+    s.lights.push_back(sp);
+    Material m;
+    m.model = ReflectionModel::blinn_phong;
+    m.diffuse = m.ambient = {0.7f, 0.2f, 0.15f};
+    m.specular = {0.8f, 0.8f, 0.8f};
+    m.shininess = 64;
+    s.materials.push_back(m);
+    s.meshes.push_back(make_teapot(subdivisions));
+    s.objects.push_back({"teapot", 0, 0, {}});
+    return s;
+}
+
+void run(benchmark::State& state, int subdivisions, ShadingFrequency shading, int spp) {
+    const Scene scene = teapot_scene(subdivisions);
+    RenderOptions o;
+    o.width = 1920;
+    o.height = 1080;
+    o.shading = shading;
+    o.spp = spp;
+    o.threads = static_cast<int>(state.range(0));
+    RasterStats stats;
+    for (auto _ : state) {
+        Film f = render_raster(scene, o, {}, &stats);
+        benchmark::DoNotOptimize(f.pixels.data());
+    }
+    const double frames = static_cast<double>(state.iterations());
+    state.counters["triangles"] = static_cast<double>(stats.triangles);
+    state.counters["tris_per_s"] = benchmark::Counter(static_cast<double>(stats.triangles) * frames, benchmark::Counter::kIsRate);
+    state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
+}
+
+// 32 patches x 125^2 quads x 2 = 1,000,000 triangles.
+void BM_Teapot1M_1080p_Phong(benchmark::State& s) { run(s, 125, ShadingFrequency::phong, 1); }
+void BM_Teapot1M_1080p_Gouraud(benchmark::State& s) { run(s, 125, ShadingFrequency::gouraud, 1); }
+void BM_Teapot1M_1080p_Flat(benchmark::State& s) { run(s, 125, ShadingFrequency::flat, 1); }
+void BM_Teapot4k_1080p_Phong_16spp(benchmark::State& s) { run(s, 8, ShadingFrequency::phong, 16); }
+
+} // namespace
+
+// Argument: thread count (0 = all hardware threads).
+BENCHMARK(BM_Teapot1M_1080p_Phong)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Teapot1M_1080p_Gouraud)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Teapot1M_1080p_Flat)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Teapot4k_1080p_Phong_16spp)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+BENCHMARK_MAIN();
