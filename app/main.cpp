@@ -31,7 +31,7 @@ void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* lev
 
 // A progress bar with ETA on stderr, drawn only when stderr is a terminal.
 class Progress {
-public:
+  public:
     explicit Progress(bool enabled) : m_enabled(enabled), m_start(std::chrono::steady_clock::now()) {}
     void operator()(float f) {
         if (!m_enabled) return;
@@ -46,7 +46,7 @@ public:
         if (m_enabled) std::fprintf(stderr, "\r%*s\r", 60, "");
     }
 
-private:
+  private:
     bool m_enabled;
     std::chrono::steady_clock::time_point m_start;
 };
@@ -55,8 +55,8 @@ std::string describe(const shade::Light& l) {
     char buf[256];
     std::visit(Overload{
                    [&](const shade::DirectionalLight& d) {
-                       std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x, d.direction.y,
-                                     d.direction.z);
+                       std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x,
+                                     d.direction.y, d.direction.z);
                    },
                    [&](const shade::PointLight& p) {
                        std::snprintf(buf, sizeof buf, "point        position (%g, %g, %g), attenuation [%g, %g, %g]",
@@ -64,10 +64,11 @@ std::string describe(const shade::Light& l) {
                                      p.attenuation.linear, p.attenuation.quadratic);
                    },
                    [&](const shade::SpotLight& s) {
-                       std::snprintf(buf, sizeof buf,
-                                     "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g",
-                                     s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y,
-                                     s.direction.z, shade::degrees(s.cutoff), s.exponent);
+                       std::snprintf(
+                           buf, sizeof buf,
+                           "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g",
+                           s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y, s.direction.z,
+                           shade::degrees(s.cutoff), s.exponent);
                    },
                },
                l);
@@ -100,7 +101,8 @@ int run_info(const std::string& path) {
         std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g\n", m.name.c_str(),
                     kModels[static_cast<int>(m.model)], m.diffuse.x, m.diffuse.y, m.diffuse.z, m.specular.x,
                     m.specular.y, m.specular.z, m.shininess);
-    if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0}) warnings.push_back({path, 0, 0, "no lights and no ambient: only emission will show"});
+    if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0})
+        warnings.push_back({path, 0, 0, "no lights and no ambient: only emission will show"});
     std::printf("problems   %zu\n", warnings.size());
     for (const auto& w : warnings) std::printf("  %s\n", w.to_string().c_str());
     return kExitOk;
@@ -123,14 +125,19 @@ int main(int argc, char** argv) {
     bool quiet = false;
     auto* o_width = render->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
     auto* o_height = render->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
-    auto* o_shading = render->add_option("--shading", shading, "shading frequency")->check(CLI::IsMember(names(shade::kShadingNames)));
+    auto* o_shading = render->add_option("--shading", shading, "shading frequency")
+                          ->check(CLI::IsMember(names(shade::kShadingNames)));
     auto* o_spp = render->add_option("--spp", spp, "samples per pixel (1 = pixel centre)")->check(CLI::Range(1, 256));
     auto* o_threads = render->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
-    auto* o_exposure = render->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
-    auto* o_tonemap = render->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
-    auto* o_lighting = render->add_option("--lighting", lighting, "lighting equation")->check(CLI::IsMember(names(shade::kLightingNames)));
+    auto* o_exposure =
+        render->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
+    auto* o_tonemap =
+        render->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
+    auto* o_lighting = render->add_option("--lighting", lighting, "lighting equation")
+                           ->check(CLI::IsMember(names(shade::kLightingNames)));
     auto* o_cull = render->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
-    auto* o_two_sided = render->add_option("--two-sided", two_sided, "light back faces with the flipped normal")->check(CLI::IsMember({"on", "off"}));
+    auto* o_two_sided = render->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
+                            ->check(CLI::IsMember({"on", "off"}));
     render->add_flag("-q,--quiet", quiet, "no progress bar and no summary");
 
     auto* info = app.add_subcommand("info", "describe a scene: triangles, lights, materials, bounds, problems");
@@ -156,25 +163,30 @@ int main(int argc, char** argv) {
         // Flags override the file's settings.
         if (*o_width) options.width = width;
         if (*o_height) options.height = height;
-        if (*o_shading) options.shading = static_cast<shade::ShadingFrequency>(shade::find_name(shading, shade::kShadingNames));
+        if (*o_shading)
+            options.shading = static_cast<shade::ShadingFrequency>(shade::find_name(shading, shade::kShadingNames));
         if (*o_spp) options.spp = spp;
         if (*o_threads) options.threads = threads;
         if (*o_exposure) options.sensor.exposure = exposure;
         if (*o_tonemap) shade::parse_tonemap(tonemap, options.sensor.tonemap);
-        if (*o_lighting) options.lighting = static_cast<shade::LightingEquation>(shade::find_name(lighting, shade::kLightingNames));
+        if (*o_lighting)
+            options.lighting = static_cast<shade::LightingEquation>(shade::find_name(lighting, shade::kLightingNames));
         if (*o_cull) options.cull = static_cast<shade::CullMode>(shade::find_name(cull, shade::kCullNames));
         if (*o_two_sided) options.two_sided = two_sided == "on";
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         const std::string ext = std::filesystem::path(out_path).extension().string();
-        if (std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) == std::end(shade::kImageExtensions)) {
-            std::cerr << "shade: error: " << out_path << ": unknown output format '" << ext << "' (expected .png, .pfm or .exr)\n";
+        if (std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) ==
+            std::end(shade::kImageExtensions)) {
+            std::cerr << "shade: error: " << out_path << ": unknown output format '" << ext
+                      << "' (expected .png, .pfm or .exr)\n";
             return kExitUsage;
         }
 
         Progress progress(!quiet && ::isatty(2));
         const auto t0 = std::chrono::steady_clock::now();
         shade::RasterStats stats;
-        const shade::Film film = shade::render_raster(scene, options, [&](float f) { progress(f); }, &stats);
+        const shade::Film film = shade::render_raster(
+            scene, options, [&](float f) { progress(f); }, &stats);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();
         shade::write_image(film, out_path, options.sensor);

@@ -16,7 +16,8 @@ Scene teapot_scene(int subdivisions) {
     s.camera.look_at = {0, 1.4f, 0};
     s.camera.fov = radians(40);
     s.ambient = {0.05f, 0.05f, 0.05f};
-    s.lights.push_back(DirectionalLight{normalize(Vec3{-0.4f, -1, -0.3f}), {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.6f, 0.6f}}});
+    s.lights.push_back(
+        DirectionalLight{normalize(Vec3{-0.4f, -1, -0.3f}), {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.6f, 0.6f}}});
     PointLight p1, p2;
     p1.position = {3, 4, 3};
     p1.attenuation = {1, 0.05f, 0.01f};
@@ -57,7 +58,8 @@ void run(benchmark::State& state, int subdivisions, ShadingFrequency shading, in
     }
     const double frames = static_cast<double>(state.iterations());
     state.counters["triangles"] = static_cast<double>(stats.triangles);
-    state.counters["tris_per_s"] = benchmark::Counter(static_cast<double>(stats.triangles) * frames, benchmark::Counter::kIsRate);
+    state.counters["tris_per_s"] =
+        benchmark::Counter(static_cast<double>(stats.triangles) * frames, benchmark::Counter::kIsRate);
     state.counters["frames_per_s"] = benchmark::Counter(frames, benchmark::Counter::kIsRate);
 }
 

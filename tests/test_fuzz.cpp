@@ -30,10 +30,18 @@ std::string mutate(const std::string& s, std::mt19937& rng) {
     for (int e = 0; e < edits && !m.empty(); ++e) {
         const std::size_t at = rng() % m.size();
         switch (rng() % 4) {
-        case 0: m[at] = alphabet[rng() % (sizeof alphabet - 1)]; break;
-        case 1: m.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]); break;
-        case 2: m.erase(at, 1 + rng() % 8); break;
-        default: m.resize(at); break;
+        case 0:
+            m[at] = alphabet[rng() % (sizeof alphabet - 1)];
+            break;
+        case 1:
+            m.insert(at, 1, alphabet[rng() % (sizeof alphabet - 1)]);
+            break;
+        case 2:
+            m.erase(at, 1 + rng() % 8);
+            break;
+        default:
+            m.resize(at);
+            break;
         }
     }
     return m;

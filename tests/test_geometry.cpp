@@ -44,7 +44,8 @@ TEST(BuildMesh, AngleWeighting) {
 
 TEST(BuildMesh, GivenNormalsAreKeptAndDegenerateTrianglesDropped) {
     const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}};
-    const std::vector<MeshCorner> c = {{0, Vec3{0, 0, 2}}, {1, Vec3{1, 0, 1}}, {2, std::nullopt}, {0, {}}, {1, {}}, {3, {}}};
+    const std::vector<MeshCorner> c = {
+        {0, Vec3{0, 0, 2}}, {1, Vec3{1, 0, 1}}, {2, std::nullopt}, {0, {}}, {1, {}}, {3, {}}};
     const Mesh m = build_mesh(p, c, kDefaultCreaseAngle);
     EXPECT_EQ(m.triangle_count(), 1u); // the collinear one is gone
     EXPECT_NEAR(m.normals[m.indices[0]].z, 1.0f, 1e-6f);
@@ -58,7 +59,8 @@ TEST(Sphere, NormalsArePositionOverRadius) {
         EXPECT_NEAR(dot(s.normals[i], s.positions[i] / 2.0f), 1.0f, 1e-5f);
     }
     for (std::size_t t = 0; t < s.triangle_count(); ++t) {
-        const Vec3 a = s.positions[s.indices[3 * t]], b = s.positions[s.indices[3 * t + 1]], c = s.positions[s.indices[3 * t + 2]];
+        const Vec3 a = s.positions[s.indices[3 * t]], b = s.positions[s.indices[3 * t + 1]],
+                   c = s.positions[s.indices[3 * t + 2]];
         EXPECT_GT(dot(cross(b - a, c - a), a + b + c), 0.0f) << "triangle " << t << " faces inwards";
     }
 }

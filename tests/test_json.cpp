@@ -50,9 +50,27 @@ TEST(Json, SyntaxErrorsHaveLineAndColumn) {
 }
 
 TEST(Json, Rejections) {
-    for (const char* bad : {"{\"a\": 1,}", "[1, 2,]", "{\"a\" 1}", "[01]", "[1.]", "[.5]", "[+1]", "[1e400]",
-                            "{\"a\": 1, \"a\": 2}", "\"tab\there\"", "[1] [2]", "{'a': 1}", "// c\n{}", "[nul]",
-                            "\"abc", "[1, 2", "", "   ", "{\"a\":\"\\q\"}", "[NaN]", "[Infinity]"}) {
+    for (const char* bad : {"{\"a\": 1,}",
+                            "[1, 2,]",
+                            "{\"a\" 1}",
+                            "[01]",
+                            "[1.]",
+                            "[.5]",
+                            "[+1]",
+                            "[1e400]",
+                            "{\"a\": 1, \"a\": 2}",
+                            "\"tab\there\"",
+                            "[1] [2]",
+                            "{'a': 1}",
+                            "// c\n{}",
+                            "[nul]",
+                            "\"abc",
+                            "[1, 2",
+                            "",
+                            "   ",
+                            "{\"a\":\"\\q\"}",
+                            "[NaN]",
+                            "[Infinity]"}) {
         SCOPED_TRACE(bad);
         parse_error(bad);
     }

@@ -85,7 +85,8 @@ TEST(Coverage, JitteredGridMeshIsWatertight) {
     for (int j = 0; j <= ny; ++j)
         for (int i = 0; i <= nx; ++i) {
             const bool border = i == 0 || j == 0 || i == nx || j == ny;
-            v.push_back({2 + i * cell + (border ? 0 : jitter(rng) * cell), 2 + j * cell + (border ? 0 : jitter(rng) * cell)});
+            v.push_back(
+                {2 + i * cell + (border ? 0 : jitter(rng) * cell), 2 + j * cell + (border ? 0 : jitter(rng) * cell)});
         }
     std::vector<std::array<Vec2, 3>> tris;
     for (int j = 0; j < ny; ++j)
@@ -105,8 +106,10 @@ TEST(Coverage, JitteredGridMeshIsWatertight) {
                     const float x = px + pattern[s].x, y = py + pattern[s].y;
                     const bool inside = x > 2 && x < 2 + nx * cell && y > 2 && y < 2 + ny * cell;
                     const int c = counts[(static_cast<std::size_t>(py) * w + px) * spp + s];
-                    if (inside) EXPECT_EQ(c, 1) << "sample " << px << "," << py << "," << s;
-                    else EXPECT_EQ(c, 0) << "sample " << px << "," << py << "," << s;
+                    if (inside)
+                        EXPECT_EQ(c, 1) << "sample " << px << "," << py << "," << s;
+                    else
+                        EXPECT_EQ(c, 0) << "sample " << px << "," << py << "," << s;
                 }
     }
 }
@@ -314,7 +317,8 @@ TEST(RasterImage, OpenGLFlatShadingUsesTheProvokingVertex) {
     // The lecture's flat shading uses the face normal at the centroid instead.
     o.lighting = LightingEquation::lecture;
     const Film g = render_raster(s, o);
-    const Rgb at_centroid = surface_color(m, (p[0] + p[1] + p[2]) / 3.0f, {0, 1, 0}, {0, 1, 0}, {s.ambient, s.lights, LightingEquation::lecture});
+    const Rgb at_centroid = surface_color(m, (p[0] + p[1] + p[2]) / 3.0f, {0, 1, 0}, {0, 1, 0},
+                                          {s.ambient, s.lights, LightingEquation::lecture});
     EXPECT_NEAR(g.at(size / 2, size / 2).x, at_centroid.x, 1e-6f);
 }
 

@@ -63,7 +63,8 @@ TEST(SceneFormat, FullScene) {
       ],
       "render": {"shading": "gouraud", "lighting": "opengl", "spp": 4, "cull": "back", "two_sided": false,
                  "exposure": -1, "tonemap": "reinhard", "threads": 3}
-    })", o);
+    })",
+                          o);
     EXPECT_EQ(o.width, 64);
     EXPECT_EQ(o.shading, ShadingFrequency::gouraud);
     EXPECT_EQ(o.lighting, LightingEquation::opengl);
@@ -78,8 +79,8 @@ TEST(SceneFormat, FullScene) {
     EXPECT_EQ(s.ambient, (Rgb{0.1f, 0.1f, 0.1f}));
     ASSERT_EQ(s.lights.size(), 3u);
     const auto& d = std::get<DirectionalLight>(s.lights[0]);
-    EXPECT_EQ(d.direction, (Vec3{0, -1, 0}));                   // normalised
-    EXPECT_EQ(d.color.diffuse, (Rgb{2, 1, 0.5f}));             // colour x intensity
+    EXPECT_EQ(d.direction, (Vec3{0, -1, 0}));      // normalised
+    EXPECT_EQ(d.color.diffuse, (Rgb{2, 1, 0.5f})); // colour x intensity
     EXPECT_EQ(d.color.specular, (Rgb{2, 1, 0.5f}));
     EXPECT_EQ(d.color.ambient, (Rgb{0, 0, 0}));
     const auto& p = std::get<PointLight>(s.lights[1]);
@@ -129,7 +130,8 @@ TEST(SceneDiagnostics, UnknownFieldListsChoicesWhenNothingIsClose) {
 }
 
 TEST(SceneDiagnostics, UnknownLightTypeAndEnumValues) {
-    EXPECT_TRUE(has(errors(R"({"lights": [{"type": "spt"}]})"), "unknown light type 'spt' (did you mean 'spot'?)", 1, 22));
+    EXPECT_TRUE(
+        has(errors(R"({"lights": [{"type": "spt"}]})"), "unknown light type 'spt' (did you mean 'spot'?)", 1, 22));
     EXPECT_TRUE(has(errors(R"({"render": {"shading": "gourad"}})"), "did you mean 'gouraud'"));
     EXPECT_TRUE(has(errors(R"({"materials": {"m": {"model": "blinn"}}})"), "unknown value 'blinn'"));
     EXPECT_TRUE(has(errors(R"({"lights": [{"type": "point", "cutoff": 3}]})"), "unknown field 'cutoff'"));
@@ -141,7 +143,8 @@ TEST(SceneDiagnostics, TypesRangesAndGeometry) {
     EXPECT_TRUE(has(errors(R"({"ambient": [1, 2]})"), "expected an array of 3 numbers, found 2 items"));
     EXPECT_TRUE(has(errors(R"({"ambient": [1, -2, 0]})"), "ambient[1]"));
     EXPECT_TRUE(has(errors(R"({"lights": [{"type": "spot", "cutoff": 120}]})"), "cutoff"));
-    EXPECT_TRUE(has(errors(R"({"lights": [{"type": "point", "attenuation": [0, 0, 0]}]})"), "kc + kl + kq must be > 0"));
+    EXPECT_TRUE(
+        has(errors(R"({"lights": [{"type": "point", "attenuation": [0, 0, 0]}]})"), "kc + kl + kq must be > 0"));
     EXPECT_TRUE(has(errors(R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})"), "zero vector"));
     EXPECT_TRUE(has(errors(R"({"camera": {"position": [0, 0, 0], "look_at": [0, 0, 0]}})"), "look_at must differ"));
     EXPECT_TRUE(has(errors(R"({"camera": {"position": [0, 5, 0], "look_at": [0, 0, 0]}})"), "up must not be parallel"));
@@ -158,7 +161,8 @@ TEST(SceneDiagnostics, TypesRangesAndGeometry) {
 }
 
 TEST(SceneDiagnostics, AllErrorsOfAFileAreCollected) {
-    const auto e = errors(R"({"image": {"width": -1, "height": 0}, "ambient": "white", "lights": [{"type": "laser"}]})");
+    const auto e =
+        errors(R"({"image": {"width": -1, "height": 0}, "ambient": "white", "lights": [{"type": "laser"}]})");
     EXPECT_EQ(e.size(), 4u);
     for (const auto& d : e) {
         EXPECT_EQ(d.file, "s.json");

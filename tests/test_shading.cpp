@@ -108,7 +108,8 @@ Rgb lecture_by_hand(const Material& m, Rgb La, const PointLight& pl, Vec3 p, Vec
     const Vec3 d = pl.position - p;
     const float dist = length(d);
     const Vec3 l = d / dist;
-    const float f = 1 / (pl.attenuation.constant + pl.attenuation.linear * dist + pl.attenuation.quadratic * dist * dist);
+    const float f =
+        1 / (pl.attenuation.constant + pl.attenuation.linear * dist + pl.attenuation.quadratic * dist * dist);
     const float nl = std::max(dot(n, l), 0.0f);
     const Vec3 r = 2 * dot(l, n) * n - l;
     const float spec = nl > 0 ? std::pow(std::max(dot(r, v), 0.0f), m.shininess) : 0;
@@ -156,8 +157,9 @@ Rgb opengl_by_hand(const Material& m, Rgb a_cs, const SpotLight& s, Vec3 V, Vec3
     const Vec3 h = normalize(VP + normalize(eye - V));
     const float nh = std::max(dot(n, h), 0.0f);
     return m.emission + m.ambient * a_cs +
-           att * spot * (m.ambient * s.color.ambient + nVP * m.diffuse * s.color.diffuse +
-                         f * std::pow(nh, m.shininess) * m.specular * s.color.specular);
+           att * spot *
+               (m.ambient * s.color.ambient + nVP * m.diffuse * s.color.diffuse +
+                f * std::pow(nh, m.shininess) * m.specular * s.color.specular);
 }
 } // namespace
 

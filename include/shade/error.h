@@ -24,18 +24,18 @@ struct Diagnostic {
 
 /// Thrown by loaders and validation: every diagnostic of the input, at least one.
 class InputError : public std::runtime_error {
-public:
+  public:
     explicit InputError(std::vector<Diagnostic> diagnostics);
     explicit InputError(Diagnostic d) : InputError(std::vector<Diagnostic>{std::move(d)}) {}
     const std::vector<Diagnostic>& diagnostics() const { return m_diagnostics; }
 
-private:
+  private:
     std::vector<Diagnostic> m_diagnostics;
 };
 
 /// Thrown for failures that are not the input's fault (a file that cannot be written...).
 class IoError : public std::runtime_error {
-public:
+  public:
     using std::runtime_error::runtime_error;
 };
 

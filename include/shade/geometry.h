@@ -35,8 +35,7 @@ struct MeshCorner {
 /// box stays flat-faced and a sphere smooth (Thürmer & Wüthrich 1998, "Computing vertex
 /// normals from polygonal facets"). Corners with equal position and normal share a vertex.
 /// Degenerate (zero-area) triangles are dropped. Precondition: indices are in range.
-Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners,
-                float crease_angle);
+Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle);
 
 /// Default crease angle for generated normals: 60 degrees (docs/scene-format.md).
 inline constexpr float kDefaultCreaseAngle = radians(60.0f);

@@ -37,7 +37,7 @@ enum class ToneMap {
 
 /// Sensor settings.
 struct SensorSettings {
-    float exposure = 0;              ///< EV: radiance is scaled by 2^exposure
+    float exposure = 0;               ///< EV: radiance is scaled by 2^exposure
     ToneMap tonemap = ToneMap::clamp; ///< curve after exposure
 };
 

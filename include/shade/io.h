@@ -32,7 +32,8 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
 /// Load a Wavefront OBJ file as one mesh. `vn` normals are used per face-vertex as given;
 /// missing ones are generated with `crease_angle` (radians). Polygons are fan-triangulated.
 /// Unparsable or non-finite numbers, index 0 and out-of-range indices are errors.
-Mesh load_obj(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr);
+Mesh load_obj(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
+              Warnings* warnings = nullptr);
 /// The same, from text in memory.
 Mesh parse_obj(std::string_view text, const std::string& name, float crease_angle = kDefaultCreaseAngle,
                Warnings* warnings = nullptr);

@@ -29,10 +29,30 @@ struct Vec3 {
 
     constexpr float operator[](int i) const { return i == 0 ? x : (i == 1 ? y : z); }
     constexpr float& operator[](int i) { return i == 0 ? x : (i == 1 ? y : z); }
-    constexpr Vec3& operator+=(Vec3 b) { x += b.x; y += b.y; z += b.z; return *this; }
-    constexpr Vec3& operator-=(Vec3 b) { x -= b.x; y -= b.y; z -= b.z; return *this; }
-    constexpr Vec3& operator*=(float s) { x *= s; y *= s; z *= s; return *this; }
-    constexpr Vec3& operator*=(Vec3 b) { x *= b.x; y *= b.y; z *= b.z; return *this; }
+    constexpr Vec3& operator+=(Vec3 b) {
+        x += b.x;
+        y += b.y;
+        z += b.z;
+        return *this;
+    }
+    constexpr Vec3& operator-=(Vec3 b) {
+        x -= b.x;
+        y -= b.y;
+        z -= b.z;
+        return *this;
+    }
+    constexpr Vec3& operator*=(float s) {
+        x *= s;
+        y *= s;
+        z *= s;
+        return *this;
+    }
+    constexpr Vec3& operator*=(Vec3 b) {
+        x *= b.x;
+        y *= b.y;
+        z *= b.z;
+        return *this;
+    }
     friend constexpr bool operator==(Vec3, Vec3) = default;
 };
 
@@ -46,9 +66,7 @@ constexpr Vec3 operator*(Vec3 a, Vec3 b) { return {a.x * b.x, a.y * b.y, a.z * b
 constexpr Vec3 operator/(Vec3 a, float s) { return a * (1.0f / s); }
 
 constexpr float dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-constexpr Vec3 cross(Vec3 a, Vec3 b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
+constexpr Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 inline float length(Vec3 a) { return std::sqrt(dot(a, a)); }
 /// Unit vector along `a`; a zero vector stays zero (never NaN).
 inline Vec3 normalize(Vec3 a) {
@@ -70,8 +88,14 @@ struct Vec4 {
 struct Bounds3 {
     Vec3 lo{INFINITY, INFINITY, INFINITY};
     Vec3 hi{-INFINITY, -INFINITY, -INFINITY};
-    void extend(Vec3 p) { lo = min(lo, p); hi = max(hi, p); }
-    void extend(const Bounds3& b) { lo = min(lo, b.lo); hi = max(hi, b.hi); }
+    void extend(Vec3 p) {
+        lo = min(lo, p);
+        hi = max(hi, p);
+    }
+    void extend(const Bounds3& b) {
+        lo = min(lo, b.lo);
+        hi = max(hi, b.hi);
+    }
     bool empty() const { return lo.x > hi.x; }
     Vec3 center() const { return (lo + hi) * 0.5f; }
 };

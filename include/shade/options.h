@@ -25,15 +25,15 @@ inline constexpr std::string_view kCullNames[] = {"none", "back"};
 
 /// All settings of one render. Defaults are documented in docs/scene-format.md#render.
 struct RenderOptions {
-    int width = 800;            ///< pixels, 1..16384
-    int height = 600;           ///< pixels, 1..16384
+    int width = 800;  ///< pixels, 1..16384
+    int height = 600; ///< pixels, 1..16384
     ShadingFrequency shading = ShadingFrequency::phong;
     LightingEquation lighting = LightingEquation::lecture;
-    int spp = 1;                ///< samples per pixel, 1..256 (docs/rasterizer.md#sampling)
-    int threads = 0;            ///< worker threads; 0 = all hardware threads
+    int spp = 1;     ///< samples per pixel, 1..256 (docs/rasterizer.md#sampling)
+    int threads = 0; ///< worker threads; 0 = all hardware threads
     CullMode cull = CullMode::none;
-    bool two_sided = true;      ///< back faces are lit with the flipped normal
-    SensorSettings sensor;      ///< exposure and tone mapping
+    bool two_sided = true; ///< back faces are lit with the flipped normal
+    SensorSettings sensor; ///< exposure and tone mapping
 };
 
 /// Index of `name` in `names`, or -1.

@@ -36,11 +36,11 @@ enum class LightingEquation {
 struct Material {
     std::string name = "default";
     ReflectionModel model = ReflectionModel::blinn_phong;
-    Rgb emission{0, 0, 0};     ///< emitted radiance, ke
-    Rgb ambient{0.8f, 0.8f, 0.8f};  ///< ka; the loader defaults it to `diffuse`
-    Rgb diffuse{0.8f, 0.8f, 0.8f};  ///< kd
-    Rgb specular{0, 0, 0};     ///< ks
-    float shininess = 32;      ///< the exponent alpha, >= 0
+    Rgb emission{0, 0, 0};         ///< emitted radiance, ke
+    Rgb ambient{0.8f, 0.8f, 0.8f}; ///< ka; the loader defaults it to `diffuse`
+    Rgb diffuse{0.8f, 0.8f, 0.8f}; ///< kd
+    Rgb specular{0, 0, 0};         ///< ks
+    float shininess = 32;          ///< the exponent alpha, >= 0
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -78,9 +78,9 @@ struct PointLight {
 /// A point source restricted to a cone: cut-off angle and cos^exponent falloff.
 struct SpotLight {
     Vec3 position{0, 0, 0};
-    Vec3 direction{0, -1, 0}; ///< unit axis of the cone
+    Vec3 direction{0, -1, 0};   ///< unit axis of the cone
     float cutoff = radians(45); ///< half-angle of the cone, radians, in [0, pi/2]
-    float exponent = 0;        ///< falloff exponent alpha >= 0
+    float exponent = 0;         ///< falloff exponent alpha >= 0
     Attenuation attenuation;
     LightColor color;
 };
@@ -130,9 +130,12 @@ inline float blinn_phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha) {
 /// The specular lobe of `model` (0 for lambert).
 inline float specular_lobe(ReflectionModel model, Vec3 n, Vec3 l, Vec3 v, float alpha) {
     switch (model) {
-    case ReflectionModel::phong: return phong_lobe(n, l, v, alpha);
-    case ReflectionModel::blinn_phong: return blinn_phong_lobe(n, l, v, alpha);
-    case ReflectionModel::lambert: break;
+    case ReflectionModel::phong:
+        return phong_lobe(n, l, v, alpha);
+    case ReflectionModel::blinn_phong:
+        return blinn_phong_lobe(n, l, v, alpha);
+    case ReflectionModel::lambert:
+        break;
     }
     return 0.0f;
 }
@@ -140,10 +143,10 @@ inline float specular_lobe(ReflectionModel model, Vec3 n, Vec3 l, Vec3 v, float 
 /// How one light reaches a point: unit direction to the light, distance, and the two scalar
 /// factors that scale its intensity there.
 struct LightIncidence {
-    Vec3 l;                  ///< unit vector from the point towards the light
+    Vec3 l;                    ///< unit vector from the point towards the light
     float distance = INFINITY; ///< to the light; infinite for directional lights
-    float attenuation = 1;   ///< distance_attenuation (1 for directional lights)
-    float spot = 1;          ///< spot_factor (1 for non-spot lights)
+    float attenuation = 1;     ///< distance_attenuation (1 for directional lights)
+    float spot = 1;            ///< spot_factor (1 for non-spot lights)
 };
 
 /// Direction, distance, attenuation and spot factor of `light` at point `p` (world space).

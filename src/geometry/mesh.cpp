@@ -40,8 +40,7 @@ float corner_angle(Vec3 p, Vec3 a, Vec3 b) {
 }
 } // namespace
 
-Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners,
-                float crease_angle) {
+Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle) {
     const std::size_t tri_count = corners.size() / 3;
     std::vector<Vec3> face_normal;
     std::vector<std::uint32_t> faces; // indices of non-degenerate triangles

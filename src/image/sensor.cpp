@@ -9,8 +9,10 @@ namespace shade {
 float tonemap(ToneMap t, float x) {
     if (!(x > 0)) return 0; // negatives and NaN
     switch (t) {
-    case ToneMap::clamp: return std::min(x, 1.0f);
-    case ToneMap::reinhard: return std::isinf(x) ? 1.0f : x / (1 + x);
+    case ToneMap::clamp:
+        return std::min(x, 1.0f);
+    case ToneMap::reinhard:
+        return std::isinf(x) ? 1.0f : x / (1 + x);
     case ToneMap::aces: {
         if (std::isinf(x)) return 1.0f;
         // Narkowicz 2015; its input is pre-scaled by 0.6 so that 1.0 maps near mid-tones as

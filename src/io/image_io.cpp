@@ -50,7 +50,9 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& byt
 
 std::string encode_png(const Image8& img) {
     std::string out;
-    auto sink = [](void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); };
+    auto sink = [](void* ctx, void* data, int size) {
+        static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size);
+    };
     if (!stbi_write_png_to_func(sink, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
         throw IoError("PNG encoding failed");
     return out;
@@ -91,7 +93,8 @@ std::string encode_exr(const Film& film) {
 
 std::string lower_extension(const std::filesystem::path& p) {
     std::string ext = p.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     return ext;
 }
 
@@ -100,8 +103,10 @@ std::string lower_extension(const std::filesystem::path& p) {
 void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor) {
     const std::string ext = lower_extension(path);
     std::string bytes;
-    if (ext == ".png") bytes = encode_png(develop(film, sensor));
-    else if (ext == ".pfm") bytes = encode_pfm(film);
+    if (ext == ".png")
+        bytes = encode_png(develop(film, sensor));
+    else if (ext == ".pfm")
+        bytes = encode_pfm(film);
     else if (ext == ".exr") {
         try {
             bytes = encode_exr(film);

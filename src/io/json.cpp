@@ -18,19 +18,25 @@ const Value* Value::find(std::string_view key) const {
 
 const char* type_name(Value::Type t) {
     switch (t) {
-    case Value::Type::null: return "null";
-    case Value::Type::boolean: return "a boolean";
-    case Value::Type::number: return "a number";
-    case Value::Type::string: return "a string";
-    case Value::Type::array: return "an array";
-    case Value::Type::object: return "an object";
+    case Value::Type::null:
+        return "null";
+    case Value::Type::boolean:
+        return "a boolean";
+    case Value::Type::number:
+        return "a number";
+    case Value::Type::string:
+        return "a string";
+    case Value::Type::array:
+        return "an array";
+    case Value::Type::object:
+        return "an object";
     }
     return "?";
 }
 
 namespace {
 class Parser {
-public:
+  public:
     Parser(std::string_view text, const std::string& file) : m_text(text), m_file(file) {}
 
     Value document() {
@@ -41,7 +47,7 @@ public:
         return v;
     }
 
-private:
+  private:
     std::string_view m_text;
     const std::string& m_file;
     std::size_t m_i = 0;
@@ -79,12 +85,28 @@ private:
         Value v;
         v.pos = here();
         switch (peek()) {
-        case '{': object(v, depth); break;
-        case '[': array(v, depth); break;
-        case '"': v.type = Value::Type::string; v.string = string(); break;
-        case 't': literal("true"); v.type = Value::Type::boolean; v.boolean = true; break;
-        case 'f': literal("false"); v.type = Value::Type::boolean; break;
-        case 'n': literal("null"); break;
+        case '{':
+            object(v, depth);
+            break;
+        case '[':
+            array(v, depth);
+            break;
+        case '"':
+            v.type = Value::Type::string;
+            v.string = string();
+            break;
+        case 't':
+            literal("true");
+            v.type = Value::Type::boolean;
+            v.boolean = true;
+            break;
+        case 'f':
+            literal("false");
+            v.type = Value::Type::boolean;
+            break;
+        case 'n':
+            literal("null");
+            break;
         default:
             if (peek() == '-' || (peek() >= '0' && peek() <= '9')) {
                 v.type = Value::Type::number;
@@ -165,18 +187,24 @@ private:
         for (int k = 0; k < 4; ++k) {
             const char c = peek();
             u <<= 4;
-            if (c >= '0' && c <= '9') u |= c - '0';
-            else if (c >= 'a' && c <= 'f') u |= c - 'a' + 10;
-            else if (c >= 'A' && c <= 'F') u |= c - 'A' + 10;
-            else fail("expected 4 hex digits after \\u");
+            if (c >= '0' && c <= '9')
+                u |= c - '0';
+            else if (c >= 'a' && c <= 'f')
+                u |= c - 'a' + 10;
+            else if (c >= 'A' && c <= 'F')
+                u |= c - 'A' + 10;
+            else
+                fail("expected 4 hex digits after \\u");
             advance();
         }
         return u;
     }
 
     static void append_utf8(std::string& s, unsigned cp) {
-        if (cp < 0x80) s += static_cast<char>(cp);
-        else if (cp < 0x800) s += static_cast<char>(0xC0 | (cp >> 6)), s += static_cast<char>(0x80 | (cp & 0x3F));
+        if (cp < 0x80)
+            s += static_cast<char>(cp);
+        else if (cp < 0x800)
+            s += static_cast<char>(0xC0 | (cp >> 6)), s += static_cast<char>(0x80 | (cp & 0x3F));
         else if (cp < 0x10000)
             s += static_cast<char>(0xE0 | (cp >> 12)), s += static_cast<char>(0x80 | ((cp >> 6) & 0x3F)),
                 s += static_cast<char>(0x80 | (cp & 0x3F));
@@ -206,14 +234,30 @@ private:
             if (at_end()) fail("unterminated string");
             advance();
             switch (e) {
-            case '"': s += '"'; break;
-            case '\\': s += '\\'; break;
-            case '/': s += '/'; break;
-            case 'b': s += '\b'; break;
-            case 'f': s += '\f'; break;
-            case 'n': s += '\n'; break;
-            case 'r': s += '\r'; break;
-            case 't': s += '\t'; break;
+            case '"':
+                s += '"';
+                break;
+            case '\\':
+                s += '\\';
+                break;
+            case '/':
+                s += '/';
+                break;
+            case 'b':
+                s += '\b';
+                break;
+            case 'f':
+                s += '\f';
+                break;
+            case 'n':
+                s += '\n';
+                break;
+            case 'r':
+                s += '\r';
+                break;
+            case 't':
+                s += '\t';
+                break;
             case 'u': {
                 unsigned cp = hex4();
                 if (cp >= 0xD800 && cp <= 0xDBFF) {
@@ -230,7 +274,8 @@ private:
                 append_utf8(s, cp);
                 break;
             }
-            default: fail(std::string("unknown escape '\\") + e + "'");
+            default:
+                fail(std::string("unknown escape '\\") + e + "'");
             }
         }
     }

@@ -122,10 +122,12 @@ Mesh parse_obj(std::string_view text, const std::string& name, float crease_angl
                     parts[nparts++] = rest.substr(0, slash);
                     rest = rest.substr(slash + 1);
                 }
-                auto resolve = [&](std::string_view s, std::size_t count, const char* what) -> std::optional<std::uint32_t> {
+                auto resolve = [&](std::string_view s, std::size_t count,
+                                   const char* what) -> std::optional<std::uint32_t> {
                     const auto i = parse_int(s);
                     if (!i) {
-                        error(tok[k].column, std::string("expected an integer ") + what + " index, found '" + std::string(s) + "'");
+                        error(tok[k].column,
+                              std::string("expected an integer ") + what + " index, found '" + std::string(s) + "'");
                         return std::nullopt;
                     }
                     if (*i == 0) {
@@ -149,8 +151,10 @@ Mesh parse_obj(std::string_view text, const std::string& name, float crease_angl
                 if (nparts >= 2 && !parts[1].empty() && !resolve(parts[1], uv_count, "texture")) ok = false;
                 if (nparts == 3 && !parts[2].empty()) {
                     const auto n = resolve(parts[2], normals.size(), "normal");
-                    if (!n) ok = false;
-                    else c.normal = normals[*n];
+                    if (!n)
+                        ok = false;
+                    else
+                        c.normal = normals[*n];
                 }
                 poly.push_back(c);
             }

@@ -18,7 +18,7 @@ namespace {
 using json::Value;
 
 class Reader {
-public:
+  public:
     Reader(std::string file, std::filesystem::path base_dir) : m_file(std::move(file)), m_base(std::move(base_dir)) {}
 
     std::vector<Diagnostic> errors;
@@ -103,10 +103,12 @@ public:
         return i;
     }
 
-    std::optional<std::vector<float>> numbers(const Value& v, const std::string& what, std::size_t count, double lo, double hi) {
+    std::optional<std::vector<float>> numbers(const Value& v, const std::string& what, std::size_t count, double lo,
+                                              double hi) {
         if (!v.is_array() || v.items.size() != count) {
             error(v, what + ": expected an array of " + std::to_string(count) + " numbers, found " +
-                         (v.is_array() ? std::to_string(v.items.size()) + " items" : std::string(json::type_name(v.type))));
+                         (v.is_array() ? std::to_string(v.items.size()) + " items"
+                                       : std::string(json::type_name(v.type))));
             return std::nullopt;
         }
         std::vector<float> out;
@@ -148,7 +150,7 @@ public:
         return Rgb{(*n)[0], (*n)[1], (*n)[2]};
     }
 
-private:
+  private:
     std::string m_file;
     std::filesystem::path m_base;
 };
@@ -168,17 +170,20 @@ void read_camera(Reader& r, const Value& v, Camera& c) {
     read_if(v, "look_at", c.look_at, [&](const Value& x) { return r.vec3(x, "camera.look_at"); });
     read_if(v, "up", c.up, [&](const Value& x) { return r.direction(x, "camera.up"); });
     if (const Value* f = v.find("fov")) {
-        if (c.type != Camera::Type::perspective) r.error(*f, "camera.fov: only a perspective camera has a fov (use height)");
+        if (c.type != Camera::Type::perspective)
+            r.error(*f, "camera.fov: only a perspective camera has a fov (use height)");
         if (auto d = r.number(*f, "camera.fov", 1e-3, 179.9)) c.fov = radians(static_cast<float>(*d));
     }
     if (const Value* h = v.find("height")) {
-        if (c.type != Camera::Type::orthographic) r.error(*h, "camera.height: only an orthographic camera has a height (use fov)");
+        if (c.type != Camera::Type::orthographic)
+            r.error(*h, "camera.height: only an orthographic camera has a height (use fov)");
         read_if(v, "height", c.height, [&](const Value& x) { return r.number(x, "camera.height", 1e-9, 1e30); });
     }
     read_if(v, "near", c.near, [&](const Value& x) { return r.number(x, "camera.near", 0, 1e30); });
     read_if(v, "far", c.far, [&](const Value& x) { return r.number(x, "camera.far", 0, 1e30); });
     if (c.near > 0 && c.far > 0 && c.far <= c.near) r.error(v, "camera: far must be greater than near");
-    if (length(c.look_at - c.position) == 0) r.error(v, "camera: look_at must differ from position");
+    if (length(c.look_at - c.position) == 0)
+        r.error(v, "camera: look_at must differ from position");
     else if (length(cross(normalize(c.look_at - c.position), c.up)) < 1e-6f)
         r.error(v, "camera: up must not be parallel to the viewing direction");
 }
@@ -190,7 +195,8 @@ void read_image(Reader& r, const Value& v, RenderOptions& o) {
 }
 
 void read_render(Reader& r, const Value& v, RenderOptions& o) {
-    if (!r.object(v, "render", {"shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap"})) return;
+    if (!r.object(v, "render", {"shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap"}))
+        return;
     read_if(v, "shading", o.shading, [&](const Value& x) { return r.name(x, "render.shading", kShadingNames); });
     read_if(v, "lighting", o.lighting, [&](const Value& x) { return r.name(x, "render.lighting", kLightingNames); });
     read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, 256); });
@@ -236,22 +242,26 @@ struct LightType {
 };
 
 const LightType kLightTypes[] = {
-    {"directional", {"direction"},
+    {"directional",
+     {"direction"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          DirectionalLight l;
          l.color = c;
          read_if(v, "direction", l.direction, [&](const Value& x) { return r.direction(x, what + ".direction"); });
          return l;
      }},
-    {"point", {"position", "attenuation"},
+    {"point",
+     {"position", "attenuation"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          PointLight l;
          l.color = c;
          read_if(v, "position", l.position, [&](const Value& x) { return r.vec3(x, what + ".position"); });
-         read_if(v, "attenuation", l.attenuation, [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
+         read_if(v, "attenuation", l.attenuation,
+                 [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
          return l;
      }},
-    {"spot", {"position", "direction", "cutoff", "exponent", "attenuation"},
+    {"spot",
+     {"position", "direction", "cutoff", "exponent", "attenuation"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          SpotLight l;
          l.color = c;
@@ -260,7 +270,8 @@ const LightType kLightTypes[] = {
          if (const Value* x = v.find("cutoff"))
              if (auto d = r.number(*x, what + ".cutoff", 0, 90)) l.cutoff = radians(static_cast<float>(*d));
          read_if(v, "exponent", l.exponent, [&](const Value& x) { return r.number(x, what + ".exponent", 0, 1e6); });
-         read_if(v, "attenuation", l.attenuation, [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
+         read_if(v, "attenuation", l.attenuation,
+                 [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
          return l;
      }},
 };
@@ -320,7 +331,8 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         mat.ambient = mat.diffuse; // documented default: ka = kd
         read_if(m, "ambient", mat.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
         read_if(m, "specular", mat.specular, [&](const Value& x) { return r.color(x, what + ".specular"); });
-        read_if(m, "shininess", mat.shininess, [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
+        read_if(m, "shininess", mat.shininess,
+                [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
         s.materials.push_back(mat);
     }
 }
@@ -384,8 +396,9 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
     for (std::size_t i = 0; i < v.items.size(); ++i) {
         const Value& o = v.items[i];
         const std::string what = "objects[" + std::to_string(i) + "]";
-        if (!r.object(o, what, {"name", "shape", "mesh", "material", "transform", "radius", "segments", "size",
-                                "subdivisions", "crease_angle"}))
+        if (!r.object(o, what,
+                      {"name", "shape", "mesh", "material", "transform", "radius", "segments", "size", "subdivisions",
+                       "crease_angle"}))
             continue;
         Object obj;
         obj.name = what;
@@ -399,23 +412,27 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
         // Each shape (and a mesh) has its own parameters; any other one is an error.
         int shape_id = -1;
         if (shape) {
-            if (auto id = r.name(*shape, what + ".shape", kShapes)) shape_id = *id;
-            else continue;
+            if (auto id = r.name(*shape, what + ".shape", kShapes))
+                shape_id = *id;
+            else
+                continue;
         }
         static const std::vector<std::string_view> kParams[] = {
             {"radius", "segments"}, {"size"}, {"size"}, {"subdivisions"}, {"crease_angle"}};
         const auto& params = kParams[shape_id >= 0 ? shape_id : 4];
         for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle"})
             if (const Value* p = o.find(key); p && std::find(params.begin(), params.end(), key) == params.end())
-                r.error(*p, what + "." + key + ": not a parameter of " +
-                                (shape_id >= 0 ? "shape '" + std::string(kShapes[shape_id]) + "'" : std::string("a mesh")));
+                r.error(*p,
+                        what + "." + key + ": not a parameter of " +
+                            (shape_id >= 0 ? "shape '" + std::string(kShapes[shape_id]) + "'" : std::string("a mesh")));
         if (shape_id >= 0) {
             Mesh m;
             if (shape_id == 0) {
                 float radius = 1;
                 int segments = 64;
                 read_if(o, "radius", radius, [&](const Value& x) { return r.number(x, what + ".radius", 1e-9, 1e30); });
-                read_if(o, "segments", segments, [&](const Value& x) { return r.integer(x, what + ".segments", 3, 4096); });
+                read_if(o, "segments", segments,
+                        [&](const Value& x) { return r.integer(x, what + ".segments", 3, 4096); });
                 m = make_sphere(radius, segments);
             } else if (shape_id == 1) {
                 float size = 10;
@@ -425,7 +442,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                 Vec3 size{1, 1, 1};
                 if (const Value* p = o.find("size")) {
                     if (p->is_number()) {
-                        if (auto d = r.number(*p, what + ".size", 1e-9, 1e30)) size = Vec3{1, 1, 1} * static_cast<float>(*d);
+                        if (auto d = r.number(*p, what + ".size", 1e-9, 1e30))
+                            size = Vec3{1, 1, 1} * static_cast<float>(*d);
                     } else if (auto n = r.numbers(*p, what + ".size", 3, 1e-9, 1e30)) {
                         size = {(*n)[0], (*n)[1], (*n)[2]};
                     }
@@ -451,7 +469,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                 obj.mesh = it->second;
             } else {
                 std::string ext = path.extension().string();
-                std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+                std::transform(ext.begin(), ext.end(), ext.begin(),
+                               [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
                 if (ext != ".obj") {
                     r.error(*mesh, what + ".mesh: '" + *file + "' is not a supported mesh format (expected .obj)");
                     continue;
@@ -470,7 +489,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
         // Material by name; "default" exists implicitly.
         std::string material = "default";
         read_if(o, "material", material, [&](const Value& x) { return r.string(x, what + ".material"); });
-        auto it = std::find_if(s.materials.begin(), s.materials.end(), [&](const Material& mt) { return mt.name == material; });
+        auto it = std::find_if(s.materials.begin(), s.materials.end(),
+                               [&](const Material& mt) { return mt.name == material; });
         if (it == s.materials.end()) {
             if (material != "default") {
                 r.error(*o.find("material"), what + ".material: no material named '" + material + "'" +
@@ -507,7 +527,8 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
     const Value root = json::parse(text, name);
     Reader r(name, base_dir);
     Scene s;
-    if (r.object(root, "scene", {"camera", "image", "ambient", "lights", "materials", "objects", "render", "description"})) {
+    if (r.object(root, "scene",
+                 {"camera", "image", "ambient", "lights", "materials", "objects", "render", "description"})) {
         RenderOptions o = options;
         if (const Value* v = root.find("camera")) read_camera(r, *v, s.camera);
         if (const Value* v = root.find("image")) read_image(r, *v, o);
@@ -546,22 +567,26 @@ Scene scene_for_model(Mesh mesh, RenderOptions&) {
     s.camera.look_at = c;
     s.camera.position = c + normalize(Vec3{0.6f, 0.45f, 1.0f}) * distance;
     s.ambient = {0.1f, 0.1f, 0.1f};
-    s.lights.push_back(DirectionalLight{normalize(Vec3{-0.5f, -1.0f, -0.6f}), {{0, 0, 0}, {0.9f, 0.9f, 0.9f}, {0.9f, 0.9f, 0.9f}}});
-    s.lights.push_back(DirectionalLight{normalize(Vec3{0.8f, -0.2f, 0.3f}), {{0, 0, 0}, {0.3f, 0.3f, 0.35f}, {0, 0, 0}}});
+    s.lights.push_back(
+        DirectionalLight{normalize(Vec3{-0.5f, -1.0f, -0.6f}), {{0, 0, 0}, {0.9f, 0.9f, 0.9f}, {0.9f, 0.9f, 0.9f}}});
+    s.lights.push_back(
+        DirectionalLight{normalize(Vec3{0.8f, -0.2f, 0.3f}), {{0, 0, 0}, {0.3f, 0.3f, 0.35f}, {0, 0, 0}}});
     return s;
 }
 } // namespace
 
 Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     if (ext == ".obj") {
         Scene s = scene_for_model(load_obj(path, kDefaultCreaseAngle, warnings), options);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
     }
     if (ext != ".json")
-        throw InputError(Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json or .obj)"});
+        throw InputError(
+            Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json or .obj)"});
     return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings);
 }
 

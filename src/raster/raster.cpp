@@ -23,12 +23,12 @@ namespace shade {
 
 namespace {
 
-constexpr int kSubBits = 8;                // sub-pixel precision: 1/256 pixel
+constexpr int kSubBits = 8; // sub-pixel precision: 1/256 pixel
 constexpr int kSub = 1 << kSubBits;
-constexpr int kTile = 64;                  // tile edge in pixels
-constexpr std::uint32_t kChunk = 8192;     // triangles per setup chunk
+constexpr int kTile = 64;              // tile edge in pixels
+constexpr std::uint32_t kChunk = 8192; // triangles per setup chunk
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-constexpr float kGuardPixels = 32768;      // guard band beyond the image centre, pixels
+constexpr float kGuardPixels = 32768; // guard band beyond the image centre, pixels
 
 std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
 std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
@@ -45,12 +45,12 @@ struct RasterTri {
     float depth[3]; // NDC z mapped to [0, 1]
     float inv_w[3];
     float inv_area;
-    std::uint32_t prim;          // source triangle, numbered over all objects
-    std::uint32_t v[3];          // its vertices (source order), numbered over all objects
-    std::uint32_t clip;          // index into Chunk::clip_bary, or kNone
+    std::uint32_t prim;              // source triangle, numbered over all objects
+    std::uint32_t v[3];              // its vertices (source order), numbered over all objects
+    std::uint32_t clip;              // index into Chunk::clip_bary, or kNone
     std::int16_t px0, py0, px1, py1; // pixel bounding box of its samples, inclusive
-    std::uint8_t swapped;        // raster vertices 1 and 2 are the source's 2 and 1
-    std::uint8_t back;           // back-facing
+    std::uint8_t swapped;            // raster vertices 1 and 2 are the source's 2 and 1
+    std::uint8_t back;               // back-facing
 };
 
 // The edge function E(p) = A p.x + B p.y + C of the edge a -> b, positive inside, with the
@@ -84,8 +84,9 @@ struct SampleOffsets {
 
 // Orient, bound and reject: fills `t` from snapped vertices; false when it covers no sample.
 bool finish_setup(RasterTri& t, int width, int height, const SampleOffsets& so) {
-    const std::int64_t area = (static_cast<std::int64_t>(t.x[1]) - t.x[0]) * (static_cast<std::int64_t>(t.y[2]) - t.y[0]) -
-                              (static_cast<std::int64_t>(t.y[1]) - t.y[0]) * (static_cast<std::int64_t>(t.x[2]) - t.x[0]);
+    const std::int64_t area =
+        (static_cast<std::int64_t>(t.x[1]) - t.x[0]) * (static_cast<std::int64_t>(t.y[2]) - t.y[0]) -
+        (static_cast<std::int64_t>(t.y[1]) - t.y[0]) * (static_cast<std::int64_t>(t.x[2]) - t.x[0]);
     if (area == 0) return false;
     if (area < 0) {
         std::swap(t.x[1], t.x[2]);
@@ -143,12 +144,18 @@ struct ClipVert {
 
 float plane_distance(const Vec4& p, int plane, float gx, float gy) {
     switch (plane) {
-    case 0: return p.z + p.w; // near
-    case 1: return p.w - p.z; // far
-    case 2: return p.x + gx * p.w;
-    case 3: return gx * p.w - p.x;
-    case 4: return p.y + gy * p.w;
-    default: return gy * p.w - p.y;
+    case 0:
+        return p.z + p.w; // near
+    case 1:
+        return p.w - p.z; // far
+    case 2:
+        return p.x + gx * p.w;
+    case 3:
+        return gx * p.w - p.x;
+    case 4:
+        return p.y + gy * p.w;
+    default:
+        return gy * p.w - p.y;
     }
 }
 
@@ -292,7 +299,13 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             vbase[o + 1] = vbase[o] + static_cast<std::uint32_t>(m.positions.size());
             pbase[o + 1] = pbase[o] + static_cast<std::uint32_t>(m.triangle_count());
             for (std::uint32_t first = 0; first < m.triangle_count(); first += kChunk)
-                chunks.push_back({o, first, std::min<std::uint32_t>(first + kChunk, static_cast<std::uint32_t>(m.triangle_count())), {}, {}, {}});
+                chunks.push_back(
+                    {o,
+                     first,
+                     std::min<std::uint32_t>(first + kChunk, static_cast<std::uint32_t>(m.triangle_count())),
+                     {},
+                     {},
+                     {}});
         }
         const std::uint32_t nverts = vbase.back(), nprims = pbase.back();
         VertexData vd;
@@ -309,22 +322,23 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             const Mesh& m = scene.meshes[obj.mesh];
             const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
             const Material& mat = scene.materials[obj.material];
-            tbb::parallel_for(tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
-                              [&](const auto& r) {
-                                  for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
-                                      const std::uint32_t g = vbase[o] + i;
-                                      const Vec3 p = transform_point(obj.world_from_object, m.positions[i]);
-                                      const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
-                                      vd.position[g] = p;
-                                      vd.normal[g] = n;
-                                      vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
-                                      vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
-                                      if (need_vertex_colors) {
-                                          vd.color_front[g] = surface_color(mat, p, n, view_dir(p), env);
-                                          if (opt.two_sided) vd.color_back[g] = surface_color(mat, p, -n, view_dir(p), env);
-                                      }
-                                  }
-                              });
+            tbb::parallel_for(
+                tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
+                [&](const auto& r) {
+                    for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
+                        const std::uint32_t g = vbase[o] + i;
+                        const Vec3 p = transform_point(obj.world_from_object, m.positions[i]);
+                        const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
+                        vd.position[g] = p;
+                        vd.normal[g] = n;
+                        vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
+                        vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
+                        if (need_vertex_colors) {
+                            vd.color_front[g] = surface_color(mat, p, n, view_dir(p), env);
+                            if (opt.two_sided) vd.color_back[g] = surface_color(mat, p, -n, view_dir(p), env);
+                        }
+                    }
+                });
         }
 
         // ---- 2. triangle setup and binning -------------------------------------------------
@@ -341,7 +355,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             const std::uint32_t vb = vbase[chunk.object];
             for (std::uint32_t local = chunk.first; local < chunk.end; ++local) {
                 const std::uint32_t prim = pbase[chunk.object] + local;
-                const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1], vb + indices[3 * local + 2]};
+                const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
+                                             vb + indices[3 * local + 2]};
                 const int oc0 = vd.outcode[vi[0]], oc1 = vd.outcode[vi[1]], oc2 = vd.outcode[vi[2]];
                 if (oc0 & oc1 & oc2) continue; // entirely outside one plane
                 const Vec3 p0 = vd.position[vi[0]], p1 = vd.position[vi[1]], p2 = vd.position[vi[2]];
@@ -350,7 +365,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                 const bool back = dot(ng, perspective ? eye - p0 : -cam.forward) < 0;
                 if (back && opt.cull == CullMode::back) continue;
                 const std::size_t first = chunk.tris.size();
-                ClipVert poly[9] = {{vd.clip[vi[0]], {1, 0, 0}}, {vd.clip[vi[1]], {0, 1, 0}}, {vd.clip[vi[2]], {0, 0, 1}}};
+                ClipVert poly[9] = {
+                    {vd.clip[vi[0]], {1, 0, 0}}, {vd.clip[vi[1]], {0, 1, 0}}, {vd.clip[vi[2]], {0, 0, 1}}};
                 const int mask = oc0 | oc1 | oc2;
                 if (mask == 0) {
                     emit(chunk, poly, prim, vi, false, back, width, height, so);
@@ -370,7 +386,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        flat_color[prim] = surface_color(scene.materials[obj.material], centroid, n, view_dir(centroid), env);
+                        flat_color[prim] =
+                            surface_color(scene.materials[obj.material], centroid, n, view_dir(centroid), env);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -401,7 +418,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             for (std::uint32_t i = 0; i < tris.size(); ++i) {
                 const RasterTri& t = tris[i];
                 for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
-                    for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) bins[off[ty * tiles_x + tx]++] = (c << 16) | i;
+                    for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx)
+                        bins[off[ty * tiles_x + tx]++] = (c << 16) | i;
             }
         });
         if (stats) {
@@ -437,7 +455,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                 for (int px = x0; px < x1; ++px) {
                     Rgb sum{0, 0, 0};
                     for (int s = 0; s < spp; ++s) {
-                        const std::uint32_t id = visible[(static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s];
+                        const std::uint32_t id =
+                            visible[(static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s];
                         if (id == kNone) continue;
                         const Chunk& chunk = chunks[id >> 16];
                         const RasterTri& t = chunk.tris[id & 0xFFFF];
@@ -466,10 +485,13 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             const auto& col = t.back && opt.two_sided ? vd.color_back : vd.color_front;
                             sum += col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
                         } else {
-                            const Vec3 p = vd.position[vi[0]] * b.x + vd.position[vi[1]] * b.y + vd.position[vi[2]] * b.z;
-                            Vec3 n = normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
+                            const Vec3 p =
+                                vd.position[vi[0]] * b.x + vd.position[vi[1]] * b.y + vd.position[vi[2]] * b.z;
+                            Vec3 n =
+                                normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
                             if (t.back && opt.two_sided) n = -n;
-                            sum += surface_color(scene.materials[scene.objects[chunk.object].material], p, n, view_dir(p), env);
+                            sum += surface_color(scene.materials[scene.objects[chunk.object].material], p, n,
+                                                 view_dir(p), env);
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);

@@ -78,7 +78,8 @@ CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& sce
         float lo = INFINITY, hi = -INFINITY;
         if (!scene_bounds.empty())
             for (int i = 0; i < 8; ++i) {
-                const Vec3 p{(i & 1) ? scene_bounds.hi.x : scene_bounds.lo.x, (i & 2) ? scene_bounds.hi.y : scene_bounds.lo.y,
+                const Vec3 p{(i & 1) ? scene_bounds.hi.x : scene_bounds.lo.x,
+                             (i & 2) ? scene_bounds.hi.y : scene_bounds.lo.y,
                              (i & 4) ? scene_bounds.hi.z : scene_bounds.lo.z};
                 const float depth = dot(p - c.position, r.forward);
                 lo = std::min(lo, depth);
@@ -87,8 +88,7 @@ CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& sce
         if (!(hi > 0)) lo = 0.1f, hi = 100.0f;
         const float margin = 0.01f * (hi - lo) + 1e-3f;
         if (far <= 0) far = hi + margin;
-        if (near <= 0)
-            near = c.type == Camera::Type::perspective ? std::max(lo - margin, far * 1e-5f) : lo - margin;
+        if (near <= 0) near = c.type == Camera::Type::perspective ? std::max(lo - margin, far * 1e-5f) : lo - margin;
     }
     r.near = near;
     r.far = far;
