@@ -16,7 +16,8 @@ option(SHADE_SANITIZED_LOADER_TESTS "Also build the loader tests under ASan and 
 include(GNUInstallDirs)
 include(cmake/ShadeDependencies.cmake)
 
-set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+# -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
+set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-restrict)
 
 set(SHADE_SOURCES
   src/math/math.cpp
@@ -25,9 +26,12 @@ set(SHADE_SOURCES
   src/geometry/teapot.cpp
   src/geometry/teapot_data.cpp
   src/shading/shading.cpp
+  src/shading/environment.cpp
+  src/shading/metals_data.cpp
   src/image/sensor.cpp
   src/scene/scene.cpp
   src/raster/raster.cpp
+  src/trace/tracer.cpp
   src/io/json.cpp
   src/io/obj.cpp
   src/io/scene_json.cpp
@@ -46,7 +50,7 @@ function(shade_add_library name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
   target_compile_features(${name} PUBLIC cxx_std_20)
   target_compile_options(${name} PRIVATE ${SHADE_WARNINGS})
-  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE OpenEXR::OpenEXR ${SHADE_STB_LIBRARY})
+  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE embree OpenEXR::OpenEXR ${SHADE_STB_LIBRARY})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 

@@ -12,6 +12,7 @@
 
 #include "shade/io.h"
 #include "shade/raster.h"
+#include "shade/trace.h"
 #include "shade/version.h"
 
 namespace {
@@ -122,6 +123,9 @@ int main(int argc, char** argv) {
     int width = 0, height = 0, spp = 1, threads = 0;
     float exposure = 0;
     std::string shading, tonemap, lighting, cull, two_sided;
+    std::string renderer;
+    int max_depth = 5, light_samples = 16;
+    std::uint32_t seed = 0;
     bool quiet = false;
     auto* o_width = render->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
     auto* o_height = render->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
@@ -138,6 +142,13 @@ int main(int argc, char** argv) {
     auto* o_cull = render->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
     auto* o_two_sided = render->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
                             ->check(CLI::IsMember({"on", "off"}));
+    auto* o_renderer = render->add_option("--renderer", renderer, "rasterizer or ray tracer")
+                           ->check(CLI::IsMember(names(shade::kRendererNames)));
+    auto* o_depth = render->add_option("--max-depth", max_depth, "ray tracer: bounces after the primary hit")
+                        ->check(CLI::Range(0, 64));
+    auto* o_light_samples = render->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")
+                                ->check(CLI::Range(1, 4096));
+    auto* o_seed = render->add_option("--seed", seed, "ray tracer: random seed");
     render->add_flag("-q,--quiet", quiet, "no progress bar and no summary");
 
     auto* info = app.add_subcommand("info", "describe a scene: triangles, lights, materials, bounds, problems");
@@ -173,6 +184,11 @@ int main(int argc, char** argv) {
             options.lighting = static_cast<shade::LightingEquation>(shade::find_name(lighting, shade::kLightingNames));
         if (*o_cull) options.cull = static_cast<shade::CullMode>(shade::find_name(cull, shade::kCullNames));
         if (*o_two_sided) options.two_sided = two_sided == "on";
+        if (*o_renderer)
+            options.renderer = static_cast<shade::Renderer>(shade::find_name(renderer, shade::kRendererNames));
+        if (*o_depth) options.max_depth = max_depth;
+        if (*o_light_samples) options.light_samples = light_samples;
+        if (*o_seed) options.seed = seed;
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         const std::string ext = std::filesystem::path(out_path).extension().string();
         if (std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) ==
@@ -184,17 +200,28 @@ int main(int argc, char** argv) {
 
         Progress progress(!quiet && ::isatty(2));
         const auto t0 = std::chrono::steady_clock::now();
-        shade::RasterStats stats;
-        const shade::Film film = shade::render_raster(
-            scene, options, [&](float f) { progress(f); }, &stats);
+        std::string work;
+        shade::Film film;
+        if (options.renderer == shade::Renderer::trace) {
+            shade::TraceStats stats;
+            film = shade::render_trace(scene, options, [&](float f) { progress(f); }, &stats);
+            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "ray tracer, depth %d, %.3g rays (%.3g rays/s)", options.max_depth,
+                          static_cast<double>(stats.rays), static_cast<double>(stats.rays) / seconds);
+            work = buf;
+        } else {
+            shade::RasterStats stats;
+            film = shade::render_raster(scene, options, [&](float f) { progress(f); }, &stats);
+            work = std::string(shade::kShadingNames[static_cast<int>(options.shading)]) + " shading";
+        }
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();
         shade::write_image(film, out_path, options.sensor);
         if (!quiet)
-            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s shading, %d spp, %.3f s -> %s\n", scene_path.c_str(),
-                        options.width, options.height, stats.triangles, scene.lights.size(),
-                        std::string(shade::kShadingNames[static_cast<int>(options.shading)]).c_str(), options.spp,
-                        seconds, out_path.c_str());
+            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, %d spp, %.3f s -> %s\n", scene_path.c_str(),
+                        options.width, options.height, scene.triangle_count(), scene.lights.size(), work.c_str(),
+                        options.spp, seconds, out_path.c_str());
         return kExitOk;
     } catch (const shade::InputError& e) {
         print_diagnostics(e.diagnostics(), "error");

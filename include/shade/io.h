@@ -51,6 +51,11 @@ Film read_pfm(const std::filesystem::path& path);
 /// Read an RGB(A) float EXR file into a film.
 Film read_exr(const std::filesystem::path& path);
 
+/// Read an equirectangular environment image: Radiance `.hdr` (RGBE, via stb_image) or OpenEXR
+/// `.exr` (any compression OpenEXR reads, DWAA/DWAB included; half or float). Images larger
+/// than 32768 x 16384 are refused before any pixel is allocated.
+EnvironmentImage load_environment_image(const std::filesystem::path& path);
+
 /// Read a whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 

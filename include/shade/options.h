@@ -2,6 +2,8 @@
 // `image` and `render` blocks fill it, then the CLI's flags override what they name.
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -19,6 +21,13 @@ enum class ShadingFrequency {
 inline constexpr std::string_view kShadingNames[] = {"flat", "gouraud", "phong"};
 inline constexpr std::string_view kLightingNames[] = {"lecture", "opengl"};
 
+/// Which renderer makes the picture.
+enum class Renderer {
+    raster, ///< the software rasterizer (local shading, environment-map reflection)
+    trace,  ///< the Whitted ray tracer (shadows, mirror reflection, refraction)
+};
+inline constexpr std::string_view kRendererNames[] = {"raster", "trace"};
+
 /// Which faces the rasterizer discards.
 enum class CullMode { none, back };
 inline constexpr std::string_view kCullNames[] = {"none", "back"};
@@ -34,7 +43,14 @@ struct RenderOptions {
     CullMode cull = CullMode::none;
     bool two_sided = true; ///< back faces are lit with the flipped normal
     SensorSettings sensor; ///< exposure and tone mapping
+    Renderer renderer = Renderer::raster;
+    int max_depth = 5;       ///< ray tracer: bounces after the primary hit, 0..64
+    int light_samples = 16;  ///< ray tracer: shadow samples per spherical light, 1..4096
+    std::uint32_t seed = 0;  ///< ray tracer: random-number seed
 };
+
+/// Called by a renderer with the fraction done (0..1), from any thread, one call at a time.
+using ProgressFn = std::function<void(float)>;
 
 /// Index of `name` in `names`, or -1.
 template <std::size_t N> int find_name(std::string_view name, const std::string_view (&names)[N]) {

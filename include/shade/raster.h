@@ -16,9 +16,6 @@
 
 namespace shade {
 
-/// Called with the fraction done (0..1), from any thread, at most one call at a time.
-using ProgressFn = std::function<void(float)>;
-
 /// What a render did, for the CLI's summary and the benchmarks.
 struct RasterStats {
     std::size_t triangles = 0;        ///< triangles submitted

@@ -34,12 +34,16 @@ struct Object {
     std::uint32_t mesh = 0;     ///< index into Scene::meshes
     std::uint32_t material = 0; ///< index into Scene::materials
     Mat4 world_from_object;
+    /// > 0: the mesh tessellates an exact sphere of this radius centred at the object's origin;
+    /// the ray tracer intersects the exact sphere instead of the mesh.
+    float sphere_radius = 0;
 };
 
 /// Everything a renderer needs.
 struct Scene {
     Camera camera;
     Rgb ambient{0, 0, 0}; ///< global ambient light La
+    Environment environment; ///< what escaping rays see; black by default
     std::vector<Light> lights;
     std::vector<Material> materials;
     std::vector<Mesh> meshes;
@@ -60,10 +64,21 @@ struct CameraMatrices {
     Mat4 world_from_camera;
     Mat4 camera_from_world;
     Mat4 clip_from_camera;
+    Mat4 camera_from_clip;
     Mat4 clip_from_world;
     float near = 0, far = 0;
     Vec3 forward; ///< unit viewing direction in the world
 };
 CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& scene_bounds);
+
+/// A ray: origin and unit direction.
+struct Ray {
+    Vec3 origin, direction;
+};
+
+/// The camera ray through image position (x, y) in pixels (y down, (0, 0) the top-left corner)
+/// of a width x height image: exactly the line the rasterizer projects onto that position.
+/// Perspective rays start at the eye, orthographic ones on the near plane.
+Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height);
 
 } // namespace shade

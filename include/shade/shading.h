@@ -5,9 +5,13 @@
 #pragma once
 
 #include <cmath>
+#include <memory>
+#include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <variant>
+#include <vector>
 
 #include "shade/color.h"
 #include "shade/math.h"
@@ -31,6 +35,15 @@ enum class LightingEquation {
     opengl,  ///< OpenGL 2.1 spec section 2.14.1, term for term (per-light ambient inside att and spot)
 };
 
+/// How a material's mirror and refraction weights depend on the angle (theory.md#fresnel).
+enum class FresnelMode {
+    none,             ///< constant weights: reflection and transmission as given
+    schlick,          ///< Schlick 1994 with `f0` (or F0 from `ior`)
+    dielectric,       ///< exact unpolarised Fresnel for a dielectric of index `ior`
+    conductor,        ///< exact Fresnel for a conductor of complex index eta + i k (per channel)
+    conductor_approx, ///< the lecture's closed form for conductors (large eta^2 + k^2)
+};
+
 /// A surface material of the lecture's model. All colours are linear RGB reflectances in
 /// [0, 1] (emission is a radiance, >= 0, unbounded).
 struct Material {
@@ -41,11 +54,66 @@ struct Material {
     Rgb diffuse{0.8f, 0.8f, 0.8f}; ///< kd
     Rgb specular{0, 0, 0};         ///< ks
     float shininess = 32;          ///< the exponent alpha, >= 0
+
+    // Optics (ray tracer; the rasterizer uses `reflection` for environment-map reflection).
+    Rgb reflection{0, 0, 0};   ///< mirror weight, [0, 1] per channel
+    Rgb transmission{0, 0, 0}; ///< refraction weight, [0, 1] per channel (not for conductors)
+    float ior = 1.5f;          ///< index of refraction of the inside (outside is 1), > 0
+    Rgb absorption{0, 0, 0};   ///< Beer-Lambert coefficient per unit length inside, >= 0
+    FresnelMode fresnel = FresnelMode::none;
+    std::optional<Rgb> f0;     ///< Schlick's normal-incidence reflectance; default from `ior`
+    Rgb eta{1, 1, 1};          ///< conductor: real part of the complex index, per channel
+    Rgb k{0, 0, 0};            ///< conductor: imaginary part (extinction), per channel
+    bool fresnel_specular = false; ///< weight the local specular highlight by F(h.v)
 };
+
+/// A measured metal: per-channel complex index of refraction eta + i k derived from spectral
+/// tables (theory.md#measured-metals, tools/derive_metals.py).
+struct MeasuredMetal {
+    const char* name;   ///< "gold", "silver", "copper", "aluminium", "chromium", "brass"
+    const char* symbol; ///< "Au", ...
+    Rgb eta, k;
+};
+/// The measured metals shade knows.
+std::span<const MeasuredMetal> measured_metals();
+/// The metal called `name` (its name or chemical symbol, any case), or nullptr.
+const MeasuredMetal* find_metal(std::string_view name);
 
 // ---------------------------------------------------------------------------------------------
 // Lights
 // ---------------------------------------------------------------------------------------------
+
+/// An equirectangular (latitude-longitude) image of linear radiance; row 0 is the zenith (+y).
+struct EnvironmentImage {
+    int width = 0, height = 0;
+    std::vector<Rgb> texels; ///< row-major, width x height
+};
+
+/// Light from infinitely far away in every direction (lecture, "Environment light map"): what
+/// escaping rays see and what mirrors reflect. Black (the default) is no environment.
+struct Environment {
+    Rgb color{0, 0, 0};                          ///< uniform radiance, used when there is no image
+    std::shared_ptr<const EnvironmentImage> image; ///< equirectangular radiance, or null
+    float intensity = 1;                         ///< scales the radiance, >= 0
+    float rotation = 0;                          ///< radians about +y, counter-clockwise from above
+};
+
+/// Radiance of the environment seen in unit direction `d` (pointing away from the scene).
+/// Image lookup: u = 0.5 + atan2(d.x, -d.z) / 2pi, v = acos(d.y) / pi, bilinear, u wraps.
+Rgb environment_radiance(const Environment& env, Vec3 d);
+
+/// Mean radiance over the sphere of directions (solid-angle weighted).
+Rgb environment_mean(const Environment& env);
+
+/// Whether the environment gives any light (a black colour without an image gives none).
+inline bool has_environment(const Environment& env) {
+    return env.image != nullptr || (max_component(env.color) > 0 && env.intensity > 0);
+}
+
+/// The lecture's environment-map reflection (slide "Ambient Illumination"): the environment looked
+/// up in the mirror direction of v, weighted by reflection x F(n.v). Used by the rasterizer, which
+/// has no secondary rays; the ray tracer traces the mirror ray instead.
+Rgb environment_reflection(const Material& m, const Environment& env, Vec3 n, Vec3 v);
 
 /// The lecture's 9 coefficients of a light: its ambient, diffuse and specular intensities
 /// (La, Ld, Ls). Unitless by default (docs/conventions.md#units).
@@ -73,6 +141,7 @@ struct PointLight {
     Vec3 position{0, 0, 0};
     Attenuation attenuation;
     LightColor color;
+    float radius = 0; ///< > 0: a spherical light with soft shadows (ray tracer)
 };
 
 /// A point source restricted to a cone: cut-off angle and cos^exponent falloff.
@@ -83,6 +152,7 @@ struct SpotLight {
     float exponent = 0;         ///< falloff exponent alpha >= 0
     Attenuation attenuation;
     LightColor color;
+    float radius = 0; ///< > 0: a spherical light with soft shadows (ray tracer)
 };
 
 /// Every light type; dispatched in `light_incidence` only.
@@ -95,6 +165,57 @@ using Light = std::variant<DirectionalLight, PointLight, SpotLight>;
 /// Perfect specular direction r = -i + 2 (i.n) n (lecture, "Perfect Specular Direction").
 /// `i` points away from the surface, `n` is unit; |r| = |i|.
 constexpr Vec3 reflect(Vec3 i, Vec3 n) { return -i + 2 * dot(i, n) * n; }
+
+/// Snell refraction (lecture, "Snell's Law": eta_i sin(theta_i) = eta_t sin(theta_t)).
+/// `wi` points away from the surface on the incident side, `n` is the unit normal on that same
+/// side (dot(wi, n) >= 0), `eta` = eta_t / eta_i. Returns the unit transmitted direction (pointing
+/// away from the surface on the other side), or nothing on total internal reflection.
+inline std::optional<Vec3> refract(Vec3 wi, Vec3 n, float eta) {
+    const float cos_i = dot(wi, n);
+    const float sin2_t = std::max(0.0f, 1 - cos_i * cos_i) / (eta * eta);
+    if (sin2_t >= 1) return std::nullopt;
+    const float cos_t = std::sqrt(1 - sin2_t);
+    return normalize(-wi / eta + (cos_i / eta - cos_t) * n);
+}
+
+/// Schlick 1994, "An inexpensive BRDF model for physically-based rendering":
+/// F = F0 + (1 - F0)(1 - cos_i)^5, cos_i in [0, 1].
+inline float fresnel_schlick(float cos_i, float f0) {
+    const float m = std::clamp(1 - cos_i, 0.0f, 1.0f);
+    const float m2 = m * m;
+    return f0 + (1 - f0) * (m2 * m2 * m);
+}
+/// Normal-incidence reflectance of a dielectric interface: ((eta - 1) / (eta + 1))^2.
+inline float schlick_f0(float eta) { return (eta - 1) * (eta - 1) / ((eta + 1) * (eta + 1)); }
+
+/// The two Fresnel amplitude ratios of a dielectric interface (lecture, "Fresnel Reflectance"):
+/// r_par = (eta_t cos_i - eta_i cos_t) / (eta_t cos_i + eta_i cos_t),
+/// r_perp = (eta_i cos_i - eta_t cos_t) / (eta_i cos_i + eta_t cos_t),
+/// for cos_i in [0, 1] and eta = eta_t / eta_i. On total internal reflection both are 1.
+struct FresnelAmplitudes {
+    float parallel, perpendicular;
+};
+FresnelAmplitudes fresnel_dielectric_amplitudes(float cos_i, float eta);
+
+/// Exact unpolarised dielectric Fresnel reflectance F = (r_par^2 + r_perp^2) / 2. `cos_i` < 0
+/// means the light arrives from the other side (then eta is inverted). eta = eta_t / eta_i > 0.
+float fresnel_dielectric(float cos_i, float eta);
+
+/// Exact Fresnel reflectance of a conductor with complex index eta + i k (pbrt-v4 FrComplex;
+/// Born & Wolf, "Principles of Optics", 14.4), cos_i in [0, 1]. With k = 0 it equals
+/// fresnel_dielectric; at normal incidence ((eta - 1)^2 + k^2) / ((eta + 1)^2 + k^2).
+float fresnel_conductor(float cos_i, float eta, float k);
+
+/// The lecture's closed form for conductors (slide "Fresnel Reflectance (Cont.)"):
+/// r_par^2 = ((eta^2 + k^2) cos^2 - 2 eta cos + 1) / ((eta^2 + k^2) cos^2 + 2 eta cos + 1),
+/// r_perp^2 = ((eta^2 + k^2) - 2 eta cos + cos^2) / ((eta^2 + k^2) + 2 eta cos + cos^2),
+/// F = (r_par^2 + r_perp^2) / 2: the approximation for eta^2 + k^2 >> 1 (theory.md#fresnel).
+float fresnel_conductor_approx(float cos_i, float eta, float k);
+
+/// The Fresnel reflectance of a material for light arriving at cos_i (>= 0) on the side the
+/// normal points to when `entering`, from inside otherwise. FresnelMode::none gives 1 (the
+/// constant weights apply unchanged). Per RGB channel (conductors differ per channel).
+Rgb fresnel_reflectance(const Material& m, float cos_i, bool entering);
 
 /// Distance attenuation f_dist(d) = 1 / (kc + kl d + kq d^2) (lecture, "Point Light").
 /// Returns 0 if the denominator is not positive (an invalid attenuation never adds light).
@@ -151,6 +272,9 @@ struct LightIncidence {
 
 /// Direction, distance, attenuation and spot factor of `light` at point `p` (world space).
 LightIncidence light_incidence(const Light& light, Vec3 p);
+/// The same with the light's position moved to `light_point` (a sample on a spherical light);
+/// directional lights ignore it.
+LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point);
 
 /// The light's ambient/diffuse/specular intensities.
 const LightColor& light_color(const Light& light);
@@ -168,6 +292,15 @@ struct LightingEnvironment {
     std::span<const Light> lights;
     LightingEquation equation = LightingEquation::lecture;
 };
+
+/// Adds one light's per-light ambient term k_a L_a,k (outside attenuation and spot for the
+/// lecture's equation, inside both for OpenGL's).
+void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
+                       LightingEquation eq);
+/// Adds one light's diffuse and specular terms, scaled by `weight` (visibility in [0, 1], or
+/// one sample's share of an area light). Only where n.l > 0.
+void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc, Vec3 n,
+                      Vec3 v, float weight);
 
 /// The local reflection model at a point: `p` world position, `n` unit shading normal facing
 /// the viewer's side as the caller decides, `v` unit vector towards the viewer.

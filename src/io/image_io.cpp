@@ -11,7 +11,9 @@
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
 #include <ImfOutputFile.h>
+#include <ImfRgbaFile.h>
 #include <ImfStdIO.h>
+#include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 #include <unistd.h>
 
@@ -169,6 +171,52 @@ Film read_exr(const std::filesystem::path& path) {
     } catch (const std::exception& e) {
         throw InputError(Diagnostic{path.string(), 0, 0, std::string("cannot read EXR: ") + e.what()});
     }
+}
+
+EnvironmentImage load_environment_image(const std::filesystem::path& path) {
+    constexpr int kMaxWidth = 32768, kMaxHeight = 16384;
+    const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
+    const std::string ext = lower_extension(path);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) fail("cannot open file (does it exist and is it readable?)");
+    EnvironmentImage img;
+    if (ext == ".hdr") {
+        int w = 0, h = 0, n = 0;
+        if (!stbi_info(path.c_str(), &w, &h, &n)) fail(std::string("not a readable Radiance HDR image: ") + stbi_failure_reason());
+        if (w > kMaxWidth || h > kMaxHeight) fail("image of " + std::to_string(w) + " x " + std::to_string(h) + " is too large");
+        float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
+        if (!data) fail(std::string("cannot decode the Radiance HDR image: ") + stbi_failure_reason());
+        img.width = w;
+        img.height = h;
+        img.texels.reserve(static_cast<std::size_t>(w) * h);
+        for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
+            img.texels.push_back({data[3 * i], data[3 * i + 1], data[3 * i + 2]});
+        stbi_image_free(data);
+    } else if (ext == ".exr") {
+        try {
+            Imf::RgbaInputFile file(path.c_str());
+            const Imath::Box2i dw = file.dataWindow();
+            const long w = static_cast<long>(dw.max.x) - dw.min.x + 1, h = static_cast<long>(dw.max.y) - dw.min.y + 1;
+            if (w <= 0 || h <= 0 || w > kMaxWidth || h > kMaxHeight)
+                fail("image of " + std::to_string(w) + " x " + std::to_string(h) + " is too large or empty");
+            std::vector<Imf::Rgba> px(static_cast<std::size_t>(w) * h);
+            file.setFrameBuffer(px.data() - dw.min.x - static_cast<std::ptrdiff_t>(dw.min.y) * w, 1, static_cast<std::size_t>(w));
+            file.readPixels(dw.min.y, dw.max.y);
+            img.width = static_cast<int>(w);
+            img.height = static_cast<int>(h);
+            img.texels.reserve(px.size());
+            for (const Imf::Rgba& p : px) img.texels.push_back({float(p.r), float(p.g), float(p.b)});
+        } catch (const InputError&) {
+            throw;
+        } catch (const std::exception& e) {
+            fail(std::string("cannot read the EXR image: ") + e.what());
+        }
+    } else {
+        fail("unknown environment image format '" + ext + "' (expected .hdr or .exr)");
+    }
+    for (const Rgb& t : img.texels)
+        if (!is_finite(t) || t.x < 0 || t.y < 0 || t.z < 0) fail("the image has negative or non-finite radiance");
+    return img;
 }
 
 } // namespace shade

@@ -195,8 +195,16 @@ void read_image(Reader& r, const Value& v, RenderOptions& o) {
 }
 
 void read_render(Reader& r, const Value& v, RenderOptions& o) {
-    if (!r.object(v, "render", {"shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap"}))
+    if (!r.object(v, "render",
+                  {"renderer", "shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap",
+                   "max_depth", "light_samples", "seed"}))
         return;
+    read_if(v, "renderer", o.renderer, [&](const Value& x) { return r.name(x, "render.renderer", kRendererNames); });
+    read_if(v, "max_depth", o.max_depth, [&](const Value& x) { return r.integer(x, "render.max_depth", 0, 64); });
+    read_if(v, "light_samples", o.light_samples,
+            [&](const Value& x) { return r.integer(x, "render.light_samples", 1, 4096); });
+    if (const Value* x = v.find("seed"))
+        if (auto d = r.number(*x, "render.seed", 0, 4294967295.0)) o.seed = static_cast<std::uint32_t>(*d);
     read_if(v, "shading", o.shading, [&](const Value& x) { return r.name(x, "render.shading", kShadingNames); });
     read_if(v, "lighting", o.lighting, [&](const Value& x) { return r.name(x, "render.lighting", kLightingNames); });
     read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, 256); });
@@ -258,6 +266,7 @@ const LightType kLightTypes[] = {
          read_if(v, "position", l.position, [&](const Value& x) { return r.vec3(x, what + ".position"); });
          read_if(v, "attenuation", l.attenuation,
                  [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
+         read_if(v, "radius", l.radius, [&](const Value& x) { return r.number(x, what + ".radius", 0, 1e30); });
          return l;
      }},
     {"spot",
@@ -272,6 +281,7 @@ const LightType kLightTypes[] = {
          read_if(v, "exponent", l.exponent, [&](const Value& x) { return r.number(x, what + ".exponent", 0, 1e6); });
          read_if(v, "attenuation", l.attenuation,
                  [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
+         read_if(v, "radius", l.radius, [&](const Value& x) { return r.number(x, what + ".radius", 0, 1e30); });
          return l;
      }},
 };
@@ -320,11 +330,34 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         return;
     }
     static constexpr std::string_view kModels[] = {"lambert", "phong", "blinn-phong"};
+    static constexpr std::string_view kFresnel[] = {"none", "schlick", "dielectric", "conductor", "conductor-approx"};
     for (const auto& [name, m] : v.members) {
         const std::string what = "materials." + name;
         Material mat;
         mat.name = name;
-        if (!r.object(m, what, {"model", "emission", "ambient", "diffuse", "specular", "shininess"})) continue;
+        if (!r.object(m, what,
+                      {"model", "emission", "ambient", "diffuse", "specular", "shininess", "reflection", "transmission",
+                       "ior", "absorption", "fresnel", "f0", "eta", "k", "metal", "fresnel_specular"}))
+            continue;
+        // A named metal is a conductor mirror: its measured eta and k, reflection 1 and no diffuse
+        // unless the material says otherwise (docs/scene-format.md#materials).
+        if (const Value* metal = m.find("metal"))
+            if (auto n = r.string(*metal, what + ".metal")) {
+                if (const MeasuredMetal* mm = find_metal(*n)) {
+                    mat.fresnel = FresnelMode::conductor;
+                    mat.eta = mm->eta;
+                    mat.k = mm->k;
+                    mat.reflection = {1, 1, 1};
+                    mat.diffuse = {0, 0, 0};
+                } else {
+                    std::vector<std::string_view> names;
+                    for (const MeasuredMetal& x : measured_metals()) names.push_back(x.name);
+                    std::string list;
+                    for (auto x : names) list += (list.empty() ? "" : ", ") + std::string(x);
+                    r.error(*metal, what + ".metal: unknown metal '" + *n + "'" + did_you_mean(*n, names) +
+                                        ", expected one of: " + list);
+                }
+            }
         read_if(m, "model", mat.model, [&](const Value& x) { return r.name(x, what + ".model", kModels); });
         read_if(m, "emission", mat.emission, [&](const Value& x) { return r.color(x, what + ".emission"); });
         read_if(m, "diffuse", mat.diffuse, [&](const Value& x) { return r.color(x, what + ".diffuse"); });
@@ -333,8 +366,56 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         read_if(m, "specular", mat.specular, [&](const Value& x) { return r.color(x, what + ".specular"); });
         read_if(m, "shininess", mat.shininess,
                 [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
+        read_if(m, "reflection", mat.reflection, [&](const Value& x) { return r.color(x, what + ".reflection"); });
+        read_if(m, "transmission", mat.transmission, [&](const Value& x) { return r.color(x, what + ".transmission"); });
+        read_if(m, "ior", mat.ior, [&](const Value& x) { return r.number(x, what + ".ior", 1e-3, 100); });
+        read_if(m, "absorption", mat.absorption, [&](const Value& x) { return r.color(x, what + ".absorption"); });
+        read_if(m, "fresnel", mat.fresnel, [&](const Value& x) { return r.name(x, what + ".fresnel", kFresnel); });
+        if (const Value* x = m.find("f0")) mat.f0 = r.color(*x, what + ".f0");
+        read_if(m, "eta", mat.eta, [&](const Value& x) { return r.color(x, what + ".eta"); });
+        read_if(m, "k", mat.k, [&](const Value& x) { return r.color(x, what + ".k"); });
+        read_if(m, "fresnel_specular", mat.fresnel_specular,
+                [&](const Value& x) { return r.boolean(x, what + ".fresnel_specular"); });
+        for (const char* c : {"reflection", "transmission"})
+            if (const Value* x = m.find(c); x && max_component(c[0] == 'r' ? mat.reflection : mat.transmission) > 1)
+                r.error(*x, what + "." + c + ": a weight above 1 would create energy; expected values in [0, 1]");
+        const bool conductor = mat.fresnel == FresnelMode::conductor || mat.fresnel == FresnelMode::conductor_approx;
+        if (conductor && max_component(mat.transmission) > 0)
+            r.error(m.find("transmission") ? *m.find("transmission") : m,
+                    what + ": a conductor transmits nothing (remove 'transmission' or use a dielectric Fresnel)");
+        if (conductor && (mat.eta.x <= 0 || mat.eta.y <= 0 || mat.eta.z <= 0))
+            r.error(m.find("eta") ? *m.find("eta") : m, what + ".eta: a conductor needs eta > 0 in every channel");
+        if (mat.f0 && max_component(*mat.f0) > 1) r.error(*m.find("f0"), what + ".f0: expected values in [0, 1]");
+        if ((m.find("f0") != nullptr) && mat.fresnel != FresnelMode::schlick)
+            r.error(*m.find("f0"), what + ".f0: only used with \"fresnel\": \"schlick\"");
         s.materials.push_back(mat);
     }
+}
+
+// ---- environment ------------------------------------------------------------------------------
+
+void read_environment(Reader& r, const Value& v, Scene& s) {
+    if (!r.object(v, "environment", {"color", "file", "intensity", "rotation", "ambient_from_environment"})) return;
+    Environment& e = s.environment;
+    read_if(v, "color", e.color, [&](const Value& x) { return r.color(x, "environment.color"); });
+    read_if(v, "intensity", e.intensity, [&](const Value& x) { return r.number(x, "environment.intensity", 0, 1e30); });
+    if (const Value* x = v.find("rotation"))
+        if (auto d = r.number(*x, "environment.rotation", -36000, 36000)) e.rotation = radians(static_cast<float>(*d));
+    if (const Value* x = v.find("file")) {
+        if (v.find("color")) r.error(*x, "environment: give either 'color' or 'file', not both");
+        if (auto f = r.string(*x, "environment.file")) {
+            try {
+                e.image = std::make_shared<EnvironmentImage>(load_environment_image(r.base() / *f));
+            } catch (const InputError& err) {
+                r.error(*x, "environment.file: cannot load '" + *f + "'");
+                r.errors.insert(r.errors.end(), err.diagnostics().begin(), err.diagnostics().end());
+            }
+        }
+    }
+    bool derive = false;
+    read_if(v, "ambient_from_environment", derive,
+            [&](const Value& x) { return r.boolean(x, "environment.ambient_from_environment"); });
+    if (derive) s.ambient += environment_mean(e);
 }
 
 // ---- objects ----------------------------------------------------------------------------------
@@ -434,6 +515,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                 read_if(o, "segments", segments,
                         [&](const Value& x) { return r.integer(x, what + ".segments", 3, 4096); });
                 m = make_sphere(radius, segments);
+                obj.sphere_radius = radius; // exact in the ray tracer
             } else if (shape_id == 1) {
                 float size = 10;
                 read_if(o, "size", size, [&](const Value& x) { return r.number(x, what + ".size", 1e-9, 1e30); });
@@ -528,12 +610,14 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
     Reader r(name, base_dir);
     Scene s;
     if (r.object(root, "scene",
-                 {"camera", "image", "ambient", "lights", "materials", "objects", "render", "description"})) {
+                 {"camera", "image", "ambient", "environment", "lights", "materials", "objects", "render",
+                  "description"})) {
         RenderOptions o = options;
         if (const Value* v = root.find("camera")) read_camera(r, *v, s.camera);
         if (const Value* v = root.find("image")) read_image(r, *v, o);
         if (const Value* v = root.find("render")) read_render(r, *v, o);
         read_if(root, "ambient", s.ambient, [&](const Value& x) { return r.color(x, "ambient"); });
+        if (const Value* v = root.find("environment")) read_environment(r, *v, s);
         if (const Value* v = root.find("lights")) read_lights(r, *v, s);
         if (const Value* v = root.find("materials")) read_materials(r, *v, s);
         std::map<std::string, std::uint32_t> mesh_cache;

@@ -286,6 +286,12 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
     const bool need_vertex_colors = opt.shading == ShadingFrequency::gouraud ||
                                     (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl);
     const auto view_dir = [&](Vec3 p) { return perspective ? normalize(eye - p) : -cam.forward; };
+    // The local model plus the environment-map reflection, at one point.
+    const auto shade_point = [&](const Material& m, Vec3 p, Vec3 n) {
+        const Vec3 v = view_dir(p);
+        return surface_color(m, p, n, v, env) + environment_reflection(m, scene.environment, n, v);
+    };
+    const bool background = has_environment(scene.environment);
 
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
@@ -334,8 +340,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
                         vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
                         if (need_vertex_colors) {
-                            vd.color_front[g] = surface_color(mat, p, n, view_dir(p), env);
-                            if (opt.two_sided) vd.color_back[g] = surface_color(mat, p, -n, view_dir(p), env);
+                            vd.color_front[g] = shade_point(mat, p, n);
+                            if (opt.two_sided) vd.color_back[g] = shade_point(mat, p, -n);
                         }
                     }
                 });
@@ -386,8 +392,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        flat_color[prim] =
-                            surface_color(scene.materials[obj.material], centroid, n, view_dir(centroid), env);
+                        flat_color[prim] = shade_point(scene.materials[obj.material], centroid, n);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -457,7 +462,15 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                     for (int s = 0; s < spp; ++s) {
                         const std::uint32_t id =
                             visible[(static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s];
-                        if (id == kNone) continue;
+                        if (id == kNone) {
+                            // Uncovered: the environment seen through this sample (black without one).
+                            if (background) {
+                                const Ray r = camera_ray(scene.camera, cam, static_cast<float>(px) + so.x[s] * (1.0f / kSub),
+                                                         static_cast<float>(py) + so.y[s] * (1.0f / kSub), width, height);
+                                sum += environment_radiance(scene.environment, r.direction);
+                            }
+                            continue;
+                        }
                         const Chunk& chunk = chunks[id >> 16];
                         const RasterTri& t = chunk.tris[id & 0xFFFF];
                         if (!flat_color.empty() && opt.shading == ShadingFrequency::flat) {
@@ -490,8 +503,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             Vec3 n =
                                 normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
                             if (t.back && opt.two_sided) n = -n;
-                            sum += surface_color(scene.materials[scene.objects[chunk.object].material], p, n,
-                                                 view_dir(p), env);
+                            sum += shade_point(scene.materials[scene.objects[chunk.object].material], p, n);
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);

@@ -94,7 +94,24 @@ CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& sce
     r.far = far;
     r.clip_from_camera = c.type == Camera::Type::perspective ? perspective(c.fov, aspect, near, far)
                                                              : orthographic(c.height, aspect, near, far);
+    r.camera_from_clip = inverse(r.clip_from_camera);
     r.clip_from_world = r.clip_from_camera * r.camera_from_world;
+    return r;
+}
+
+Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height) {
+    // Unproject the image position on the near and far planes (OpenGL NDC z = -1 and 1).
+    const float nx = 2 * x / static_cast<float>(width) - 1, ny = 1 - 2 * y / static_cast<float>(height);
+    const Vec3 near_cam = transform_point(m.camera_from_clip, {nx, ny, -1});
+    const Vec3 far_cam = transform_point(m.camera_from_clip, {nx, ny, 1});
+    Ray r;
+    if (c.type == Camera::Type::perspective) {
+        r.origin = c.position;
+        r.direction = normalize(transform_vector(m.world_from_camera, far_cam));
+    } else {
+        r.origin = transform_point(m.world_from_camera, near_cam);
+        r.direction = m.forward;
+    }
     return r;
 }
 

@@ -2,6 +2,8 @@
 // per-light dispatch over the Light variant happens here and nowhere else.
 #include "shade/shading.h"
 
+#include <complex>
+
 namespace shade {
 
 namespace {
@@ -17,6 +19,82 @@ LightIncidence local_incidence(Vec3 light_pos, const Attenuation& att, Vec3 p) {
     return inc;
 }
 } // namespace
+
+FresnelAmplitudes fresnel_dielectric_amplitudes(float cos_i, float eta) {
+    cos_i = std::clamp(cos_i, 0.0f, 1.0f);
+    const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
+    if (sin2_t >= 1) return {1, 1}; // total internal reflection
+    const float cos_t = std::sqrt(1 - sin2_t);
+    return {(eta * cos_i - cos_t) / (eta * cos_i + cos_t), (cos_i - eta * cos_t) / (cos_i + eta * cos_t)};
+}
+
+float fresnel_dielectric(float cos_i, float eta) {
+    if (cos_i < 0) {
+        cos_i = -cos_i;
+        eta = 1 / eta;
+    }
+    const FresnelAmplitudes r = fresnel_dielectric_amplitudes(cos_i, eta);
+    return 0.5f * (r.parallel * r.parallel + r.perpendicular * r.perpendicular);
+}
+
+float fresnel_conductor(float cos_i, float eta, float k) {
+    using C = std::complex<float>;
+    cos_i = std::clamp(cos_i, 0.0f, 1.0f);
+    const C n(eta, k);
+    const C sin2_t = (1 - cos_i * cos_i) / (n * n);
+    const C cos_t = std::sqrt(C(1) - sin2_t);
+    const C r_par = (n * cos_i - cos_t) / (n * cos_i + cos_t);
+    const C r_perp = (cos_i - n * cos_t) / (cos_i + n * cos_t);
+    return 0.5f * (std::norm(r_par) + std::norm(r_perp));
+}
+
+float fresnel_conductor_approx(float cos_i, float eta, float k) {
+    cos_i = std::clamp(cos_i, 0.0f, 1.0f);
+    const float c2 = cos_i * cos_i, nk = eta * eta + k * k, two_n_c = 2 * eta * cos_i;
+    const float r_par2 = (nk * c2 - two_n_c + 1) / (nk * c2 + two_n_c + 1);
+    const float r_perp2 = (nk - two_n_c + c2) / (nk + two_n_c + c2);
+    return 0.5f * (r_par2 + r_perp2);
+}
+
+Rgb fresnel_reflectance(const Material& m, float cos_i, bool entering) {
+    const float eta = entering ? m.ior : 1 / m.ior;
+    switch (m.fresnel) {
+    case FresnelMode::none: return {1, 1, 1};
+    case FresnelMode::schlick: {
+        // Inside a denser medium, Schlick's formula takes the transmitted angle (and TIR gives 1).
+        float c = cos_i;
+        if (eta < 1) {
+            const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
+            if (sin2_t >= 1) return {1, 1, 1};
+            c = std::sqrt(1 - sin2_t);
+        }
+        const Rgb f0 = m.f0 ? *m.f0 : Rgb{1, 1, 1} * schlick_f0(m.ior);
+        return {fresnel_schlick(c, f0.x), fresnel_schlick(c, f0.y), fresnel_schlick(c, f0.z)};
+    }
+    case FresnelMode::dielectric: {
+        const float f = fresnel_dielectric(cos_i, eta);
+        return {f, f, f};
+    }
+    case FresnelMode::conductor:
+        return {fresnel_conductor(cos_i, m.eta.x, m.k.x), fresnel_conductor(cos_i, m.eta.y, m.k.y),
+                fresnel_conductor(cos_i, m.eta.z, m.k.z)};
+    case FresnelMode::conductor_approx:
+        return {fresnel_conductor_approx(cos_i, m.eta.x, m.k.x), fresnel_conductor_approx(cos_i, m.eta.y, m.k.y),
+                fresnel_conductor_approx(cos_i, m.eta.z, m.k.z)};
+    }
+    return {1, 1, 1};
+}
+
+LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point) {
+    return std::visit(Overload{
+                          [&](const DirectionalLight&) { return light_incidence(light, p); },
+                          [&](auto l) {
+                              l.position = light_point;
+                              return light_incidence(Light{l}, p);
+                          },
+                      },
+                      light);
+}
 
 LightIncidence light_incidence(const Light& light, Vec3 p) {
     return std::visit(Overload{
@@ -39,19 +117,34 @@ const LightColor& light_color(const Light& light) {
     return std::visit([](const auto& l) -> const LightColor& { return l.color; }, light);
 }
 
+void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
+                       LightingEquation eq) {
+    // Lecture: the per-light ambient k_a L_a,k is outside attenuation and spot;
+    // OpenGL 2.1 (2.14.1): it is inside both.
+    t.ambient += m.ambient * c.ambient * (eq == LightingEquation::opengl ? inc.attenuation * inc.spot : 1.0f);
+}
+
+void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc, Vec3 n,
+                      Vec3 v, float weight) {
+    const float scale = inc.attenuation * inc.spot * weight;
+    const float n_dot_l = lambert(n, inc.l);
+    if (n_dot_l <= 0 || scale == 0) return;
+    t.diffuse += m.diffuse * c.diffuse * (scale * n_dot_l);
+    Rgb spec = m.specular * c.specular * (scale * specular_lobe(m.model, n, inc.l, v, m.shininess));
+    if (m.fresnel_specular && m.model != ReflectionModel::lambert) {
+        const Vec3 h = normalize(inc.l + v);
+        spec *= fresnel_reflectance(m, std::max(dot(h, v), 0.0f), true);
+    }
+    t.specular += spec;
+}
+
 ShadingTerms shade_terms(const Material& m, Vec3 p, Vec3 n, Vec3 v, const LightingEnvironment& env) {
     ShadingTerms t{m.emission, m.ambient * env.ambient, {}, {}};
     for (const Light& light : env.lights) {
         const LightIncidence inc = light_incidence(light, p);
         const LightColor& c = light_color(light);
-        const float scale = inc.attenuation * inc.spot;
-        // Lecture: the per-light ambient k_a L_a,k is outside attenuation and spot;
-        // OpenGL 2.1 (2.14.1): it is inside both.
-        t.ambient += m.ambient * c.ambient * (env.equation == LightingEquation::opengl ? scale : 1.0f);
-        const float n_dot_l = lambert(n, inc.l);
-        if (n_dot_l <= 0 || scale == 0) continue;
-        t.diffuse += m.diffuse * c.diffuse * (scale * n_dot_l);
-        t.specular += m.specular * c.specular * (scale * specular_lobe(m.model, n, inc.l, v, m.shininess));
+        add_light_ambient(t, m, c, inc, env.equation);
+        add_light_direct(t, m, c, inc, n, v, 1.0f);
     }
     return t;
 }

@@ -1,0 +1,70 @@
+// The Whitted ray tracer (Whitted 1980, "An improved illumination model for shaded display"):
+// the same scene, shading core and sensor as the rasterizer, plus shadow rays (hard, or soft from
+// spherical lights), perfect mirror reflection, Snell refraction with total internal reflection,
+// Fresnel weights, Beer-Lambert absorption and environment light. Embree finds the hits;
+// built-in spheres are intersected exactly. docs/raytracer.md describes it.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+
+#include "shade/image.h"
+#include "shade/options.h"
+#include "shade/scene.h"
+
+namespace shade {
+
+/// What a trace did.
+struct TraceStats {
+    std::uint64_t rays = 0; ///< every ray cast: camera, reflection, refraction and shadow rays
+};
+
+/// A surface hit.
+struct SurfaceHit {
+    float t = 0;         ///< distance along the (unit) ray direction
+    Vec3 p;              ///< world position
+    Vec3 p_error;        ///< conservative bound on the floating-point error of p, per axis
+    Vec3 ng;             ///< unit geometric normal (counter-clockwise front for meshes, outward for spheres)
+    Vec3 n;              ///< unit shading normal, on the same side as ng
+    std::uint32_t object = 0;
+    std::uint32_t primitive = 0;
+    Vec3 barycentric;    ///< of p in the triangle (meshes)
+    /// p lifted onto the smooth surface of the vertex normals, for rays leaving the front [0] and
+    /// the back [1] (the shadow-terminator fix; equal to p for exact spheres)
+    Vec3 p_smooth[2];
+};
+
+/// The acceleration structure over a scene's geometry (Embree BVH over world-space triangles,
+/// exact spheres as user geometry). Build once, then query from any number of threads.
+class TraceScene {
+public:
+    /// `scene` must outlive this object and be valid.
+    explicit TraceScene(const Scene& scene);
+    ~TraceScene();
+    TraceScene(const TraceScene&) = delete;
+    TraceScene& operator=(const TraceScene&) = delete;
+
+    /// The nearest hit along `ray` with distance in (0, t_max), if any.
+    std::optional<SurfaceHit> intersect(const Ray& ray, float t_max = INFINITY) const;
+    /// Whether anything lies along `ray` with distance in (0, t_max).
+    bool occluded(const Ray& ray, float t_max) const;
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// A ray origin offset from a surface point just enough that the surface is not hit again: past
+/// the point's floating-point error bound (Pharr, Jakob & Humphreys, "Physically Based
+/// Rendering", 4th ed., 6.8.6), then 256 ulps further along the normal (Wachter & Binder 2019):
+/// no per-scene epsilon. `w` is the direction the new ray leaves in; the offset goes to its side.
+Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w);
+
+/// Render `scene` with the ray tracer (options.max_depth, options.spp, options.light_samples,
+/// options.seed). With spp = 1 the camera ray goes through the pixel centre.
+Film render_trace(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
+                  TraceStats* stats = nullptr);
+
+} // namespace shade
