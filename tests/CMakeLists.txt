@@ -16,11 +16,11 @@ function(shade_test name label)
 endfunction()
 
 shade_test(test_unit unit
-  test_math.cpp test_shading.cpp test_sensor.cpp test_geometry.cpp)
+  test_math.cpp test_shading.cpp test_optics.cpp test_sensor.cpp test_geometry.cpp)
 shade_test(test_loaders unit
   test_json.cpp test_scene.cpp test_obj.cpp test_fuzz.cpp)
 shade_test(test_image image
-  test_raster.cpp test_image_io.cpp)
+  test_raster.cpp test_trace.cpp test_image_io.cpp)
 target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
 
 # The loaders again, under AddressSanitizer and UndefinedBehaviorSanitizer.

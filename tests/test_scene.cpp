@@ -190,3 +190,86 @@ TEST(SceneDiagnostics, ModelFileGetsCameraLightsAndMaterial) {
     EXPECT_FALSE(s.lights.empty());
     EXPECT_TRUE(s.validate().empty());
 }
+
+TEST(SceneOptics, MaterialsEnvironmentAndLightRadius) {
+    RenderOptions o;
+    const Scene s = parse(R"({
+      "environment": {"color": [0.2, 0.4, 0.8], "intensity": 2, "rotation": 90, "ambient_from_environment": true},
+      "lights": [{"type": "point", "position": [0, 3, 0], "radius": 0.25}, {"type": "spot", "radius": 1}],
+      "materials": {
+        "glass": {"reflection": 1, "transmission": [1, 0.9, 0.8], "ior": 1.5, "fresnel": "dielectric", "absorption": 0.1},
+        "gold": {"metal": "gold"},
+        "cr": {"metal": "Cr", "fresnel": "conductor-approx", "diffuse": 0.1},
+        "plastic": {"fresnel": "schlick", "f0": 0.04, "fresnel_specular": true, "specular": 1},
+        "metal": {"fresnel": "conductor", "eta": [0.2, 0.4, 1.4], "k": [3, 2.5, 1.9], "reflection": 1}
+      },
+      "objects": [{"shape": "sphere", "radius": 0.5, "material": "glass"},
+                  {"shape": "plane", "checker": {"squares": 4, "material": "gold"}}],
+      "render": {"renderer": "trace", "max_depth": 9, "light_samples": 25, "seed": 3}
+    })", o);
+    EXPECT_EQ(o.renderer, Renderer::trace);
+    EXPECT_EQ(o.max_depth, 9);
+    EXPECT_EQ(o.light_samples, 25);
+    EXPECT_EQ(o.seed, 3u);
+    EXPECT_EQ(s.environment.color, (Rgb{0.2f, 0.4f, 0.8f}));
+    EXPECT_NEAR(s.environment.rotation, radians(90), 1e-6f);
+    EXPECT_NEAR(s.ambient.z, 1.6f, 1e-6f); // derived from the environment only when asked
+    EXPECT_EQ(std::get<PointLight>(s.lights[0]).radius, 0.25f);
+    EXPECT_EQ(std::get<SpotLight>(s.lights[1]).radius, 1.0f);
+    const Material& glass = s.materials[0];
+    EXPECT_EQ(glass.fresnel, FresnelMode::dielectric);
+    EXPECT_EQ(glass.transmission, (Rgb{1, 0.9f, 0.8f}));
+    EXPECT_EQ(glass.absorption, (Rgb{0.1f, 0.1f, 0.1f}));
+    const Material& gold = s.materials[1];
+    EXPECT_EQ(gold.fresnel, FresnelMode::conductor);
+    EXPECT_EQ(gold.eta, find_metal("gold")->eta);
+    EXPECT_EQ(gold.reflection, (Rgb{1, 1, 1}));
+    EXPECT_EQ(gold.diffuse, (Rgb{0, 0, 0}));
+    EXPECT_EQ(s.materials[2].fresnel, FresnelMode::conductor_approx);
+    EXPECT_EQ(s.materials[2].diffuse, (Rgb{0.1f, 0.1f, 0.1f}));
+    EXPECT_TRUE(s.materials[3].fresnel_specular);
+    EXPECT_EQ(*s.materials[3].f0, (Rgb{0.04f, 0.04f, 0.04f}));
+    EXPECT_EQ(s.materials[4].k, (Rgb{3, 2.5f, 1.9f}));
+    EXPECT_EQ(s.objects[0].sphere_radius, 0.5f); // exact sphere for the tracer
+    ASSERT_EQ(s.objects.size(), 3u);             // the checker adds the odd squares as an object
+    EXPECT_EQ(s.meshes[s.objects[1].mesh].triangle_count() + s.meshes[s.objects[2].mesh].triangle_count(), 32u);
+    EXPECT_EQ(s.materials[s.objects[2].material].name, "gold");
+}
+
+TEST(SceneOptics, Diagnostics) {
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"metal": "gould"}}})"), "unknown metal 'gould' (did you mean 'gold'?)"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"metal": "gold", "transmission": 1}}})"), "a conductor transmits nothing"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"reflection": 1.5}}})"), "would create energy"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"fresnel": "fresnel"}}})"), "unknown value 'fresnel'"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"f0": 0.04}}})"), "only used with"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"ior": 0}}})"), "ior"));
+    EXPECT_TRUE(has(errors(R"({"environment": {"file": "nope.hdr"}})"), "cannot open file"));
+    EXPECT_TRUE(has(errors(R"({"environment": {"file": "quad.obj"}})"), "unknown environment image format"));
+    EXPECT_TRUE(has(errors(R"({"environment": {"colour": 1}})"), "did you mean 'color'"));
+    EXPECT_TRUE(has(errors(R"({"lights": [{"type": "directional", "radius": 1}]})"), "unknown field 'radius'"));
+    EXPECT_TRUE(has(errors(R"({"render": {"renderer": "path"}})"), "unknown value 'path'"));
+    EXPECT_TRUE(has(errors(R"({"render": {"max_depth": 100}})"), "max_depth"));
+    EXPECT_TRUE(has(errors(R"({"objects": [{"shape": "box", "checker": {}}]})"), "not a parameter of shape 'box'"));
+    EXPECT_TRUE(has(errors(R"({"objects": [{"shape": "plane", "checker": {"material": "x"}}]})"), "no material named 'x'"));
+}
+
+TEST(SceneOptics, BlenderEnvironmentImages) {
+    const std::filesystem::path dir = std::filesystem::path(SHADE_ASSETS) / "hdri" / "blender";
+    if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared assets not found at " << dir << " (optional)";
+    // The DWAB-compressed EXR and its Radiance HDR copy (made by oiiotool) hold the same sky.
+    const EnvironmentImage exr = load_environment_image(dir / "studio.exr");
+    const EnvironmentImage hdr = load_environment_image(dir / "studio.hdr");
+    ASSERT_EQ(exr.width, 1024);
+    ASSERT_EQ(exr.height, 512);
+    ASSERT_EQ(hdr.width, exr.width);
+    float peak = 0;
+    double diff = 0, sum = 0;
+    for (std::size_t i = 0; i < exr.texels.size(); ++i) {
+        peak = std::max(peak, max_component(exr.texels[i]));
+        diff += std::abs(exr.texels[i].y - hdr.texels[i].y);
+        sum += exr.texels[i].y;
+    }
+    EXPECT_GT(peak, 100.0f); // the assets README: "studio.exr peaks at about 111"
+    EXPECT_LT(peak, 125.0f);
+    EXPECT_LT(diff / sum, 0.02);         // RGBE keeps 8 bits of mantissa: about 1% apart
+}

@@ -43,8 +43,10 @@ inline constexpr float kDefaultCreaseAngle = radians(60.0f);
 /// UV sphere of `radius` centred at the origin, `segments` around (>= 3) and segments / 2 rings,
 /// with exact normals p / radius.
 Mesh make_sphere(float radius, int segments);
-/// Square in the xz-plane centred at the origin, side `size`, normal +y.
-Mesh make_plane(float size);
+/// Square in the xz-plane centred at the origin, side `size`, normal +y. With `squares` > 1 it is
+/// cut into squares x squares cells; `parity` 0 or 1 keeps only the cells with (i + j) % 2 equal
+/// to it (the two halves of a checkerboard share their edges exactly), -1 keeps all.
+Mesh make_plane(float size, int squares = 1, int parity = -1);
 /// Axis-aligned box centred at the origin with edge lengths `size`; flat faces.
 Mesh make_box(Vec3 size);
 /// Newell's teapot: 32 bicubic Bezier patches, each tessellated into `subdivisions`^2 quads

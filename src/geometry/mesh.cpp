@@ -141,12 +141,20 @@ Mesh make_sphere(float radius, int segments) {
     return m;
 }
 
-Mesh make_plane(float size) {
-    const float h = size / 2;
+Mesh make_plane(float size, int squares, int parity) {
+    squares = std::max(squares, 1);
+    const float h = size / 2, step = size / static_cast<float>(squares);
+    const auto coord = [&](int i) { return i == squares ? h : -h + step * static_cast<float>(i); };
     Mesh m;
-    m.positions = {{-h, 0, -h}, {-h, 0, h}, {h, 0, h}, {h, 0, -h}};
-    m.normals.assign(4, Vec3{0, 1, 0});
-    m.indices = {0, 1, 2, 0, 2, 3};
+    for (int j = 0; j < squares; ++j)
+        for (int i = 0; i < squares; ++i) {
+            if (parity >= 0 && (i + j) % 2 != parity) continue;
+            const auto base = static_cast<std::uint32_t>(m.positions.size());
+            const float x0 = coord(i), x1 = coord(i + 1), z0 = coord(j), z1 = coord(j + 1);
+            m.positions.insert(m.positions.end(), {{x0, 0, z0}, {x0, 0, z1}, {x1, 0, z1}, {x1, 0, z0}});
+            m.normals.insert(m.normals.end(), 4, Vec3{0, 1, 0});
+            m.indices.insert(m.indices.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+        }
     return m;
 }
 

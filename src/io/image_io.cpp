@@ -214,8 +214,10 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
     } else {
         fail("unknown environment image format '" + ext + "' (expected .hdr or .exr)");
     }
-    for (const Rgb& t : img.texels)
-        if (!is_finite(t) || t.x < 0 || t.y < 0 || t.z < 0) fail("the image has negative or non-finite radiance");
+    for (Rgb& t : img.texels) {
+        if (!is_finite(t)) fail("the image has non-finite radiance (NaN or infinity)");
+        t = max(t, Rgb{0, 0, 0}); // lossy codecs (DWAA/DWAB) ring slightly below zero
+    }
     return img;
 }
 

@@ -259,7 +259,7 @@ const LightType kLightTypes[] = {
          return l;
      }},
     {"point",
-     {"position", "attenuation"},
+     {"position", "attenuation", "radius"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          PointLight l;
          l.color = c;
@@ -270,7 +270,7 @@ const LightType kLightTypes[] = {
          return l;
      }},
     {"spot",
-     {"position", "direction", "cutoff", "exponent", "attenuation"},
+     {"position", "direction", "cutoff", "exponent", "attenuation", "radius"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          SpotLight l;
          l.color = c;
@@ -479,7 +479,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
         const std::string what = "objects[" + std::to_string(i) + "]";
         if (!r.object(o, what,
                       {"name", "shape", "mesh", "material", "transform", "radius", "segments", "size", "subdivisions",
-                       "crease_angle"}))
+                       "crease_angle", "checker"}))
             continue;
         Object obj;
         obj.name = what;
@@ -490,6 +490,15 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
             r.error(o, what + ": needs exactly one of 'shape' (sphere, plane, box, teapot) or 'mesh' (an OBJ file)");
             continue;
         }
+        // A checkerboard plane is two objects: the even cells with the object's material, the odd
+        // cells with the checker's.
+        struct Checker {
+            int squares;
+            std::string material;
+            const Value* at;
+        };
+        std::optional<Checker> checker;
+        Mesh checker_mesh;
         // Each shape (and a mesh) has its own parameters; any other one is an error.
         int shape_id = -1;
         if (shape) {
@@ -499,9 +508,9 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                 continue;
         }
         static const std::vector<std::string_view> kParams[] = {
-            {"radius", "segments"}, {"size"}, {"size"}, {"subdivisions"}, {"crease_angle"}};
+            {"radius", "segments"}, {"size", "checker"}, {"size"}, {"subdivisions"}, {"crease_angle"}};
         const auto& params = kParams[shape_id >= 0 ? shape_id : 4];
-        for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle"})
+        for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle", "checker"})
             if (const Value* p = o.find(key); p && std::find(params.begin(), params.end(), key) == params.end())
                 r.error(*p,
                         what + "." + key + ": not a parameter of " +
@@ -520,6 +529,16 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                 float size = 10;
                 read_if(o, "size", size, [&](const Value& x) { return r.number(x, what + ".size", 1e-9, 1e30); });
                 m = make_plane(size);
+                if (const Value* c = o.find("checker"); c && r.object(*c, what + ".checker", {"squares", "material"})) {
+                    int squares = 8;
+                    read_if(*c, "squares", squares,
+                            [&](const Value& x) { return r.integer(x, what + ".checker.squares", 1, 4096); });
+                    std::string other;
+                    read_if(*c, "material", other, [&](const Value& x) { return r.string(x, what + ".checker.material"); });
+                    checker = Checker{squares, other, c->find("material") ? c->find("material") : c};
+                    m = make_plane(size, squares, 0);
+                    checker_mesh = make_plane(size, squares, 1);
+                }
             } else if (shape_id == 2) {
                 Vec3 size{1, 1, 1};
                 if (const Value* p = o.find("size")) {
@@ -568,25 +587,40 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                 mesh_cache[key] = obj.mesh;
             }
         }
-        // Material by name; "default" exists implicitly.
+        // Materials by name; "default" exists implicitly.
+        const auto material_index = [&](const std::string& name, const Value* at,
+                                        const std::string& field) -> std::optional<std::uint32_t> {
+            auto it = std::find_if(s.materials.begin(), s.materials.end(), [&](const Material& mt) { return mt.name == name; });
+            if (it == s.materials.end()) {
+                if (name != "default") {
+                    r.error(*at, field + ": no material named '" + name + "'" + did_you_mean(name, material_names));
+                    return std::nullopt;
+                }
+                s.materials.push_back(Material{});
+                it = s.materials.end() - 1;
+            }
+            return static_cast<std::uint32_t>(it - s.materials.begin());
+        };
         std::string material = "default";
         read_if(o, "material", material, [&](const Value& x) { return r.string(x, what + ".material"); });
-        auto it = std::find_if(s.materials.begin(), s.materials.end(),
-                               [&](const Material& mt) { return mt.name == material; });
-        if (it == s.materials.end()) {
-            if (material != "default") {
-                r.error(*o.find("material"), what + ".material: no material named '" + material + "'" +
-                                                 did_you_mean(material, material_names));
-                continue;
-            }
-            s.materials.push_back(Material{});
-            it = s.materials.end() - 1;
-        }
-        obj.material = static_cast<std::uint32_t>(it - s.materials.begin());
+        const auto mi = material_index(material, o.find("material") ? o.find("material") : &o, what + ".material");
+        if (!mi) continue;
+        obj.material = *mi;
         if (const Value* t = o.find("transform")) {
             if (auto m4 = read_transform(r, *t, what + ".transform")) obj.world_from_object = *m4;
         }
         s.objects.push_back(obj);
+        if (checker) {
+            const auto other = material_index(checker->material.empty() ? "default" : checker->material, checker->at,
+                                              what + ".checker.material");
+            if (!other) continue;
+            Object odd = obj;
+            odd.name = obj.name + " (checker)";
+            odd.material = *other;
+            odd.mesh = static_cast<std::uint32_t>(s.meshes.size());
+            s.meshes.push_back(std::move(checker_mesh));
+            s.objects.push_back(odd);
+        }
     }
 }
 

@@ -281,11 +281,13 @@ public:
         // Shade the side the ray arrives on (two-sided); `front` tells whether it is the outside.
         const bool front = dot(hit->ng, v) >= 0;
         const Vec3 ng = front ? hit->ng : -hit->ng;
-        Vec3 n = front ? hit->n : -hit->n;
-        if (dot(n, v) < 0) n = ng; // a shading normal facing away from the viewer: use the true one
+        const Vec3 n = front ? hit->n : -hit->n;
 
         Rgb result = local(*hit, m, n, ng, v, front, rng, rays);
         if (depth < m_opt.max_depth) {
+            // Mirror and refraction directions need a normal facing the viewer: near silhouettes an
+            // interpolated normal may not, and then the true one is used.
+            const Vec3 n = dot(hit->n, v) * (front ? 1.0f : -1.0f) > 0 ? (front ? hit->n : -hit->n) : ng;
             const float cos_i = std::max(dot(n, v), 0.0f);
             const Rgb f = fresnel_reflectance(m, cos_i, front);
             const Rgb w_reflect = m.reflection * f;

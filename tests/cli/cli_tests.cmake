@@ -45,3 +45,7 @@ shade_cli_test(bad_extension 2 "render ${D}/tiny.json -o tiny.bmp" REGEX "unknow
 shade_cli_test(missing_out_dir 1 "render ${D}/tiny.json -o nodir/x.png" REGEX "folder 'nodir' does not exist")
 shade_cli_test(info 0 "info ${D}/tiny.json" REGEX "objects +1 \\(1 meshes\\), [0-9]+ triangles.*point +position \\(2, 3, 2\\)")
 shade_cli_test(info_bad 1 "info ${D}/unknown_field.json" REGEX "did you mean 'position'")
+shade_cli_test(render_trace 0 "render ${D}/tiny.json -o trace.png --renderer trace --max-depth 2 --spp 2 --light-samples 4 --seed 1"
+  REGEX "ray tracer, depth 2, [0-9.e+]+ rays" FILE trace.png)
+shade_cli_test(bad_renderer 2 "render ${D}/tiny.json --renderer path" REGEX "path")
+shade_cli_test(bad_depth 2 "render ${D}/tiny.json --max-depth 65" REGEX "max-depth")

@@ -1,0 +1,144 @@
+// Optics of the shading core: Snell refraction, the Fresnel equations (dielectric, conductor,
+// the lecture's conductor approximation, Schlick) against exact values and physical laws, and
+// the measured metals.
+#include <gtest/gtest.h>
+
+#include "shade/shading.h"
+
+using namespace shade;
+
+TEST(Refract, SnellsLawHolds) {
+    const Vec3 n{0, 1, 0};
+    for (float eta : {1.33f, 1.5f, 1 / 1.5f, 2.4f})
+        for (float deg : {0.0f, 10.0f, 30.0f, 40.0f, 60.0f, 85.0f}) {
+            const float a = radians(deg);
+            const Vec3 wi{std::sin(a), std::cos(a), 0};
+            const auto wt = refract(wi, n, eta);
+            const float sin_t = std::sin(a) / eta;
+            if (sin_t >= 1) {
+                EXPECT_FALSE(wt.has_value()) << eta << " " << deg; // total internal reflection
+                continue;
+            }
+            ASSERT_TRUE(wt.has_value());
+            EXPECT_NEAR(length(*wt), 1.0f, 1e-6f);
+            EXPECT_LT(wt->y, 0.0f);                               // into the other side
+            EXPECT_NEAR(-wt->x, sin_t, 1e-6f);                    // eta_i sin_i = eta_t sin_t
+            EXPECT_NEAR(dot(cross(wi, n), *wt), 0.0f, 1e-6f);     // in the plane of incidence
+        }
+}
+
+TEST(Refract, NormalIncidencePassesStraightAndCriticalAngle) {
+    const auto wt = refract({0, 1, 0}, {0, 1, 0}, 1.5f);
+    ASSERT_TRUE(wt);
+    EXPECT_NEAR(wt->y, -1.0f, 1e-7f);
+    const float critical = std::asin(1 / 1.5f);
+    EXPECT_TRUE(refract({std::sin(critical - 1e-3f), std::cos(critical - 1e-3f), 0}, {0, 1, 0}, 1 / 1.5f));
+    EXPECT_FALSE(refract({std::sin(critical + 1e-3f), std::cos(critical + 1e-3f), 0}, {0, 1, 0}, 1 / 1.5f));
+}
+
+TEST(Fresnel, DielectricExactValues) {
+    EXPECT_NEAR(fresnel_dielectric(1, 1.5f), 0.04f, 1e-7f);
+    EXPECT_NEAR(fresnel_dielectric(0, 1.5f), 1.0f, 1e-6f); // grazing
+    EXPECT_NEAR(fresnel_dielectric(1, 1.333f), std::pow(0.333f / 2.333f, 2.0f), 1e-7f);
+    // Brewster's angle tan(theta_B) = eta: the parallel amplitude vanishes.
+    const float brewster = std::atan(1.5f);
+    const FresnelAmplitudes r = fresnel_dielectric_amplitudes(std::cos(brewster), 1.5f);
+    EXPECT_NEAR(r.parallel, 0.0f, 1e-6f);
+    EXPECT_GT(std::abs(r.perpendicular), 0.1f);
+    // Total internal reflection past the critical angle from inside.
+    const float critical = std::asin(1 / 1.5f);
+    EXPECT_EQ(fresnel_dielectric(std::cos(critical + 0.01f), 1 / 1.5f), 1.0f);
+    EXPECT_LT(fresnel_dielectric(std::cos(critical - 0.01f), 1 / 1.5f), 1.0f);
+    // From the other side: negative cosine inverts eta.
+    EXPECT_FLOAT_EQ(fresnel_dielectric(-0.7f, 1.5f), fresnel_dielectric(0.7f, 1 / 1.5f));
+}
+
+TEST(Fresnel, ReflectancePlusTransmittanceIsOne) {
+    // T from the transmission amplitudes t = 2 cos_i / (...), T = (eta cos_t / cos_i) (t_par^2 + t_perp^2) / 2.
+    for (float eta : {1.2f, 1.5f, 2.4f, 1 / 1.5f})
+        for (int i = 1; i <= 20; ++i) {
+            const float cos_i = i / 20.0f;
+            const float sin2_t = (1 - cos_i * cos_i) / (eta * eta);
+            if (sin2_t >= 1) continue;
+            const float cos_t = std::sqrt(1 - sin2_t);
+            const float t_par = 2 * cos_i / (eta * cos_i + cos_t), t_perp = 2 * cos_i / (cos_i + eta * cos_t);
+            const float T = eta * cos_t / cos_i * 0.5f * (t_par * t_par + t_perp * t_perp);
+            EXPECT_NEAR(fresnel_dielectric(cos_i, eta) + T, 1.0f, 2e-6f) << eta << " " << cos_i;
+        }
+}
+
+TEST(Fresnel, ConductorWithoutExtinctionIsADielectric) {
+    for (float eta : {1.2f, 1.5f, 2.4f})
+        for (int i = 0; i <= 20; ++i) {
+            const float c = i / 20.0f;
+            EXPECT_NEAR(fresnel_conductor(c, eta, 0), fresnel_dielectric(c, eta), 2e-6f) << eta << " " << c;
+        }
+}
+
+TEST(Fresnel, ConductorNormalIncidenceClosedForm) {
+    for (const MeasuredMetal& m : measured_metals())
+        for (int ch = 0; ch < 3; ++ch) {
+            const float n = m.eta[ch], k = m.k[ch];
+            const float expect = ((n - 1) * (n - 1) + k * k) / ((n + 1) * (n + 1) + k * k);
+            EXPECT_NEAR(fresnel_conductor(1, n, k), expect, 2e-6f) << m.name;
+            EXPECT_NEAR(fresnel_conductor_approx(1, n, k), expect, 2e-6f) << m.name; // exact at normal incidence
+            EXPECT_NEAR(fresnel_conductor(0, n, k), 1.0f, 1e-6f);                    // grazing
+        }
+}
+
+TEST(Fresnel, LectureConductorFormIsCloseForMetals) {
+    // The lecture's closed form is the large |eta + ik| approximation: within 0.03 of the exact
+    // value for every measured metal at every angle (docs/theory.md#fresnel gives the table).
+    for (const MeasuredMetal& m : measured_metals())
+        for (int ch = 0; ch < 3; ++ch)
+            for (int i = 0; i <= 90; ++i) {
+                const float c = std::cos(radians(static_cast<float>(i)));
+                EXPECT_NEAR(fresnel_conductor_approx(c, m.eta[ch], m.k[ch]), fresnel_conductor(c, m.eta[ch], m.k[ch]), 0.03f)
+                    << m.name << " channel " << ch << " angle " << i;
+            }
+    // For glass-like (small) indices it is far off: it is no dielectric formula.
+    EXPECT_GT(std::abs(fresnel_conductor_approx(std::cos(radians(60)), 1.5f, 0) - fresnel_dielectric(std::cos(radians(60)), 1.5f)),
+              0.01f);
+}
+
+TEST(Fresnel, Schlick) {
+    EXPECT_FLOAT_EQ(schlick_f0(1.5f), 0.04f);
+    EXPECT_FLOAT_EQ(fresnel_schlick(1, 0.04f), 0.04f);
+    EXPECT_FLOAT_EQ(fresnel_schlick(0, 0.04f), 1.0f);
+    for (int i = 0; i <= 10; ++i) { // close to the exact curve for glass (Schlick 1994): within 0.04
+        const float c = i / 10.0f;
+        EXPECT_NEAR(fresnel_schlick(c, 0.04f), fresnel_dielectric(c, 1.5f), 0.04f);
+    }
+}
+
+TEST(Fresnel, MaterialModes) {
+    Material m;
+    m.ior = 1.5f;
+    m.fresnel = FresnelMode::none;
+    EXPECT_EQ(fresnel_reflectance(m, 0.3f, true), (Rgb{1, 1, 1}));
+    m.fresnel = FresnelMode::dielectric;
+    EXPECT_NEAR(fresnel_reflectance(m, 1, true).x, 0.04f, 1e-7f);
+    EXPECT_EQ(fresnel_reflectance(m, 0.2f, false).x, 1.0f); // TIR from inside
+    m.fresnel = FresnelMode::schlick;
+    EXPECT_NEAR(fresnel_reflectance(m, 1, true).y, 0.04f, 1e-7f);
+    m.f0 = Rgb{0.9f, 0.5f, 0.1f};
+    EXPECT_NEAR(fresnel_reflectance(m, 1, true).z, 0.1f, 1e-7f);
+    EXPECT_EQ(fresnel_reflectance(m, 0.2f, false).x, 1.0f);
+    m.fresnel = FresnelMode::conductor;
+    m.eta = {0.2f, 0.4f, 1.4f};
+    m.k = {3, 2.5f, 1.9f};
+    EXPECT_FLOAT_EQ(fresnel_reflectance(m, 0.5f, true).y, fresnel_conductor(0.5f, 0.4f, 2.5f));
+}
+
+TEST(Metals, MeasuredMetalsByName) {
+    for (const char* n : {"gold", "silver", "copper", "aluminium", "aluminum", "chromium", "Au", "cu", "BRASS"})
+        EXPECT_NE(find_metal(n), nullptr) << n;
+    EXPECT_EQ(find_metal("unobtainium"), nullptr);
+    // Gold reflects red and green far more than blue at normal incidence; silver is nearly white.
+    const MeasuredMetal* au = find_metal("gold");
+    const float r = fresnel_conductor(1, au->eta.x, au->k.x), b = fresnel_conductor(1, au->eta.z, au->k.z);
+    EXPECT_GT(r, 0.9f);
+    EXPECT_LT(b, 0.45f);
+    const MeasuredMetal* ag = find_metal("silver");
+    EXPECT_GT(fresnel_conductor(1, ag->eta.z, ag->k.z), 0.9f);
+}

@@ -1,0 +1,420 @@
+// The ray tracer against closed forms and invariants: furnace tests (glass and conductor spheres
+// in a uniform environment), recursion depth, agreement with the rasterizer on unshadowed direct
+// light, hard-shadow boundaries, no self-intersection acne, soft-shadow convergence, refraction
+// geometry through a slab, and thread-count independence.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "shade/raster.h"
+#include "shade/trace.h"
+
+using namespace shade;
+
+namespace {
+std::uint32_t add_material(Scene& s, Material m) {
+    s.materials.push_back(m);
+    return static_cast<std::uint32_t>(s.materials.size() - 1);
+}
+void add_object(Scene& s, Mesh m, std::uint32_t material, Mat4 t = {}, float sphere_radius = 0) {
+    s.meshes.push_back(std::move(m));
+    s.objects.push_back({"o", static_cast<std::uint32_t>(s.meshes.size() - 1), material, t, sphere_radius});
+}
+Material black() {
+    Material m;
+    m.diffuse = m.ambient = m.specular = {0, 0, 0};
+    return m;
+}
+Material lambert(float kd) {
+    Material m = black();
+    m.model = ReflectionModel::lambert;
+    m.diffuse = {kd, kd, kd};
+    return m;
+}
+RenderOptions opts(int w, int h) {
+    RenderOptions o;
+    o.width = w;
+    o.height = h;
+    o.renderer = Renderer::trace;
+    return o;
+}
+Scene ortho_front(float view_height) {
+    Scene s;
+    s.camera.type = Camera::Type::orthographic;
+    s.camera.position = {0, 0, 10};
+    s.camera.look_at = {0, 0, 0};
+    s.camera.height = view_height;
+    return s;
+}
+} // namespace
+
+TEST(TraceFurnace, GlassSphereInAWhiteEnvironmentStaysWhite) {
+    // A non-absorbing dielectric splits every ray into F and 1 - F: energy is conserved, so a
+    // uniform white environment seen through (and in) the sphere stays white.
+    Scene s;
+    s.camera.position = {0, 0, 4};
+    s.environment.color = {1, 1, 1};
+    Material glass = black();
+    glass.reflection = glass.transmission = {1, 1, 1};
+    glass.fresnel = FresnelMode::dielectric;
+    glass.ior = 1.5f;
+    add_object(s, make_sphere(1, 8), add_material(s, glass), {}, 1.0f);
+    RenderOptions o = opts(48, 48);
+    o.max_depth = 16;
+    const Film f = render_trace(s, o);
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x)
+            for (int c = 0; c < 3; ++c) ASSERT_NEAR(f.at(x, y)[c], 1.0f, 0.01f) << x << "," << y;
+}
+
+TEST(TraceFurnace, ConductorSphereShowsItsFresnelCurve) {
+    // Orthographic view of a gold sphere in a uniform environment of radiance 1, one bounce: the
+    // pixel at distance r from the centre reflects with cos(theta) = sqrt(1 - (r/R)^2).
+    const int size = 64;
+    const float R = 1;
+    Scene s = ortho_front(2.2f);
+    s.environment.color = {1, 1, 1};
+    Material gold = black();
+    const MeasuredMetal* au = find_metal("gold");
+    gold.fresnel = FresnelMode::conductor;
+    gold.eta = au->eta;
+    gold.k = au->k;
+    gold.reflection = {1, 1, 1};
+    add_object(s, make_sphere(R, 8), add_material(s, gold), {}, R);
+    RenderOptions o = opts(size, size);
+    o.max_depth = 1;
+    const Film f = render_trace(s, o);
+    int checked = 0;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const float px = ((x + 0.5f) / size - 0.5f) * 2.2f, py = (0.5f - (y + 0.5f) / size) * 2.2f;
+            const float r = std::hypot(px, py) / R;
+            if (r > 0.99f) {
+                if (r > 1.01f) EXPECT_EQ(f.at(x, y), (Rgb{1, 1, 1}));
+                continue;
+            }
+            const float cos_t = std::sqrt(1 - r * r);
+            for (int c = 0; c < 3; ++c)
+                ASSERT_NEAR(f.at(x, y)[c], fresnel_conductor(cos_t, au->eta[c], au->k[c]), 2e-4f) << x << "," << y;
+            ++checked;
+        }
+    EXPECT_GT(checked, 2000);
+}
+
+TEST(TraceDepth, MaxDepthCountsBounces) {
+    // A perfect mirror (no local terms) in a white environment: depth 0 shows only local shading
+    // (black), depth 1 shows what the mirror ray sees.
+    Scene s = ortho_front(4);
+    s.environment.color = {0.5f, 0.5f, 0.5f};
+    Material mirror = black();
+    mirror.reflection = {1, 1, 1};
+    add_object(s, make_sphere(1, 8), add_material(s, mirror), {}, 1.0f);
+    RenderOptions o = opts(16, 16);
+    o.max_depth = 0;
+    EXPECT_EQ(render_trace(s, o).at(8, 8), (Rgb{0, 0, 0}));
+    o.max_depth = 1;
+    EXPECT_NEAR(render_trace(s, o).at(8, 8).x, 0.5f, 1e-6f);
+}
+
+TEST(TraceVsRaster, AgreeOnUnshadowedDirectLight) {
+    // The same triangle mesh (a tessellated sphere, convex: nothing shadows it), two lights, the
+    // same camera and pixel centres: the two renderers agree away from the silhouette.
+    Scene s;
+    s.camera.position = {0.5f, 1, 4};
+    s.ambient = {0.05f, 0.05f, 0.05f};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -1, -1}), {}});
+    PointLight p;
+    p.position = {2, 2, 2};
+    p.attenuation = {1, 0, 0.1f};
+    s.lights.push_back(p);
+    Material m;
+    m.diffuse = {0.6f, 0.4f, 0.3f};
+    m.specular = {0.5f, 0.5f, 0.5f};
+    m.shininess = 20;
+    add_object(s, make_sphere(1, 48), add_material(s, m)); // a mesh in both renderers
+    RenderOptions o = opts(64, 64);
+    const Film t = render_trace(s, o);
+    o.renderer = Renderer::raster;
+    const Film r = render_raster(s, o);
+    int compared = 0;
+    for (int y = 1; y < 63; ++y)
+        for (int x = 1; x < 63; ++x) {
+            bool interior = true; // all 8 neighbours covered in the raster image
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) interior &= r.at(x + dx, y + dy).x > 0;
+            if (!interior) continue;
+            for (int c = 0; c < 3; ++c) ASSERT_NEAR(t.at(x, y)[c], r.at(x, y)[c], 2e-3f) << x << "," << y;
+            ++compared;
+        }
+    EXPECT_GT(compared, 800);
+}
+
+TEST(TraceShadows, HardShadowWhereGeometrySaysItIs) {
+    // A square occluder [-1,1]^2 at height 1 above the floor, light travelling along (0.5,-1,0):
+    // the shadow is the square shifted by +0.5 in x. Seen from straight above, the part x in
+    // (1, 1.5] is visible beside the occluder.
+    const int size = 80;
+    Scene s;
+    s.camera.type = Camera::Type::orthographic;
+    s.camera.position = {0, 10, 0};
+    s.camera.up = {0, 0, -1};
+    s.camera.height = 4;
+    s.lights.push_back(DirectionalLight{normalize(Vec3{0.5f, -1, 0}), {}});
+    const std::uint32_t white = add_material(s, lambert(1));
+    add_object(s, make_plane(10), white);
+    add_object(s, make_plane(2), white, translate({0, 1, 0}));
+    const Film f = render_trace(s, opts(size, size));
+    const float lit = 1 / length(Vec3{0.5f, -1, 0});
+    int shadowed = 0, bright = 0;
+    for (int y = 0; y < size; ++y)
+        for (int x = 0; x < size; ++x) {
+            const float wx = ((x + 0.5f) / size - 0.5f) * 4, wz = ((y + 0.5f) / size - 0.5f) * 4;
+            if (std::abs(wx) < 1.02f && std::abs(wz) < 1.02f) continue; // the occluder (and its edge)
+            const bool in_shadow = wx > 1.02f && wx < 1.48f && std::abs(wz) < 0.98f;
+            const bool outside = wx > 1.52f || std::abs(wz) > 1.02f || wx < -1.02f;
+            if (in_shadow) {
+                ASSERT_EQ(f.at(x, y).x, 0.0f) << wx << "," << wz;
+                ++shadowed;
+            } else if (outside) {
+                ASSERT_NEAR(f.at(x, y).x, lit, 1e-5f) << wx << "," << wz;
+                ++bright;
+            }
+        }
+    EXPECT_GT(shadowed, 100);
+    EXPECT_GT(bright, 3000);
+}
+
+TEST(TraceShadows, NoAcneOnCurvedSmoothMeshesOrFlatSurfaces) {
+    // A coarse smooth-shaded mesh sphere and a floor under a low light: the tracer (with shadow
+    // rays) matches the rasterizer (without) wherever n.l > 0.3, where nothing is in the way.
+    Scene s;
+    s.camera.position = {0, 0.5f, 5};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -0.6f, -0.3f}), {}});
+    add_object(s, make_sphere(1, 12), add_material(s, lambert(0.8f)));
+    const Film t = render_trace(s, opts(96, 96));
+    RenderOptions o = opts(96, 96);
+    o.renderer = Renderer::raster;
+    const Film r = render_raster(s, o);
+    int checked = 0;
+    for (std::size_t i = 0; i < t.pixels.size(); ++i) {
+        if (r.pixels[i].x < 0.8f * 0.3f) continue; // includes the background and the terminator region
+        ASSERT_NEAR(t.pixels[i].x, r.pixels[i].x, 1e-3f) << "pixel " << i;
+        ++checked;
+    }
+    EXPECT_GT(checked, 500);
+    // A large floor under a grazing light (n.l = 0.05), far from the origin: no speckles.
+    Scene f;
+    f.camera.position = {1000, 3, 1000};
+    f.camera.look_at = {1000, 0, 990};
+    f.lights.push_back(DirectionalLight{normalize(Vec3{0.3f, -0.05f, 0.95f}), {}});
+    add_object(f, make_plane(200), add_material(f, lambert(1)), translate({1000, 0, 1000}));
+    const Film ft = render_trace(f, opts(64, 48));
+    RenderOptions fo = opts(64, 48);
+    fo.renderer = Renderer::raster;
+    const Film fr = render_raster(f, fo);
+    for (std::size_t i = 0; i < ft.pixels.size(); ++i)
+        if (fr.pixels[i].x > 0) ASSERT_NEAR(ft.pixels[i].x, fr.pixels[i].x, 1e-4f) << "floor pixel " << i;
+}
+
+TEST(TraceShadows, SoftShadowsConvergeWithMoreSamples) {
+    Scene s;
+    s.camera.type = Camera::Type::orthographic;
+    s.camera.position = {0, 10, 0};
+    s.camera.up = {0, 0, -1};
+    s.camera.height = 4;
+    PointLight l;
+    l.position = {0, 3, 0};
+    l.radius = 0.6f;
+    l.attenuation = {1, 0, 0};
+    s.lights.push_back(l);
+    const std::uint32_t white = add_material(s, lambert(1));
+    add_object(s, make_plane(10), white);
+    add_object(s, make_sphere(0.5f, 8), white, translate({0.8f, 1.5f, 0}), 0.5f);
+    RenderOptions o = opts(48, 48);
+    o.light_samples = 1024;
+    const Film ref = render_trace(s, o);
+    auto rmse = [&](int n) {
+        o.light_samples = n;
+        const Film f = render_trace(s, o);
+        double e = 0;
+        for (std::size_t i = 0; i < f.pixels.size(); ++i) e += std::pow(f.pixels[i].x - ref.pixels[i].x, 2.0f);
+        return std::sqrt(e / static_cast<double>(f.pixels.size()));
+    };
+    const double e4 = rmse(4), e16 = rmse(16), e64 = rmse(64);
+    EXPECT_GT(e4, 1e-4);
+    EXPECT_LT(e16, e4);
+    EXPECT_LT(e64, e16);
+    EXPECT_LT(e64, 0.25 * e4);
+    // The penumbra exists: some floor pixels are between fully lit and fully dark.
+    int partial = 0;
+    for (const Rgb& c : ref.pixels) partial += c.x > 0.05f && c.x < 0.9f * ref.at(0, 0).x;
+    EXPECT_GT(partial, 20);
+}
+
+TEST(TraceGeometry, RefractionThroughASlabIsParallelAndDisplaced) {
+    // A ray through a glass slab of thickness d leaves parallel to its entry, displaced sideways by
+    // d sin(theta_i - theta_t) / cos(theta_t): intersect, refract, offset, intersect, refract.
+    Scene s;
+    s.materials.push_back(Material{});
+    s.meshes.push_back(make_box({10, 1, 10}));
+    s.objects.push_back({"slab", 0, 0, {}, 0});
+    const TraceScene accel(s);
+    const float theta = radians(35), eta = 1.5f;
+    const Vec3 d = normalize(Vec3{std::sin(theta), -std::cos(theta), 0});
+    const Ray in{{-2, 3, 0.3f}, d};
+    const auto h1 = accel.intersect(in);
+    ASSERT_TRUE(h1);
+    EXPECT_NEAR(h1->p.y, 0.5f, 1e-6f);
+    const auto t1 = refract(-d, h1->n, eta);
+    ASSERT_TRUE(t1);
+    const auto h2 = accel.intersect({offset_ray_origin(h1->p, h1->p_error, h1->ng, *t1), *t1});
+    ASSERT_TRUE(h2);
+    EXPECT_NEAR(h2->p.y, -0.5f, 1e-6f);
+    const auto t2 = refract(-*t1, -h2->n, 1 / eta);
+    ASSERT_TRUE(t2);
+    EXPECT_NEAR(t2->x, d.x, 1e-6f);
+    EXPECT_NEAR(t2->y, d.y, 1e-6f);
+    const float theta_t = std::asin(std::sin(theta) / eta);
+    const float expected_shift = 1.0f * std::sin(theta - theta_t) / std::cos(theta_t);
+    // Distance between the exit ray and the unrefracted line, measured perpendicular to d.
+    const Vec3 delta = h2->p - in.origin;
+    EXPECT_NEAR(length(delta - d * dot(delta, d)), expected_shift, 1e-5f);
+}
+
+TEST(TraceGeometry, MirrorReflectionHitsTheHandComputedPoint) {
+    // A ray down onto a mirror floor at 45 degrees reflects to a wall at x = 5: it must hit the
+    // wall at the height the mirror law gives.
+    Scene s;
+    s.materials.push_back(Material{});
+    s.meshes.push_back(make_plane(20));
+    s.meshes.push_back(make_box({0.1f, 20, 20}));
+    s.objects.push_back({"floor", 0, 0, {}, 0});
+    s.objects.push_back({"wall", 1, 0, translate({5.05f, 0, 0}), 0});
+    const TraceScene accel(s);
+    const Vec3 d = normalize(Vec3{1, -1, 0});
+    const auto h = accel.intersect({{-2, 2, 0}, d});
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(h->p.x, 0, 1e-6f);
+    const Vec3 r = reflect(-d, h->n);
+    const auto w = accel.intersect({offset_ray_origin(h->p, h->p_error, h->ng, r), r});
+    ASSERT_TRUE(w);
+    EXPECT_NEAR(w->p.x, 5.0f, 1e-5f);
+    EXPECT_NEAR(w->p.y, 5.0f, 5e-5f); // the origin offset (256 ulps) shifts it by ~1e-5
+}
+
+TEST(TraceGeometry, ExactSphereIntersection) {
+    Scene s;
+    s.materials.push_back(Material{});
+    s.meshes.push_back(make_sphere(2, 6)); // coarse mesh: the tracer must not use it
+    s.objects.push_back({"ball", 0, 0, translate({1, 0, 0}) * scale({1, 1, 1}), 2.0f});
+    const TraceScene accel(s);
+    const auto h = accel.intersect({{1, 0, 10}, {0, 0, -1}});
+    ASSERT_TRUE(h);
+    EXPECT_NEAR(h->t, 8.0f, 1e-5f);
+    EXPECT_NEAR(h->ng.z, 1.0f, 1e-6f);
+    const float a = radians(30); // off-centre: exact sphere, not the 6-segment mesh
+    const auto g = accel.intersect({{1 + 2 * std::sin(a), 0, 10}, {0, 0, -1}});
+    ASSERT_TRUE(g);
+    EXPECT_NEAR(g->p.z, 2 * std::cos(a), 1e-5f);
+    EXPECT_FALSE(accel.intersect({{3.01f, 0, 10}, {0, 0, -1}}));
+    // From inside, the far wall.
+    const auto in = accel.intersect({{1, 0, 0}, {0, 1, 0}});
+    ASSERT_TRUE(in);
+    EXPECT_NEAR(in->t, 2.0f, 1e-5f);
+}
+
+TEST(TraceDeterminism, IdenticalForAnyThreadCount) {
+    Scene s;
+    s.camera.position = {3, 2, 5};
+    s.camera.look_at = {0, 0.5f, 0};
+    s.environment.color = {0.2f, 0.3f, 0.4f};
+    PointLight l;
+    l.position = {2, 4, 2};
+    l.radius = 0.5f;
+    s.lights.push_back(l);
+    Material glass = black();
+    glass.reflection = glass.transmission = {1, 1, 1};
+    glass.fresnel = FresnelMode::dielectric;
+    const std::uint32_t g = add_material(s, glass);
+    add_object(s, make_sphere(0.7f, 8), g, translate({0, 0.7f, 0}), 0.7f);
+    add_object(s, make_teapot(3), add_material(s, lambert(0.7f)), translate({-1.5f, 0, -1}) * scale({0.4f, 0.4f, 0.4f}));
+    add_object(s, make_plane(10), add_material(s, lambert(0.5f)));
+    RenderOptions o = opts(70, 50);
+    o.spp = 3;
+    o.light_samples = 4;
+    o.threads = 1;
+    const Film ref = render_trace(s, o);
+    for (int t : {2, 5}) {
+        o.threads = t;
+        const Film f = render_trace(s, o);
+        EXPECT_EQ(std::memcmp(ref.pixels.data(), f.pixels.data(), f.pixels.size() * sizeof(Rgb)), 0) << t;
+    }
+    o.seed = 7; // a different seed changes the noise
+    const Film other = render_trace(s, o);
+    EXPECT_NE(std::memcmp(ref.pixels.data(), other.pixels.data(), other.pixels.size() * sizeof(Rgb)), 0);
+}
+
+TEST(TraceSampling, OneSampleGoesThroughThePixelCentre) {
+    // With spp 1 the tracer and the rasterizer see the same point: an emissive square whose edge
+    // lies at x = 10.5 pixels covers pixel 10's centre in neither (top-left rule: a right edge).
+    Scene s = ortho_front(16);
+    Material e = black();
+    e.emission = {1, 1, 1};
+    add_object(s, make_box({4, 4, 0.1f}), add_material(s, e), translate({0.5f, 0, 0}));
+    const Film f = render_trace(s, opts(16, 16));
+    EXPECT_EQ(f.at(9, 8).x, 1.0f);
+    EXPECT_EQ(f.at(11, 8).x, 0.0f);
+}
+
+TEST(TraceEnvironment, EscapingRaysSeeTheEnvironmentAndRasterMatches) {
+    Scene s;
+    s.camera.position = {0, 0, 1};
+    auto img = std::make_shared<EnvironmentImage>();
+    img->width = 8;
+    img->height = 4;
+    for (int i = 0; i < 32; ++i) img->texels.push_back({static_cast<float>(i % 8), static_cast<float>(i / 8), 1});
+    s.environment.image = img;
+    s.materials.push_back(Material{});
+    s.meshes.push_back(make_box({0.01f, 0.01f, 0.01f}));
+    s.objects.push_back({"dot", 0, 0, translate({0, 0, -50}), 0});
+    RenderOptions o = opts(20, 10);
+    const Film t = render_trace(s, o);
+    o.renderer = Renderer::raster;
+    const Film r = render_raster(s, o);
+    // Looking down -z: u = 0.5, v = 0.5 (the horizon at the middle of the image).
+    EXPECT_NEAR(t.at(0, 5).y, environment_radiance(s.environment, camera_ray(s.camera, camera_matrices(s.camera, 2, s.bounds()), 0.5f, 5.5f, 20, 10).direction).y, 1e-5f);
+    for (std::size_t i = 0; i < t.pixels.size(); ++i)
+        if (i != 10 * 5 + 10 && i != 10 * 4 + 10) EXPECT_NEAR(t.pixels[i].x, r.pixels[i].x, 1e-4f) << i;
+}
+
+TEST(TraceEnvironment, EquirectangularLookupConvention) {
+    Environment e;
+    auto img = std::make_shared<EnvironmentImage>();
+    img->width = 4;
+    img->height = 2;
+    // Columns: u in [0, .25) red, [.25,.5) green, [.5,.75) blue, [.75, 1) white; both rows equal.
+    const Rgb cols[4] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}, {1, 1, 1}};
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 4; ++x) img->texels.push_back(cols[x]);
+    e.image = img;
+    // -z is u = 0.5 (the seam between green and blue: their mean); +x is u = 0.75.
+    const Rgb fwd = environment_radiance(e, {0, 0, -1});
+    EXPECT_NEAR(fwd.y, 0.5f, 1e-5f);
+    EXPECT_NEAR(fwd.z, 0.5f, 1e-5f);
+    const Rgb right = environment_radiance(e, {1, 0, 0}); // the seam between blue and white
+    EXPECT_NEAR(right.x, 0.5f, 1e-5f);
+    EXPECT_NEAR(right.y, 0.5f, 1e-5f);
+    EXPECT_NEAR(right.z, 1.0f, 1e-5f);
+    // Rotated by 90 degrees (counter-clockwise from above), +x sees what +z saw: u = 1, the seam
+    // between white and red.
+    e.rotation = radians(90);
+    const Rgb rotated = environment_radiance(e, {1, 0, 0});
+    EXPECT_NEAR(rotated.x, 1.0f, 1e-5f);
+    EXPECT_NEAR(rotated.y, 0.5f, 1e-5f);
+    EXPECT_NEAR(rotated.z, 0.5f, 1e-5f);
+    Environment uniform;
+    uniform.color = {0.25f, 0.5f, 1};
+    uniform.intensity = 2;
+    EXPECT_EQ(environment_radiance(uniform, {0, 1, 0}), (Rgb{0.5f, 1, 2}));
+    EXPECT_EQ(environment_mean(uniform), (Rgb{0.5f, 1, 2}));
+}
