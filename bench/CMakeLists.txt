@@ -1,4 +1,4 @@
 # Benchmarks (Google Benchmark): whole-frame timings of the renderers. Run with `make bench`.
 find_package(benchmark REQUIRED)
-add_executable(shade_bench bench_raster.cpp)
-target_link_libraries(shade_bench PRIVATE shade::shade benchmark::benchmark)
+add_executable(shade_bench bench_raster.cpp bench_trace.cpp)
+target_link_libraries(shade_bench PRIVATE shade::shade benchmark::benchmark_main)

@@ -48,3 +48,8 @@ add_test(NAME downstream.find_package
           -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/downstream-work -DGENERATOR=${CMAKE_GENERATOR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/downstream/run_downstream.cmake)
 set_tests_properties(downstream.find_package PROPERTIES LABELS slow TIMEOUT 600)
+
+# The measured-metal table is what tools/derive_metals.py derives from the spectral data.
+add_test(NAME metals.table_matches_spectral_data
+  COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_metals_table.sh ${PROJECT_SOURCE_DIR} ${SHADE_ASSETS_DIR})
+set_tests_properties(metals.table_matches_spectral_data PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
