@@ -142,3 +142,33 @@ TEST(Metals, MeasuredMetalsByName) {
     const MeasuredMetal* ag = find_metal("silver");
     EXPECT_GT(fresnel_conductor(1, ag->eta.z, ag->k.z), 0.9f);
 }
+
+TEST(Fresnel, WeightsTheHighlightWhenAsked) {
+    Material m;
+    m.model = ReflectionModel::blinn_phong;
+    m.diffuse = {0, 0, 0};
+    m.specular = {1, 1, 1};
+    m.shininess = 10;
+    m.fresnel = FresnelMode::dielectric;
+    m.ior = 1.5f;
+    const Light lights[] = {DirectionalLight{normalize(Vec3{-1, -1, 0}), {}}};
+    const LightingEnvironment env{{}, lights, LightingEquation::lecture};
+    const Vec3 n{0, 1, 0}, v = normalize(Vec3{-0.8f, 1, 0});
+    const float plain = shade_terms(m, {}, n, v, env).specular.x;
+    m.fresnel_specular = true;
+    const Vec3 h = normalize(normalize(Vec3{1, 1, 0}) + v);
+    EXPECT_NEAR(shade_terms(m, {}, n, v, env).specular.x, plain * fresnel_dielectric(dot(h, v), 1.5f), 1e-6f);
+}
+
+TEST(EnvironmentReflection, RasterizerMirrorSeesTheEnvironment) {
+    Material m;
+    m.reflection = {0.5f, 1, 1};
+    m.fresnel = FresnelMode::dielectric;
+    Environment e;
+    e.color = {2, 2, 2};
+    const Vec3 n{0, 0, 1}, v = normalize(Vec3{0, 0.6f, 0.8f});
+    const Rgb r = environment_reflection(m, e, n, v);
+    EXPECT_NEAR(r.x, 0.5f * fresnel_dielectric(0.8f, 1.5f) * 2, 1e-6f);
+    EXPECT_NEAR(r.y, 1.0f * fresnel_dielectric(0.8f, 1.5f) * 2, 1e-6f);
+    EXPECT_EQ(environment_reflection(m, Environment{}, n, v), (Rgb{0, 0, 0})); // no environment, nothing
+}
