@@ -29,6 +29,7 @@ set(SHADE_SOURCES
   src/shading/environment.cpp
   src/shading/metals_data.cpp
   src/image/sensor.cpp
+  src/image/compare.cpp
   src/scene/scene.cpp
   src/raster/raster.cpp
   src/trace/tracer.cpp
@@ -50,7 +51,7 @@ function(shade_add_library name)
   target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
   target_compile_features(${name} PUBLIC cxx_std_20)
   target_compile_options(${name} PRIVATE ${SHADE_WARNINGS})
-  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE embree OpenEXR::OpenEXR ${SHADE_STB_LIBRARY})
+  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE embree OpenEXR::OpenEXR PNG::PNG ${SHADE_STB_LIBRARY})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
@@ -58,10 +59,11 @@ shade_add_library(shade)
 add_library(shade::shade ALIAS shade)
 set_target_properties(shade PROPERTIES EXPORT_NAME shade)
 
-add_executable(shade_cli app/main.cpp)
+add_executable(shade_cli app/main.cpp app/sheet.cpp app/plot.cpp)
 set_target_properties(shade_cli PROPERTIES OUTPUT_NAME shade)
 target_compile_options(shade_cli PRIVATE ${SHADE_WARNINGS})
-target_link_libraries(shade_cli PRIVATE shade::shade CLI11::CLI11)
+target_include_directories(shade_cli PRIVATE ${SHADE_STB_INCLUDE_DIR})
+target_link_libraries(shade_cli PRIVATE shade::shade CLI11::CLI11 ${SHADE_STB_LIBRARY})
 
 # ---- install: headers, library, CLI and a CMake package config ---------------------------------
 include(CMakePackageConfigHelpers)

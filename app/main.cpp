@@ -1,26 +1,33 @@
 // The `shade` command line: flags -> RenderOptions -> library calls -> exit code. It binds
 // flags and reports; it holds no rendering logic. Exit codes (docs/cli.md): 0 success,
-// 1 bad input or failure, 2 bad usage.
+// 1 bad input or failure, 2 bad usage, 3 `shade compare` found the images differ beyond the
+// threshold.
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
-#include <optional>
 #include <variant>
 
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include "plot.h"
+#include "shade/compare.h"
 #include "shade/io.h"
 #include "shade/raster.h"
 #include "shade/trace.h"
 #include "shade/version.h"
+#include "sheet.h"
 
 namespace {
 
-constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2;
+constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitDifferent = 3;
 
 template <std::size_t N> std::vector<std::string> names(const std::string_view (&n)[N]) {
     return {std::begin(n), std::end(n)};
+}
+template <std::size_t N, class E> E enum_of(const std::string& s, const std::string_view (&n)[N]) {
+    return static_cast<E>(shade::find_name(s, n));
 }
 
 template <class... F> struct Overload : F... { using F::operator()...; };
@@ -32,7 +39,7 @@ void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* lev
 
 // A progress bar with ETA on stderr, drawn only when stderr is a terminal.
 class Progress {
-  public:
+public:
     explicit Progress(bool enabled) : m_enabled(enabled), m_start(std::chrono::steady_clock::now()) {}
     void operator()(float f) {
         if (!m_enabled) return;
@@ -47,66 +54,334 @@ class Progress {
         if (m_enabled) std::fprintf(stderr, "\r%*s\r", 60, "");
     }
 
-  private:
+private:
     bool m_enabled;
     std::chrono::steady_clock::time_point m_start;
 };
+
+// The flags every rendering command shares, bound to RenderOptions field by field: a flag given
+// on the command line overrides the scene file's setting.
+struct RenderFlags {
+    int width = 0, height = 0, spp = 1, threads = 0, max_depth = 5, light_samples = 16;
+    float exposure = 0, white = 0;
+    std::uint32_t seed = 0;
+    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither;
+    std::vector<std::string> sets;
+    std::vector<CLI::Option*> given;
+    CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
+        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither;
+
+    void bind(CLI::App* app) {
+        o_width = app->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
+        o_height = app->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
+        o_shading = app->add_option("--shading", shading, "shading frequency")->check(CLI::IsMember(names(shade::kShadingNames)));
+        o_spp = app->add_option("--spp", spp, "samples per pixel (1 = pixel centre)")->check(CLI::Range(1, 256));
+        o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
+        o_exposure = app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
+        o_tonemap = app->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
+        o_white = app->add_option("--white", white, "Reinhard white point (exposed radiance shown as white)")->check(CLI::Range(1e-6, 1e30));
+        o_lighting = app->add_option("--lighting", lighting, "lighting equation")->check(CLI::IsMember(names(shade::kLightingNames)));
+        o_cull = app->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
+        o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")->check(CLI::IsMember({"on", "off"}));
+        o_renderer = app->add_option("--renderer", renderer, "rasterizer or ray tracer")->check(CLI::IsMember(names(shade::kRendererNames)));
+        o_depth = app->add_option("--max-depth", max_depth, "ray tracer: bounces after the primary hit")->check(CLI::Range(0, 64));
+        o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")->check(CLI::Range(1, 4096));
+        o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
+        o_dither = app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(CLI::IsMember({"on", "off"}));
+        app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
+    }
+
+    std::vector<shade::SceneOverride> overrides() const { return parse_assignments(sets, "--set"); }
+
+    static std::vector<shade::SceneOverride> parse_assignments(const std::vector<std::string>& list, const char* flag) {
+        std::vector<shade::SceneOverride> out;
+        for (const std::string& s : list) {
+            const auto eq = s.find('=');
+            if (eq == std::string::npos || eq == 0)
+                throw CLI::ValidationError(flag, "expected PATH=VALUE, found '" + s + "'");
+            out.push_back({s.substr(0, eq), s.substr(eq + 1)});
+        }
+        return out;
+    }
+
+    void apply(shade::RenderOptions& o) const {
+        if (*o_width) o.width = width;
+        if (*o_height) o.height = height;
+        if (*o_shading) o.shading = enum_of<3, shade::ShadingFrequency>(shading, shade::kShadingNames);
+        if (*o_spp) o.spp = spp;
+        if (*o_threads) o.threads = threads;
+        if (*o_exposure) o.sensor.exposure = exposure;
+        if (*o_tonemap) shade::parse_tonemap(tonemap, o.sensor.tonemap);
+        if (*o_white) o.sensor.white = white;
+        if (*o_lighting) o.lighting = enum_of<2, shade::LightingEquation>(lighting, shade::kLightingNames);
+        if (*o_cull) o.cull = enum_of<2, shade::CullMode>(cull, shade::kCullNames);
+        if (*o_two_sided) o.two_sided = two_sided == "on";
+        if (*o_renderer) o.renderer = enum_of<2, shade::Renderer>(renderer, shade::kRendererNames);
+        if (*o_depth) o.max_depth = max_depth;
+        if (*o_light_samples) o.light_samples = light_samples;
+        if (*o_seed) o.seed = seed;
+        if (*o_dither) o.sensor.dither = dither == "on";
+    }
+};
+
+// Output flags of `render`.
+struct OutputFlags {
+    int bits = 8, jpeg_quality = 95;
+    bool exr_half = false, alpha = false;
+    void bind(CLI::App* app) {
+        app->add_option("--bit-depth", bits, "PNG bits per channel")->check(CLI::IsMember({8, 16}));
+        app->add_flag("--exr-half", exr_half, "EXR as 16-bit half floats");
+        app->add_flag("--alpha", alpha, "write the coverage as alpha (PNG, EXR)");
+        app->add_option("--jpeg-quality", jpeg_quality, "JPEG quality")->check(CLI::Range(1, 100));
+    }
+    shade::OutputOptions options() const { return {bits, exr_half, alpha, jpeg_quality}; }
+};
+
+bool known_output(const std::string& path) {
+    std::string ext = std::filesystem::path(path).extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) != std::end(shade::kImageExtensions);
+}
+
+// Render with the chosen renderer; `work` describes what was done, for the summary.
+shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, const shade::ProgressFn& progress,
+                        std::string& work) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (o.renderer == shade::Renderer::trace) {
+        shade::TraceStats stats;
+        shade::Film f = shade::render_trace(scene, o, progress, &stats);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "ray tracer, depth %d, %.3g rays (%.3g rays/s)", o.max_depth,
+                      static_cast<double>(stats.rays), static_cast<double>(stats.rays) / s);
+        work = buf;
+        return f;
+    }
+    work = std::string(shade::kShadingNames[static_cast<int>(o.shading)]) + " shading";
+    return shade::render_raster(scene, o, progress);
+}
+
+// An AOV film made displayable: radiance views go through the sensor; value views are stored
+// as their values (normals as (n + 1) / 2, depth from near = black to far = white).
+shade::Film displayable_aov(const shade::AovImage& a) {
+    shade::Film f = a.film;
+    if (a.radiance) return f;
+    float lo = INFINITY, hi = -INFINITY;
+    if (a.name == "depth")
+        for (std::size_t i = 0; i < f.pixels.size(); ++i)
+            if (f.alpha[i] > 0) lo = std::min(lo, f.pixels[i].x / f.alpha[i]), hi = std::max(hi, f.pixels[i].x / f.alpha[i]);
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) {
+        shade::Rgb v = f.alpha[i] > 0 ? f.pixels[i] / f.alpha[i] : shade::Rgb{0, 0, 0};
+        if (a.name == "normal") v = (v + shade::Rgb{1, 1, 1}) * 0.5f;
+        if (a.name == "depth") v = shade::Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
+        if (f.alpha[i] == 0) v = {0, 0, 0};
+        f.pixels[i] = {shade::srgb_decode(v.x), shade::srgb_decode(v.y), shade::srgb_decode(v.z)}; // stored as is
+    }
+    f.alpha.clear();
+    return f;
+}
+
+int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const std::vector<std::string>& list,
+               const std::string& out_path, const shade::OutputOptions& output, bool quiet) {
+    std::vector<shade::Aov> aovs;
+    for (const std::string& n : list) {
+        if (n == "all") {
+            for (std::size_t i = 0; i < std::size(shade::kAovNames); ++i) aovs.push_back(static_cast<shade::Aov>(i));
+            continue;
+        }
+        aovs.push_back(static_cast<shade::Aov>(shade::find_name(n, shade::kAovNames)));
+    }
+    const std::vector<shade::AovImage> images = shade::render_aovs(scene, o, aovs);
+    const std::filesystem::path out(out_path);
+    if (shade::is_hdr_extension(out) && out.extension() == ".exr") {
+        std::vector<std::pair<std::string, const shade::Film*>> layers;
+        for (const auto& a : images) layers.push_back({a.name, &a.film});
+        shade::write_exr_layers(layers, out);
+        if (!quiet) std::printf("%zu debug views -> %s (EXR layers)\n", images.size(), out_path.c_str());
+        return kExitOk;
+    }
+    for (const auto& a : images) {
+        const std::filesystem::path p = out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
+        shade::SensorSettings sensor = o.sensor;
+        if (!a.radiance) sensor = {0, shade::ToneMap::clamp, INFINITY, false};
+        shade::write_image(shade::is_hdr_extension(out) ? a.film : displayable_aov(a), p, sensor, output);
+        if (!quiet) std::printf("%s -> %s\n", a.name.c_str(), p.string().c_str());
+    }
+    return kExitOk;
+}
 
 std::string describe(const shade::Light& l) {
     char buf[256];
     std::visit(Overload{
                    [&](const shade::DirectionalLight& d) {
-                       std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x,
-                                     d.direction.y, d.direction.z);
+                       std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x, d.direction.y, d.direction.z);
                    },
                    [&](const shade::PointLight& p) {
-                       std::snprintf(buf, sizeof buf, "point        position (%g, %g, %g), attenuation [%g, %g, %g]",
-                                     p.position.x, p.position.y, p.position.z, p.attenuation.constant,
-                                     p.attenuation.linear, p.attenuation.quadratic);
+                       std::snprintf(buf, sizeof buf, "point        position (%g, %g, %g), attenuation [%g, %g, %g], radius %g",
+                                     p.position.x, p.position.y, p.position.z, p.attenuation.constant, p.attenuation.linear,
+                                     p.attenuation.quadratic, p.radius);
                    },
                    [&](const shade::SpotLight& s) {
-                       std::snprintf(
-                           buf, sizeof buf,
-                           "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g",
-                           s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y, s.direction.z,
-                           shade::degrees(s.cutoff), s.exponent);
+                       std::snprintf(buf, sizeof buf,
+                                     "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g, radius %g",
+                                     s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y, s.direction.z,
+                                     shade::degrees(s.cutoff), s.exponent, s.radius);
                    },
                },
                l);
     return buf;
 }
 
-int run_info(const std::string& path) {
+int run_info(const std::string& path, const std::vector<shade::SceneOverride>& overrides) {
     shade::RenderOptions options;
     shade::Warnings warnings;
-    const shade::Scene scene = shade::load_scene(path, options, &warnings);
+    const shade::Scene scene = shade::load_scene(path, options, &warnings, overrides);
     const shade::Bounds3 b = scene.bounds();
     std::printf("scene      %s\n", path.c_str());
-    std::printf("image      %d x %d, shading %s, lighting %s, %d spp\n", options.width, options.height,
+    std::printf("image      %d x %d, renderer %s, shading %s, lighting %s, %d spp\n", options.width, options.height,
+                std::string(shade::kRendererNames[static_cast<int>(options.renderer)]).c_str(),
                 std::string(shade::kShadingNames[static_cast<int>(options.shading)]).c_str(),
                 std::string(shade::kLightingNames[static_cast<int>(options.lighting)]).c_str(), options.spp);
     std::printf("camera     %s at (%g, %g, %g) looking at (%g, %g, %g)\n",
                 scene.camera.type == shade::Camera::Type::perspective ? "perspective" : "orthographic",
                 scene.camera.position.x, scene.camera.position.y, scene.camera.position.z, scene.camera.look_at.x,
                 scene.camera.look_at.y, scene.camera.look_at.z);
-    std::printf("objects    %zu (%zu meshes), %zu triangles\n", scene.objects.size(), scene.meshes.size(),
-                scene.triangle_count());
-    if (!b.empty())
-        std::printf("bounds     (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
+    std::printf("objects    %zu (%zu meshes), %zu triangles\n", scene.objects.size(), scene.meshes.size(), scene.triangle_count());
+    if (!b.empty()) std::printf("bounds     (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
     std::printf("ambient    (%g, %g, %g)\n", scene.ambient.x, scene.ambient.y, scene.ambient.z);
+    if (scene.environment.image)
+        std::printf("environment %d x %d image, intensity %g\n", scene.environment.image->width,
+                    scene.environment.image->height, scene.environment.intensity);
+    else if (shade::has_environment(scene.environment))
+        std::printf("environment uniform (%g, %g, %g)\n", scene.environment.color.x, scene.environment.color.y,
+                    scene.environment.color.z);
     std::printf("lights     %zu\n", scene.lights.size());
     for (const auto& l : scene.lights) std::printf("  %s\n", describe(l).c_str());
     std::printf("materials  %zu\n", scene.materials.size());
     static constexpr const char* kModels[] = {"lambert", "phong", "blinn-phong"};
+    static constexpr const char* kFresnel[] = {"none", "schlick", "dielectric", "conductor", "conductor-approx"};
     for (const auto& m : scene.materials)
-        std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g\n", m.name.c_str(),
-                    kModels[static_cast<int>(m.model)], m.diffuse.x, m.diffuse.y, m.diffuse.z, m.specular.x,
-                    m.specular.y, m.specular.z, m.shininess);
-    if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0})
-        warnings.push_back({path, 0, 0, "no lights and no ambient: only emission will show"});
+        std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g, fresnel %s\n", m.name.c_str(),
+                    kModels[static_cast<int>(m.model)], m.diffuse.x, m.diffuse.y, m.diffuse.z, m.specular.x, m.specular.y,
+                    m.specular.z, m.shininess, kFresnel[static_cast<int>(m.fresnel)]);
+    if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0} && !shade::has_environment(scene.environment))
+        warnings.push_back({path, 0, 0, "no lights, no ambient and no environment: only emission will show"});
     std::printf("problems   %zu\n", warnings.size());
     for (const auto& w : warnings) std::printf("  %s\n", w.to_string().c_str());
     return kExitOk;
+}
+
+// Splits "a,b,[1,2,3]" at the commas outside brackets.
+std::vector<std::string> split_values(const std::string& s) {
+    std::vector<std::string> out;
+    std::string cur;
+    int depth = 0;
+    for (char c : s) {
+        if (c == '[' || c == '{') ++depth;
+        if (c == ']' || c == '}') --depth;
+        if (c == ',' && depth == 0) {
+            out.push_back(cur);
+            cur.clear();
+        } else {
+            cur += c;
+        }
+    }
+    out.push_back(cur);
+    return out;
+}
+
+int run_grid(const std::string& scene_path, const std::vector<std::string>& vary, const RenderFlags& flags,
+             const std::string& out_path, bool quiet) {
+    struct Axis {
+        std::string path, label;
+        std::vector<std::string> values;
+    };
+    std::vector<Axis> axes;
+    for (const shade::SceneOverride& o : RenderFlags::parse_assignments(vary, "--vary")) {
+        const std::string label = o.path.substr(o.path.rfind('.') + 1);
+        axes.push_back({o.path, label, split_values(o.value)});
+        for (const auto& v : axes.back().values)
+            if (v.empty()) throw CLI::ValidationError("--vary", "empty value in '" + o.path + "=" + o.value + "'");
+    }
+    std::size_t count = 1;
+    for (const Axis& a : axes) count *= a.values.size();
+    if (count > 400) throw CLI::ValidationError("--vary", std::to_string(count) + " combinations; at most 400");
+    const shade::app::Font font(shade::app::default_font_path());
+    std::vector<shade::app::SheetCell> cells;
+    const auto t0 = std::chrono::steady_clock::now();
+    shade::SensorSettings sensor;
+    for (std::size_t i = 0; i < count; ++i) {
+        std::vector<shade::SceneOverride> overrides = flags.overrides();
+        std::string label;
+        std::size_t rest = i;
+        for (const Axis& a : axes) { // the first axis varies fastest: it runs along the columns
+            const std::string& v = a.values[rest % a.values.size()];
+            rest /= a.values.size();
+            overrides.push_back({a.path, v});
+            label += (label.empty() ? "" : "  ") + a.label + "=" + v;
+        }
+        shade::RenderOptions o;
+        const shade::Scene scene = shade::load_scene(scene_path, o, nullptr, overrides);
+        flags.apply(o);
+        std::string work;
+        shade::Film film = render_film(scene, o, {}, work);
+        film.alpha.clear();
+        cells.push_back({shade::develop(film, o.sensor), label});
+        sensor = o.sensor;
+        if (!quiet) std::fprintf(stderr, "\r%zu/%zu", i + 1, count);
+    }
+    if (!quiet) std::fprintf(stderr, "\r%*s\r", 20, "");
+    std::string title = std::filesystem::path(scene_path).filename().string() + ":";
+    for (const Axis& a : axes) title += " " + a.path;
+    const shade::DisplayImage sheet =
+        shade::app::contact_sheet(cells, static_cast<int>(axes.empty() ? 1 : axes[0].values.size()), title, font);
+    shade::write_display_image(sheet, out_path, {}, sensor.dither);
+    if (!quiet)
+        std::printf("%s: %zu renders in %.2f s -> %s (%dx%d)\n", scene_path.c_str(), count,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), out_path.c_str(),
+                    sheet.width, sheet.height);
+    return kExitOk;
+}
+
+int run_compare(const std::string& a_path, const std::string& b_path, const std::string& diff_path,
+                const std::string& metric, double threshold, bool has_threshold, const shade::SensorSettings& sensor) {
+    shade::Film a = shade::read_image(a_path), b = shade::read_image(b_path);
+    const bool hdr = shade::is_hdr_extension(a_path) && shade::is_hdr_extension(b_path);
+    // Mixed HDR and display images are compared as display values: the HDR one through the sensor.
+    auto to_display = [&](shade::Film& f, const std::string& path) {
+        if (hdr || !shade::is_hdr_extension(path)) return;
+        const shade::DisplayImage d = shade::develop(f, sensor);
+        for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = {d.values[3 * i], d.values[3 * i + 1], d.values[3 * i + 2]};
+    };
+    to_display(a, a_path);
+    to_display(b, b_path);
+    float peak = 1;
+    if (hdr) {
+        peak = 0;
+        for (const shade::Rgb& c : a.pixels) peak = std::max(peak, shade::max_component(c));
+        if (!(peak > 0)) peak = 1;
+    }
+    shade::ImageDifference d;
+    try {
+        d = shade::compare_images(a, b, peak);
+    } catch (const std::invalid_argument& e) {
+        std::cerr << "shade: error: " << a_path << " vs " << b_path << ": " << e.what() << "\n";
+        return kExitFailure;
+    }
+    std::printf("compare    %s vs %s (%dx%d, %s values, peak %g)\n", a_path.c_str(), b_path.c_str(), a.width, a.height,
+                hdr ? "linear" : "display", peak);
+    std::printf("RMSE       %.6g\nPSNR       %.4g dB\nSSIM       %.6f\nmax error  %.6g\n", d.rmse, d.psnr, d.ssim, d.max_error);
+    if (!diff_path.empty()) {
+        const shade::Film heat = shade::difference_heatmap(a, b, static_cast<float>(d.max_error > 0 ? d.max_error : 1));
+        shade::write_image(heat, diff_path, {0, shade::ToneMap::clamp, INFINITY, false});
+        std::printf("diff       %s (black = 0, white = %g)\n", diff_path.c_str(), d.max_error);
+    }
+    if (!has_threshold) return kExitOk;
+    const double value = metric == "psnr" ? d.psnr : metric == "ssim" ? d.ssim : metric == "max" ? d.max_error : d.rmse;
+    const bool fails = (metric == "psnr" || metric == "ssim") ? value < threshold : value > threshold;
+    std::printf("threshold  %s %s %g: %s\n", metric.c_str(), (metric == "psnr" || metric == "ssim") ? ">=" : "<=", threshold,
+                fails ? "FAILED" : "passed");
+    return fails ? kExitDifferent : kExitOk;
 }
 
 } // namespace
@@ -116,44 +391,64 @@ int main(int argc, char** argv) {
     app.set_version_flag("--version", std::string("shade ") + SHADE_VERSION);
     app.require_subcommand(1);
 
+    // render
     std::string scene_path, out_path;
+    std::vector<std::string> aov;
+    bool quiet = false;
+    RenderFlags render_flags;
+    OutputFlags output_flags;
     auto* render = app.add_subcommand("render", "render a scene (.json) or a model (.obj) to an image");
     render->add_option("scene", scene_path, "scene file")->required();
-    render->add_option("-o,--output", out_path, "output image: .png (sRGB), .pfm or .exr (linear)");
-    int width = 0, height = 0, spp = 1, threads = 0;
-    float exposure = 0;
-    std::string shading, tonemap, lighting, cull, two_sided;
-    std::string renderer;
-    int max_depth = 5, light_samples = 16;
-    std::uint32_t seed = 0;
-    bool quiet = false;
-    auto* o_width = render->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
-    auto* o_height = render->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
-    auto* o_shading = render->add_option("--shading", shading, "shading frequency")
-                          ->check(CLI::IsMember(names(shade::kShadingNames)));
-    auto* o_spp = render->add_option("--spp", spp, "samples per pixel (1 = pixel centre)")->check(CLI::Range(1, 256));
-    auto* o_threads = render->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
-    auto* o_exposure =
-        render->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
-    auto* o_tonemap =
-        render->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
-    auto* o_lighting = render->add_option("--lighting", lighting, "lighting equation")
-                           ->check(CLI::IsMember(names(shade::kLightingNames)));
-    auto* o_cull = render->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
-    auto* o_two_sided = render->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
-                            ->check(CLI::IsMember({"on", "off"}));
-    auto* o_renderer = render->add_option("--renderer", renderer, "rasterizer or ray tracer")
-                           ->check(CLI::IsMember(names(shade::kRendererNames)));
-    auto* o_depth = render->add_option("--max-depth", max_depth, "ray tracer: bounces after the primary hit")
-                        ->check(CLI::Range(0, 64));
-    auto* o_light_samples = render->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")
-                                ->check(CLI::Range(1, 4096));
-    auto* o_seed = render->add_option("--seed", seed, "ray tracer: random seed");
+    render->add_option("-o,--output", out_path, "output image: .png, .jpg (sRGB), .exr, .hdr, .pfm (linear)");
+    render_flags.bind(render);
+    output_flags.bind(render);
+    std::vector<std::string> aov_names = names(shade::kAovNames);
+    aov_names.push_back("all");
+    render->add_option("--aov", aov, "debug views instead of the picture: " + CLI::detail::join(aov_names, ","))
+        ->delimiter(',')
+        ->check(CLI::IsMember(aov_names));
     render->add_flag("-q,--quiet", quiet, "no progress bar and no summary");
 
+    // info
     auto* info = app.add_subcommand("info", "describe a scene: triangles, lights, materials, bounds, problems");
     std::string info_path;
+    std::vector<std::string> info_sets;
     info->add_option("scene", info_path, "scene file")->required();
+    info->add_option("--set", info_sets, "change a scene field before loading: PATH=VALUE");
+
+    // compare
+    auto* compare = app.add_subcommand("compare", "compare two images: RMSE, PSNR, SSIM, maximum error");
+    std::string cmp_a, cmp_b, diff_path, metric = "rmse", cmp_tonemap;
+    double threshold = 0;
+    float cmp_exposure = 0;
+    compare->add_option("reference", cmp_a, "reference image")->required();
+    compare->add_option("test", cmp_b, "image to compare")->required();
+    compare->add_option("--diff", diff_path, "write a heat map of the difference");
+    auto* o_threshold = compare->add_option("--threshold", threshold, "exit 3 when the metric is worse than this");
+    compare->add_option("--metric", metric, "metric of --threshold")->check(CLI::IsMember({"rmse", "psnr", "ssim", "max"}));
+    compare->add_option("--exposure", cmp_exposure, "sensor for an HDR image compared with a display image");
+    compare->add_option("--tonemap", cmp_tonemap, "tone curve for that")->check(CLI::IsMember(names(shade::kToneMapNames)));
+
+    // grid
+    auto* grid = app.add_subcommand("grid", "render every combination of varied scene fields as one labelled contact sheet");
+    std::string grid_scene, grid_out = "grid.png";
+    std::vector<std::string> vary;
+    RenderFlags grid_flags;
+    grid->add_option("scene", grid_scene, "scene file")->required();
+    grid->add_option("--vary", vary, "PATH=V1,V2,... (repeatable; the first runs along the columns)")->required();
+    grid->add_option("-o,--output", grid_out, "contact sheet (.png or .jpg)");
+    grid_flags.bind(grid);
+    grid->add_flag("-q,--quiet", quiet, "no progress and no summary");
+
+    // plot
+    auto* plot = app.add_subcommand("plot", "draw a plot of the shading core as SVG");
+    std::string plot_kind, plot_out;
+    float plot_cutoff = 30;
+    std::vector<float> plot_exponents{1, 5, 20, 100};
+    plot->add_option("kind", plot_kind, "fresnel | spot")->required()->check(CLI::IsMember({"fresnel", "spot"}));
+    plot->add_option("-o,--output", plot_out, "SVG file (default: <kind>.svg)");
+    plot->add_option("--cutoff", plot_cutoff, "spot: cut-off in degrees")->check(CLI::Range(0.0, 90.0));
+    plot->add_option("--exponents", plot_exponents, "spot: exponents")->delimiter(',')->check(CLI::Range(0.0, 1e6));
 
     try {
         app.parse(argc, argv);
@@ -165,64 +460,59 @@ int main(int argc, char** argv) {
     }
 
     try {
-        if (*info) return run_info(info_path);
+        if (*info) return run_info(info_path, RenderFlags::parse_assignments(info_sets, "--set"));
+        if (*compare) {
+            shade::SensorSettings sensor{cmp_exposure, shade::ToneMap::clamp, INFINITY, false};
+            if (!cmp_tonemap.empty()) shade::parse_tonemap(cmp_tonemap, sensor.tonemap);
+            return run_compare(cmp_a, cmp_b, diff_path, metric, threshold, o_threshold->count() > 0, sensor);
+        }
+        if (*grid) {
+            const std::string ext = std::filesystem::path(grid_out).extension().string();
+            if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
+                std::cerr << "shade: error: " << grid_out << ": a contact sheet is written as .png or .jpg\n";
+                return kExitUsage;
+            }
+            return run_grid(grid_scene, vary, grid_flags, grid_out, quiet);
+        }
+        if (*plot) {
+            if (plot_out.empty()) plot_out = plot_kind + ".svg";
+            const std::string svg = plot_kind == "fresnel" ? shade::app::fresnel_plot_svg()
+                                                           : shade::app::spot_plot_svg(plot_cutoff, plot_exponents);
+            const std::string tmp = plot_out + ".tmp";
+            std::ofstream(tmp) << svg;
+            std::filesystem::rename(tmp, plot_out);
+            std::printf("%s plot -> %s\n", plot_kind.c_str(), plot_out.c_str());
+            return kExitOk;
+        }
 
         shade::RenderOptions options;
         shade::Warnings warnings;
-        const shade::Scene scene = shade::load_scene(scene_path, options, &warnings);
+        const shade::Scene scene = shade::load_scene(scene_path, options, &warnings, render_flags.overrides());
         print_diagnostics(warnings, "warning");
-        // Flags override the file's settings.
-        if (*o_width) options.width = width;
-        if (*o_height) options.height = height;
-        if (*o_shading)
-            options.shading = static_cast<shade::ShadingFrequency>(shade::find_name(shading, shade::kShadingNames));
-        if (*o_spp) options.spp = spp;
-        if (*o_threads) options.threads = threads;
-        if (*o_exposure) options.sensor.exposure = exposure;
-        if (*o_tonemap) shade::parse_tonemap(tonemap, options.sensor.tonemap);
-        if (*o_lighting)
-            options.lighting = static_cast<shade::LightingEquation>(shade::find_name(lighting, shade::kLightingNames));
-        if (*o_cull) options.cull = static_cast<shade::CullMode>(shade::find_name(cull, shade::kCullNames));
-        if (*o_two_sided) options.two_sided = two_sided == "on";
-        if (*o_renderer)
-            options.renderer = static_cast<shade::Renderer>(shade::find_name(renderer, shade::kRendererNames));
-        if (*o_depth) options.max_depth = max_depth;
-        if (*o_light_samples) options.light_samples = light_samples;
-        if (*o_seed) options.seed = seed;
+        render_flags.apply(options);
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
-        const std::string ext = std::filesystem::path(out_path).extension().string();
-        if (std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) ==
-            std::end(shade::kImageExtensions)) {
-            std::cerr << "shade: error: " << out_path << ": unknown output format '" << ext
-                      << "' (expected .png, .pfm or .exr)\n";
+        if (!known_output(out_path)) {
+            std::cerr << "shade: error: " << out_path << ": unknown output format '"
+                      << std::filesystem::path(out_path).extension().string() << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
             return kExitUsage;
         }
+        if (!aov.empty()) return write_aovs(scene, options, aov, out_path, output_flags.options(), quiet);
 
         Progress progress(!quiet && ::isatty(2));
         const auto t0 = std::chrono::steady_clock::now();
         std::string work;
-        shade::Film film;
-        if (options.renderer == shade::Renderer::trace) {
-            shade::TraceStats stats;
-            film = shade::render_trace(scene, options, [&](float f) { progress(f); }, &stats);
-            const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            char buf[160];
-            std::snprintf(buf, sizeof buf, "ray tracer, depth %d, %.3g rays (%.3g rays/s)", options.max_depth,
-                          static_cast<double>(stats.rays), static_cast<double>(stats.rays) / seconds);
-            work = buf;
-        } else {
-            shade::RasterStats stats;
-            film = shade::render_raster(scene, options, [&](float f) { progress(f); }, &stats);
-            work = std::string(shade::kShadingNames[static_cast<int>(options.shading)]) + " shading";
-        }
+        const shade::Film film = render_film(scene, options, [&](float f) { progress(f); }, work);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();
-        shade::write_image(film, out_path, options.sensor);
+        shade::write_image(film, out_path, options.sensor, output_flags.options());
         if (!quiet)
             std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, %d spp, %.3f s -> %s\n", scene_path.c_str(),
                         options.width, options.height, scene.triangle_count(), scene.lights.size(), work.c_str(),
                         options.spp, seconds, out_path.c_str());
         return kExitOk;
+    } catch (const CLI::ValidationError& e) {
+        std::cerr << "shade: error: " << e.what() << "\n";
+        return kExitUsage;
     } catch (const shade::InputError& e) {
         print_diagnostics(e.diagnostics(), "error");
         return kExitFailure;

@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config
-  libtbb-dev libembree-dev libstb-dev libcli11-dev libopenexr-dev
+  libtbb-dev libembree-dev libstb-dev libcli11-dev libopenexr-dev libpng-dev fonts-dejavu-core
   libgtest-dev libbenchmark-dev
 )
 

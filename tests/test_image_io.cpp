@@ -64,16 +64,62 @@ TEST(ImageIo, PngHoldsTheDevelopedImage) {
     const fs::path d = temp_dir("png");
     Film f(4, 2);
     for (int i = 0; i < 8; ++i) f.pixels[i] = {i * 0.1f, 0.5f, 2.0f};
-    const SensorSettings sensor{-0.5f, ToneMap::reinhard};
+    SensorSettings sensor{-0.5f, ToneMap::reinhard, INFINITY, false};
     write_image(f, d / "a.png", sensor);
     int w = 0, h = 0, n = 0;
     unsigned char* px = stbi_load((d / "a.png").c_str(), &w, &h, &n, 3);
     ASSERT_NE(px, nullptr);
-    const Image8 expect = develop(f, sensor);
+    const std::vector<std::uint8_t> expect = quantize8(develop(f, sensor), false);
     EXPECT_EQ(w, 4);
     EXPECT_EQ(h, 2);
-    EXPECT_EQ(std::memcmp(px, expect.rgb.data(), expect.rgb.size()), 0);
+    EXPECT_EQ(std::memcmp(px, expect.data(), expect.size()), 0);
     stbi_image_free(px);
+    // 16 bits per channel.
+    write_image(f, d / "b.png", sensor, {16, false, false, 95});
+    stbi_us* px16 = stbi_load_16((d / "b.png").c_str(), &w, &h, &n, 3);
+    ASSERT_NE(px16, nullptr);
+    EXPECT_EQ(n, 3);
+    const std::vector<std::uint16_t> expect16 = quantize16(develop(f, sensor), false);
+    EXPECT_EQ(std::memcmp(px16, expect16.data(), expect16.size() * 2), 0);
+    stbi_image_free(px16);
+    // With alpha.
+    Film g = f;
+    g.alpha.assign(8, 0.5f);
+    write_image(g, d / "c.png", sensor, {8, false, true, 95});
+    unsigned char* rgba = stbi_load((d / "c.png").c_str(), &w, &h, &n, 0);
+    ASSERT_NE(rgba, nullptr);
+    EXPECT_EQ(n, 4);
+    EXPECT_EQ(rgba[3], 128);
+    stbi_image_free(rgba);
+    fs::remove_all(d);
+}
+
+TEST(ImageIo, HdrJpegAndHalfExr) {
+    const fs::path d = temp_dir("formats");
+    const Film f = gradient(6, 5);
+    write_image(f, d / "a.hdr", {});
+    const Film hdr = read_image(d / "a.hdr");
+    for (std::size_t i = 0; i < f.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(hdr.pixels[i][c], f.pixels[i][c], 0.01f * f.pixels[i][c] + 1e-6f); // RGBE: ~1%
+    write_image(f, d / "a.exr", {}, {8, true, false, 95});
+    const Film half = read_image(d / "a.exr");
+    for (std::size_t i = 0; i < f.pixels.size(); ++i)
+        for (int c = 0; c < 3; ++c) EXPECT_NEAR(half.pixels[i][c], f.pixels[i][c], 1e-3f * f.pixels[i][c] + 1e-6f);
+    Film grey(16, 16);
+    for (Rgb& c : grey.pixels) c = {0.2f, 0.2f, 0.2f};
+    write_image(grey, d / "a.jpg", {0, ToneMap::clamp, INFINITY, false});
+    const Film jpg = read_image(d / "a.jpg");
+    EXPECT_EQ(jpg.width, 16);
+    EXPECT_NEAR(jpg.pixels[40].y, srgb_encode(0.2f), 2.0f / 255); // display values
+    fs::remove_all(d);
+}
+
+TEST(ImageIo, ExrLayers) {
+    const fs::path d = temp_dir("layers");
+    const Film a = gradient(3, 2), b = gradient(3, 2);
+    write_exr_layers({{"normal", &a}, {"depth", &b}}, d / "l.exr");
+    EXPECT_TRUE(fs::exists(d / "l.exr"));
+    EXPECT_THROW(write_exr_layers({}, d / "m.exr"), IoError);
     fs::remove_all(d);
 }
 
@@ -82,6 +128,7 @@ TEST(ImageIo, FailedWritesLeaveNothingBehind) {
     const Film f = gradient(2, 2);
     EXPECT_THROW(write_image(f, d / "missing_dir" / "a.png", {}), IoError);
     EXPECT_THROW(write_image(f, d / "a.bmp", {}), IoError);
+    EXPECT_THROW(read_image(d / "a.bmp"), InputError);
     // The target is a directory: the rename fails, the temporary file is removed.
     fs::create_directories(d / "taken.png" / "x");
     EXPECT_THROW(write_image(f, d / "taken.png", {}), IoError);

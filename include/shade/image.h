@@ -14,7 +14,8 @@ namespace shade {
 /// Linear RGB radiance per pixel, row-major, row 0 at the top of the picture.
 struct Film {
     int width = 0, height = 0;
-    std::vector<Rgb> pixels;
+    std::vector<Rgb> pixels;  ///< premultiplied by coverage (uncovered samples add background)
+    std::vector<float> alpha; ///< coverage per pixel in [0, 1]; empty means opaque
 
     Film() = default;
     Film(int w, int h) : width(w), height(h), pixels(static_cast<std::size_t>(w) * h) {}
@@ -22,34 +23,48 @@ struct Film {
     const Rgb& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
 };
 
-/// An 8-bit-per-channel sRGB-encoded RGB image, row 0 at the top.
-struct Image8 {
-    int width = 0, height = 0;
-    std::vector<std::uint8_t> rgb; ///< 3 bytes per pixel
-};
-
-/// Tone-mapping curves, applied per channel to exposed linear radiance.
+/// Tone-mapping curves (docs/theory.md#the-sensor), applied to exposed linear radiance.
 enum class ToneMap {
-    clamp,    ///< min(x, 1)
-    reinhard, ///< x / (1 + x)  (Reinhard et al. 2002, "Photographic Tone Reproduction")
-    aces,     ///< Narkowicz 2015, "ACES Filmic Tone Mapping Curve" (fitted)
+    clamp,    ///< min(x, 1) per channel
+    reinhard, ///< x (1 + x / w^2) / (1 + x) per channel, white point w (Reinhard et al. 2002, eq. 4)
+    aces,     ///< Narkowicz 2015, "ACES Filmic Tone Mapping Curve" (fitted), per channel
+    agx,      ///< Sobotka's AgX, Wrensch's minimal fit (2023), on the RGB triple
+    neutral,  ///< Khronos PBR Neutral (2024), on the RGB triple
 };
+/// The names of the curves, in enum order.
+inline constexpr std::string_view kToneMapNames[] = {"clamp", "reinhard", "aces", "agx", "neutral"};
 
 /// Sensor settings.
 struct SensorSettings {
     float exposure = 0;               ///< EV: radiance is scaled by 2^exposure
     ToneMap tonemap = ToneMap::clamp; ///< curve after exposure
+    float white = INFINITY;           ///< Reinhard's white point (exposed radiance that maps to 1), > 0
+    bool dither = true;               ///< triangular dither of +-1 step when quantising
 };
 
-/// The tone curve `t` at `x >= 0` (NaN and negatives give 0). Result in [0, 1].
-float tonemap(ToneMap t, float x);
+/// The tone curve at exposed radiance `c` (NaN and negatives count as 0). Result in [0, 1]^3,
+/// display-linear (before the sRGB encoding).
+Rgb tonemap(const SensorSettings& s, Rgb c);
 
-/// Film -> 8-bit sRGB image: 2^EV scale, tone curve, exact sRGB encoding, rounding to nearest.
-Image8 develop(const Film& film, const SensorSettings& s);
+/// A display image: sRGB-encoded values in [0, 1] (3 per pixel, or 4 with straight alpha).
+struct DisplayImage {
+    int width = 0, height = 0;
+    bool has_alpha = false;
+    std::vector<float> values;
+    int channels() const { return has_alpha ? 4 : 3; }
+};
 
-/// Parse "clamp" | "reinhard" | "aces"; false when unknown.
+/// Film -> display image: 2^EV scale, tone curve, exact sRGB encoding. A film with coverage
+/// gives straight alpha (colour divided by coverage first).
+DisplayImage develop(const Film& film, const SensorSettings& s);
+
+/// Quantise to 8 bits per channel (round to nearest, with triangular dither when asked; 0 and
+/// 1 stay exact). The dither is a hash of pixel and channel: the same image gives the same bytes.
+std::vector<std::uint8_t> quantize8(const DisplayImage& img, bool dither);
+/// Quantise to 16 bits per channel, as quantize8.
+std::vector<std::uint16_t> quantize16(const DisplayImage& img, bool dither);
+
+/// Index of a tone curve by name; false when unknown.
 bool parse_tonemap(std::string_view name, ToneMap& out);
-/// The names `parse_tonemap` accepts, for messages and help.
-inline constexpr std::string_view kToneMapNames[] = {"clamp", "reinhard", "aces"};
 
 } // namespace shade

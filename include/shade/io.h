@@ -19,15 +19,25 @@ namespace shade {
 /// Warnings a loader reports without failing (ignored OBJ statements...).
 using Warnings = std::vector<Diagnostic>;
 
+/// One change to a scene file before it is read (the CLI's `--set` and `shade grid --vary`):
+/// `path` names a field by its keys joined with dots, array items by index
+/// ("materials.red.shininess", "lights.0.intensity", "render.shading"); `value` is JSON, and a
+/// bare word that is not JSON counts as a string ("phong"). Missing objects on the way are created.
+struct SceneOverride {
+    std::string path;
+    std::string value;
+};
+
 /// Load a scene: a `.json` scene file, or a model file (`.obj`) given directly, which gets a
 /// camera framing it, a default light rig and the default material (docs/cli.md). Settings in
 /// the file's `image` and `render` blocks are written into `options`.
-Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings = nullptr);
+Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings = nullptr,
+                 const std::vector<SceneOverride>& overrides = {});
 
 /// Parse a JSON scene held in memory; `name` is used in diagnostics and relative mesh paths
 /// resolve against `base_dir`.
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                  RenderOptions& options, Warnings* warnings = nullptr);
+                  RenderOptions& options, Warnings* warnings = nullptr, const std::vector<SceneOverride>& overrides = {});
 
 /// Load a Wavefront OBJ file as one mesh. `vn` normals are used per face-vertex as given;
 /// missing ones are generated with `crease_angle` (radians). Polygons are fan-triangulated.
@@ -38,13 +48,40 @@ Mesh load_obj(const std::filesystem::path& path, float crease_angle = kDefaultCr
 Mesh parse_obj(std::string_view text, const std::string& name, float crease_angle = kDefaultCreaseAngle,
                Warnings* warnings = nullptr);
 
-/// Write `film` to `path`, the format chosen by extension: `.png` (8-bit sRGB through the
-/// sensor), `.pfm` and `.exr` (linear float radiance, no tone mapping or clamping). The file
-/// appears atomically (written to a temporary file in the same folder, then renamed).
-void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor);
+/// How `write_image` stores a film, beyond what the extension says.
+struct OutputOptions {
+    int png_bits = 8;        ///< 8 or 16 bits per channel for PNG
+    bool exr_half = false;   ///< EXR channels as 16-bit half floats instead of 32-bit floats
+    bool alpha = false;      ///< write the film's coverage as alpha (PNG, EXR) when it has one
+    int jpeg_quality = 95;   ///< 1..100
+};
+
+/// Write `film` to `path`, the format chosen by extension: `.png` (8 or 16-bit sRGB through the
+/// sensor, optional alpha), `.jpg`/`.jpeg` (8-bit sRGB through the sensor), and the linear HDR
+/// formats `.exr` (float or half, optional premultiplied alpha), `.hdr` (Radiance RGBE) and
+/// `.pfm` (float), which take the radiance untouched: no exposure, tone mapping or clamping.
+/// The file appears atomically (written to a temporary file in the same folder, then renamed).
+void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
+                 const OutputOptions& output = {});
+
+/// Write a display image (already through the sensor) as `.png` (8 or 16 bits) or `.jpg`,
+/// atomically.
+void write_display_image(const DisplayImage& image, const std::filesystem::path& path, const OutputOptions& output = {},
+                         bool dither = true);
 
 /// The extensions `write_image` accepts.
-inline constexpr std::string_view kImageExtensions[] = {".png", ".pfm", ".exr"};
+inline constexpr std::string_view kImageExtensions[] = {".png", ".jpg", ".jpeg", ".exr", ".hdr", ".pfm"};
+
+/// Write several films of the same size as the layers of one OpenEXR file: channels
+/// "<name>.R", "<name>.G", "<name>.B" (32-bit float), atomically.
+void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers, const std::filesystem::path& path);
+
+/// Whether an extension names a linear HDR format (.exr, .hdr, .pfm).
+bool is_hdr_extension(const std::filesystem::path& path);
+
+/// Read any image `write_image` writes. HDR formats give linear radiance; PNG and JPEG give
+/// their display values (sRGB-encoded, 0..1), not linearised. Alpha is dropped.
+Film read_image(const std::filesystem::path& path);
 
 /// Read a PFM file (colour "PF" or greyscale "Pf", either byte order) into a film, top row first.
 Film read_pfm(const std::filesystem::path& path);

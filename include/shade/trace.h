@@ -8,6 +8,10 @@
 #include <cstdint>
 #include <memory>
 #include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include "shade/image.h"
 #include "shade/options.h"
@@ -66,5 +70,34 @@ Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w);
 /// options.seed). With spp = 1 the camera ray goes through the pixel centre.
 Film render_trace(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
                   TraceStats* stats = nullptr);
+
+/// Debug views of the local model ("arbitrary output variables", docs/cli.md#debug-views): the
+/// terms at the first surface each camera ray hits.
+enum class Aov {
+    normal,      ///< unit shading normal (world), on the side facing the camera
+    ndotl,       ///< max(n.l, 0), one image per light
+    attenuation, ///< distance attenuation, one image per light
+    spot,        ///< spot factor, one image per light
+    fresnel,     ///< the material's Fresnel reflectance F(n.v) (1 for fresnel "none")
+    diffuse,     ///< the diffuse term (shadowed with the ray tracer, unshadowed with the rasterizer)
+    specular,    ///< the specular term (likewise)
+    ambient,     ///< the ambient term (global and per light)
+    emission,    ///< the emission term
+    depth,       ///< distance along the camera's viewing axis
+};
+inline constexpr std::string_view kAovNames[] = {"normal",  "ndotl",    "attenuation", "spot",     "fresnel",
+                                                 "diffuse", "specular", "ambient",     "emission", "depth"};
+
+/// One debug view: `radiance` views (the four terms) are developed by the sensor like the
+/// picture; the others hold plain values (normal components in [-1, 1], depth in world units).
+struct AovImage {
+    std::string name; ///< "normal", "ndotl.light0", ...
+    Film film;        ///< alpha: coverage
+    bool radiance = false;
+};
+
+/// Render the requested views with options.spp samples per pixel (the pixel centre for 1).
+/// options.renderer decides whether the terms are shadowed (trace) or not (raster).
+std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& options, std::span<const Aov> aovs);
 
 } // namespace shade

@@ -13,6 +13,8 @@
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
 #include <ImfStdIO.h>
+#include <Imath/half.h>
+#include <png.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 #include <unistd.h>
@@ -50,13 +52,71 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& byt
     }
 }
 
-std::string encode_png(const Image8& img) {
+void sink_to_string(void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); }
+
+// PNG through libpng, 8 or 16 bits per channel, RGB or RGBA (16-bit samples are big-endian).
+std::string encode_png(const DisplayImage& img, int bits, bool dither) {
     std::string out;
-    auto sink = [](void* ctx, void* data, int size) {
-        static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size);
-    };
-    if (!stbi_write_png_to_func(sink, &out, img.width, img.height, 3, img.rgb.data(), img.width * 3))
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    png_infop info = png ? png_create_info_struct(png) : nullptr;
+    if (!png || !info) {
+        png_destroy_write_struct(&png, &info);
+        throw IoError("PNG encoding failed: out of memory");
+    }
+    std::vector<std::uint8_t> bytes;
+    if (bits == 16) {
+        const std::vector<std::uint16_t> q = quantize16(img, dither);
+        bytes.resize(q.size() * 2);
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            bytes[2 * i] = static_cast<std::uint8_t>(q[i] >> 8);
+            bytes[2 * i + 1] = static_cast<std::uint8_t>(q[i] & 0xFF);
+        }
+    } else {
+        bytes = quantize8(img, dither);
+    }
+    const std::size_t row = static_cast<std::size_t>(img.width) * img.channels() * (bits / 8);
+    std::vector<png_bytep> rows(img.height);
+    for (int y = 0; y < img.height; ++y) rows[y] = bytes.data() + row * y;
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
         throw IoError("PNG encoding failed");
+    }
+    png_set_write_fn(
+        png, &out, [](png_structp p, png_bytep data, png_size_t n) {
+            static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
+        },
+        nullptr);
+    png_set_IHDR(png, info, img.width, img.height, bits, img.has_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
+                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+    png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    png_set_rows(png, info, rows.data());
+    png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
+    png_destroy_write_struct(&png, &info);
+    return out;
+}
+
+std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
+    if (img.has_alpha) { // JPEG has no alpha: drop it
+        std::vector<float> rgb;
+        rgb.reserve(img.values.size() / 4 * 3);
+        for (std::size_t i = 0; i < img.values.size(); i += 4) rgb.insert(rgb.end(), img.values.begin() + i, img.values.begin() + i + 3);
+        img.values = std::move(rgb);
+        img.has_alpha = false;
+    }
+    const std::vector<std::uint8_t> q = quantize8(img, dither);
+    std::string out;
+    if (!stbi_write_jpg_to_func(sink_to_string, &out, img.width, img.height, 3, q.data(), quality))
+        throw IoError("JPEG encoding failed");
+    return out;
+}
+
+std::string encode_hdr(const Film& film) {
+    std::vector<float> rgb;
+    rgb.reserve(film.pixels.size() * 3);
+    for (const Rgb& c : film.pixels) rgb.insert(rgb.end(), {std::max(c.x, 0.0f), std::max(c.y, 0.0f), std::max(c.z, 0.0f)});
+    std::string out;
+    if (!stbi_write_hdr_to_func(sink_to_string, &out, film.width, film.height, 3, rgb.data()))
+        throw IoError("Radiance HDR encoding failed");
     return out;
 }
 
@@ -77,17 +137,33 @@ std::string encode_pfm(const Film& film) {
     return out;
 }
 
-std::string encode_exr(const Film& film) {
+// OpenEXR: R, G, B (and A) channels, 32-bit float or 16-bit half; radiance premultiplied by
+// alpha, as EXR defines.
+std::string encode_exr(const Film& film, bool half, bool alpha) {
     Imf::StdOSStream stream;
     Imf::Header header(film.width, film.height);
-    for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
+    const Imf::PixelType type = half ? Imf::HALF : Imf::FLOAT;
+    const bool with_alpha = alpha && !film.alpha.empty();
+    for (const char* ch : {"R", "G", "B"}) header.channels().insert(ch, Imf::Channel(type));
+    if (with_alpha) header.channels().insert("A", Imf::Channel(type));
     Imf::OutputFile file(stream, header);
     Imf::FrameBuffer fb;
-    char* base = const_cast<char*>(reinterpret_cast<const char*>(film.pixels.data()));
-    const std::size_t xs = sizeof(Rgb), ys = sizeof(Rgb) * film.width;
-    fb.insert("R", Imf::Slice(Imf::FLOAT, base + 0, xs, ys));
-    fb.insert("G", Imf::Slice(Imf::FLOAT, base + 4, xs, ys));
-    fb.insert("B", Imf::Slice(Imf::FLOAT, base + 8, xs, ys));
+    const std::size_t n = film.pixels.size();
+    std::vector<float> planes(n * 4);
+    std::vector<Imath::half> hplanes(half ? n * 4 : 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        planes[i] = film.pixels[i].x;
+        planes[n + i] = film.pixels[i].y;
+        planes[2 * n + i] = film.pixels[i].z;
+        planes[3 * n + i] = film.alpha.empty() ? 1.0f : film.alpha[i];
+    }
+    for (std::size_t i = 0; half && i < planes.size(); ++i) hplanes[i] = Imath::half(planes[i]);
+    const char* names[4] = {"R", "G", "B", "A"};
+    for (int c = 0; c < (with_alpha ? 4 : 3); ++c) {
+        char* base = half ? reinterpret_cast<char*>(hplanes.data() + c * n) : reinterpret_cast<char*>(planes.data() + c * n);
+        const std::size_t es = half ? sizeof(Imath::half) : sizeof(float);
+        fb.insert(names[c], Imf::Slice(type, base, es, es * film.width));
+    }
     file.setFrameBuffer(fb);
     file.writePixels(film.height);
     return stream.str();
@@ -102,21 +178,72 @@ std::string lower_extension(const std::filesystem::path& p) {
 
 } // namespace
 
-void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor) {
+void write_display_image(const DisplayImage& image, const std::filesystem::path& path, const OutputOptions& output,
+                         bool dither) {
     const std::string ext = lower_extension(path);
     std::string bytes;
-    if (ext == ".png")
-        bytes = encode_png(develop(film, sensor));
-    else if (ext == ".pfm")
-        bytes = encode_pfm(film);
-    else if (ext == ".exr") {
-        try {
-            bytes = encode_exr(film);
-        } catch (const std::exception& e) {
-            throw IoError(path.string() + ": EXR encoding failed: " + e.what());
+    if (ext == ".png") bytes = encode_png(image, output.png_bits == 16 ? 16 : 8, dither);
+    else if (ext == ".jpg" || ext == ".jpeg") bytes = encode_jpeg(image, dither, std::clamp(output.jpeg_quality, 1, 100));
+    else throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
+    write_file_atomic(path, bytes);
+}
+
+void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers, const std::filesystem::path& path) {
+    if (layers.empty()) throw IoError(path.string() + ": no layers to write");
+    const int w = layers[0].second->width, h = layers[0].second->height;
+    std::string bytes;
+    try {
+        Imf::StdOSStream stream;
+        Imf::Header header(w, h);
+        Imf::FrameBuffer fb;
+        for (const auto& [name, film] : layers) {
+            if (film->width != w || film->height != h) throw IoError(path.string() + ": layers differ in size");
+            char* base = const_cast<char*>(reinterpret_cast<const char*>(film->pixels.data()));
+            const char* comp[3] = {".R", ".G", ".B"};
+            for (int c = 0; c < 3; ++c) {
+                header.channels().insert(name + comp[c], Imf::Channel(Imf::FLOAT));
+                fb.insert(name + comp[c], Imf::Slice(Imf::FLOAT, base + 4 * c, sizeof(Rgb), sizeof(Rgb) * w));
+            }
         }
-    } else
-        throw IoError(path.string() + ": unknown output format '" + ext + "' (expected .png, .pfm or .exr)");
+        Imf::OutputFile file(stream, header);
+        file.setFrameBuffer(fb);
+        file.writePixels(h);
+        bytes = stream.str();
+    } catch (const IoError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw IoError(path.string() + ": EXR encoding failed: " + e.what());
+    }
+    write_file_atomic(path, bytes);
+}
+
+bool is_hdr_extension(const std::filesystem::path& path) {
+    const std::string ext = lower_extension(path);
+    return ext == ".exr" || ext == ".hdr" || ext == ".pfm";
+}
+
+void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
+                 const OutputOptions& output) {
+    const std::string ext = lower_extension(path);
+    std::string bytes;
+    const auto display = [&] {
+        if (output.alpha) return develop(film, sensor);
+        Film opaque = film;
+        opaque.alpha.clear();
+        return develop(opaque, sensor);
+    };
+    try {
+        if (ext == ".png") bytes = encode_png(display(), output.png_bits == 16 ? 16 : 8, sensor.dither);
+        else if (ext == ".jpg" || ext == ".jpeg") bytes = encode_jpeg(display(), sensor.dither, std::clamp(output.jpeg_quality, 1, 100));
+        else if (ext == ".pfm") bytes = encode_pfm(film);
+        else if (ext == ".hdr") bytes = encode_hdr(film);
+        else if (ext == ".exr") bytes = encode_exr(film, output.exr_half, output.alpha);
+        else throw IoError(path.string() + ": unknown output format '" + ext + "' (expected .png, .jpg, .exr, .hdr or .pfm)");
+    } catch (const IoError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw IoError(path.string() + ": encoding failed: " + e.what());
+    }
     write_file_atomic(path, bytes);
 }
 
@@ -149,6 +276,35 @@ Film read_pfm(const std::filesystem::path& path) {
             }
             film.at(x, y) = channels == 3 ? Rgb{v[0], v[1], v[2]} : Rgb{v[0], v[0], v[0]};
         }
+    return film;
+}
+
+Film read_image(const std::filesystem::path& path) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".pfm") return read_pfm(path);
+    if (ext == ".exr") return read_exr(path);
+    const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
+    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".hdr")
+        fail("unknown image format '" + ext + "' (expected .png, .jpg, .exr, .hdr or .pfm)");
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) fail("cannot open file (does it exist and is it readable?)");
+    int w = 0, h = 0, n = 0;
+    if (!stbi_info(path.c_str(), &w, &h, &n)) fail(std::string("not a readable image: ") + stbi_failure_reason());
+    if (w > 65536 || h > 65536 || static_cast<long long>(w) * h > (1ll << 30)) fail("image is too large");
+    Film film(w, h);
+    if (ext == ".hdr") {
+        float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
+        if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
+        for (std::size_t i = 0; i < film.pixels.size(); ++i) film.pixels[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
+        stbi_image_free(data);
+    } else {
+        // Display values as stored (16-bit PNGs keep their precision); no linearisation.
+        stbi_us* data = stbi_load_16(path.c_str(), &w, &h, &n, 3);
+        if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
+        for (std::size_t i = 0; i < film.pixels.size(); ++i)
+            film.pixels[i] = Rgb{static_cast<float>(data[3 * i]), static_cast<float>(data[3 * i + 1]), static_cast<float>(data[3 * i + 2])} / 65535.0f;
+        stbi_image_free(data);
+    }
     return film;
 }
 

@@ -2,6 +2,7 @@
 // objects and render settings. Every field is checked for type and range; unknown fields and
 // names are errors with a "did you mean"; all diagnostics of the file are collected and thrown
 // together. Light types live in one table (kLightTypes) next to the one function that reads them.
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -638,9 +639,55 @@ std::string read_text_file(const std::filesystem::path& path) {
     return s.str();
 }
 
+namespace {
+// Apply one override to the parsed document (see SceneOverride).
+void apply_override(Value& root, const SceneOverride& o, const std::string& file) {
+    const auto fail = [&](const std::string& what) {
+        throw InputError(Diagnostic{file, 0, 0, "--set " + o.path + "=" + o.value + ": " + what});
+    };
+    Value replacement;
+    try {
+        replacement = json::parse(o.value, "--set");
+    } catch (const InputError&) {
+        replacement.type = Value::Type::string; // a bare word
+        replacement.string = o.value;
+    }
+    Value* at = &root;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t dot = o.path.find('.', start);
+        const std::string key = o.path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+        if (key.empty()) fail("empty field name in the path");
+        Value* next = nullptr;
+        if (at->is_array()) {
+            std::size_t index = 0;
+            const auto res = std::from_chars(key.data(), key.data() + key.size(), index);
+            if (res.ec != std::errc() || res.ptr != key.data() + key.size() || index >= at->items.size())
+                fail("'" + key + "' is not an index of the array (it has " + std::to_string(at->items.size()) + " items)");
+            next = &at->items[index];
+        } else {
+            if (at->type == Value::Type::null) at->type = Value::Type::object;
+            if (!at->is_object()) fail("'" + key + "' is inside " + json::type_name(at->type) + ", not an object");
+            for (auto& [k, v] : at->members)
+                if (k == key) next = &v;
+            if (!next) {
+                at->members.emplace_back(key, Value{});
+                at->key_pos.push_back({});
+                next = &at->members.back().second;
+            }
+        }
+        at = next;
+        if (dot == std::string::npos) break;
+        start = dot + 1;
+    }
+    *at = std::move(replacement);
+}
+} // namespace
+
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                  RenderOptions& options, Warnings* warnings) {
-    const Value root = json::parse(text, name);
+                  RenderOptions& options, Warnings* warnings, const std::vector<SceneOverride>& overrides) {
+    Value root = json::parse(text, name);
+    for (const SceneOverride& o : overrides) apply_override(root, o, name);
     Reader r(name, base_dir);
     Scene s;
     if (r.object(root, "scene",
@@ -693,11 +740,14 @@ Scene scene_for_model(Mesh mesh, RenderOptions&) {
 }
 } // namespace
 
-Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings) {
+Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings,
+                 const std::vector<SceneOverride>& overrides) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
     if (ext == ".obj") {
+        if (!overrides.empty())
+            throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
         Scene s = scene_for_model(load_obj(path, kDefaultCreaseAngle, warnings), options);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
@@ -705,7 +755,7 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     if (ext != ".json")
         throw InputError(
             Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json or .obj)"});
-    return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings);
+    return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings, overrides);
 }
 
 } // namespace shade

@@ -276,6 +276,7 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
 Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress, RasterStats* stats) {
     const int width = opt.width, height = opt.height;
     Film film(width, height);
+    film.alpha.assign(film.pixels.size(), 0.0f);
     const SampleOffsets so(opt.spp);
     const int spp = so.count();
     const bool perspective = scene.camera.type == Camera::Type::perspective;
@@ -459,6 +460,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             for (int py = y0; py < y1; ++py)
                 for (int px = x0; px < x1; ++px) {
                     Rgb sum{0, 0, 0};
+                    int covered = 0;
                     for (int s = 0; s < spp; ++s) {
                         const std::uint32_t id =
                             visible[(static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s];
@@ -471,6 +473,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             }
                             continue;
                         }
+                        ++covered;
                         const Chunk& chunk = chunks[id >> 16];
                         const RasterTri& t = chunk.tris[id & 0xFFFF];
                         if (!flat_color.empty() && opt.shading == ShadingFrequency::flat) {
@@ -507,6 +510,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);
+                    film.alpha[static_cast<std::size_t>(py) * width + px] = static_cast<float>(covered) / static_cast<float>(spp);
                 }
             const int done = ++tiles_done;
             if (progress) {

@@ -271,9 +271,12 @@ public:
         : m_scene(scene), m_accel(accel), m_opt(opt) {}
 
     // Radiance arriving along `ray` (towards its origin), `depth` bounces after the primary hit.
-    Rgb radiance(const Ray& ray, int depth, Rgb weight, detail::Rng& rng, std::uint64_t& rays) const {
+    // `hit_geometry`, when given, tells whether the ray hit anything (the film's coverage).
+    Rgb radiance(const Ray& ray, int depth, Rgb weight, detail::Rng& rng, std::uint64_t& rays,
+                 bool* hit_geometry = nullptr) const {
         ++rays;
         const std::optional<SurfaceHit> hit = m_accel.intersect(ray);
+        if (hit_geometry) *hit_geometry = hit.has_value();
         if (!hit) return environment_radiance(m_scene.environment, ray.direction);
         const Object& obj = m_scene.objects[hit->object];
         const Material& m = m_scene.materials[obj.material];
@@ -283,23 +286,23 @@ public:
         const Vec3 ng = front ? hit->ng : -hit->ng;
         const Vec3 n = front ? hit->n : -hit->n;
 
-        Rgb result = local(*hit, m, n, ng, v, front, rng, rays);
+        Rgb result = local(*hit, m, n, ng, v, front, rng, rays).total();
         if (depth < m_opt.max_depth) {
             // Mirror and refraction directions need a normal facing the viewer: near silhouettes an
             // interpolated normal may not, and then the true one is used.
-            const Vec3 n = dot(hit->n, v) * (front ? 1.0f : -1.0f) > 0 ? (front ? hit->n : -hit->n) : ng;
-            const float cos_i = std::max(dot(n, v), 0.0f);
+            const Vec3 nv = dot(n, v) > 0 ? n : ng;
+            const float cos_i = std::max(dot(nv, v), 0.0f);
             const Rgb f = fresnel_reflectance(m, cos_i, front);
             const Rgb w_reflect = m.reflection * f;
             if (max_component(w_reflect * weight) > kMinPathWeight) {
-                const Vec3 r = normalize(reflect(v, n));
+                const Vec3 r = normalize(reflect(v, nv));
                 const Ray next{offset_ray_origin(hit->p, hit->p_error, ng, r), r};
                 result += w_reflect * radiance(next, depth + 1, weight * w_reflect, rng, rays);
             }
             const bool conductor = m.fresnel == FresnelMode::conductor || m.fresnel == FresnelMode::conductor_approx;
             if (!conductor && max_component(m.transmission) > 0) {
                 const float eta = front ? m.ior : 1 / m.ior;
-                if (const std::optional<Vec3> t = refract(v, n, eta)) {
+                if (const std::optional<Vec3> t = refract(v, nv, eta)) {
                     const Rgb w_transmit = m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
                     if (max_component(w_transmit * weight) > kMinPathWeight) {
                         const Ray next{offset_ray_origin(hit->p, hit->p_error, ng, *t), *t};
@@ -325,8 +328,10 @@ private:
         return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, dot(ng, l) >= 0 ? l : ng);
     }
 
-    Rgb local(const SurfaceHit& h, const Material& m, Vec3 n, Vec3 ng, Vec3 v, bool front, detail::Rng& rng,
-              std::uint64_t& rays) const {
+public:
+    // The local model at a hit, with shadow rays: emission, ambient, diffuse, specular.
+    ShadingTerms local(const SurfaceHit& h, const Material& m, Vec3 n, Vec3 ng, Vec3 v, bool front, detail::Rng& rng,
+                       std::uint64_t& rays) const {
         ShadingTerms t{m.emission, m.ambient * m_scene.ambient, {}, {}};
         for (const Light& light : m_scene.lights) {
             const LightColor& c = light_color(light);
@@ -361,8 +366,10 @@ private:
                     add_light_direct(t, m, c, li, n, v, 1.0f / static_cast<float>(count));
             }
         }
-        return t.total();
+        return t;
     }
+
+private:
 
     // A point on the sphere (centre c, radius r) seen from p, uniform in the solid angle it
     // subtends (PBR 4th ed., 6.2.4); uniform on its surface when p is inside.
@@ -392,6 +399,7 @@ private:
 Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress, TraceStats* stats) {
     const int width = opt.width, height = opt.height;
     Film film(width, height);
+    film.alpha.assign(film.pixels.size(), 0.0f);
     const CameraMatrices cam =
         camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
     std::atomic<std::uint64_t> total_rays{0};
@@ -408,6 +416,7 @@ Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn
             for (int y = y0; y < std::min(height, y0 + kTile); ++y)
                 for (int x = x0; x < std::min(width, x0 + kTile); ++x) {
                     Rgb sum{0, 0, 0};
+                    int covered = 0;
                     const std::uint64_t pixel = static_cast<std::uint64_t>(y) * width + x;
                     for (int s = 0; s < opt.spp; ++s) {
                         detail::Rng rng(pixel, static_cast<std::uint64_t>(s), opt.seed);
@@ -416,9 +425,12 @@ Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn
                                                     : detail::stratified(s, opt.spp, rng.uniform(), rng.uniform());
                         const Ray ray = camera_ray(scene.camera, cam, static_cast<float>(x) + u.x,
                                                    static_cast<float>(y) + u.y, width, height);
-                        sum += integrator.radiance(ray, 0, {1, 1, 1}, rng, rays);
+                        bool hit = false;
+                        sum += integrator.radiance(ray, 0, {1, 1, 1}, rng, rays, &hit);
+                        covered += hit;
                     }
                     film.at(x, y) = sum / static_cast<float>(opt.spp);
+                    film.alpha[pixel] = static_cast<float>(covered) / static_cast<float>(opt.spp);
                 }
             total_rays += rays;
             const int d = ++done;
@@ -430,6 +442,87 @@ Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn
     });
     if (stats) stats->rays = total_rays;
     return film;
+}
+
+std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, std::span<const Aov> aovs) {
+    const int width = opt.width, height = opt.height;
+    const std::size_t nl = scene.lights.size();
+    std::vector<AovImage> out;
+    std::vector<int> first(std::size(kAovNames), -1); // index of each view's first image in `out`
+    for (Aov a : aovs) {
+        const auto k = static_cast<std::size_t>(a);
+        if (first[k] >= 0) continue;
+        first[k] = static_cast<int>(out.size());
+        const bool per_light = a == Aov::ndotl || a == Aov::attenuation || a == Aov::spot;
+        const bool radiance = a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission;
+        for (std::size_t l = 0; l < (per_light ? nl : 1); ++l) {
+            AovImage img{std::string(kAovNames[k]) + (per_light ? ".light" + std::to_string(l) : ""), Film(width, height), radiance};
+            img.film.alpha.assign(img.film.pixels.size(), 0.0f);
+            out.push_back(std::move(img));
+        }
+    }
+    const CameraMatrices cam = camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
+    const bool shadowed = opt.renderer == Renderer::trace;
+    tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        const TraceScene accel(scene);
+        const Integrator integrator(scene, accel, opt);
+        tbb::parallel_for(0, height, [&](int y) {
+            std::uint64_t rays = 0;
+            for (int x = 0; x < width; ++x) {
+                const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+                for (int s = 0; s < opt.spp; ++s) {
+                    detail::Rng rng(pixel, static_cast<std::uint64_t>(s), opt.seed);
+                    const Vec2 u = opt.spp == 1 ? Vec2{0.5f, 0.5f} : detail::stratified(s, opt.spp, rng.uniform(), rng.uniform());
+                    const Ray ray = camera_ray(scene.camera, cam, static_cast<float>(x) + u.x, static_cast<float>(y) + u.y, width, height);
+                    const std::optional<SurfaceHit> hit = accel.intersect(ray);
+                    if (!hit) continue;
+                    const Material& m = scene.materials[scene.objects[hit->object].material];
+                    const Vec3 v = -ray.direction;
+                    const bool front = dot(hit->ng, v) >= 0;
+                    const Vec3 ng = front ? hit->ng : -hit->ng, n = front ? hit->n : -hit->n;
+                    const float w = 1.0f / static_cast<float>(opt.spp);
+                    ShadingTerms terms{};
+                    bool have_terms = false;
+                    for (Aov a : aovs) {
+                        const int base = first[static_cast<std::size_t>(a)];
+                        auto add = [&](int i, Rgb c) {
+                            out[i].film.pixels[pixel] += c * w;
+                            out[i].film.alpha[pixel] += w;
+                        };
+                        if ((a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission) && !have_terms) {
+                            terms = shadowed ? integrator.local(*hit, m, n, ng, v, front, rng, rays)
+                                             : shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting});
+                            have_terms = true;
+                        }
+                        switch (a) {
+                        case Aov::normal: add(base, n); break;
+                        case Aov::depth: {
+                            const float d = dot(hit->p - scene.camera.position, cam.forward);
+                            add(base, {d, d, d});
+                            break;
+                        }
+                        case Aov::fresnel: add(base, fresnel_reflectance(m, std::max(dot(n, v), 0.0f), front)); break;
+                        case Aov::diffuse: add(base, terms.diffuse); break;
+                        case Aov::specular: add(base, terms.specular); break;
+                        case Aov::ambient: add(base, terms.ambient); break;
+                        case Aov::emission: add(base, terms.emission); break;
+                        case Aov::ndotl:
+                        case Aov::attenuation:
+                        case Aov::spot:
+                            for (std::size_t l = 0; l < nl; ++l) {
+                                const LightIncidence inc = light_incidence(scene.lights[l], hit->p);
+                                const float value = a == Aov::ndotl ? lambert(n, inc.l) : a == Aov::spot ? inc.spot : inc.attenuation;
+                                add(base + static_cast<int>(l), {value, value, value});
+                            }
+                            break;
+                        }
+                    }
+                }
+            }
+        });
+    });
+    return out;
 }
 
 } // namespace shade

@@ -1,0 +1,27 @@
+// Image comparison: RMSE, PSNR, SSIM and the maximum error between two films of equal size, and
+// a heat map of their difference. The values are compared as given: linear radiance for HDR
+// images, display values for 8/16-bit ones (the CLI decides, docs/cli.md#shade-compare).
+#pragma once
+
+#include "shade/image.h"
+
+namespace shade {
+
+/// How far `test` is from `reference`.
+struct ImageDifference {
+    double rmse = 0;      ///< sqrt(mean over pixels and channels of (a - b)^2)
+    double psnr = 0;      ///< 20 log10(peak / rmse) in dB; infinite for identical images
+    double ssim = 1;      ///< mean SSIM of the Rec.709 luminance (Wang et al. 2004), 11x11 Gaussian, sigma 1.5
+    double max_error = 0; ///< largest |a - b| over pixels and channels
+};
+
+/// Compare two films of the same size. `peak` is the signal range L of PSNR and SSIM (1 for
+/// display values). Images smaller than the 11x11 window use one window over the whole image.
+/// Throws std::invalid_argument when the sizes differ.
+ImageDifference compare_images(const Film& reference, const Film& test, float peak);
+
+/// A heat map of max-over-channels |a - b| / scale, through a black-purple-red-yellow-white ramp
+/// (linear values, ready for the sensor with `clamp`).
+Film difference_heatmap(const Film& a, const Film& b, float scale);
+
+} // namespace shade
