@@ -6,7 +6,7 @@ SCENE  ?= scenes/teapot.json
 OUT    ?= out/teapot.png
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build demo test bench clean
+.PHONY: all deps configure build demo test bench gallery clean
 
 all: build
 
@@ -26,6 +26,9 @@ demo: build
 
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)
+
+gallery: build
+	@scripts/gallery.sh $(BUILD)/shade
 
 bench: build
 	@$(BUILD)/bench/shade_bench

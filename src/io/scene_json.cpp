@@ -198,8 +198,10 @@ void read_image(Reader& r, const Value& v, RenderOptions& o) {
 void read_render(Reader& r, const Value& v, RenderOptions& o) {
     if (!r.object(v, "render",
                   {"renderer", "shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap",
-                   "max_depth", "light_samples", "seed"}))
+                   "max_depth", "light_samples", "seed", "white", "dither"}))
         return;
+    read_if(v, "white", o.sensor.white, [&](const Value& x) { return r.number(x, "render.white", 1e-6, 1e30); });
+    read_if(v, "dither", o.sensor.dither, [&](const Value& x) { return r.boolean(x, "render.dither"); });
     read_if(v, "renderer", o.renderer, [&](const Value& x) { return r.name(x, "render.renderer", kRendererNames); });
     read_if(v, "max_depth", o.max_depth, [&](const Value& x) { return r.integer(x, "render.max_depth", 0, 64); });
     read_if(v, "light_samples", o.light_samples,
