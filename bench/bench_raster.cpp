@@ -4,6 +4,8 @@
 // triangles per second. Scene building is outside the timed loop.
 #include <benchmark/benchmark.h>
 
+#include "bench_scene.h"
+
 #include "shade/raster.h"
 
 using namespace shade;
@@ -16,28 +18,8 @@ Scene teapot_scene(int subdivisions) {
     s.camera.look_at = {0, 1.4f, 0};
     s.camera.fov = radians(40);
     s.ambient = {0.05f, 0.05f, 0.05f};
-    s.lights.push_back(
-        DirectionalLight{normalize(Vec3{-0.4f, -1, -0.3f}), {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.6f, 0.6f}}});
-    PointLight p1, p2;
-    p1.position = {3, 4, 3};
-    p1.attenuation = {1, 0.05f, 0.01f};
-    p2.position = {-4, 2, 2};
-    p2.attenuation = {1, 0.1f, 0.02f};
-    s.lights.push_back(p1);
-    s.lights.push_back(p2);
-    SpotLight sp;
-    sp.position = {0, 6, 1};
-    sp.direction = normalize(Vec3{0, -1, -0.2f});
-    sp.cutoff = radians(35);
-    sp.exponent = 10;
-    sp.attenuation = {1, 0, 0};
-    s.lights.push_back(sp);
-    Material m;
-    m.model = ReflectionModel::blinn_phong;
-    m.diffuse = m.ambient = {0.7f, 0.2f, 0.15f};
-    m.specular = {0.8f, 0.8f, 0.8f};
-    m.shininess = 64;
-    s.materials.push_back(m);
+    bench::add_four_lights(s);
+    s.materials.push_back(bench::porcelain());
     s.meshes.push_back(make_teapot(subdivisions));
     s.objects.push_back({"teapot", 0, 0, {}});
     return s;

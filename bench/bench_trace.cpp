@@ -4,6 +4,8 @@
 // pixel. Counters: rays per second (camera, secondary and shadow rays) and ms per frame.
 #include <benchmark/benchmark.h>
 
+#include "bench_scene.h"
+
 #include "shade/trace.h"
 
 using namespace shade;
@@ -17,25 +19,7 @@ Scene trace_scene() {
     s.camera.fov = radians(45);
     s.ambient = {0.03f, 0.03f, 0.03f};
     s.environment.color = {0.3f, 0.4f, 0.55f};
-    s.lights.push_back(DirectionalLight{normalize(Vec3{-0.4f, -1, -0.3f}), {{0, 0, 0}, {0.6f, 0.6f, 0.6f}, {0.6f, 0.6f, 0.6f}}});
-    PointLight p1, p2;
-    p1.position = {3, 4, 3};
-    p1.attenuation = {1, 0.05f, 0.01f};
-    p2.position = {-4, 2, 2};
-    p2.attenuation = {1, 0.1f, 0.02f};
-    s.lights.push_back(p1);
-    s.lights.push_back(p2);
-    SpotLight sp;
-    sp.position = {0, 6, 1};
-    sp.direction = normalize(Vec3{0, -1, -0.2f});
-    sp.cutoff = radians(35);
-    sp.exponent = 10;
-    sp.attenuation = {1, 0, 0};
-    s.lights.push_back(sp);
-    Material porcelain;
-    porcelain.diffuse = porcelain.ambient = {0.7f, 0.2f, 0.15f};
-    porcelain.specular = {0.8f, 0.8f, 0.8f};
-    porcelain.shininess = 64;
+    bench::add_four_lights(s);
     Material mirror;
     mirror.diffuse = mirror.ambient = {0, 0, 0};
     mirror.reflection = {0.9f, 0.9f, 0.9f};
@@ -47,7 +31,7 @@ Scene trace_scene() {
     Material floor;
     floor.model = ReflectionModel::lambert;
     floor.diffuse = floor.ambient = {0.6f, 0.6f, 0.6f};
-    s.materials = {porcelain, mirror, glass, floor};
+    s.materials = {bench::porcelain(), mirror, glass, floor};
     s.meshes.push_back(make_teapot(40));
     s.meshes.push_back(make_sphere(1, 64));
     s.meshes.push_back(make_plane(40));

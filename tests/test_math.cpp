@@ -1,18 +1,14 @@
 // Math: matrix algebra and the camera/projection transforms against hand-computed values.
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "shade/math.h"
 #include "shade/scene.h"
 
 using namespace shade;
 
-namespace {
-void expect_near(Vec3 a, Vec3 b, float eps = 1e-5f) {
-    EXPECT_NEAR(a.x, b.x, eps);
-    EXPECT_NEAR(a.y, b.y, eps);
-    EXPECT_NEAR(a.z, b.z, eps);
-}
-} // namespace
+using test::expect_near;
 
 TEST(Math, RotateIsRightHanded) {
     // +90 degrees about +z takes +x to +y (counter-clockwise seen from +z).

@@ -2,17 +2,13 @@
 // each computed here independently by hand.
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 #include "shade/shading.h"
 
 using namespace shade;
 
-namespace {
-void expect_near(Vec3 a, Vec3 b, float eps = 1e-5f) {
-    EXPECT_NEAR(a.x, b.x, eps);
-    EXPECT_NEAR(a.y, b.y, eps);
-    EXPECT_NEAR(a.z, b.z, eps);
-}
-} // namespace
+using test::expect_near;
 
 TEST(Reflect, MirrorDirectionIdentities) {
     const Vec3 n{0, 1, 0};
