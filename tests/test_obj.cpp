@@ -115,3 +115,90 @@ TEST(ObjAssets, RealModelsHaveTheirTriangleCounts) {
     EXPECT_EQ(load_obj(dir / "bunny" / "bunny_npm_1839v.obj").triangle_count(), 3674u);
     EXPECT_EQ(load_obj(dir / "suzanne" / "suzanne.obj").triangle_count(), 3872u);
 }
+
+TEST(Mtl, IlluminationModelsMapToMaterials) {
+    Warnings w;
+    const ObjModel m = load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/illum.obj", kDefaultCreaseAngle, &w);
+    // One mesh per material in order of first use; "unlit" used twice is one group.
+    ASSERT_EQ(m.meshes.size(), 8u);
+    EXPECT_EQ(m.meshes[0].triangle_count(), 2u);
+    const auto& unlit = m.materials[0];
+    EXPECT_EQ(unlit.name, "unlit");
+    EXPECT_EQ(unlit.emission, (Rgb{0.2f, 0.4f, 0.6f})); // illum 0: the colour, unlit
+    EXPECT_EQ(unlit.diffuse, (Rgb{0, 0, 0}));
+    const auto& matte = m.materials[1];
+    EXPECT_EQ(matte.model, ReflectionModel::lambert); // illum 1: no highlight
+    EXPECT_EQ(matte.ambient, (Rgb{0.1f, 0.1f, 0.1f}));
+    const auto& glossy = m.materials[2];
+    EXPECT_EQ(glossy.model, ReflectionModel::blinn_phong);
+    EXPECT_EQ(glossy.ambient, glossy.diffuse); // Ka defaults to Kd
+    EXPECT_EQ(glossy.shininess, 50);
+    EXPECT_EQ(glossy.emission, (Rgb{0, 0, 0.5f}));
+    EXPECT_EQ(m.materials[3].reflection, (Rgb{0.9f, 0.8f, 0.7f})); // illum 3: mirror weight Ks
+    EXPECT_EQ(m.materials[4].transmission, (Rgb{0.75f, 0.75f, 0.75f})); // illum 4: 1 - d
+    EXPECT_EQ(m.materials[5].fresnel, FresnelMode::schlick);           // illum 5: Fresnel mirror
+    EXPECT_EQ(*m.materials[5].f0, (Rgb{0.04f, 0.04f, 0.04f}));
+    const auto& glass = m.materials[6];
+    EXPECT_EQ(glass.fresnel, FresnelMode::dielectric); // illum 7: refraction with Fresnel
+    EXPECT_FLOAT_EQ(glass.ior, 1.33f);
+    EXPECT_EQ(glass.transmission, (Rgb{0.9f, 1, 0.9f}));
+    EXPECT_EQ(m.materials[7].name, "nowhere"); // unknown: the default, with a warning
+    bool warned = false;
+    for (const auto& d : w) warned |= d.message.find("no material named 'nowhere'") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST(Mtl, MissingLibraryIsAWarningAndBadNumbersAreErrors) {
+    Warnings w;
+    const ObjModel m = load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/nolib.obj", kDefaultCreaseAngle, &w);
+    ASSERT_EQ(m.meshes.size(), 1u);
+    ASSERT_FALSE(w.empty());
+    EXPECT_NE(w[0].message.find("'missing.mtl' not found"), std::string::npos);
+    try {
+        load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/badlib.obj");
+        FAIL();
+    } catch (const InputError& e) {
+        ASSERT_EQ(e.diagnostics().size(), 2u);
+        EXPECT_EQ(e.diagnostics()[0].line, 2);
+        EXPECT_EQ(e.diagnostics()[0].column, 6);
+        EXPECT_NE(e.diagnostics()[0].file.find("bad.mtl"), std::string::npos);
+        EXPECT_EQ(e.diagnostics()[1].line, 3);
+    }
+}
+
+TEST(Mtl, SceneMeshesKeepOrOverrideTheirMaterials) {
+    RenderOptions o;
+    const Scene kept = parse_scene(R"({"objects": [{"mesh": "mtl/illum.obj"}]})", "s.json", SHADE_TEST_DATA, o);
+    EXPECT_EQ(kept.objects.size(), 8u);
+    EXPECT_EQ(kept.materials[kept.objects[2].material].name, "mtl/illum.obj:glossy");
+    const Scene over = parse_scene(R"({"materials": {"red": {"diffuse": [1, 0, 0]}},
+                                       "objects": [{"mesh": "mtl/illum.obj", "material": "red"}]})",
+                                   "s.json", SHADE_TEST_DATA, o);
+    EXPECT_EQ(over.objects.size(), 8u);
+    for (const Object& obj : over.objects) EXPECT_EQ(over.materials[obj.material].name, "red");
+}
+
+TEST(MtlAssets, CornellBoxAndParserCases) {
+    const std::filesystem::path dir = std::filesystem::path(SHADE_ASSETS);
+    if (!std::filesystem::exists(dir / "meshes")) GTEST_SKIP() << "shared assets not found at " << dir << " (optional)";
+    const ObjModel box = load_obj_model(dir / "meshes" / "cornell_box" / "CornellBox-Original.obj");
+    auto find = [&](const std::string& n) -> const Material* {
+        for (const Material& m : box.materials)
+            if (m.name == n) return &m;
+        return nullptr;
+    };
+    ASSERT_NE(find("leftWall"), nullptr);
+    EXPECT_EQ(find("leftWall")->diffuse, (Rgb{0.63f, 0.065f, 0.05f}));
+    ASSERT_NE(find("light"), nullptr);
+    EXPECT_EQ(find("light")->emission, (Rgb{17, 12, 4}));
+    EXPECT_FLOAT_EQ(find("tallBox")->shininess, 10);
+    // Material names with spaces; a usemtl naming a material the library lacks.
+    const ObjModel spaces = load_obj_model(dir / "obj_mtl" / "parser_cases" / "box_mat_with_spaces.obj");
+    EXPECT_EQ(spaces.materials[0].name, "Material name with many, many spaces");
+    Warnings w;
+    const ObjModel usemtl = load_obj_model(dir / "obj_mtl" / "parser_cases" / "cube_usemtl.obj", kDefaultCreaseAngle, &w);
+    EXPECT_GE(usemtl.meshes.size(), 2u);
+    bool mtl3 = false;
+    for (const auto& d : w) mtl3 |= d.message.find("'mtl3'") != std::string::npos;
+    EXPECT_TRUE(mtl3);
+}

@@ -56,6 +56,19 @@ struct OutputOptions {
     int jpeg_quality = 95;   ///< 1..100
 };
 
+/// An OBJ file with its MTL materials: one mesh per material it uses (in order of first use),
+/// `materials[i]` for `meshes[i]`. MTL colours and illumination models map to shade's material as
+/// docs/models.md#mtl tables; a missing library or material is a warning and the default.
+struct ObjModel {
+    std::vector<Mesh> meshes;
+    std::vector<Material> materials;
+};
+ObjModel load_obj_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
+                        Warnings* warnings = nullptr);
+/// The same, from text in memory; `mtllib` files resolve against `base_dir`.
+ObjModel parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
+                         float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr);
+
 /// Write `film` to `path`, the format chosen by extension: `.png` (8 or 16-bit sRGB through the
 /// sensor, optional alpha), `.jpg`/`.jpeg` (8-bit sRGB through the sensor), and the linear HDR
 /// formats `.exr` (float or half, optional premultiplied alpha), `.hdr` (Radiance RGBE) and

@@ -3,6 +3,7 @@
 // loader). Strict where libraries are lax: a number that does not parse completely, a NaN or
 // infinity, index 0 or an index out of range is an error with file:line:col. All errors of
 // the file are collected (up to 50) before failing.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -49,11 +50,35 @@ std::optional<long> parse_int(std::string_view s) {
 
 } // namespace
 
-Mesh parse_obj(std::string_view text, const std::string& name, float crease_angle, Warnings* warnings) {
+namespace {
+
+// The statement's text after its keyword, trimmed (names may contain spaces).
+std::string rest_of_line(std::string_view line, const Token& keyword) {
+    std::string_view r = line.substr(static_cast<std::size_t>(keyword.column - 1) + keyword.text.size());
+    while (!r.empty() && (r.front() == ' ' || r.front() == '\t')) r.remove_prefix(1);
+    while (!r.empty() && (r.back() == ' ' || r.back() == '\t' || r.back() == '\r')) r.remove_suffix(1);
+    return std::string(r);
+}
+
+// What an OBJ file holds: positions, and the faces grouped by the material they use, in order
+// of first use; and the material libraries it names.
+struct ObjGroup {
+    std::string material; // "" before any usemtl
+    std::vector<MeshCorner> corners;
+};
+struct ObjData {
+    std::vector<Vec3> positions;
+    std::vector<ObjGroup> groups;
+    std::vector<std::string> mtllibs;
+};
+
+ObjData read_obj(std::string_view text, const std::string& name, Warnings* warnings) {
     std::vector<Diagnostic> errors;
     std::vector<Vec3> positions, normals;
     std::size_t uv_count = 0;
-    std::vector<MeshCorner> corners;
+    ObjData data;
+    data.groups.push_back({"", {}});
+    std::size_t current = 0;
     std::set<std::string, std::less<>> ignored;
     int line_no = 0;
     constexpr std::size_t kMaxErrors = 50;
@@ -159,13 +184,22 @@ Mesh parse_obj(std::string_view text, const std::string& name, float crease_angl
                 poly.push_back(c);
             }
             if (!ok) continue;
+            auto& corners = data.groups[current].corners;
             for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
                 corners.push_back(poly[0]);
                 corners.push_back(poly[k]);
                 corners.push_back(poly[k + 1]);
             }
-        } else if (kw == "o" || kw == "g" || kw == "s" || kw == "usemtl" || kw == "mtllib" || kw == "l" || kw == "p") {
-            // Grouping, smoothing groups, materials, lines and points: not used by this loader.
+        } else if (kw == "usemtl") {
+            const std::string m = rest_of_line(line, tok[0]);
+            current = data.groups.size();
+            for (std::size_t g = 0; g < data.groups.size(); ++g)
+                if (data.groups[g].material == m) current = g;
+            if (current == data.groups.size()) data.groups.push_back({m, {}});
+        } else if (kw == "mtllib") {
+            data.mtllibs.push_back(rest_of_line(line, tok[0]));
+        } else if (kw == "o" || kw == "g" || kw == "s" || kw == "l" || kw == "p") {
+            // Grouping, smoothing groups, lines and points: not used.
         } else {
             ignored.emplace(kw);
         }
@@ -173,14 +207,218 @@ Mesh parse_obj(std::string_view text, const std::string& name, float crease_angl
     if (errors.size() >= kMaxErrors)
         errors.push_back({name, 0, 0, "too many errors; stopped reading after line " + std::to_string(line_no)});
     if (!errors.empty()) throw InputError(std::move(errors));
-    if (corners.empty()) throw InputError(Diagnostic{name, 0, 0, "no faces: expected at least one 'f' statement"});
+    std::erase_if(data.groups, [](const ObjGroup& g) { return g.corners.empty(); });
+    if (data.groups.empty()) throw InputError(Diagnostic{name, 0, 0, "no faces: expected at least one 'f' statement"});
     if (warnings)
         for (const auto& kw : ignored) warnings->push_back({name, 0, 0, "ignored unsupported statement '" + kw + "'"});
-    return build_mesh(positions, corners, crease_angle);
+    data.positions = std::move(positions);
+    return data;
+}
+
+} // namespace
+
+Mesh parse_obj(std::string_view text, const std::string& name, float crease_angle, Warnings* warnings) {
+    const ObjData data = read_obj(text, name, warnings);
+    std::vector<MeshCorner> all;
+    for (const ObjGroup& g : data.groups) all.insert(all.end(), g.corners.begin(), g.corners.end());
+    return build_mesh(data.positions, all, crease_angle);
 }
 
 Mesh load_obj(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
     return parse_obj(read_text_file(path), path.string(), crease_angle, warnings);
+}
+
+namespace {
+
+// One MTL record, before it becomes a shade material (docs/models.md#mtl).
+struct MtlRecord {
+    std::string name;
+    std::optional<Rgb> ka, kd, ks, ke, tf;
+    std::optional<float> ns, ni, d, tr;
+    int illum = 2;
+    std::vector<std::string> maps;
+};
+
+std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, Warnings* warnings) {
+    std::vector<Diagnostic> errors;
+    std::vector<MtlRecord> out;
+    std::set<std::string, std::less<>> ignored;
+    int line_no = 0;
+    std::size_t pos = 0;
+    while (pos <= text.size() && errors.size() < 50) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string_view::npos) end = text.size();
+        std::string_view line = text.substr(pos, end - pos);
+        pos = end + 1;
+        ++line_no;
+        if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+        const std::vector<Token> tok = split(line);
+        if (tok.empty()) continue;
+        const std::string_view kw = tok[0].text;
+        auto error = [&](int col, std::string msg) { errors.push_back({name, line_no, col, std::move(msg)}); };
+        auto numbers = [&](std::size_t n_min, std::size_t n_max) -> std::optional<std::vector<float>> {
+            if (tok.size() - 1 < n_min || tok.size() - 1 > n_max) {
+                error(tok[0].column, "expected " + std::to_string(n_min) + (n_max > n_min ? " to " + std::to_string(n_max) : "") +
+                                         " numbers after '" + std::string(kw) + "'");
+                return std::nullopt;
+            }
+            std::vector<float> v;
+            for (std::size_t k = 1; k < tok.size(); ++k) {
+                const auto f = parse_float(tok[k].text);
+                if (!f) {
+                    error(tok[k].column, "expected a finite number, found '" + std::string(tok[k].text) + "'");
+                    return std::nullopt;
+                }
+                v.push_back(*f);
+            }
+            return v;
+        };
+        auto color = [&]() -> std::optional<Rgb> {
+            if (tok.size() > 1 && (tok[1].text == "spectral" || tok[1].text == "xyz")) {
+                ignored.emplace(std::string(kw) + " " + std::string(tok[1].text));
+                return std::nullopt;
+            }
+            const auto v = numbers(1, 3);
+            if (!v) return std::nullopt;
+            return v->size() == 1 ? Rgb{(*v)[0], (*v)[0], (*v)[0]} : Rgb{(*v)[0], v->size() > 1 ? (*v)[1] : 0, v->size() > 2 ? (*v)[2] : 0};
+        };
+        auto scalar = [&]() -> std::optional<float> {
+            const auto v = numbers(1, 1);
+            return v ? std::optional((*v)[0]) : std::nullopt;
+        };
+        if (kw == "newmtl") {
+            MtlRecord rec;
+            rec.name = rest_of_line(line, tok[0]);
+            out.push_back(std::move(rec));
+            continue;
+        }
+        if (out.empty()) {
+            error(tok[0].column, "'" + std::string(kw) + "' before any 'newmtl'");
+            continue;
+        }
+        MtlRecord& m = out.back();
+        if (kw == "Ka") m.ka = color();
+        else if (kw == "Kd") m.kd = color();
+        else if (kw == "Ks") m.ks = color();
+        else if (kw == "Ke") m.ke = color();
+        else if (kw == "Tf") m.tf = color();
+        else if (kw == "Ns") m.ns = scalar();
+        else if (kw == "Ni") m.ni = scalar();
+        else if (kw == "d") m.d = tok.size() > 1 && tok[1].text == "-halo" ? std::nullopt : scalar();
+        else if (kw == "Tr") m.tr = scalar();
+        else if (kw == "illum") {
+            const auto v = scalar();
+            if (v && (*v < 0 || *v > 10 || std::floor(*v) != *v)) error(tok[1].column, "illum must be a whole number from 0 to 10");
+            else if (v) m.illum = static_cast<int>(*v);
+        } else if (kw.substr(0, 4) == "map_" || kw == "bump" || kw == "disp" || kw == "decal" || kw == "refl" || kw == "norm") {
+            m.maps.push_back(std::string(kw));
+        } else {
+            ignored.emplace(kw);
+        }
+    }
+    if (!errors.empty()) throw InputError(std::move(errors));
+    if (warnings)
+        for (const auto& kw : ignored) warnings->push_back({name, 0, 0, "ignored unsupported MTL statement '" + kw + "'"});
+    return out;
+}
+
+// The MTL illumination models mapped to shade's material (docs/models.md#mtl has the table).
+Material material_from_mtl(const MtlRecord& r) {
+    Material m;
+    m.name = r.name;
+    m.diffuse = r.kd.value_or(Rgb{0.8f, 0.8f, 0.8f});
+    m.ambient = r.ka.value_or(m.diffuse);
+    m.specular = r.ks.value_or(Rgb{0, 0, 0});
+    m.emission = r.ke.value_or(Rgb{0, 0, 0});
+    m.shininess = r.ns.value_or(32);
+    m.ior = r.ni && *r.ni > 0 ? *r.ni : 1.5f;
+    m.model = ReflectionModel::blinn_phong; // the MTL specification's specular term is (N.H)^Ns
+    const float opacity = r.d ? *r.d : (r.tr ? 1 - *r.tr : 1.0f);
+    const Rgb see_through = r.tf.value_or(Rgb{1, 1, 1} * (1 - std::clamp(opacity, 0.0f, 1.0f)));
+    switch (r.illum) {
+    case 0: // colour on, ambient off: the diffuse colour, unlit
+        m.emission += m.diffuse;
+        m.diffuse = m.ambient = m.specular = {0, 0, 0};
+        m.model = ReflectionModel::lambert;
+        break;
+    case 1: // colour and ambient, no highlight
+        m.model = ReflectionModel::lambert;
+        m.specular = {0, 0, 0};
+        break;
+    case 2: break; // highlight on
+    case 3:        // reflection on, ray trace on
+    case 8:        // reflection on, ray trace off
+        m.reflection = min(m.specular, Rgb{1, 1, 1});
+        break;
+    case 4: // transparency: glass on, reflection: ray trace on
+    case 9: // transparency: glass on, reflection: ray trace off
+        m.reflection = min(m.specular, Rgb{1, 1, 1});
+        m.transmission = min(see_through, Rgb{1, 1, 1});
+        m.ior = 1; // "glass" is a thin sheet in the MTL model: no bending
+        break;
+    case 5: // reflection: Fresnel on and ray trace on
+        m.reflection = {1, 1, 1};
+        m.fresnel = FresnelMode::schlick;
+        m.f0 = min(m.specular, Rgb{1, 1, 1});
+        break;
+    case 6: // transparency: refraction on, reflection: Fresnel off and ray trace on
+        m.reflection = min(m.specular, Rgb{1, 1, 1});
+        m.transmission = min(see_through, Rgb{1, 1, 1});
+        break;
+    case 7: // transparency: refraction on, reflection: Fresnel on and ray trace on
+        m.reflection = {1, 1, 1};
+        m.transmission = min(see_through, Rgb{1, 1, 1});
+        m.fresnel = FresnelMode::dielectric;
+        break;
+    case 10: break; // casts shadows onto invisible surfaces: shaded as illum 2
+    }
+    return m;
+}
+
+} // namespace
+
+ObjModel parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
+                         float crease_angle, Warnings* warnings) {
+    const ObjData data = read_obj(text, name, warnings);
+    std::vector<MtlRecord> records;
+    for (std::string lib : data.mtllibs) {
+        std::replace(lib.begin(), lib.end(), '\\', '/'); // Windows-style paths
+        std::vector<std::filesystem::path> candidates{base_dir / lib};
+        if (!std::filesystem::exists(candidates[0]))
+            for (const Token& t : split(lib)) candidates.push_back(base_dir / std::string(t.text));
+        bool found = false;
+        for (const auto& p : candidates) {
+            if (!std::filesystem::is_regular_file(p)) continue;
+            std::vector<MtlRecord> r = read_mtl(read_text_file(p), p.string(), warnings);
+            records.insert(records.end(), r.begin(), r.end());
+            found = true;
+            break;
+        }
+        if (!found && warnings) warnings->push_back({name, 0, 0, "material library '" + lib + "' not found; using the default material"});
+    }
+    ObjModel model;
+    for (const ObjGroup& g : data.groups) {
+        Mesh mesh = build_mesh(data.positions, g.corners, crease_angle);
+        if (mesh.indices.empty()) continue;
+        auto r = std::find_if(records.begin(), records.end(), [&](const MtlRecord& m) { return m.name == g.material; });
+        Material mat;
+        if (r != records.end()) {
+            mat = material_from_mtl(*r);
+            if (!r->maps.empty() && warnings)
+                warnings->push_back({name, 0, 0, "material '" + r->name + "': texture maps are not supported yet; using its colours"});
+        } else if (!g.material.empty() && warnings) {
+            warnings->push_back({name, 0, 0, "no material named '" + g.material + "' in the material libraries; using the default"});
+        }
+        if (r == records.end()) mat.name = g.material.empty() ? "default" : g.material;
+        model.materials.push_back(mat);
+        model.meshes.push_back(std::move(mesh));
+    }
+    if (model.meshes.empty()) throw InputError(Diagnostic{name, 0, 0, "no faces with area"});
+    return model;
+}
+
+ObjModel load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
+    return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings);
 }
 
 } // namespace shade

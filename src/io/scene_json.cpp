@@ -469,7 +469,12 @@ std::optional<Mat4> read_transform(Reader& r, const Value& v, const std::string&
     return tr * rot * sc; // scale first, then rotate, then translate
 }
 
-void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std::uint32_t>& mesh_cache) {
+// A model file loaded once: its meshes and their materials, consecutive in the Scene.
+struct LoadedModel {
+    std::uint32_t first_mesh = 0, count = 0, first_material = 0;
+};
+
+void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, LoadedModel>& mesh_cache) {
     if (!v.is_array()) {
         r.error(v, std::string("objects: expected an array, found ") + json::type_name(v.type));
         return;
@@ -493,6 +498,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
             r.error(o, what + ": needs exactly one of 'shape' (sphere, plane, box, teapot) or 'mesh' (an OBJ file)");
             continue;
         }
+        LoadedModel model; // for a mesh file
         // A checkerboard plane is two objects: the even cells with the object's material, the odd
         // cells with the checker's.
         struct Checker {
@@ -570,7 +576,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
             const std::filesystem::path path = r.base() / *file;
             const std::string key = path.lexically_normal().string() + "#" + std::to_string(crease);
             if (auto it = mesh_cache.find(key); it != mesh_cache.end()) {
-                obj.mesh = it->second;
+                model = it->second;
             } else {
                 std::string ext = path.extension().string();
                 std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -580,14 +586,21 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
                     continue;
                 }
                 try {
-                    s.meshes.push_back(load_obj(path, crease, &r.warnings));
+                    ObjModel loaded = load_obj_model(path, crease, &r.warnings);
+                    model = {static_cast<std::uint32_t>(s.meshes.size()), static_cast<std::uint32_t>(loaded.meshes.size()),
+                             static_cast<std::uint32_t>(s.materials.size())};
+                    for (std::size_t k = 0; k < loaded.meshes.size(); ++k) {
+                        s.meshes.push_back(std::move(loaded.meshes[k]));
+                        Material m = loaded.materials[k];
+                        m.name = *file + ":" + m.name; // the file's materials, apart from the scene's
+                        s.materials.push_back(m);
+                    }
                 } catch (const InputError& e) {
                     r.error(*mesh, what + ".mesh: cannot load '" + *file + "'");
                     r.errors.insert(r.errors.end(), e.diagnostics().begin(), e.diagnostics().end());
                     continue;
                 }
-                obj.mesh = static_cast<std::uint32_t>(s.meshes.size() - 1);
-                mesh_cache[key] = obj.mesh;
+                mesh_cache[key] = model;
             }
         }
         // Materials by name; "default" exists implicitly.
@@ -606,11 +619,23 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, std
         };
         std::string material = "default";
         read_if(o, "material", material, [&](const Value& x) { return r.string(x, what + ".material"); });
-        const auto mi = material_index(material, o.find("material") ? o.find("material") : &o, what + ".material");
+        const bool own_materials = mesh && !o.find("material"); // a model file keeps its MTL materials
+        const auto mi = own_materials ? std::optional<std::uint32_t>(0)
+                                      : material_index(material, o.find("material") ? o.find("material") : &o, what + ".material");
         if (!mi) continue;
         obj.material = *mi;
         if (const Value* t = o.find("transform")) {
             if (auto m4 = read_transform(r, *t, what + ".transform")) obj.world_from_object = *m4;
+        }
+        if (mesh) {
+            for (std::uint32_t k = 0; k < model.count; ++k) {
+                Object part = obj;
+                part.mesh = model.first_mesh + k;
+                if (own_materials) part.material = model.first_material + k;
+                if (model.count > 1) part.name = obj.name + " [" + s.materials[model.first_material + k].name + "]";
+                s.objects.push_back(part);
+            }
+            continue;
         }
         s.objects.push_back(obj);
         if (checker) {
@@ -703,7 +728,7 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
         if (const Value* v = root.find("environment")) read_environment(r, *v, s);
         if (const Value* v = root.find("lights")) read_lights(r, *v, s);
         if (const Value* v = root.find("materials")) read_materials(r, *v, s);
-        std::map<std::string, std::uint32_t> mesh_cache;
+        std::map<std::string, LoadedModel> mesh_cache;
         if (const Value* v = root.find("objects")) read_objects(r, *v, s, mesh_cache);
         if (const Value* v = root.find("description")) r.string(*v, "description");
         if (r.errors.empty()) options = o;
@@ -721,11 +746,13 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
 namespace {
 // A model given directly: frame its bounds from the front-right, above, with a key light,
 // a fill light and a little ambient (docs/cli.md#rendering-a-model-file).
-Scene scene_for_model(Mesh mesh, RenderOptions&) {
+Scene scene_for_model(ObjModel model, RenderOptions&) {
     Scene s;
-    s.materials.push_back(Material{});
-    s.meshes.push_back(std::move(mesh));
-    s.objects.push_back(Object{"model", 0, 0, Mat4{}});
+    for (std::size_t i = 0; i < model.meshes.size(); ++i) {
+        s.materials.push_back(model.materials[i]);
+        s.meshes.push_back(std::move(model.meshes[i]));
+        s.objects.push_back(Object{model.materials[i].name, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i), Mat4{}});
+    }
     const Bounds3 b = s.bounds();
     const Vec3 c = b.center();
     const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
@@ -750,7 +777,7 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     if (ext == ".obj") {
         if (!overrides.empty())
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
-        Scene s = scene_for_model(load_obj(path, kDefaultCreaseAngle, warnings), options);
+        Scene s = scene_for_model(load_obj_model(path, kDefaultCreaseAngle, warnings), options);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
     }
