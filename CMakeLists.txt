@@ -36,7 +36,10 @@ set(SHADE_SOURCES
   src/io/json.cpp
   src/io/obj.cpp
   src/io/scene_json.cpp
-  src/io/image_io.cpp)
+  src/io/image_io.cpp
+  src/io/model.cpp
+  src/io/model_gltf.cpp
+  src/io/model_assimp.cpp)
 list(TRANSFORM SHADE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 
 configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shade/version.h @ONLY)
@@ -48,10 +51,10 @@ function(shade_add_library name)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/generated>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR} ${SHADE_TINYGLTF_INCLUDE_DIR})
   target_compile_features(${name} PUBLIC cxx_std_20)
   target_compile_options(${name} PRIVATE ${SHADE_WARNINGS})
-  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE embree OpenEXR::OpenEXR PNG::PNG ${SHADE_STB_LIBRARY})
+  target_link_libraries(${name} PUBLIC TBB::tbb PRIVATE embree OpenEXR::OpenEXR PNG::PNG assimp::assimp draco::draco ${SHADE_STB_LIBRARY})
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 

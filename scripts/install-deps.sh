@@ -6,6 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libtbb-dev libembree-dev libstb-dev libcli11-dev libopenexr-dev libpng-dev fonts-dejavu-core
+  libassimp-dev libtinygltf-dev libdraco-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
 )
 

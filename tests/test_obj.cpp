@@ -118,7 +118,7 @@ TEST(ObjAssets, RealModelsHaveTheirTriangleCounts) {
 
 TEST(Mtl, IlluminationModelsMapToMaterials) {
     Warnings w;
-    const ObjModel m = load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/illum.obj", kDefaultCreaseAngle, &w);
+    const Model m = load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/illum.obj", kDefaultCreaseAngle, &w);
     // One mesh per material in order of first use; "unlit" used twice is one group.
     ASSERT_EQ(m.meshes.size(), 8u);
     EXPECT_EQ(m.meshes[0].triangle_count(), 2u);
@@ -150,7 +150,7 @@ TEST(Mtl, IlluminationModelsMapToMaterials) {
 
 TEST(Mtl, MissingLibraryIsAWarningAndBadNumbersAreErrors) {
     Warnings w;
-    const ObjModel m = load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/nolib.obj", kDefaultCreaseAngle, &w);
+    const Model m = load_obj_model(std::string(SHADE_TEST_DATA) + "/mtl/nolib.obj", kDefaultCreaseAngle, &w);
     ASSERT_EQ(m.meshes.size(), 1u);
     ASSERT_FALSE(w.empty());
     EXPECT_NE(w[0].message.find("'missing.mtl' not found"), std::string::npos);
@@ -181,7 +181,7 @@ TEST(Mtl, SceneMeshesKeepOrOverrideTheirMaterials) {
 TEST(MtlAssets, CornellBoxAndParserCases) {
     const std::filesystem::path dir = std::filesystem::path(SHADE_ASSETS);
     if (!std::filesystem::exists(dir / "meshes")) GTEST_SKIP() << "shared assets not found at " << dir << " (optional)";
-    const ObjModel box = load_obj_model(dir / "meshes" / "cornell_box" / "CornellBox-Original.obj");
+    const Model box = load_obj_model(dir / "meshes" / "cornell_box" / "CornellBox-Original.obj");
     auto find = [&](const std::string& n) -> const Material* {
         for (const Material& m : box.materials)
             if (m.name == n) return &m;
@@ -193,10 +193,10 @@ TEST(MtlAssets, CornellBoxAndParserCases) {
     EXPECT_EQ(find("light")->emission, (Rgb{17, 12, 4}));
     EXPECT_FLOAT_EQ(find("tallBox")->shininess, 10);
     // Material names with spaces; a usemtl naming a material the library lacks.
-    const ObjModel spaces = load_obj_model(dir / "obj_mtl" / "parser_cases" / "box_mat_with_spaces.obj");
+    const Model spaces = load_obj_model(dir / "obj_mtl" / "parser_cases" / "box_mat_with_spaces.obj");
     EXPECT_EQ(spaces.materials[0].name, "Material name with many, many spaces");
     Warnings w;
-    const ObjModel usemtl = load_obj_model(dir / "obj_mtl" / "parser_cases" / "cube_usemtl.obj", kDefaultCreaseAngle, &w);
+    const Model usemtl = load_obj_model(dir / "obj_mtl" / "parser_cases" / "cube_usemtl.obj", kDefaultCreaseAngle, &w);
     EXPECT_GE(usemtl.meshes.size(), 2u);
     bool mtl3 = false;
     for (const auto& d : w) mtl3 |= d.message.find("'mtl3'") != std::string::npos;

@@ -157,7 +157,8 @@ TEST(SceneDiagnostics, TypesRangesAndGeometry) {
                     "no material named 'rde' (did you mean 'red'?)"));
     EXPECT_TRUE(has(errors(R"({"objects": [{"mesh": "missing.obj"}]})"), "cannot open file"));
     EXPECT_TRUE(has(errors(R"({"objects": [{"mesh": "bad_index.obj"}]})"), "cannot load 'bad_index.obj'"));
-    EXPECT_TRUE(has(errors(R"({"objects": [{"mesh": "x.stl"}]})"), "not a supported mesh format"));
+    EXPECT_TRUE(has(errors(R"({"objects": [{"mesh": "x.fbx"}]})"), "not a supported model format"));
+    EXPECT_TRUE(has(errors(R"({"objects": [{"mesh": "x.stl"}]})"), "cannot open file"));
 }
 
 TEST(SceneDiagnostics, AllErrorsOfAFileAreCollected) {

@@ -56,17 +56,30 @@ struct OutputOptions {
     int jpeg_quality = 95;   ///< 1..100
 };
 
-/// An OBJ file with its MTL materials: one mesh per material it uses (in order of first use),
-/// `materials[i]` for `meshes[i]`. MTL colours and illumination models map to shade's material as
-/// docs/models.md#mtl tables; a missing library or material is a warning and the default.
-struct ObjModel {
+/// A model file's content in shade's terms: meshes, materials, objects placing them (their
+/// `mesh` and `material` index the two vectors here), and the lights and camera the file defines.
+struct Model {
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
+    std::vector<Object> objects;
+    std::vector<Light> lights;
+    std::optional<Camera> camera;
 };
-ObjModel load_obj_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
+
+/// The model file extensions `load_model` reads.
+inline constexpr std::string_view kModelExtensions[] = {".obj", ".gltf", ".glb", ".dae", ".ply", ".stl"};
+
+/// Load a model file by its extension (docs/models.md): OBJ/MTL, glTF 2.0 (.gltf, .glb),
+/// COLLADA (.dae), PLY and STL.
+Model load_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr);
+
+/// An OBJ file with its MTL materials: one mesh and object per material it uses (in order of
+/// first use). MTL colours and illumination models map to shade's material as
+/// docs/models.md#mtl tables; a missing library or material is a warning and the default.
+Model load_obj_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
                         Warnings* warnings = nullptr);
 /// The same, from text in memory; `mtllib` files resolve against `base_dir`.
-ObjModel parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
+Model parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
                          float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr);
 
 /// Write `film` to `path`, the format chosen by extension: `.png` (8 or 16-bit sRGB through the

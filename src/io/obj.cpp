@@ -377,7 +377,7 @@ Material material_from_mtl(const MtlRecord& r) {
 
 } // namespace
 
-ObjModel parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
+Model parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
                          float crease_angle, Warnings* warnings) {
     const ObjData data = read_obj(text, name, warnings);
     std::vector<MtlRecord> records;
@@ -396,7 +396,7 @@ ObjModel parse_obj_model(std::string_view text, const std::string& name, const s
         }
         if (!found && warnings) warnings->push_back({name, 0, 0, "material library '" + lib + "' not found; using the default material"});
     }
-    ObjModel model;
+    Model model;
     for (const ObjGroup& g : data.groups) {
         Mesh mesh = build_mesh(data.positions, g.corners, crease_angle);
         if (mesh.indices.empty()) continue;
@@ -410,6 +410,8 @@ ObjModel parse_obj_model(std::string_view text, const std::string& name, const s
             warnings->push_back({name, 0, 0, "no material named '" + g.material + "' in the material libraries; using the default"});
         }
         if (r == records.end()) mat.name = g.material.empty() ? "default" : g.material;
+        const auto index = static_cast<std::uint32_t>(model.meshes.size());
+        model.objects.push_back(Object{mat.name, index, index, Mat4{}, 0});
         model.materials.push_back(mat);
         model.meshes.push_back(std::move(mesh));
     }
@@ -417,7 +419,7 @@ ObjModel parse_obj_model(std::string_view text, const std::string& name, const s
     return model;
 }
 
-ObjModel load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
+Model load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
     return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings);
 }
 

@@ -469,10 +469,24 @@ std::optional<Mat4> read_transform(Reader& r, const Value& v, const std::string&
     return tr * rot * sc; // scale first, then rotate, then translate
 }
 
-// A model file loaded once: its meshes and their materials, consecutive in the Scene.
+// A model file loaded once: its meshes and materials, consecutive in the Scene from these
+// indices, and its objects (indices relative to them) and lights, to be placed per use.
 struct LoadedModel {
-    std::uint32_t first_mesh = 0, count = 0, first_material = 0;
+    std::uint32_t first_mesh = 0, first_material = 0;
+    std::vector<Object> objects;
+    std::vector<Light> lights;
 };
+
+// A light of a model, moved by the transform that places the model.
+Light transform_light(const Light& light, const Mat4& m) {
+    return std::visit(
+        [&](auto l) -> Light {
+            if constexpr (requires { l.position; }) l.position = transform_point(m, l.position);
+            if constexpr (requires { l.direction; }) l.direction = normalize(transform_vector(m, l.direction));
+            return l;
+        },
+        light);
+}
 
 void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, LoadedModel>& mesh_cache) {
     if (!v.is_array()) {
@@ -581,17 +595,17 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                 std::string ext = path.extension().string();
                 std::transform(ext.begin(), ext.end(), ext.begin(),
                                [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-                if (ext != ".obj") {
-                    r.error(*mesh, what + ".mesh: '" + *file + "' is not a supported mesh format (expected .obj)");
+                if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) == std::end(kModelExtensions)) {
+                    r.error(*mesh, what + ".mesh: '" + *file +
+                                       "' is not a supported model format (expected .obj, .gltf, .glb, .dae, .ply or .stl)");
                     continue;
                 }
                 try {
-                    ObjModel loaded = load_obj_model(path, crease, &r.warnings);
-                    model = {static_cast<std::uint32_t>(s.meshes.size()), static_cast<std::uint32_t>(loaded.meshes.size()),
-                             static_cast<std::uint32_t>(s.materials.size())};
-                    for (std::size_t k = 0; k < loaded.meshes.size(); ++k) {
-                        s.meshes.push_back(std::move(loaded.meshes[k]));
-                        Material m = loaded.materials[k];
+                    Model loaded = load_model(path, crease, &r.warnings);
+                    model = {static_cast<std::uint32_t>(s.meshes.size()), static_cast<std::uint32_t>(s.materials.size()),
+                             loaded.objects, loaded.lights};
+                    for (Mesh& m : loaded.meshes) s.meshes.push_back(std::move(m));
+                    for (Material m : loaded.materials) {
                         m.name = *file + ":" + m.name; // the file's materials, apart from the scene's
                         s.materials.push_back(m);
                     }
@@ -628,13 +642,15 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
             if (auto m4 = read_transform(r, *t, what + ".transform")) obj.world_from_object = *m4;
         }
         if (mesh) {
-            for (std::uint32_t k = 0; k < model.count; ++k) {
+            for (const Object& mo : model.objects) {
                 Object part = obj;
-                part.mesh = model.first_mesh + k;
-                if (own_materials) part.material = model.first_material + k;
-                if (model.count > 1) part.name = obj.name + " [" + s.materials[model.first_material + k].name + "]";
+                part.mesh = model.first_mesh + mo.mesh;
+                if (own_materials) part.material = model.first_material + mo.material;
+                part.world_from_object = obj.world_from_object * mo.world_from_object;
+                if (model.objects.size() > 1) part.name = obj.name + " [" + mo.name + "]";
                 s.objects.push_back(part);
             }
+            for (const Light& l : model.lights) s.lights.push_back(transform_light(l, obj.world_from_object));
             continue;
         }
         s.objects.push_back(obj);
@@ -746,20 +762,26 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
 namespace {
 // A model given directly: frame its bounds from the front-right, above, with a key light,
 // a fill light and a little ambient (docs/cli.md#rendering-a-model-file).
-Scene scene_for_model(ObjModel model, RenderOptions&) {
+Scene scene_for_model(Model model, RenderOptions&) {
     Scene s;
-    for (std::size_t i = 0; i < model.meshes.size(); ++i) {
-        s.materials.push_back(model.materials[i]);
-        s.meshes.push_back(std::move(model.meshes[i]));
-        s.objects.push_back(Object{model.materials[i].name, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(i), Mat4{}});
+    s.meshes = std::move(model.meshes);
+    s.materials = std::move(model.materials);
+    s.objects = std::move(model.objects);
+    if (model.camera) {
+        s.camera = *model.camera; // the file's own camera
+    } else {
+        const Bounds3 b = s.bounds();
+        const Vec3 c = b.center();
+        const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
+        s.camera.fov = radians(40);
+        const float distance = radius / std::sin(s.camera.fov / 2) * 1.05f;
+        s.camera.look_at = c;
+        s.camera.position = c + normalize(Vec3{0.6f, 0.45f, 1.0f}) * distance;
     }
-    const Bounds3 b = s.bounds();
-    const Vec3 c = b.center();
-    const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
-    s.camera.fov = radians(40);
-    const float distance = radius / std::sin(s.camera.fov / 2) * 1.05f;
-    s.camera.look_at = c;
-    s.camera.position = c + normalize(Vec3{0.6f, 0.45f, 1.0f}) * distance;
+    if (!model.lights.empty()) {
+        s.lights = std::move(model.lights); // the file's own lights, and nothing added
+        return s;
+    }
     s.ambient = {0.1f, 0.1f, 0.1f};
     s.lights.push_back(
         DirectionalLight{normalize(Vec3{-0.5f, -1.0f, -0.6f}), {{0, 0, 0}, {0.9f, 0.9f, 0.9f}, {0.9f, 0.9f, 0.9f}}});
@@ -774,16 +796,16 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    if (ext == ".obj") {
+    if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
         if (!overrides.empty())
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
-        Scene s = scene_for_model(load_obj_model(path, kDefaultCreaseAngle, warnings), options);
+        Scene s = scene_for_model(load_model(path, kDefaultCreaseAngle, warnings), options);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
     }
     if (ext != ".json")
         throw InputError(
-            Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json or .obj)"});
+            Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json, or a model: .obj, .gltf, .glb, .dae, .ply, .stl)"});
     return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings, overrides);
 }
 

@@ -1,0 +1,160 @@
+// COLLADA, PLY and STL through Assimp (Debian libassimp-dev): the node hierarchy with its
+// transforms, triangle meshes (normals as the file gives them, else generated like ours), the
+// classic materials (constant, lambert, phong, blinn), lights with their attenuation and cone,
+// and cameras. docs/models.md#assimp gives the mapping.
+#include <map>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+
+#include "model_loaders.h"
+
+namespace shade::detail {
+
+namespace {
+
+Mat4 to_mat4(const aiMatrix4x4& a) {
+    Mat4 m;
+    m.m = {{{a.a1, a.a2, a.a3, a.a4}, {a.b1, a.b2, a.b3, a.b4}, {a.c1, a.c2, a.c3, a.c4}, {a.d1, a.d2, a.d3, a.d4}}};
+    return m;
+}
+Rgb to_rgb(const aiColor3D& c) { return {c.r, c.g, c.b}; }
+Vec3 to_vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
+
+Material to_material(const aiMaterial& src) {
+    Material m;
+    aiString name;
+    if (src.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0) m.name = name.C_Str();
+    aiColor3D c;
+    if (src.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) m.diffuse = to_rgb(c);
+    m.ambient = m.diffuse;
+    if (src.Get(AI_MATKEY_COLOR_AMBIENT, c) == AI_SUCCESS && (c.r > 0 || c.g > 0 || c.b > 0)) m.ambient = to_rgb(c);
+    m.specular = {0, 0, 0};
+    if (src.Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS) m.specular = to_rgb(c);
+    if (src.Get(AI_MATKEY_COLOR_EMISSIVE, c) == AI_SUCCESS) m.emission = to_rgb(c);
+    float f = 0;
+    if (src.Get(AI_MATKEY_SHININESS, f) == AI_SUCCESS && f >= 0) m.shininess = f;
+    if (src.Get(AI_MATKEY_REFRACTI, f) == AI_SUCCESS && f > 0) m.ior = f;
+    int mode = aiShadingMode_Phong;
+    src.Get(AI_MATKEY_SHADING_MODEL, mode);
+    switch (mode) {
+    case aiShadingMode_NoShading: // COLLADA <constant>: the emission only
+        m.model = ReflectionModel::lambert;
+        m.diffuse = m.ambient = m.specular = {0, 0, 0};
+        break;
+    case aiShadingMode_Flat:
+    case aiShadingMode_Gouraud: // COLLADA <lambert>
+        m.model = ReflectionModel::lambert;
+        m.specular = {0, 0, 0};
+        break;
+    case aiShadingMode_Blinn: m.model = ReflectionModel::blinn_phong; break;
+    default: m.model = ReflectionModel::phong; break; // <phong>, and what Assimp calls Phong
+    }
+    return m;
+}
+
+} // namespace
+
+Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
+    Assimp::Importer importer;
+    // Refuse absurd files before Assimp allocates for them.
+    importer.SetPropertyInteger(AI_CONFIG_PP_SLM_VERTEX_LIMIT, 1 << 24);
+    const aiScene* sc = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType |
+                                                             aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
+    if (!sc || !sc->mRootNode) {
+        std::string e = importer.GetErrorString();
+        throw InputError(Diagnostic{path.string(), 0, 0, "cannot read the model: " + (e.empty() ? std::string("unknown error") : e)});
+    }
+    if ((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0)
+        throw InputError(Diagnostic{path.string(), 0, 0, "the model has no meshes (only cameras or lights?)"});
+    Model model;
+    for (unsigned i = 0; i < sc->mNumMaterials; ++i) model.materials.push_back(to_material(*sc->mMaterials[i]));
+    if (model.materials.empty()) model.materials.push_back(Material{});
+    // Meshes: triangles only (points and lines are skipped).
+    std::vector<int> mesh_index(sc->mNumMeshes, -1);
+    std::size_t skipped = 0;
+    for (unsigned i = 0; i < sc->mNumMeshes; ++i) {
+        const aiMesh& am = *sc->mMeshes[i];
+        if (!(am.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) {
+            ++skipped;
+            continue;
+        }
+        std::vector<Vec3> positions(am.mNumVertices);
+        for (unsigned v = 0; v < am.mNumVertices; ++v) positions[v] = to_vec(am.mVertices[v]);
+        std::vector<MeshCorner> corners;
+        for (unsigned f = 0; f < am.mNumFaces; ++f) {
+            const aiFace& face = am.mFaces[f];
+            if (face.mNumIndices != 3) continue;
+            for (int k = 0; k < 3; ++k) {
+                const unsigned idx = face.mIndices[k];
+                MeshCorner c{idx, std::nullopt};
+                if (am.mNormals) c.normal = to_vec(am.mNormals[idx]);
+                corners.push_back(c);
+            }
+        }
+        Mesh mesh = build_mesh(positions, corners, crease_angle);
+        if (mesh.indices.empty()) continue;
+        mesh_index[i] = static_cast<int>(model.meshes.size());
+        model.meshes.push_back(std::move(mesh));
+    }
+    if (skipped && warnings)
+        warnings->push_back({path.string(), 0, 0, std::to_string(skipped) + " point or line meshes skipped (shade draws triangles)"});
+    // The node hierarchy places the meshes, lights and cameras.
+    std::map<std::string, Mat4> node_world;
+    const auto walk = [&](auto&& self, const aiNode& node, const Mat4& parent) -> void {
+        const Mat4 world = parent * to_mat4(node.mTransformation);
+        node_world[node.mName.C_Str()] = world;
+        for (unsigned k = 0; k < node.mNumMeshes; ++k) {
+            const int mi = mesh_index[node.mMeshes[k]];
+            if (mi < 0) continue;
+            const unsigned mat = std::min(sc->mMeshes[node.mMeshes[k]]->mMaterialIndex, static_cast<unsigned>(model.materials.size() - 1));
+            model.objects.push_back({node.mName.C_Str(), static_cast<std::uint32_t>(mi), mat, world, 0});
+        }
+        for (unsigned k = 0; k < node.mNumChildren; ++k) self(self, *node.mChildren[k], world);
+    };
+    walk(walk, *sc->mRootNode, Mat4{});
+    if (model.objects.empty()) throw InputError(Diagnostic{path.string(), 0, 0, "the model has no triangles"});
+    for (unsigned i = 0; i < sc->mNumLights; ++i) {
+        const aiLight& al = *sc->mLights[i];
+        const auto it = node_world.find(al.mName.C_Str());
+        const Mat4 w = it != node_world.end() ? it->second : Mat4{};
+        LightColor c{to_rgb(al.mColorAmbient), to_rgb(al.mColorDiffuse), to_rgb(al.mColorSpecular)};
+        const Attenuation att{al.mAttenuationConstant, al.mAttenuationLinear, al.mAttenuationQuadratic};
+        const bool att_ok = att.constant + att.linear + att.quadratic > 0;
+        const Vec3 pos = transform_point(w, to_vec(al.mPosition));
+        const Vec3 dir = normalize(transform_vector(w, to_vec(al.mDirection)));
+        if (al.mType == aiLightSource_DIRECTIONAL) {
+            model.lights.push_back(DirectionalLight{dot(dir, dir) > 0 ? dir : Vec3{0, -1, 0}, c});
+        } else if (al.mType == aiLightSource_POINT) {
+            model.lights.push_back(PointLight{pos, att_ok ? att : Attenuation{}, c, 0});
+        } else if (al.mType == aiLightSource_SPOT) {
+            SpotLight s;
+            s.position = pos;
+            s.direction = dot(dir, dir) > 0 ? dir : Vec3{0, -1, 0};
+            s.cutoff = std::clamp(al.mAngleOuterCone, 0.0f, kPi / 2);
+            s.attenuation = att_ok ? att : Attenuation{};
+            s.color = c;
+            model.lights.push_back(s);
+        } else if (warnings) {
+            warnings->push_back({path.string(), 0, 0, "light '" + std::string(al.mName.C_Str()) + "' of an unsupported type skipped"});
+        }
+    }
+    if (sc->mNumCameras > 0) {
+        const aiCamera& ac = *sc->mCameras[0];
+        const auto it = node_world.find(ac.mName.C_Str());
+        const Mat4 w = it != node_world.end() ? it->second : Mat4{};
+        Camera cam;
+        cam.position = transform_point(w, to_vec(ac.mPosition));
+        cam.look_at = cam.position + normalize(transform_vector(w, to_vec(ac.mLookAt)));
+        cam.up = normalize(transform_vector(w, to_vec(ac.mUp)));
+        // Assimp's COLLADA importer stores the full horizontal angle (2 atan(aspect tan(yfov / 2)))
+        // although its documentation says half; shade's fov is the full vertical angle.
+        const float aspect = ac.mAspect > 0 ? ac.mAspect : 4.0f / 3.0f;
+        cam.fov = std::clamp(2 * std::atan(std::tan(ac.mHorizontalFOV / 2) / aspect), radians(1), radians(170));
+        if (length(cam.look_at - cam.position) > 0 && length(cross(cam.look_at - cam.position, cam.up)) > 1e-6f) model.camera = cam;
+    }
+    return model;
+}
+
+} // namespace shade::detail

@@ -1,0 +1,295 @@
+// glTF 2.0 (.gltf with external or data-URI buffers, .glb) through tinygltf (Debian
+// libtinygltf-dev), compiled here with Draco (Debian libdraco-dev) for
+// KHR_draco_mesh_compression. Reads the default scene's node hierarchy, triangle primitives
+// (lists, strips and fans; flat normals where the file has none, as the specification says),
+// cameras, KHR_lights_punctual, and the material factors mapped to the classic model
+// (docs/models.md#gltf). Every accessor is bounds-checked before it is read.
+#define TINYGLTF_IMPLEMENTATION
+#define TINYGLTF_ENABLE_DRACO
+#define TINYGLTF_NO_STB_IMAGE
+#define TINYGLTF_NO_STB_IMAGE_WRITE
+#define TINYGLTF_NO_EXTERNAL_IMAGE
+#include <tiny_gltf.h>
+
+#include "model_loaders.h"
+
+namespace shade::detail {
+
+namespace {
+
+[[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
+    throw InputError(Diagnostic{path.string(), 0, 0, what});
+}
+
+// The bytes of accessor `index`: element size, stride and count, all checked against the buffer.
+struct View {
+    const unsigned char* data = nullptr;
+    std::size_t count = 0, stride = 0, element = 0;
+    int component = 0, type = 0;
+};
+View view_of(const tinygltf::Model& m, int index, const std::filesystem::path& path) {
+    if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail(path, "accessor " + std::to_string(index) + " does not exist");
+    const tinygltf::Accessor& a = m.accessors[index];
+    if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
+        fail(path, "accessor " + std::to_string(index) + " has no buffer view (sparse accessors are not supported)");
+    const tinygltf::BufferView& bv = m.bufferViews[a.bufferView];
+    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m.buffers.size())) fail(path, "buffer view of accessor " + std::to_string(index) + " names no buffer");
+    const std::vector<unsigned char>& buf = m.buffers[bv.buffer].data;
+    View v;
+    v.component = a.componentType;
+    v.type = a.type;
+    const int comp_size = tinygltf::GetComponentSizeInBytes(static_cast<std::uint32_t>(a.componentType));
+    const int comps = tinygltf::GetNumComponentsInType(static_cast<std::uint32_t>(a.type));
+    if (comp_size <= 0 || comps <= 0) fail(path, "accessor " + std::to_string(index) + " has an invalid type");
+    v.element = static_cast<std::size_t>(comp_size) * comps;
+    v.stride = bv.byteStride ? bv.byteStride : v.element;
+    v.count = a.count;
+    const std::size_t start = bv.byteOffset + a.byteOffset;
+    const std::size_t need = a.count == 0 ? 0 : start + v.stride * (a.count - 1) + v.element;
+    if (start > buf.size() || need > buf.size() || bv.byteOffset + bv.byteLength > buf.size() || a.count > (1u << 28))
+        fail(path, "accessor " + std::to_string(index) + " reaches past the end of its buffer");
+    v.data = buf.data() + start;
+    return v;
+}
+
+std::vector<Vec3> read_vec3(const tinygltf::Model& m, int index, const std::filesystem::path& path) {
+    const View v = view_of(m, index, path);
+    if (v.type != TINYGLTF_TYPE_VEC3 || v.component != TINYGLTF_COMPONENT_TYPE_FLOAT)
+        fail(path, "accessor " + std::to_string(index) + ": expected float VEC3 (quantised attributes are not supported)");
+    std::vector<Vec3> out(v.count);
+    for (std::size_t i = 0; i < v.count; ++i) {
+        float f[3];
+        std::memcpy(f, v.data + i * v.stride, sizeof f);
+        out[i] = {f[0], f[1], f[2]};
+        if (!is_finite(out[i])) fail(path, "accessor " + std::to_string(index) + ": non-finite value");
+    }
+    return out;
+}
+
+std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int index, const std::filesystem::path& path) {
+    const View v = view_of(m, index, path);
+    if (v.type != TINYGLTF_TYPE_SCALAR) fail(path, "index accessor " + std::to_string(index) + " is not SCALAR");
+    std::vector<std::uint32_t> out(v.count);
+    for (std::size_t i = 0; i < v.count; ++i) {
+        const unsigned char* p = v.data + i * v.stride;
+        switch (v.component) {
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i] = *p; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+            std::uint16_t s;
+            std::memcpy(&s, p, 2);
+            out[i] = s;
+            break;
+        }
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&out[i], p, 4); break;
+        default: fail(path, "index accessor " + std::to_string(index) + " is not an unsigned integer type");
+        }
+    }
+    return out;
+}
+
+Mat4 node_matrix(const tinygltf::Node& n) {
+    Mat4 m;
+    if (n.matrix.size() == 16) { // column-major
+        for (int c = 0; c < 4; ++c)
+            for (int r = 0; r < 4; ++r) m.m[r][c] = static_cast<float>(n.matrix[c * 4 + r]);
+        return m;
+    }
+    Mat4 t, r, s;
+    if (n.translation.size() == 3) t = translate({float(n.translation[0]), float(n.translation[1]), float(n.translation[2])});
+    if (n.rotation.size() == 4) { // unit quaternion (x, y, z, w)
+        const float x = float(n.rotation[0]), y = float(n.rotation[1]), z = float(n.rotation[2]), w = float(n.rotation[3]);
+        r.m[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), 0};
+        r.m[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w), 0};
+        r.m[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y), 0};
+    }
+    if (n.scale.size() == 3) s = scale({float(n.scale[0]), float(n.scale[1]), float(n.scale[2])});
+    return t * r * s;
+}
+
+double number(const tinygltf::Value& obj, const char* key, double fallback) {
+    return obj.IsObject() && obj.Has(key) && obj.Get(key).IsNumber() ? obj.Get(key).GetNumberAsDouble() : fallback;
+}
+
+// glTF metallic-roughness factors mapped to the classic model (docs/models.md#gltf).
+Material to_material(const tinygltf::Material& g) {
+    Material m;
+    m.name = g.name.empty() ? "material" : g.name;
+    const auto& pbr = g.pbrMetallicRoughness;
+    const Rgb base = pbr.baseColorFactor.size() >= 3 ? Rgb{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])}
+                                                     : Rgb{1, 1, 1};
+    const float metal = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
+    const float rough = std::clamp(float(pbr.roughnessFactor), 0.02f, 1.0f);
+    m.model = ReflectionModel::blinn_phong;
+    m.diffuse = m.ambient = base * (1 - metal);
+    m.specular = lerp(Rgb{0.04f, 0.04f, 0.04f}, base, metal);
+    const float alpha = rough * rough; // Walter et al. 2007: Blinn exponent 2/alpha^2 - 2
+    m.shininess = std::max(2 / (alpha * alpha) - 2, 1.0f);
+    if (g.emissiveFactor.size() == 3) m.emission = {float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
+    if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
+        m.emission *= static_cast<float>(number(it->second, "emissiveStrength", 1));
+    if (auto it = g.extensions.find("KHR_materials_ior"); it != g.extensions.end()) m.ior = static_cast<float>(number(it->second, "ior", 1.5));
+    if (auto it = g.extensions.find("KHR_materials_specular"); it != g.extensions.end())
+        m.specular *= static_cast<float>(number(it->second, "specularFactor", 1));
+    if (auto it = g.extensions.find("KHR_materials_transmission"); it != g.extensions.end()) {
+        const float t = static_cast<float>(number(it->second, "transmissionFactor", 0));
+        m.transmission = Rgb{1, 1, 1} * (t * (1 - metal));
+        m.reflection = {1, 1, 1};
+        m.fresnel = FresnelMode::dielectric;
+        m.diffuse = m.ambient = m.diffuse * (1 - t);
+    }
+    return m;
+}
+
+} // namespace
+
+Model load_gltf(const std::filesystem::path& path, Warnings* warnings) {
+    tinygltf::TinyGLTF loader;
+    // Textures are not read yet: accept every image without decoding it.
+    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
+                             void*) { return true; },
+                          nullptr);
+    tinygltf::Model g;
+    std::string err, warn;
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open file (does it exist and is it readable?)");
+    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&g, &err, &warn, path.string())
+                                  : loader.LoadASCIIFromFile(&g, &err, &warn, path.string());
+    if (!ok) {
+        while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
+        fail(path, "not a readable glTF file: " + (err.empty() ? std::string("unknown error") : err));
+    }
+    if (!warn.empty() && warnings) warnings->push_back({path.string(), 0, 0, "glTF: " + warn});
+
+    Model model;
+    for (const tinygltf::Material& mat : g.materials) model.materials.push_back(to_material(mat));
+    const auto default_material = static_cast<std::uint32_t>(model.materials.size());
+    model.materials.push_back(Material{});
+    bool used_textures = false;
+    for (const tinygltf::Material& mat : g.materials)
+        used_textures |= mat.pbrMetallicRoughness.baseColorTexture.index >= 0 || mat.normalTexture.index >= 0 ||
+                         mat.emissiveTexture.index >= 0;
+    if (used_textures && warnings)
+        warnings->push_back({path.string(), 0, 0, "textures are not supported yet: materials keep their factors"});
+
+    // Each glTF mesh becomes one shade mesh per triangle primitive.
+    std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> mesh_parts(g.meshes.size()); // (mesh, material)
+    std::size_t skipped = 0;
+    for (std::size_t mi = 0; mi < g.meshes.size(); ++mi)
+        for (const tinygltf::Primitive& p : g.meshes[mi].primitives) {
+            const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+                ++skipped;
+                continue;
+            }
+            const auto pos = p.attributes.find("POSITION");
+            if (pos == p.attributes.end()) fail(path, "mesh " + std::to_string(mi) + ": a primitive without POSITION");
+            const std::vector<Vec3> positions = read_vec3(g, pos->second, path);
+            std::vector<Vec3> normals;
+            if (auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) normals = read_vec3(g, n->second, path);
+            if (!normals.empty() && normals.size() != positions.size()) fail(path, "mesh " + std::to_string(mi) + ": NORMAL and POSITION counts differ");
+            std::vector<std::uint32_t> idx;
+            if (p.indices >= 0) idx = read_indices(g, p.indices, path);
+            else {
+                idx.resize(positions.size());
+                for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
+            }
+            for (std::uint32_t i : idx)
+                if (i >= positions.size()) fail(path, "mesh " + std::to_string(mi) + ": index " + std::to_string(i) + " out of range");
+            // Strips and fans to lists (glTF 2.0 spec, 3.7.2.1: strip winding alternates).
+            std::vector<std::uint32_t> tri;
+            if (mode == TINYGLTF_MODE_TRIANGLES) tri.assign(idx.begin(), idx.end() - static_cast<std::ptrdiff_t>(idx.size() % 3));
+            else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
+                for (std::size_t i = 2; i < idx.size(); ++i) {
+                    if (i % 2 == 0) tri.insert(tri.end(), {idx[i - 2], idx[i - 1], idx[i]});
+                    else tri.insert(tri.end(), {idx[i - 1], idx[i - 2], idx[i]});
+                }
+            else
+                for (std::size_t i = 2; i < idx.size(); ++i) tri.insert(tri.end(), {idx[0], idx[i - 1], idx[i]});
+            std::vector<MeshCorner> corners;
+            corners.reserve(tri.size());
+            for (std::uint32_t i : tri) corners.push_back({i, normals.empty() ? std::nullopt : std::optional<Vec3>(normals[i])});
+            // Without normals the specification asks for flat normals: a zero crease angle.
+            Mesh mesh = build_mesh(positions, corners, 0.0f);
+            if (mesh.indices.empty()) continue;
+            const std::uint32_t material =
+                p.material >= 0 && p.material < static_cast<int>(g.materials.size()) ? static_cast<std::uint32_t>(p.material) : default_material;
+            mesh_parts[mi].push_back({static_cast<std::uint32_t>(model.meshes.size()), material});
+            model.meshes.push_back(std::move(mesh));
+        }
+    if (skipped && warnings)
+        warnings->push_back({path.string(), 0, 0, std::to_string(skipped) + " point or line primitives skipped (shade draws triangles)"});
+
+    // The node hierarchy of the default scene (or of every root node when there is none).
+    std::vector<int> roots;
+    if (!g.scenes.empty()) {
+        const int sc = g.defaultScene >= 0 && g.defaultScene < static_cast<int>(g.scenes.size()) ? g.defaultScene : 0;
+        roots = g.scenes[sc].nodes;
+    } else {
+        std::vector<bool> child(g.nodes.size(), false);
+        for (const auto& n : g.nodes)
+            for (int c : n.children)
+                if (c >= 0 && c < static_cast<int>(child.size())) child[c] = true;
+        for (std::size_t i = 0; i < g.nodes.size(); ++i)
+            if (!child[i]) roots.push_back(static_cast<int>(i));
+    }
+    std::vector<int> depth_guard(g.nodes.size(), 0);
+    const auto walk = [&](auto&& self, int ni, const Mat4& parent, int depth) -> void {
+        if (ni < 0 || ni >= static_cast<int>(g.nodes.size())) fail(path, "node " + std::to_string(ni) + " does not exist");
+        if (depth > 256 || depth_guard[ni]) fail(path, "the node hierarchy has a cycle or is deeper than 256");
+        depth_guard[ni] = 1;
+        const tinygltf::Node& n = g.nodes[ni];
+        const Mat4 world = parent * node_matrix(n);
+        if (n.mesh >= 0 && n.mesh < static_cast<int>(mesh_parts.size()))
+            for (auto [mesh, material] : mesh_parts[n.mesh])
+                model.objects.push_back({n.name.empty() ? "node " + std::to_string(ni) : n.name, mesh, material, world, 0});
+        if (n.camera >= 0 && n.camera < static_cast<int>(g.cameras.size()) && !model.camera) {
+            const tinygltf::Camera& c = g.cameras[n.camera];
+            Camera cam;
+            cam.position = transform_point(world, {0, 0, 0});
+            cam.look_at = transform_point(world, {0, 0, -1});
+            cam.up = normalize(transform_vector(world, {0, 1, 0}));
+            if (c.type == "orthographic") {
+                cam.type = Camera::Type::orthographic;
+                cam.height = static_cast<float>(2 * c.orthographic.ymag);
+            } else {
+                cam.fov = static_cast<float>(c.perspective.yfov);
+            }
+            if (cam.fov > 0 && cam.fov < kPi && cam.height > 0 && length(cam.look_at - cam.position) > 0) model.camera = cam;
+        }
+        if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end() && it->second.Has("light")) {
+            const int li = it->second.Get("light").GetNumberAsInt();
+            if (li >= 0 && li < static_cast<int>(g.lights.size())) {
+                const tinygltf::Light& l = g.lights[li];
+                const Rgb color = l.color.size() == 3 ? Rgb{float(l.color[0]), float(l.color[1]), float(l.color[2])} : Rgb{1, 1, 1};
+                // Units (docs/models.md#gltf): candela (point, spot) and lux (directional) / 683.
+                const Rgb c = color * static_cast<float>(l.intensity / 683.0);
+                const LightColor lc{{0, 0, 0}, c, c};
+                const Vec3 pos = transform_point(world, {0, 0, 0});
+                const Vec3 dir = normalize(transform_vector(world, {0, 0, -1}));
+                if (l.type == "directional") model.lights.push_back(DirectionalLight{dir, lc});
+                else if (l.type == "point") model.lights.push_back(PointLight{pos, {}, lc, 0});
+                else if (l.type == "spot") {
+                    SpotLight s;
+                    s.position = pos;
+                    s.direction = dir;
+                    s.cutoff = std::clamp(static_cast<float>(l.spot.outerConeAngle), 0.0f, kPi / 2);
+                    // glTF fades from the inner to the outer cone; the lecture's cos^exponent that
+                    // falls to half at the middle angle stands in for it.
+                    const float mid = 0.5f * static_cast<float>(l.spot.innerConeAngle + l.spot.outerConeAngle);
+                    s.exponent = mid > 0 && std::cos(mid) < 1 ? std::log(0.5f) / std::log(std::cos(mid)) : 0.0f;
+                    s.color = lc;
+                    model.lights.push_back(s);
+                }
+            }
+        }
+        for (int c : n.children) self(self, c, world, depth + 1);
+        depth_guard[ni] = 0;
+    };
+    for (int r : roots) walk(walk, r, Mat4{}, 0);
+    if (model.objects.empty()) fail(path, "the scene has no triangle meshes");
+    return model;
+}
+
+} // namespace shade::detail

@@ -1,0 +1,148 @@
+// Model files beyond OBJ: glTF 2.0 (hierarchy, strips and fans, flat normals, cameras,
+// KHR_lights_punctual, material factors and extensions, Draco), COLLADA, PLY and STL through
+// Assimp; and their diagnostics. Real models from ../shared/assets when it is there.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "shade/io.h"
+
+using namespace shade;
+namespace fs = std::filesystem;
+
+namespace {
+const fs::path kData = fs::path(SHADE_TEST_DATA) / "models";
+const fs::path kAssets = fs::path(SHADE_ASSETS);
+Bounds3 world_bounds(const Model& m) {
+    Bounds3 b;
+    for (const Object& o : m.objects)
+        for (const Vec3& p : m.meshes[o.mesh].positions) b.extend(transform_point(o.world_from_object, p));
+    return b;
+}
+std::string first_error(const fs::path& p) {
+    try {
+        load_model(p);
+    } catch (const InputError& e) {
+        return e.diagnostics()[0].to_string();
+    }
+    ADD_FAILURE() << "loaded " << p;
+    return {};
+}
+} // namespace
+
+TEST(Gltf, HierarchyStripsFansAndFlatNormals) {
+    const Model m = load_model(kData / "strip.gltf");
+    ASSERT_EQ(m.objects.size(), 2u);
+    // Strip: 4 vertices, 2 triangles, counter-clockwise both (the winding alternates); flat normal +z.
+    const Mesh& strip = m.meshes[m.objects[0].mesh];
+    EXPECT_EQ(strip.triangle_count(), 2u);
+    for (std::size_t t = 0; t < 2; ++t) {
+        const std::uint32_t* i = &strip.indices[3 * t];
+        EXPECT_GT(cross(strip.positions[i[1]] - strip.positions[i[0]], strip.positions[i[2]] - strip.positions[i[0]]).z, 0);
+    }
+    for (const Vec3& n : strip.normals) EXPECT_EQ(n, (Vec3{0, 0, 1}));
+    EXPECT_EQ(m.meshes[m.objects[1].mesh].triangle_count(), 2u); // fan of 4
+    // parent translate (1,0,0) x child scale 2: the strip spans x in [1, 3]; the fan sits at z = 5.
+    const Vec3 far = transform_point(m.objects[0].world_from_object, {1, 1, 0});
+    EXPECT_EQ(far, (Vec3{3, 2, 0}));
+    EXPECT_EQ(transform_point(m.objects[1].world_from_object, {0, 0, 0}), (Vec3{1, 0, 5}));
+    EXPECT_EQ(world_bounds(m).hi.x, 3.0f);
+}
+
+TEST(Gltf, CameraLightsAndMaterials) {
+    const Model m = load_model(kData / "strip.gltf");
+    ASSERT_TRUE(m.camera);
+    EXPECT_FLOAT_EQ(m.camera->fov, 0.5f);
+    EXPECT_EQ(m.camera->position, (Vec3{0, 0, 10}));
+    EXPECT_EQ(m.camera->look_at, (Vec3{0, 0, 9})); // glTF cameras look down -z
+    ASSERT_EQ(m.lights.size(), 3u);
+    const auto& point = std::get<PointLight>(m.lights[0]);
+    EXPECT_EQ(point.position, (Vec3{0, 3, 0}));
+    EXPECT_NEAR(point.color.diffuse.x, 1.0f, 1e-6f); // 683 cd -> 1
+    EXPECT_NEAR(point.color.diffuse.z, 0.25f, 1e-6f);
+    const auto& spot = std::get<SpotLight>(m.lights[1]);
+    EXPECT_NEAR(spot.cutoff, 0.6f, 1e-6f);
+    EXPECT_NEAR(spot.direction.y, -1.0f, 1e-5f); // rotated -90 degrees about x: -z becomes -y
+    EXPECT_NEAR(std::pow(std::cos(0.4f), spot.exponent), 0.5f, 1e-4f); // half at the middle angle
+    EXPECT_NEAR(std::get<DirectionalLight>(m.lights[2]).direction.z, -1.0f, 1e-6f);
+    const Material& gold = m.materials[0];
+    EXPECT_EQ(gold.name, "gold-ish");
+    EXPECT_EQ(gold.diffuse, (Rgb{0, 0, 0}));             // metallic: no diffuse
+    EXPECT_EQ(gold.specular, (Rgb{1, 0.5f, 0}));         // F0 = base colour
+    EXPECT_NEAR(gold.shininess, 2 / std::pow(0.25f, 2.0f) - 2, 1e-3f); // alpha = roughness^2
+    EXPECT_NEAR(gold.emission.z, 0.6f, 1e-6f);           // x emissive strength 2
+    EXPECT_FLOAT_EQ(gold.ior, 1.4f);
+    const Material& glass = m.materials[1];
+    EXPECT_EQ(glass.transmission, (Rgb{1, 1, 1}));
+    EXPECT_EQ(glass.fresnel, FresnelMode::dielectric);
+}
+
+TEST(Gltf, BrokenFilesAreErrors) {
+    EXPECT_NE(first_error(kData / "bad_accessor.gltf").find("accessor 0 reaches past the end of its buffer"), std::string::npos);
+    EXPECT_NE(first_error(kData / "broken.gltf").find("not a readable glTF file"), std::string::npos);
+    EXPECT_NE(first_error(kData / "missing.glb").find("cannot open file"), std::string::npos);
+    EXPECT_NE(first_error(kData / "strip.fbx").find("unknown model format"), std::string::npos);
+}
+
+TEST(Assimp, StlAndPly) {
+    const Model stl = load_model(kData / "tri.stl");
+    ASSERT_EQ(stl.objects.size(), 1u);
+    EXPECT_EQ(stl.meshes[0].triangle_count(), 2u);
+    const Model ply = load_model(kData / "quad.ply");
+    EXPECT_EQ(ply.meshes[0].triangle_count(), 2u);
+    const Bounds3 b = world_bounds(ply);
+    EXPECT_EQ(b.hi.x, 2.0f);
+    EXPECT_EQ(b.hi.y, 3.0f);
+    EXPECT_NE(first_error(kData / "garbage.ply").find("garbage.ply"), std::string::npos);
+}
+
+TEST(ModelsInScenes, PlacedWithATransformAndLightsMoveAlong) {
+    RenderOptions o;
+    const Scene s = parse_scene(R"({"objects": [{"mesh": "models/strip.gltf", "transform": {"translate": [0, 10, 0]}}]})",
+                                "s.json", SHADE_TEST_DATA, o);
+    ASSERT_EQ(s.objects.size(), 2u);
+    EXPECT_EQ(transform_point(s.objects[0].world_from_object, {0, 0, 0}), (Vec3{1, 10, 0}));
+    EXPECT_EQ(std::get<PointLight>(s.lights[0]).position, (Vec3{0, 13, 0}));
+    EXPECT_EQ(s.materials[s.objects[0].material].name, "models/strip.gltf:gold-ish");
+    RenderOptions m;
+    const Scene direct = load_scene(kData / "strip.gltf", m); // a model given directly keeps its camera and lights
+    EXPECT_FLOAT_EQ(direct.camera.fov, 0.5f);
+    EXPECT_EQ(direct.lights.size(), 3u);
+}
+
+TEST(ModelAssets, KhronosSamplesDracoAndTheDuck) {
+    if (!fs::exists(kAssets / "gltf")) GTEST_SKIP() << "shared assets not found at " << kAssets << " (optional)";
+    // The three packagings of BoxTextured (external buffer, binary, data URI) give one geometry.
+    const Model a = load_model(kAssets / "gltf" / "BoxTextured-glTF" / "BoxTextured.gltf");
+    const Model b = load_model(kAssets / "gltf" / "BoxTextured-glTF-Binary" / "BoxTextured.glb");
+    const Model c = load_model(kAssets / "gltf" / "BoxTextured-glTF-Embedded" / "BoxTextured.gltf");
+    for (const Model* m : {&a, &b, &c}) {
+        ASSERT_EQ(m->meshes.size(), 1u);
+        EXPECT_EQ(m->meshes[0].triangle_count(), 12u);
+        const Bounds3 bb = world_bounds(*m);
+        EXPECT_NEAR(bb.hi.x - bb.lo.x, 1.0f, 1e-5f);
+    }
+    EXPECT_EQ(a.meshes[0].positions, b.meshes[0].positions);
+    EXPECT_EQ(a.meshes[0].positions, c.meshes[0].positions);
+    // Draco-compressed meshes decode (KHR_draco_mesh_compression).
+    const Model suzi = load_model(kAssets / "gltf" / "pmndrs_draco" / "suzi.glb");
+    EXPECT_GT(suzi.meshes[0].triangle_count(), 10000u);
+    const Model bunny = load_model(kAssets / "gltf" / "pmndrs_draco" / "bunny.glb");
+    EXPECT_GT(bunny.meshes[0].triangle_count(), 5000u);
+    // Triangles, strips and fans of the asset generator cover the same square.
+    for (const char* n : {"04", "05", "06"}) {
+        const Model pm = load_model(kAssets / "gltf" / "glTF-Asset-Generator" / "Mesh_PrimitiveMode" /
+                                    (std::string("Mesh_PrimitiveMode_") + n + ".gltf"));
+        EXPECT_EQ(pm.meshes[0].triangle_count(), 2u) << n;
+    }
+    // The COLLADA duck: 4212 triangles, a directional light, its camera's yfov of 37.8492 degrees.
+    const Model duck = load_model(kAssets / "collada" / "duck.dae");
+    std::size_t tris = 0;
+    for (const Object& o : duck.objects) tris += duck.meshes[o.mesh].triangle_count();
+    EXPECT_EQ(tris, 4212u);
+    ASSERT_EQ(duck.lights.size(), 1u);
+    EXPECT_TRUE(std::holds_alternative<DirectionalLight>(duck.lights[0]));
+    ASSERT_TRUE(duck.camera);
+    EXPECT_NEAR(degrees(duck.camera->fov), 37.8492f, 0.5f);
+    EXPECT_NE(first_error(kAssets / "collada" / "cameras.dae").find("no meshes"), std::string::npos);
+}
