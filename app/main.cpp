@@ -67,7 +67,7 @@ struct RenderFlags {
     std::uint32_t seed = 0;
     std::string shading, tonemap, lighting, cull, two_sided, renderer, dither;
     std::vector<std::string> sets;
-    std::vector<CLI::Option*> given;
+    bool allow_outside_paths = false;
     CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
         *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither;
 
@@ -89,6 +89,7 @@ struct RenderFlags {
         o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
         o_dither = app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(CLI::IsMember({"on", "off"}));
         app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
+        app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
     }
 
     std::vector<shade::SceneOverride> overrides() const { return parse_assignments(sets, "--set"); }
@@ -321,6 +322,7 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
             label += (label.empty() ? "" : "  ") + a.label + "=" + v;
         }
         shade::RenderOptions o;
+        o.allow_outside_paths = flags.allow_outside_paths;
         const shade::Scene scene = shade::load_scene(scene_path, o, nullptr, overrides);
         flags.apply(o);
         std::string work;
@@ -486,6 +488,7 @@ int main(int argc, char** argv) {
         }
 
         shade::RenderOptions options;
+        options.allow_outside_paths = render_flags.allow_outside_paths;
         shade::Warnings warnings;
         const shade::Scene scene = shade::load_scene(scene_path, options, &warnings, render_flags.overrides());
         print_diagnostics(warnings, "warning");

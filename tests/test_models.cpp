@@ -146,3 +146,28 @@ TEST(ModelAssets, KhronosSamplesDracoAndTheDuck) {
     EXPECT_NEAR(degrees(duck.camera->fov), 37.8492f, 0.5f);
     EXPECT_NE(first_error(kAssets / "collada" / "cameras.dae").find("no meshes"), std::string::npos);
 }
+
+TEST(ModelsInScenes, OverrideMaterialsByName) {
+    RenderOptions o;
+    const Scene s = parse_scene(R"({"materials": {"red": {"diffuse": [1, 0, 0]}},
+        "objects": [{"mesh": "models/strip.gltf", "override_materials": {"glass": "red"}}]})", "s.json", SHADE_TEST_DATA, o);
+    EXPECT_EQ(s.materials[s.objects[0].material].name, "models/strip.gltf:gold-ish"); // kept
+    EXPECT_EQ(s.materials[s.objects[1].material].name, "red");                        // replaced
+    try {
+        parse_scene(R"({"objects": [{"mesh": "models/strip.gltf", "override_materials": {"glas": "red"}}]})", "s.json",
+                    SHADE_TEST_DATA, o);
+        FAIL();
+    } catch (const InputError& e) {
+        EXPECT_NE(std::string(e.what()).find("the model has no material 'glas' (did you mean 'glass'?)"), std::string::npos) << e.what();
+    }
+}
+
+TEST(ModelSafety, ReferencesMayNotEscapeTheModelsFolder) {
+    EXPECT_EQ(load_model(kData / "external.gltf").meshes.size(), 2u); // a buffer beside the file is fine
+    EXPECT_NE(first_error(kData / "escape" / "escape.gltf").find("outside the model's folder"), std::string::npos);
+    EXPECT_NE(first_error(kData / "escape" / "escape.obj").find("refers to '../../mtl/illum.mtl', outside the model's folder"),
+              std::string::npos);
+    EXPECT_EQ(load_model(kData / "escape" / "escape.gltf", kDefaultCreaseAngle, nullptr, true).meshes.size(), 2u);
+    const Model obj = load_model(kData / "escape" / "escape.obj", kDefaultCreaseAngle, nullptr, true);
+    EXPECT_EQ(obj.materials[0].shininess, 50); // glossy, from the library outside
+}

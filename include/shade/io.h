@@ -71,16 +71,24 @@ inline constexpr std::string_view kModelExtensions[] = {".obj", ".gltf", ".glb",
 
 /// Load a model file by its extension (docs/models.md): OBJ/MTL, glTF 2.0 (.gltf, .glb),
 /// COLLADA (.dae), PLY and STL.
-Model load_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr);
+/// Files a model refers to (OBJ material libraries, glTF buffers) must lie inside the model's
+/// folder unless `allow_outside_paths`; one that escapes is an error naming it.
+Model load_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr,
+                 bool allow_outside_paths = false);
+
+/// `base_dir / relative` when it lies inside `base_dir` (or `allow_outside`); otherwise throws
+/// InputError naming `referrer` and the path.
+std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, const std::string& relative,
+                                        bool allow_outside, const std::string& referrer);
 
 /// An OBJ file with its MTL materials: one mesh and object per material it uses (in order of
 /// first use). MTL colours and illumination models map to shade's material as
 /// docs/models.md#mtl tables; a missing library or material is a warning and the default.
 Model load_obj_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
-                        Warnings* warnings = nullptr);
+                     Warnings* warnings = nullptr, bool allow_outside_paths = false);
 /// The same, from text in memory; `mtllib` files resolve against `base_dir`.
 Model parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                         float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr);
+                      float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr, bool allow_outside_paths = false);
 
 /// Write `film` to `path`, the format chosen by extension: `.png` (8 or 16-bit sRGB through the
 /// sensor, optional alpha), `.jpg`/`.jpeg` (8-bit sRGB through the sensor), and the linear HDR

@@ -47,6 +47,9 @@ struct RenderOptions {
     int max_depth = 5;       ///< ray tracer: bounces after the primary hit, 0..64
     int light_samples = 16;  ///< ray tracer: shadow samples per spherical light, 1..4096
     std::uint32_t seed = 0;  ///< ray tracer: random-number seed
+    /// Loading: model files may refer to files outside their folder (`--allow-outside-paths`;
+    /// not settable from a scene file).
+    bool allow_outside_paths = false;
 };
 
 /// Called by a renderer with the fraction done (0..1), from any thread, one call at a time.

@@ -3,11 +3,26 @@
 
 namespace shade {
 
-Model load_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
+std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, const std::string& relative,
+                                        bool allow_outside, const std::string& referrer) {
+    namespace fs = std::filesystem;
+    const fs::path rel(relative);
+    const fs::path full = rel.is_absolute() ? rel : base_dir / rel;
+    if (allow_outside) return full;
+    std::error_code ec;
+    const fs::path base = fs::weakly_canonical(base_dir.empty() ? fs::path(".") : base_dir, ec);
+    const fs::path target = fs::weakly_canonical(full, ec);
+    const auto [b, t] = std::mismatch(base.begin(), base.end(), target.begin(), target.end());
+    if (ec || b != base.end())
+        throw InputError(Diagnostic{referrer, 0, 0, "refers to '" + relative + "', outside the model's folder (pass --allow-outside-paths to allow it)"});
+    return full;
+}
+
+Model load_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    if (ext == ".obj") return load_obj_model(path, crease_angle, warnings);
-    if (ext == ".gltf" || ext == ".glb") return detail::load_gltf(path, warnings);
+    if (ext == ".obj") return load_obj_model(path, crease_angle, warnings, allow_outside_paths);
+    if (ext == ".gltf" || ext == ".glb") return detail::load_gltf(path, warnings, allow_outside_paths);
     if (ext == ".dae" || ext == ".ply" || ext == ".stl") {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec))

@@ -142,8 +142,30 @@ Material to_material(const tinygltf::Material& g) {
 
 } // namespace
 
-Model load_gltf(const std::filesystem::path& path, Warnings* warnings) {
+Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allow_outside_paths) {
     tinygltf::TinyGLTF loader;
+    // External buffers must stay inside the model's folder (unless allowed).
+    struct Policy {
+        std::filesystem::path base;
+        bool allow;
+        std::string file;
+        std::string refused;
+    } policy{path.parent_path(), allow_outside_paths, path.string(), {}};
+    tinygltf::FsCallbacks fs{&tinygltf::FileExists, &tinygltf::ExpandFilePath,
+                             [](std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
+                                 auto* p = static_cast<Policy*>(user);
+                                 try {
+                                     const std::string rel = std::filesystem::path(file).lexically_relative(p->base).string();
+                                     resolve_reference(p->base, rel.empty() ? file : rel, p->allow, p->file);
+                                 } catch (const InputError& e) {
+                                     p->refused = e.diagnostics()[0].message;
+                                     if (err) *err += p->refused;
+                                     return false;
+                                 }
+                                 return tinygltf::ReadWholeFile(out, err, file, nullptr);
+                             },
+                             &tinygltf::WriteWholeFile, &policy};
+    loader.SetFsCallbacks(fs);
     // Textures are not read yet: accept every image without decoding it.
     loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
                              void*) { return true; },
@@ -156,6 +178,7 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings) {
     if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open file (does it exist and is it readable?)");
     const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&g, &err, &warn, path.string())
                                   : loader.LoadASCIIFromFile(&g, &err, &warn, path.string());
+    if (!ok && !policy.refused.empty()) fail(path, policy.refused);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         fail(path, "not a readable glTF file: " + (err.empty() ? std::string("unknown error") : err));

@@ -11,6 +11,7 @@
 
 #include "shade/io.h"
 
+
 namespace shade {
 
 namespace {
@@ -378,14 +379,15 @@ Material material_from_mtl(const MtlRecord& r) {
 } // namespace
 
 Model parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                         float crease_angle, Warnings* warnings) {
+                      float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     const ObjData data = read_obj(text, name, warnings);
     std::vector<MtlRecord> records;
     for (std::string lib : data.mtllibs) {
         std::replace(lib.begin(), lib.end(), '\\', '/'); // Windows-style paths
-        std::vector<std::filesystem::path> candidates{base_dir / lib};
+        std::vector<std::filesystem::path> candidates{resolve_reference(base_dir, lib, allow_outside_paths, name)};
         if (!std::filesystem::exists(candidates[0]))
-            for (const Token& t : split(lib)) candidates.push_back(base_dir / std::string(t.text));
+            for (const Token& t : split(lib))
+                candidates.push_back(resolve_reference(base_dir, std::string(t.text), allow_outside_paths, name));
         bool found = false;
         for (const auto& p : candidates) {
             if (!std::filesystem::is_regular_file(p)) continue;
@@ -419,8 +421,8 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
     return model;
 }
 
-Model load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
-    return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings);
+Model load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
+    return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings, allow_outside_paths);
 }
 
 } // namespace shade

@@ -22,6 +22,8 @@ class Reader {
   public:
     Reader(std::string file, std::filesystem::path base_dir) : m_file(std::move(file)), m_base(std::move(base_dir)) {}
 
+    bool allow_outside_paths = false; // passed on to model loaders
+
     std::vector<Diagnostic> errors;
     Warnings warnings;
 
@@ -475,6 +477,7 @@ struct LoadedModel {
     std::uint32_t first_mesh = 0, first_material = 0;
     std::vector<Object> objects;
     std::vector<Light> lights;
+    std::vector<std::string> material_names; // as the file names them
 };
 
 // A light of a model, moved by the transform that places the model.
@@ -501,7 +504,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
         const std::string what = "objects[" + std::to_string(i) + "]";
         if (!r.object(o, what,
                       {"name", "shape", "mesh", "material", "transform", "radius", "segments", "size", "subdivisions",
-                       "crease_angle", "checker"}))
+                       "crease_angle", "checker", "override_materials"}))
             continue;
         Object obj;
         obj.name = what;
@@ -531,9 +534,9 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                 continue;
         }
         static const std::vector<std::string_view> kParams[] = {
-            {"radius", "segments"}, {"size", "checker"}, {"size"}, {"subdivisions"}, {"crease_angle"}};
+            {"radius", "segments"}, {"size", "checker"}, {"size"}, {"subdivisions"}, {"crease_angle", "override_materials"}};
         const auto& params = kParams[shape_id >= 0 ? shape_id : 4];
-        for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle", "checker"})
+        for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle", "checker", "override_materials"})
             if (const Value* p = o.find(key); p && std::find(params.begin(), params.end(), key) == params.end())
                 r.error(*p,
                         what + "." + key + ": not a parameter of " +
@@ -601,9 +604,10 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                     continue;
                 }
                 try {
-                    Model loaded = load_model(path, crease, &r.warnings);
+                    Model loaded = load_model(path, crease, &r.warnings, r.allow_outside_paths);
                     model = {static_cast<std::uint32_t>(s.meshes.size()), static_cast<std::uint32_t>(s.materials.size()),
-                             loaded.objects, loaded.lights};
+                             loaded.objects, loaded.lights, {}};
+                    for (const Material& m : loaded.materials) model.material_names.push_back(m.name);
                     for (Mesh& m : loaded.meshes) s.meshes.push_back(std::move(m));
                     for (Material m : loaded.materials) {
                         m.name = *file + ":" + m.name; // the file's materials, apart from the scene's
@@ -642,10 +646,30 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
             if (auto m4 = read_transform(r, *t, what + ".transform")) obj.world_from_object = *m4;
         }
         if (mesh) {
+            // "override_materials": {"name in the file": "scene material"} replaces some of them.
+            std::map<std::uint32_t, std::uint32_t> replaced;
+            if (const Value* ov = o.find("override_materials")) {
+                if (!ov->is_object()) r.error(*ov, what + ".override_materials: expected an object of \"file material\": \"scene material\"");
+                for (std::size_t k = 0; ov->is_object() && k < ov->members.size(); ++k) {
+                    const auto& [from, to] = ov->members[k];
+                    const auto at = std::find(model.material_names.begin(), model.material_names.end(), from);
+                    if (at == model.material_names.end()) {
+                        const std::vector<std::string_view> names(model.material_names.begin(), model.material_names.end());
+                        r.error(ov->key_pos[k], what + ".override_materials: the model has no material '" + from + "'" +
+                                                    did_you_mean(from, names));
+                        continue;
+                    }
+                    const auto target = r.string(to, what + ".override_materials." + from);
+                    if (!target) continue;
+                    if (const auto idx = material_index(*target, &to, what + ".override_materials." + from))
+                        replaced[static_cast<std::uint32_t>(at - model.material_names.begin())] = *idx;
+                }
+            }
             for (const Object& mo : model.objects) {
                 Object part = obj;
                 part.mesh = model.first_mesh + mo.mesh;
                 if (own_materials) part.material = model.first_material + mo.material;
+                if (auto it = replaced.find(mo.material); own_materials && it != replaced.end()) part.material = it->second;
                 part.world_from_object = obj.world_from_object * mo.world_from_object;
                 if (model.objects.size() > 1) part.name = obj.name + " [" + mo.name + "]";
                 s.objects.push_back(part);
@@ -732,6 +756,7 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
     Value root = json::parse(text, name);
     for (const SceneOverride& o : overrides) apply_override(root, o, name);
     Reader r(name, base_dir);
+    r.allow_outside_paths = options.allow_outside_paths;
     Scene s;
     if (r.object(root, "scene",
                  {"camera", "image", "ambient", "environment", "lights", "materials", "objects", "render",
@@ -799,7 +824,7 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
         if (!overrides.empty())
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
-        Scene s = scene_for_model(load_model(path, kDefaultCreaseAngle, warnings), options);
+        Scene s = scene_for_model(load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths), options);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
     }

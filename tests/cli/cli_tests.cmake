@@ -68,3 +68,6 @@ shade_cli_test(compare_differ 3 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --thresho
 shade_cli_test(compare_psnr 0 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --metric psnr --threshold 5" REGEX "passed")
 shade_cli_test(compare_size 1 "compare ${D}/ref_a.pfm ${D}/ref_c.pfm" REGEX "differ in size")
 shade_cli_test(compare_missing 1 "compare ${D}/ref_a.pfm ${D}/nope.png" REGEX "nope.png: cannot open file")
+shade_cli_test(model_escape 1 "render ${D}/../models/escape/escape.obj -o esc.png" REGEX "outside the model's folder \\(pass --allow-outside-paths" NOFILE esc.png)
+shade_cli_test(model_escape_allowed 0 "render ${D}/../models/escape/escape.obj -o esc2.png --allow-outside-paths -q" FILE esc2.png)
+shade_cli_test(model_gltf 0 "render ${D}/../models/strip.gltf -o strip.png --renderer trace -q" FILE strip.png)
