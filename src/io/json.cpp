@@ -145,7 +145,7 @@ class Parser {
             expect(':', "':' after the field name");
             skip_ws();
             Value item = value(depth + 1);
-            v.members.emplace_back(std::move(key), std::move(item));
+            v.members.push_back({std::move(key), std::move(item)});
             v.key_pos.push_back(kp);
             skip_ws();
             if (peek() == ',') {

@@ -15,6 +15,8 @@ struct Position {
     int line = 0, column = 0;
 };
 
+struct Member;
+
 struct Value {
     enum class Type { null, boolean, number, string, array, object };
     Type type = Type::null;
@@ -23,7 +25,7 @@ struct Value {
     double number = 0;
     std::string string;
     std::vector<Value> items;                           // array
-    std::vector<std::pair<std::string, Value>> members; // object, in file order
+    std::vector<Member> members;                        // object, in file order
     std::vector<Position> key_pos;                      // object: where each key starts
 
     const Value* find(std::string_view key) const;
@@ -31,6 +33,12 @@ struct Value {
     bool is_array() const { return type == Type::array; }
     bool is_number() const { return type == Type::number; }
     bool is_string() const { return type == Type::string; }
+};
+
+/// One field of an object (a pair whose second half is a Value, complete only here).
+struct Member {
+    std::string first;
+    Value second;
 };
 
 /// Name of a type for messages ("a number", "an object"...).

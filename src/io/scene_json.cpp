@@ -738,7 +738,7 @@ void apply_override(Value& root, const SceneOverride& o, const std::string& file
             for (auto& [k, v] : at->members)
                 if (k == key) next = &v;
             if (!next) {
-                at->members.emplace_back(key, Value{});
+                at->members.push_back({key, Value{}});
                 at->key_pos.push_back({});
                 next = &at->members.back().second;
             }

@@ -1,0 +1,24 @@
+// Replays a fuzzing corpus (every file in the folders given) through LLVMFuzzerTestOneInput,
+// so CTest runs the corpus under the sanitizers without libFuzzer.
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+
+int main(int argc, char** argv) {
+    std::size_t n = 0;
+    for (int a = 1; a < argc; ++a)
+        for (const auto& e : std::filesystem::recursive_directory_iterator(argv[a])) {
+            if (!e.is_regular_file()) continue;
+            std::ifstream in(e.path(), std::ios::binary);
+            const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+            LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+            ++n;
+        }
+    std::printf("replayed %zu inputs\n", n);
+    return n > 0 ? 0 : 1;
+}
