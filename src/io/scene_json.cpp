@@ -497,8 +497,10 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
         return;
     }
     static constexpr std::string_view kShapes[] = {"sphere", "plane", "box", "teapot"};
-    std::vector<std::string_view> material_names;
-    for (const Material& m : s.materials) material_names.push_back(m.name);
+    // The scene's own material names, copied: s.materials grows while objects are read.
+    std::vector<std::string> scene_material_names;
+    for (const Material& m : s.materials) scene_material_names.push_back(m.name);
+    const std::vector<std::string_view> material_names(scene_material_names.begin(), scene_material_names.end());
     for (std::size_t i = 0; i < v.items.size(); ++i) {
         const Value& o = v.items[i];
         const std::string what = "objects[" + std::to_string(i) + "]";
