@@ -67,7 +67,9 @@ foreach(t ${SHADE_FUZZ_TARGETS})
     target_link_libraries(fuzz_replay_${t} PRIVATE shade::shade)
   endif()
   add_test(NAME fuzz.replay.${t} COMMAND fuzz_replay_${t} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${t})
-  set_tests_properties(fuzz.replay.${t} PROPERTIES LABELS sanitize TIMEOUT 300)
+  # Assimp 5.2 leaks on some malformed files (inside the library, bounded per file): leaks are
+  # checked by the sanitized loader tests, not here.
+  set_tests_properties(fuzz.replay.${t} PROPERTIES LABELS sanitize TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endforeach()
 option(SHADE_FUZZ "Build libFuzzer targets (needs clang)" OFF)
 if(SHADE_FUZZ)

@@ -2,7 +2,11 @@
 // transforms, triangle meshes (normals as the file gives them, else generated like ours), the
 // classic materials (constant, lambert, phong, blinn), lights with their attenuation and cone,
 // and cameras. docs/models.md#assimp gives the mapping.
+#include <cstdio>
+#include <fstream>
 #include <map>
+#include <set>
+#include <sstream>
 
 #include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
@@ -54,9 +58,66 @@ Material to_material(const aiMaterial& src) {
     return m;
 }
 
+// Assimp 5.2's PLY reader loops forever on some malformed headers (found by fuzzing): check the
+// header ourselves first (Turk 1994, "The PLY polygon file format") and name the bad line.
+void check_ply_header(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::string line;
+    int n = 0;
+    const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), n, 0, what}); };
+    const auto words = [](const std::string& l) {
+        std::vector<std::string> w;
+        std::istringstream ss(l);
+        for (std::string x; ss >> x;) w.push_back(x);
+        return w;
+    };
+    static const std::set<std::string> kTypes = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
+                                                 "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    bool element = false;
+    while (std::getline(in, line)) {
+        ++n;
+        if (!line.empty() && line.back() == '\r') line.pop_back();
+        const std::vector<std::string> w = words(line);
+        if (n == 1) {
+            if (line != "ply") fail("not a PLY file: expected 'ply' on the first line");
+            continue;
+        }
+        if (n > 10000) break;
+        if (w.empty()) fail("empty line in the PLY header");
+        if (w[0] == "end_header") {
+            if (!element) fail("the PLY header declares no element");
+            return;
+        }
+        if (w[0] == "comment" || w[0] == "obj_info") continue;
+        if (w[0] == "format") {
+            if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
+                fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
+            continue;
+        }
+        if (w[0] == "element") {
+            long long count = -1;
+            if (w.size() != 3 || std::sscanf(w[2].c_str(), "%lld", &count) != 1 || count < 0 || count > (1ll << 28))
+                fail("expected 'element NAME COUNT' with a count up to 2^28");
+            element = true;
+            continue;
+        }
+        if (w[0] == "property") {
+            if (!element) fail("a property before any element");
+            const bool list = w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) && kTypes.count(w[3]);
+            if (!list && !(w.size() == 3 && kTypes.count(w[1]))) fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+            continue;
+        }
+        fail("unexpected '" + w[0] + "' in the PLY header");
+    }
+    fail("the PLY header has no 'end_header'");
+}
+
 } // namespace
 
 Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
+    std::string ext = path.extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    if (ext == ".ply") check_ply_header(path);
     Assimp::Importer importer;
     // Refuse absurd files before Assimp allocates for them.
     importer.SetPropertyInteger(AI_CONFIG_PP_SLM_VERTEX_LIMIT, 1 << 24);
