@@ -65,11 +65,11 @@ struct RenderFlags {
     int width = 0, height = 0, spp = 1, threads = 0, max_depth = 5, light_samples = 16;
     float exposure = 0, white = 0;
     std::uint32_t seed = 0;
-    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither;
+    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model;
     std::vector<std::string> sets;
     bool allow_outside_paths = false;
     CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
-        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither;
+        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model;
 
     void bind(CLI::App* app) {
         o_width = app->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
@@ -88,6 +88,8 @@ struct RenderFlags {
         o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")->check(CLI::Range(1, 4096));
         o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
         o_dither = app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(CLI::IsMember({"on", "off"}));
+        o_model = app->add_option("--model", model, "give every material this reflection model (mapped, docs/theory.md#pbr)")
+                      ->check(CLI::IsMember(names(shade::kReflectionModelNames)));
         app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
         app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
     }
@@ -122,6 +124,13 @@ struct RenderFlags {
         if (*o_light_samples) o.light_samples = light_samples;
         if (*o_seed) o.seed = seed;
         if (*o_dither) o.sensor.dither = dither == "on";
+    }
+
+    // --model: every material converted to one reflection model.
+    void apply(shade::Scene& s) const {
+        if (!*o_model) return;
+        const auto to = enum_of<4, shade::ReflectionModel>(model, shade::kReflectionModelNames);
+        for (shade::Material& m : s.materials) m = shade::convert_model(m, to);
     }
 };
 
@@ -259,12 +268,18 @@ int run_info(const std::string& path, const std::vector<shade::SceneOverride>& o
     std::printf("lights     %zu\n", scene.lights.size());
     for (const auto& l : scene.lights) std::printf("  %s\n", describe(l).c_str());
     std::printf("materials  %zu\n", scene.materials.size());
-    static constexpr const char* kModels[] = {"lambert", "phong", "blinn-phong"};
     static constexpr const char* kFresnel[] = {"none", "schlick", "dielectric", "conductor", "conductor-approx"};
-    for (const auto& m : scene.materials)
-        std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g, fresnel %s\n", m.name.c_str(),
-                    kModels[static_cast<int>(m.model)], m.diffuse.x, m.diffuse.y, m.diffuse.z, m.specular.x, m.specular.y,
-                    m.specular.z, m.shininess, kFresnel[static_cast<int>(m.fresnel)]);
+    for (const auto& m : scene.materials) {
+        if (m.model == shade::ReflectionModel::pbr)
+            std::printf("  %-12s pbr, base (%g, %g, %g), metallic %g, roughness %g, emission (%g, %g, %g)\n", m.name.c_str(),
+                        m.base_color.x, m.base_color.y, m.base_color.z, m.metallic, m.roughness, m.emission.x, m.emission.y,
+                        m.emission.z);
+        else
+            std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g, fresnel %s\n", m.name.c_str(),
+                        std::string(shade::kReflectionModelNames[static_cast<int>(m.model)]).c_str(), m.diffuse.x,
+                        m.diffuse.y, m.diffuse.z, m.specular.x, m.specular.y, m.specular.z, m.shininess,
+                        kFresnel[static_cast<int>(m.fresnel)]);
+    }
     if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0} && !shade::has_environment(scene.environment))
         warnings.push_back({path, 0, 0, "no lights, no ambient and no environment: only emission will show"});
     std::printf("problems   %zu\n", warnings.size());
@@ -323,8 +338,9 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
         }
         shade::RenderOptions o;
         o.allow_outside_paths = flags.allow_outside_paths;
-        const shade::Scene scene = shade::load_scene(scene_path, o, nullptr, overrides);
+        shade::Scene scene = shade::load_scene(scene_path, o, nullptr, overrides);
         flags.apply(o);
+        flags.apply(scene);
         std::string work;
         shade::Film film = render_film(scene, o, {}, work);
         film.alpha.clear();
@@ -490,9 +506,10 @@ int main(int argc, char** argv) {
         shade::RenderOptions options;
         options.allow_outside_paths = render_flags.allow_outside_paths;
         shade::Warnings warnings;
-        const shade::Scene scene = shade::load_scene(scene_path, options, &warnings, render_flags.overrides());
+        shade::Scene scene = shade::load_scene(scene_path, options, &warnings, render_flags.overrides());
         print_diagnostics(warnings, "warning");
         render_flags.apply(options);
+        render_flags.apply(scene);
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         if (!known_output(out_path)) {
             std::cerr << "shade: error: " << out_path << ": unknown output format '"

@@ -67,11 +67,19 @@ TEST(Gltf, CameraLightsAndMaterials) {
     EXPECT_NEAR(std::get<DirectionalLight>(m.lights[2]).direction.z, -1.0f, 1e-6f);
     const Material& gold = m.materials[0];
     EXPECT_EQ(gold.name, "gold-ish");
-    EXPECT_EQ(gold.diffuse, (Rgb{0, 0, 0}));             // metallic: no diffuse
-    EXPECT_EQ(gold.specular, (Rgb{1, 0.5f, 0}));         // F0 = base colour
-    EXPECT_NEAR(gold.shininess, 2 / std::pow(0.25f, 2.0f) - 2, 1e-3f); // alpha = roughness^2
+    EXPECT_EQ(gold.model, ReflectionModel::pbr);
+    EXPECT_EQ(gold.base_color, (Rgb{1, 0.5f, 0}));
+    EXPECT_EQ(gold.metallic, 1.0f);
+    EXPECT_EQ(gold.roughness, 0.5f);
     EXPECT_NEAR(gold.emission.z, 0.6f, 1e-6f);           // x emissive strength 2
     EXPECT_FLOAT_EQ(gold.ior, 1.4f);
+    // Forced to Blinn-Phong (--model): metallic gives no diffuse, F0 = base colour as ks.
+    const Material classic = convert_model(gold, ReflectionModel::blinn_phong);
+    EXPECT_EQ(classic.diffuse, (Rgb{0, 0, 0}));
+    EXPECT_EQ(classic.specular, (Rgb{1, 0.5f, 0}));
+    EXPECT_NEAR(classic.shininess, 2 / std::pow(0.25f, 2.0f) - 2, 1e-3f); // alpha = roughness^2
+    const Material back = convert_model(classic, ReflectionModel::pbr);
+    EXPECT_NEAR(back.roughness, 0.5f, 1e-5f); // the exponent maps back to the roughness
     const Material& glass = m.materials[1];
     EXPECT_EQ(glass.transmission, (Rgb{1, 1, 1}));
     EXPECT_EQ(glass.fresnel, FresnelMode::dielectric);

@@ -172,3 +172,59 @@ TEST(EnvironmentReflection, RasterizerMirrorSeesTheEnvironment) {
     EXPECT_NEAR(r.y, 1.0f * fresnel_dielectric(0.8f, 1.5f) * 2, 1e-6f);
     EXPECT_EQ(environment_reflection(m, Environment{}, n, v), (Rgb{0, 0, 0})); // no environment, nothing
 }
+
+TEST(Pbr, GgxDistributionIsNormalised) {
+    // The projected microfacet area integrates to one: integral of D(h) (n.h) over the hemisphere.
+    for (float alpha : {0.1f, 0.3f, 0.7f, 1.0f}) {
+        double sum = 0;
+        const int n = 4000;
+        for (int i = 0; i < n; ++i) {
+            const double theta = (i + 0.5) * (kPi / 2) / n;
+            sum += ggx_distribution(static_cast<float>(std::cos(theta)), alpha) * std::cos(theta) * std::sin(theta) * (kPi / 2) / n;
+        }
+        EXPECT_NEAR(2 * kPi * sum, 1.0, 2e-3) << alpha;
+    }
+}
+
+TEST(Pbr, ClosedFormAtNormalIncidenceAndEnergyBound) {
+    Material m;
+    m.model = ReflectionModel::pbr;
+    m.base_color = {0.9f, 0.6f, 0.3f};
+    m.metallic = 1;
+    m.roughness = 0.6f;
+    const Light lights[] = {DirectionalLight{{0, -1, 0}, {}}};
+    const LightingEnvironment env{{}, lights, LightingEquation::lecture};
+    // l = v = n: D = 1 / (pi alpha^2), V = 1/4, F = F0 = base: specular = pi D V F0.
+    const float alpha = 0.36f;
+    const ShadingTerms t = shade_terms(m, {}, {0, 1, 0}, {0, 1, 0}, env);
+    EXPECT_NEAR(t.specular.x, kPi * (1 / (kPi * alpha * alpha)) * 0.25f * 0.9f, 1e-4f);
+    EXPECT_EQ(t.diffuse, (Rgb{0, 0, 0})); // a metal has no diffuse lobe
+    // A dielectric: the diffuse lobe is (1 - F) base n.l, the lecture's Lambert term times 0.96 here.
+    m.metallic = 0;
+    const ShadingTerms d = shade_terms(m, {}, {0, 1, 0}, {0, 1, 0}, env);
+    EXPECT_NEAR(d.diffuse.y, 0.6f * 0.96f, 1e-5f);
+    // Directional albedo: (1/pi) times the integral of the terms over all light directions stays
+    // below 1 (no energy is created) for a white surface, rough or smooth, dielectric or metal.
+    for (float metallic : {0.0f, 1.0f})
+        for (float rough : {0.2f, 0.5f, 1.0f}) {
+            m.base_color = {1, 1, 1};
+            m.metallic = metallic;
+            m.roughness = rough;
+            const Vec3 v = normalize(Vec3{0.5f, 1, 0});
+            double albedo = 0;
+            const int nt = 200, np = 100;
+            for (int i = 0; i < nt; ++i)
+                for (int j = 0; j < np; ++j) {
+                    const float th = (i + 0.5f) * (kPi / 2) / nt, ph = (j + 0.5f) * 2 * kPi / np;
+                    const Vec3 l{std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph)};
+                    const Light one[] = {DirectionalLight{-l, {}}};
+                    const Rgb c = shade_terms(m, {}, {0, 1, 0}, v, {{}, one, LightingEquation::lecture}).total();
+                    albedo += c.y * std::sin(th) * (kPi / 2 / nt) * (2 * kPi / np);
+                }
+            albedo /= kPi;
+            EXPECT_LT(albedo, 1.0) << metallic << " " << rough;
+            // Single-scattering GGX loses energy as it roughens (Kulla & Conty 2017): less is left
+            // at roughness 1.
+            EXPECT_GT(albedo, rough < 1 ? 0.5 : 0.25) << metallic << " " << rough;
+        }
+}

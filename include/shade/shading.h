@@ -27,7 +27,9 @@ enum class ReflectionModel {
     lambert,     ///< diffuse only: no specular term
     phong,       ///< Phong 1975: ks (r.v)^shininess
     blinn_phong, ///< Blinn 1977: ks (n.h)^shininess
+    pbr,         ///< glTF 2.0 metallic-roughness BRDF (spec appendix B): GGX, Smith, Schlick mix
 };
+inline constexpr std::string_view kReflectionModelNames[] = {"lambert", "phong", "blinn-phong", "pbr"};
 
 /// Which lighting equation sums the terms (theory.md#lighting-equations).
 enum class LightingEquation {
@@ -65,7 +67,19 @@ struct Material {
     Rgb eta{1, 1, 1};          ///< conductor: real part of the complex index, per channel
     Rgb k{0, 0, 0};            ///< conductor: imaginary part (extinction), per channel
     bool fresnel_specular = false; ///< weight the local specular highlight by F(h.v)
+
+    // Physically based (model pbr, glTF metallic-roughness); the classic fields are ignored by it.
+    Rgb base_color{0.8f, 0.8f, 0.8f}; ///< linear, [0, 1]
+    float metallic = 0;               ///< [0, 1]
+    float roughness = 0.5f;           ///< perceptual roughness, [0, 1]; GGX alpha = roughness^2
+    float specular_weight = 1;        ///< scales the dielectric F0 = ((ior - 1) / (ior + 1))^2 (KHR_materials_specular)
 };
+
+/// `m` as another reflection model, with the documented mapping (theory.md#pbr): pbr ->
+/// classic takes kd = base (1 - metallic), ks = lerp(0.04, base, metallic) and the Blinn exponent
+/// 2 / alpha^2 - 2; classic -> pbr takes base = kd + ks (clamped), metallic 0 and the roughness of
+/// that exponent. Between classic models only `model` changes.
+Material convert_model(const Material& m, ReflectionModel to);
 
 /// A measured metal: per-channel complex index of refraction eta + i k derived from spectral
 /// tables (theory.md#measured-metals, tools/derive_metals.py).
@@ -248,7 +262,24 @@ inline float blinn_phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha) {
     return std::pow(std::max(dot(n, h), 0.0f), alpha);
 }
 
-/// The specular lobe of `model` (0 for lambert).
+/// GGX (Trowbridge-Reitz) normal distribution D(h) = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2)
+/// (Walter et al. 2007, "Microfacet models for refraction through rough surfaces"); alpha > 0.
+inline float ggx_distribution(float n_dot_h, float alpha) {
+    const float a2 = alpha * alpha;
+    const float d = n_dot_h * n_dot_h * (a2 - 1) + 1;
+    return a2 / (kPi * d * d);
+}
+
+/// The height-correlated Smith visibility of the glTF BRDF, V = G / (4 |n.l| |n.v|)
+/// (glTF 2.0 specification, appendix B.3.2; Heitz 2014).
+inline float smith_ggx_visibility(float n_dot_l, float n_dot_v, float alpha) {
+    const float a2 = alpha * alpha;
+    const float gl = n_dot_l + std::sqrt(a2 + (1 - a2) * n_dot_l * n_dot_l);
+    const float gv = n_dot_v + std::sqrt(a2 + (1 - a2) * n_dot_v * n_dot_v);
+    return 1 / (gl * gv);
+}
+
+/// The specular lobe of `model` (0 for lambert and pbr, which add_light_direct evaluates whole).
 inline float specular_lobe(ReflectionModel model, Vec3 n, Vec3 l, Vec3 v, float alpha) {
     switch (model) {
     case ReflectionModel::phong:
@@ -256,6 +287,7 @@ inline float specular_lobe(ReflectionModel model, Vec3 n, Vec3 l, Vec3 v, float 
     case ReflectionModel::blinn_phong:
         return blinn_phong_lobe(n, l, v, alpha);
     case ReflectionModel::lambert:
+    case ReflectionModel::pbr:
         break;
     }
     return 0.0f;

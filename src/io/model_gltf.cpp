@@ -110,7 +110,7 @@ double number(const tinygltf::Value& obj, const char* key, double fallback) {
     return obj.IsObject() && obj.Has(key) && obj.Get(key).IsNumber() ? obj.Get(key).GetNumberAsDouble() : fallback;
 }
 
-// glTF metallic-roughness factors mapped to the classic model (docs/models.md#gltf).
+// glTF metallic-roughness factors as shade's pbr material (docs/models.md#gltf).
 Material to_material(const tinygltf::Material& g) {
     Material m;
     m.name = g.name.empty() ? "material" : g.name;
@@ -119,23 +119,23 @@ Material to_material(const tinygltf::Material& g) {
                                                      : Rgb{1, 1, 1};
     const float metal = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
     const float rough = std::clamp(float(pbr.roughnessFactor), 0.02f, 1.0f);
-    m.model = ReflectionModel::blinn_phong;
-    m.diffuse = m.ambient = base * (1 - metal);
-    m.specular = lerp(Rgb{0.04f, 0.04f, 0.04f}, base, metal);
-    const float alpha = rough * rough; // Walter et al. 2007: Blinn exponent 2/alpha^2 - 2
-    m.shininess = std::max(2 / (alpha * alpha) - 2, 1.0f);
+    m.model = ReflectionModel::pbr;
+    m.base_color = base;
+    m.metallic = metal;
+    m.roughness = rough;
+    m.ambient = base * (1 - metal); // the ambient term reflects the diffuse albedo
     if (g.emissiveFactor.size() == 3) m.emission = {float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
     if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
         m.emission *= static_cast<float>(number(it->second, "emissiveStrength", 1));
     if (auto it = g.extensions.find("KHR_materials_ior"); it != g.extensions.end()) m.ior = static_cast<float>(number(it->second, "ior", 1.5));
     if (auto it = g.extensions.find("KHR_materials_specular"); it != g.extensions.end())
-        m.specular *= static_cast<float>(number(it->second, "specularFactor", 1));
+        m.specular_weight = static_cast<float>(number(it->second, "specularFactor", 1));
     if (auto it = g.extensions.find("KHR_materials_transmission"); it != g.extensions.end()) {
         const float t = static_cast<float>(number(it->second, "transmissionFactor", 0));
         m.transmission = Rgb{1, 1, 1} * (t * (1 - metal));
         m.reflection = {1, 1, 1};
         m.fresnel = FresnelMode::dielectric;
-        m.diffuse = m.ambient = m.diffuse * (1 - t);
+        m.ambient = m.ambient * (1 - t); // the transmitted part is traced
     }
     return m;
 }

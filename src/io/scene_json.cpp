@@ -334,7 +334,7 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         r.error(v, std::string("materials: expected an object of named materials, found ") + json::type_name(v.type));
         return;
     }
-    static constexpr std::string_view kModels[] = {"lambert", "phong", "blinn-phong"};
+    const auto& kModels = kReflectionModelNames;
     static constexpr std::string_view kFresnel[] = {"none", "schlick", "dielectric", "conductor", "conductor-approx"};
     for (const auto& [name, m] : v.members) {
         const std::string what = "materials." + name;
@@ -342,7 +342,8 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         mat.name = name;
         if (!r.object(m, what,
                       {"model", "emission", "ambient", "diffuse", "specular", "shininess", "reflection", "transmission",
-                       "ior", "absorption", "fresnel", "f0", "eta", "k", "metal", "fresnel_specular"}))
+                       "ior", "absorption", "fresnel", "f0", "eta", "k", "metal", "fresnel_specular", "base_color",
+                       "metallic", "roughness", "specular_weight"}))
             continue;
         // A named metal is a conductor mirror: its measured eta and k, reflection 1 and no diffuse
         // unless the material says otherwise (docs/scene-format.md#materials).
@@ -379,6 +380,12 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         if (const Value* x = m.find("f0")) mat.f0 = r.color(*x, what + ".f0");
         read_if(m, "eta", mat.eta, [&](const Value& x) { return r.color(x, what + ".eta"); });
         read_if(m, "k", mat.k, [&](const Value& x) { return r.color(x, what + ".k"); });
+        read_if(m, "base_color", mat.base_color, [&](const Value& x) { return r.color(x, what + ".base_color"); });
+        read_if(m, "metallic", mat.metallic, [&](const Value& x) { return r.number(x, what + ".metallic", 0, 1); });
+        read_if(m, "roughness", mat.roughness, [&](const Value& x) { return r.number(x, what + ".roughness", 0, 1); });
+        read_if(m, "specular_weight", mat.specular_weight,
+                [&](const Value& x) { return r.number(x, what + ".specular_weight", 0, 1e3); });
+        if (mat.model == ReflectionModel::pbr && !m.find("ambient")) mat.ambient = mat.base_color * (1 - mat.metallic);
         read_if(m, "fresnel_specular", mat.fresnel_specular,
                 [&](const Value& x) { return r.boolean(x, what + ".fresnel_specular"); });
         for (const char* c : {"reflection", "transmission"})

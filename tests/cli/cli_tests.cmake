@@ -71,3 +71,5 @@ shade_cli_test(compare_missing 1 "compare ${D}/ref_a.pfm ${D}/nope.png" REGEX "n
 shade_cli_test(model_escape 1 "render ${D}/../models/escape/escape.obj -o esc.png" REGEX "outside the model's folder \\(pass --allow-outside-paths" NOFILE esc.png)
 shade_cli_test(model_escape_allowed 0 "render ${D}/../models/escape/escape.obj -o esc2.png --allow-outside-paths -q" FILE esc2.png)
 shade_cli_test(model_gltf 0 "render ${D}/../models/strip.gltf -o strip.png --renderer trace -q" FILE strip.png)
+shade_cli_test(model_force 0 "info ${D}/../models/strip.gltf" REGEX "gold-ish +pbr, base \\(1, 0.5, 0\\), metallic 1, roughness 0.5")
+shade_cli_test(model_force_render 0 "render ${D}/../models/strip.gltf -o forced.png --model blinn-phong -q" FILE forced.png)
