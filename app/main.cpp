@@ -39,7 +39,7 @@ void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* lev
 
 // A progress bar with ETA on stderr, drawn only when stderr is a terminal.
 class Progress {
-public:
+  public:
     explicit Progress(bool enabled) : m_enabled(enabled), m_start(std::chrono::steady_clock::now()) {}
     void operator()(float f) {
         if (!m_enabled) return;
@@ -54,7 +54,7 @@ public:
         if (m_enabled) std::fprintf(stderr, "\r%*s\r", 60, "");
     }
 
-private:
+  private:
     bool m_enabled;
     std::chrono::steady_clock::time_point m_start;
 };
@@ -74,24 +74,37 @@ struct RenderFlags {
     void bind(CLI::App* app) {
         o_width = app->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
         o_height = app->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
-        o_shading = app->add_option("--shading", shading, "shading frequency")->check(CLI::IsMember(names(shade::kShadingNames)));
+        o_shading = app->add_option("--shading", shading, "shading frequency")
+                        ->check(CLI::IsMember(names(shade::kShadingNames)));
         o_spp = app->add_option("--spp", spp, "samples per pixel (1 = pixel centre)")->check(CLI::Range(1, 256));
         o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
-        o_exposure = app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
-        o_tonemap = app->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
-        o_white = app->add_option("--white", white, "Reinhard white point (exposed radiance shown as white)")->check(CLI::Range(1e-6, 1e30));
-        o_lighting = app->add_option("--lighting", lighting, "lighting equation")->check(CLI::IsMember(names(shade::kLightingNames)));
+        o_exposure =
+            app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
+        o_tonemap =
+            app->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
+        o_white = app->add_option("--white", white, "Reinhard white point (exposed radiance shown as white)")
+                      ->check(CLI::Range(1e-6, 1e30));
+        o_lighting = app->add_option("--lighting", lighting, "lighting equation")
+                         ->check(CLI::IsMember(names(shade::kLightingNames)));
         o_cull = app->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
-        o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")->check(CLI::IsMember({"on", "off"}));
-        o_renderer = app->add_option("--renderer", renderer, "rasterizer or ray tracer")->check(CLI::IsMember(names(shade::kRendererNames)));
-        o_depth = app->add_option("--max-depth", max_depth, "ray tracer: bounces after the primary hit")->check(CLI::Range(0, 64));
-        o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")->check(CLI::Range(1, 4096));
+        o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
+                          ->check(CLI::IsMember({"on", "off"}));
+        o_renderer = app->add_option("--renderer", renderer, "rasterizer or ray tracer")
+                         ->check(CLI::IsMember(names(shade::kRendererNames)));
+        o_depth = app->add_option("--max-depth", max_depth, "ray tracer: bounces after the primary hit")
+                      ->check(CLI::Range(0, 64));
+        o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")
+                              ->check(CLI::Range(1, 4096));
         o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
-        o_dither = app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(CLI::IsMember({"on", "off"}));
-        o_model = app->add_option("--model", model, "give every material this reflection model (mapped, docs/theory.md#pbr)")
-                      ->check(CLI::IsMember(names(shade::kReflectionModelNames)));
-        app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
-        app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
+        o_dither = app->add_option("--dither", dither, "dither when quantising to 8/16 bits")
+                       ->check(CLI::IsMember({"on", "off"}));
+        o_model =
+            app->add_option("--model", model, "give every material this reflection model (mapped, docs/theory.md#pbr)")
+                ->check(CLI::IsMember(names(shade::kReflectionModelNames)));
+        app->add_option("--set", sets,
+                        "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
+        app->add_flag("--allow-outside-paths", allow_outside_paths,
+                      "let model files refer to files outside their folder");
     }
 
     std::vector<shade::SceneOverride> overrides() const { return parse_assignments(sets, "--set"); }
@@ -149,8 +162,10 @@ struct OutputFlags {
 
 bool known_output(const std::string& path) {
     std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    return std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) != std::end(shade::kImageExtensions);
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    return std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) !=
+           std::end(shade::kImageExtensions);
 }
 
 // Render with the chosen renderer; `work` describes what was done, for the summary.
@@ -179,7 +194,8 @@ shade::Film displayable_aov(const shade::AovImage& a) {
     float lo = INFINITY, hi = -INFINITY;
     if (a.name == "depth")
         for (std::size_t i = 0; i < f.pixels.size(); ++i)
-            if (f.alpha[i] > 0) lo = std::min(lo, f.pixels[i].x / f.alpha[i]), hi = std::max(hi, f.pixels[i].x / f.alpha[i]);
+            if (f.alpha[i] > 0)
+                lo = std::min(lo, f.pixels[i].x / f.alpha[i]), hi = std::max(hi, f.pixels[i].x / f.alpha[i]);
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
         shade::Rgb v = f.alpha[i] > 0 ? f.pixels[i] / f.alpha[i] : shade::Rgb{0, 0, 0};
         if (a.name == "normal") v = (v + shade::Rgb{1, 1, 1}) * 0.5f;
@@ -211,7 +227,8 @@ int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const s
         return kExitOk;
     }
     for (const auto& a : images) {
-        const std::filesystem::path p = out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
+        const std::filesystem::path p =
+            out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
         shade::SensorSettings sensor = o.sensor;
         if (!a.radiance) sensor = {0, shade::ToneMap::clamp, INFINITY, false};
         shade::write_image(shade::is_hdr_extension(out) ? a.film : displayable_aov(a), p, sensor, output);
@@ -222,23 +239,27 @@ int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const s
 
 std::string describe(const shade::Light& l) {
     char buf[256];
-    std::visit(Overload{
-                   [&](const shade::DirectionalLight& d) {
-                       std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x, d.direction.y, d.direction.z);
-                   },
-                   [&](const shade::PointLight& p) {
-                       std::snprintf(buf, sizeof buf, "point        position (%g, %g, %g), attenuation [%g, %g, %g], radius %g",
-                                     p.position.x, p.position.y, p.position.z, p.attenuation.constant, p.attenuation.linear,
-                                     p.attenuation.quadratic, p.radius);
-                   },
-                   [&](const shade::SpotLight& s) {
-                       std::snprintf(buf, sizeof buf,
-                                     "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g, radius %g",
-                                     s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y, s.direction.z,
-                                     shade::degrees(s.cutoff), s.exponent, s.radius);
-                   },
-               },
-               l);
+    std::visit(
+        Overload{
+            [&](const shade::DirectionalLight& d) {
+                std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x, d.direction.y,
+                              d.direction.z);
+            },
+            [&](const shade::PointLight& p) {
+                std::snprintf(buf, sizeof buf,
+                              "point        position (%g, %g, %g), attenuation [%g, %g, %g], radius %g", p.position.x,
+                              p.position.y, p.position.z, p.attenuation.constant, p.attenuation.linear,
+                              p.attenuation.quadratic, p.radius);
+            },
+            [&](const shade::SpotLight& s) {
+                std::snprintf(
+                    buf, sizeof buf,
+                    "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g, radius %g",
+                    s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y, s.direction.z,
+                    shade::degrees(s.cutoff), s.exponent, s.radius);
+            },
+        },
+        l);
     return buf;
 }
 
@@ -256,8 +277,10 @@ int run_info(const std::string& path, const std::vector<shade::SceneOverride>& o
                 scene.camera.type == shade::Camera::Type::perspective ? "perspective" : "orthographic",
                 scene.camera.position.x, scene.camera.position.y, scene.camera.position.z, scene.camera.look_at.x,
                 scene.camera.look_at.y, scene.camera.look_at.z);
-    std::printf("objects    %zu (%zu meshes), %zu triangles\n", scene.objects.size(), scene.meshes.size(), scene.triangle_count());
-    if (!b.empty()) std::printf("bounds     (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
+    std::printf("objects    %zu (%zu meshes), %zu triangles\n", scene.objects.size(), scene.meshes.size(),
+                scene.triangle_count());
+    if (!b.empty())
+        std::printf("bounds     (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
     std::printf("ambient    (%g, %g, %g)\n", scene.ambient.x, scene.ambient.y, scene.ambient.z);
     if (scene.environment.image)
         std::printf("environment %d x %d image, intensity %g\n", scene.environment.image->width,
@@ -271,13 +294,13 @@ int run_info(const std::string& path, const std::vector<shade::SceneOverride>& o
     static constexpr const char* kFresnel[] = {"none", "schlick", "dielectric", "conductor", "conductor-approx"};
     for (const auto& m : scene.materials) {
         if (m.model == shade::ReflectionModel::pbr)
-            std::printf("  %-12s pbr, base (%g, %g, %g), metallic %g, roughness %g, emission (%g, %g, %g)\n", m.name.c_str(),
-                        m.base_color.x, m.base_color.y, m.base_color.z, m.metallic, m.roughness, m.emission.x, m.emission.y,
-                        m.emission.z);
+            std::printf("  %-12s pbr, base (%g, %g, %g), metallic %g, roughness %g, emission (%g, %g, %g)\n",
+                        m.name.c_str(), m.base_color.x, m.base_color.y, m.base_color.z, m.metallic, m.roughness,
+                        m.emission.x, m.emission.y, m.emission.z);
         else
-            std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g, fresnel %s\n", m.name.c_str(),
-                        std::string(shade::kReflectionModelNames[static_cast<int>(m.model)]).c_str(), m.diffuse.x,
-                        m.diffuse.y, m.diffuse.z, m.specular.x, m.specular.y, m.specular.z, m.shininess,
+            std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g, fresnel %s\n",
+                        m.name.c_str(), std::string(shade::kReflectionModelNames[static_cast<int>(m.model)]).c_str(),
+                        m.diffuse.x, m.diffuse.y, m.diffuse.z, m.specular.x, m.specular.y, m.specular.z, m.shininess,
                         kFresnel[static_cast<int>(m.fresnel)]);
     }
     if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0} && !shade::has_environment(scene.environment))
@@ -369,7 +392,8 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     auto to_display = [&](shade::Film& f, const std::string& path) {
         if (hdr || !shade::is_hdr_extension(path)) return;
         const shade::DisplayImage d = shade::develop(f, sensor);
-        for (std::size_t i = 0; i < f.pixels.size(); ++i) f.pixels[i] = {d.values[3 * i], d.values[3 * i + 1], d.values[3 * i + 2]};
+        for (std::size_t i = 0; i < f.pixels.size(); ++i)
+            f.pixels[i] = {d.values[3 * i], d.values[3 * i + 1], d.values[3 * i + 2]};
     };
     to_display(a, a_path);
     to_display(b, b_path);
@@ -388,7 +412,8 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     }
     std::printf("compare    %s vs %s (%dx%d, %s values, peak %g)\n", a_path.c_str(), b_path.c_str(), a.width, a.height,
                 hdr ? "linear" : "display", peak);
-    std::printf("RMSE       %.6g\nPSNR       %.4g dB\nSSIM       %.6f\nmax error  %.6g\n", d.rmse, d.psnr, d.ssim, d.max_error);
+    std::printf("RMSE       %.6g\nPSNR       %.4g dB\nSSIM       %.6f\nmax error  %.6g\n", d.rmse, d.psnr, d.ssim,
+                d.max_error);
     if (!diff_path.empty()) {
         const shade::Film heat = shade::difference_heatmap(a, b, static_cast<float>(d.max_error > 0 ? d.max_error : 1));
         shade::write_image(heat, diff_path, {0, shade::ToneMap::clamp, INFINITY, false});
@@ -397,8 +422,8 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     if (!has_threshold) return kExitOk;
     const double value = metric == "psnr" ? d.psnr : metric == "ssim" ? d.ssim : metric == "max" ? d.max_error : d.rmse;
     const bool fails = (metric == "psnr" || metric == "ssim") ? value < threshold : value > threshold;
-    std::printf("threshold  %s %s %g: %s\n", metric.c_str(), (metric == "psnr" || metric == "ssim") ? ">=" : "<=", threshold,
-                fails ? "FAILED" : "passed");
+    std::printf("threshold  %s %s %g: %s\n", metric.c_str(),
+                (metric == "psnr" || metric == "ssim") ? ">=" : "<=", threshold, fails ? "FAILED" : "passed");
     return fails ? kExitDifferent : kExitOk;
 }
 
@@ -443,12 +468,15 @@ int main(int argc, char** argv) {
     compare->add_option("test", cmp_b, "image to compare")->required();
     compare->add_option("--diff", diff_path, "write a heat map of the difference");
     auto* o_threshold = compare->add_option("--threshold", threshold, "exit 3 when the metric is worse than this");
-    compare->add_option("--metric", metric, "metric of --threshold")->check(CLI::IsMember({"rmse", "psnr", "ssim", "max"}));
+    compare->add_option("--metric", metric, "metric of --threshold")
+        ->check(CLI::IsMember({"rmse", "psnr", "ssim", "max"}));
     compare->add_option("--exposure", cmp_exposure, "sensor for an HDR image compared with a display image");
-    compare->add_option("--tonemap", cmp_tonemap, "tone curve for that")->check(CLI::IsMember(names(shade::kToneMapNames)));
+    compare->add_option("--tonemap", cmp_tonemap, "tone curve for that")
+        ->check(CLI::IsMember(names(shade::kToneMapNames)));
 
     // grid
-    auto* grid = app.add_subcommand("grid", "render every combination of varied scene fields as one labelled contact sheet");
+    auto* grid =
+        app.add_subcommand("grid", "render every combination of varied scene fields as one labelled contact sheet");
     std::string grid_scene, grid_out = "grid.png";
     std::vector<std::string> vary;
     RenderFlags grid_flags;
@@ -513,7 +541,8 @@ int main(int argc, char** argv) {
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         if (!known_output(out_path)) {
             std::cerr << "shade: error: " << out_path << ": unknown output format '"
-                      << std::filesystem::path(out_path).extension().string() << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
+                      << std::filesystem::path(out_path).extension().string()
+                      << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
             return kExitUsage;
         }
         if (!aov.empty()) return write_aovs(scene, options, aov, out_path, output_flags.options(), quiet);
@@ -521,7 +550,8 @@ int main(int argc, char** argv) {
         Progress progress(!quiet && ::isatty(2));
         const auto t0 = std::chrono::steady_clock::now();
         std::string work;
-        const shade::Film film = render_film(scene, options, [&](float f) { progress(f); }, work);
+        const shade::Film film = render_film(
+            scene, options, [&](float f) { progress(f); }, work);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();
         shade::write_image(film, out_path, options.sensor, output_flags.options());

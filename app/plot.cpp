@@ -20,7 +20,8 @@ struct Series {
 std::string hex(Rgb c) {
     char b[8];
     std::snprintf(b, sizeof b, "#%02x%02x%02x", static_cast<int>(std::lround(srgb_encode(c.x) * 255)),
-                  static_cast<int>(std::lround(srgb_encode(c.y) * 255)), static_cast<int>(std::lround(srgb_encode(c.z) * 255)));
+                  static_cast<int>(std::lround(srgb_encode(c.y) * 255)),
+                  static_cast<int>(std::lround(srgb_encode(c.z) * 255)));
     return b;
 }
 
@@ -34,7 +35,8 @@ std::string chart(const std::string& title, const std::string& xlabel, const std
     char buf[512];
     std::snprintf(buf, sizeof buf,
                   "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"%d\" height=\"%d\" viewBox=\"0 0 %d %d\" "
-                  "font-family=\"DejaVu Sans, sans-serif\" font-size=\"13\">\n<rect width=\"100%%\" height=\"100%%\" fill=\"white\"/>\n",
+                  "font-family=\"DejaVu Sans, sans-serif\" font-size=\"13\">\n<rect width=\"100%%\" height=\"100%%\" "
+                  "fill=\"white\"/>\n",
                   W, H, W, H);
     s += buf;
     std::snprintf(buf, sizeof buf, "<text x=\"%d\" y=\"24\" font-size=\"16\">%s</text>\n", L, title.c_str());
@@ -43,11 +45,13 @@ std::string chart(const std::string& title, const std::string& xlabel, const std
     for (int i = 0; i <= 10; ++i) { // grid and ticks
         const float y = i / 10.0f, x = xmax * std::min(i, xticks) / static_cast<float>(xticks);
         std::snprintf(buf, sizeof buf,
-                      "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"#ddd\"/><text x=\"%g\" y=\"%g\" text-anchor=\"end\">%.1f</text>\n",
+                      "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"#ddd\"/><text x=\"%g\" y=\"%g\" "
+                      "text-anchor=\"end\">%.1f</text>\n",
                       X(0), Y(y), X(xmax), Y(y), X(0) - 6, Y(y) + 4, y);
         s += buf;
         std::snprintf(buf, sizeof buf,
-                      "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"#ddd\"/><text x=\"%g\" y=\"%g\" text-anchor=\"middle\">%g</text>\n",
+                      "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"#ddd\"/><text x=\"%g\" y=\"%g\" "
+                      "text-anchor=\"middle\">%g</text>\n",
                       X(x), Y(0), X(x), Y(1), X(x), Y(0) + 18, std::round(x * 10) / 10);
         s += buf;
     }
@@ -59,7 +63,8 @@ std::string chart(const std::string& title, const std::string& xlabel, const std
     s += buf;
     for (std::size_t k = 0; k < series.size(); ++k) {
         const Series& sr = series[k];
-        s += "<polyline fill=\"none\" stroke=\"" + sr.color + "\" stroke-width=\"2\"" + (sr.dashed ? " stroke-dasharray=\"6 4\"" : "") + " points=\"";
+        s += "<polyline fill=\"none\" stroke=\"" + sr.color + "\" stroke-width=\"2\"" +
+             (sr.dashed ? " stroke-dasharray=\"6 4\"" : "") + " points=\"";
         for (auto [x, y] : sr.points) {
             std::snprintf(buf, sizeof buf, "%.2f,%.2f ", X(x), Y(y));
             s += buf;
@@ -67,9 +72,10 @@ std::string chart(const std::string& title, const std::string& xlabel, const std
         s += "\"/>\n";
         const float ly = T + 10 + 20.0f * k;
         std::snprintf(buf, sizeof buf,
-                      "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"%s\" stroke-width=\"2\"%s/><text x=\"%g\" y=\"%g\">%s</text>\n",
-                      X(xmax) + 12, ly, X(xmax) + 36, ly, sr.color.c_str(), sr.dashed ? " stroke-dasharray=\"6 4\"" : "", X(xmax) + 42,
-                      ly + 4, sr.name.c_str());
+                      "<line x1=\"%g\" y1=\"%g\" x2=\"%g\" y2=\"%g\" stroke=\"%s\" stroke-width=\"2\"%s/><text "
+                      "x=\"%g\" y=\"%g\">%s</text>\n",
+                      X(xmax) + 12, ly, X(xmax) + 36, ly, sr.color.c_str(),
+                      sr.dashed ? " stroke-dasharray=\"6 4\"" : "", X(xmax) + 42, ly + 4, sr.name.c_str());
         s += buf;
     }
     return s + "</svg>\n";
@@ -90,9 +96,11 @@ std::string fresnel_plot_svg() {
     series.push_back({"glass (1.5)", curve([](float c) { return fresnel_dielectric(c, 1.5f); }), "#3b7dd8"});
     series.push_back({"water (1.333)", curve([](float c) { return fresnel_dielectric(c, 1.333f); }), "#19a7a7"});
     for (const MeasuredMetal& m : measured_metals()) {
-        const Rgb f0{fresnel_conductor(1, m.eta.x, m.k.x), fresnel_conductor(1, m.eta.y, m.k.y), fresnel_conductor(1, m.eta.z, m.k.z)};
+        const Rgb f0{fresnel_conductor(1, m.eta.x, m.k.x), fresnel_conductor(1, m.eta.y, m.k.y),
+                     fresnel_conductor(1, m.eta.z, m.k.z)};
         series.push_back({m.name, curve([&](float c) {
-                              return luminance({fresnel_conductor(c, m.eta.x, m.k.x), fresnel_conductor(c, m.eta.y, m.k.y),
+                              return luminance({fresnel_conductor(c, m.eta.x, m.k.x),
+                                                fresnel_conductor(c, m.eta.y, m.k.y),
                                                 fresnel_conductor(c, m.eta.z, m.k.z)});
                           }),
                           hex(f0 * 0.45f)}); // darkened so that bright metals show on white
@@ -104,7 +112,8 @@ std::string fresnel_plot_svg() {
                                             fresnel_conductor_approx(c, au->eta.z, au->k.z)});
                       }),
                       "#000000", true});
-    return chart("Fresnel reflectance (luminance of RGB for metals)", "angle of incidence (degrees)", "reflectance", 90, series);
+    return chart("Fresnel reflectance (luminance of RGB for metals)", "angle of incidence (degrees)", "reflectance", 90,
+                 series);
 }
 
 std::string spot_plot_svg(float cutoff_degrees, const std::vector<float>& exponents) {

@@ -69,16 +69,20 @@ std::string default_font_path() {
     return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 }
 
-DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title, const Font& font) {
+DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title,
+                           const Font& font) {
     const int cw = cells.empty() ? 0 : cells[0].image.width, ch = cells.empty() ? 0 : cells[0].image.height;
     const int rows = (static_cast<int>(cells.size()) + columns - 1) / columns;
     const float label_size = std::clamp(static_cast<float>(cw) / 16.0f, 12.0f, 22.0f);
-    const int pad = 8, label_h = static_cast<int>(label_size * 1.6f), title_h = title.empty() ? 0 : static_cast<int>(label_size * 2.2f);
+    const int pad = 8, label_h = static_cast<int>(label_size * 1.6f),
+              title_h = title.empty() ? 0 : static_cast<int>(label_size * 2.2f);
     DisplayImage sheet;
     sheet.width = pad + columns * (cw + pad);
     sheet.height = pad + title_h + rows * (ch + label_h + pad);
     sheet.values.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 0.12f);
-    if (!title.empty()) font.draw(sheet, pad, pad + static_cast<int>(label_size * 1.3f), title, label_size * 1.2f, {0.95f, 0.95f, 0.95f});
+    if (!title.empty())
+        font.draw(sheet, pad, pad + static_cast<int>(label_size * 1.3f), title, label_size * 1.2f,
+                  {0.95f, 0.95f, 0.95f});
     for (std::size_t i = 0; i < cells.size(); ++i) {
         const int col = static_cast<int>(i) % columns, row = static_cast<int>(i) / columns;
         const int x0 = pad + col * (cw + pad), y0 = pad + title_h + row * (ch + label_h + pad);
@@ -88,7 +92,8 @@ DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, con
                 for (int k = 0; k < 3; ++k)
                     sheet.values[(static_cast<std::size_t>(y0 + y) * sheet.width + x0 + x) * 3 + k] =
                         c.values[(static_cast<std::size_t>(y) * cw + x) * c.channels() + k];
-        font.draw(sheet, x0 + 2, y0 + ch + static_cast<int>(label_size * 1.15f), cells[i].label, label_size, {0.9f, 0.9f, 0.9f});
+        font.draw(sheet, x0 + 2, y0 + ch + static_cast<int>(label_size * 1.15f), cells[i].label, label_size,
+                  {0.9f, 0.9f, 0.9f});
     }
     return sheet;
 }

@@ -11,7 +11,7 @@ namespace shade::app {
 
 /// A font loaded from a .ttf file; throws IoError when it cannot be read.
 class Font {
-public:
+  public:
     explicit Font(const std::string& path);
     ~Font();
     Font(const Font&) = delete;
@@ -21,7 +21,7 @@ public:
     /// Width in pixels of `text` at `size`.
     int width(const std::string& text, float size) const;
 
-private:
+  private:
     struct Impl;
     Impl* m_impl;
 };
@@ -36,6 +36,7 @@ struct SheetCell {
 };
 
 /// Lay out `cells` in `columns` columns with each label under its image and `title` on top.
-DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title, const Font& font);
+DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title,
+                           const Font& font);
 
 } // namespace shade::app

@@ -58,4 +58,3 @@ BENCHMARK(BM_Teapot1M_1080p_Phong)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond
 BENCHMARK(BM_Teapot1M_1080p_Gouraud)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Teapot1M_1080p_Flat)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Teapot4k_1080p_Phong_16spp)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
-

@@ -56,8 +56,8 @@ void BM_Trace_100k_1080p_Depth5(benchmark::State& state) {
     }
     state.counters["triangles"] = static_cast<double>(scene.triangle_count());
     state.counters["rays_per_frame"] = static_cast<double>(stats.rays);
-    state.counters["rays_per_s"] =
-        benchmark::Counter(static_cast<double>(stats.rays) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+    state.counters["rays_per_s"] = benchmark::Counter(
+        static_cast<double>(stats.rays) * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 } // namespace

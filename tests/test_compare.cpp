@@ -61,9 +61,9 @@ TEST(Compare, HeatmapRamp) {
     Film a(3, 1), b(3, 1);
     b.pixels = {{0, 0, 0}, {0.5f, 0, 0}, {0, 0, 1}};
     const Film h = difference_heatmap(a, b, 1);
-    EXPECT_EQ(h.pixels[0], (Rgb{0, 0, 0}));     // no error: black
-    EXPECT_EQ(h.pixels[2], (Rgb{1, 1, 1}));     // the scale: white
-    EXPECT_GT(h.pixels[1].x, h.pixels[1].z);    // half way: red
+    EXPECT_EQ(h.pixels[0], (Rgb{0, 0, 0}));  // no error: black
+    EXPECT_EQ(h.pixels[2], (Rgb{1, 1, 1}));  // the scale: white
+    EXPECT_GT(h.pixels[1].x, h.pixels[1].z); // half way: red
 }
 
 TEST(Overrides, SetFieldsBeforeLoading) {
@@ -82,8 +82,10 @@ TEST(Overrides, SetFieldsBeforeLoading) {
     EXPECT_EQ(o.shading, ShadingFrequency::gouraud);
     EXPECT_EQ(o.width, 33);
     EXPECT_THROW(parse_scene(text, "s.json", SHADE_TEST_DATA, o, nullptr, {{"lights.5.intensity", "1"}}), InputError);
-    EXPECT_THROW(parse_scene(text, "s.json", SHADE_TEST_DATA, o, nullptr, {{"materials.m.shininess.x", "1"}}), InputError);
-    EXPECT_THROW(parse_scene(text, "s.json", SHADE_TEST_DATA, o, nullptr, {{"materials.m.shininess", "shiny"}}), InputError);
+    EXPECT_THROW(parse_scene(text, "s.json", SHADE_TEST_DATA, o, nullptr, {{"materials.m.shininess.x", "1"}}),
+                 InputError);
+    EXPECT_THROW(parse_scene(text, "s.json", SHADE_TEST_DATA, o, nullptr, {{"materials.m.shininess", "shiny"}}),
+                 InputError);
     EXPECT_THROW(parse_scene(text, "s.json", SHADE_TEST_DATA, o, nullptr, {{"materials..x", "1"}}), InputError);
 }
 
@@ -120,7 +122,8 @@ TEST(DebugViews, TermsSumToThePictureAndNormalsAreExact) {
                 for (int dx = -1; dx <= 1; ++dx) interior &= picture.alpha[(y + dy) * 48 + x + dx] == 1.0f;
             if (!interior) continue;
             const std::size_t i = static_cast<std::size_t>(y) * 48 + x;
-            const Rgb sum = aov[0].film.pixels[i] + aov[1].film.pixels[i] + aov[2].film.pixels[i] + aov[3].film.pixels[i];
+            const Rgb sum =
+                aov[0].film.pixels[i] + aov[1].film.pixels[i] + aov[2].film.pixels[i] + aov[3].film.pixels[i];
             for (int c = 0; c < 3; ++c) ASSERT_NEAR(sum[c], picture.pixels[i][c], 2e-3f) << x << "," << y;
             EXPECT_NEAR(length(aov[4].film.pixels[i]), 1.0f, 1e-3f); // unit normals
             ++compared;

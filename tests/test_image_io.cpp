@@ -100,7 +100,8 @@ TEST(ImageIo, HdrJpegAndHalfExr) {
     write_image(f, d / "a.hdr", {});
     const Film hdr = read_image(d / "a.hdr");
     for (std::size_t i = 0; i < f.pixels.size(); ++i)
-        for (int c = 0; c < 3; ++c) EXPECT_NEAR(hdr.pixels[i][c], f.pixels[i][c], 0.01f * f.pixels[i][c] + 1e-6f); // RGBE: ~1%
+        for (int c = 0; c < 3; ++c)
+            EXPECT_NEAR(hdr.pixels[i][c], f.pixels[i][c], 0.01f * f.pixels[i][c] + 1e-6f); // RGBE: ~1%
     write_image(f, d / "a.exr", {}, {8, true, false, 95});
     const Film half = read_image(d / "a.exr");
     for (std::size_t i = 0; i < f.pixels.size(); ++i)

@@ -38,7 +38,8 @@ TEST(Gltf, HierarchyStripsFansAndFlatNormals) {
     EXPECT_EQ(strip.triangle_count(), 2u);
     for (std::size_t t = 0; t < 2; ++t) {
         const std::uint32_t* i = &strip.indices[3 * t];
-        EXPECT_GT(cross(strip.positions[i[1]] - strip.positions[i[0]], strip.positions[i[2]] - strip.positions[i[0]]).z, 0);
+        EXPECT_GT(cross(strip.positions[i[1]] - strip.positions[i[0]], strip.positions[i[2]] - strip.positions[i[0]]).z,
+                  0);
     }
     for (const Vec3& n : strip.normals) EXPECT_EQ(n, (Vec3{0, 0, 1}));
     EXPECT_EQ(m.meshes[m.objects[1].mesh].triangle_count(), 2u); // fan of 4
@@ -62,7 +63,7 @@ TEST(Gltf, CameraLightsAndMaterials) {
     EXPECT_NEAR(point.color.diffuse.z, 0.25f, 1e-6f);
     const auto& spot = std::get<SpotLight>(m.lights[1]);
     EXPECT_NEAR(spot.cutoff, 0.6f, 1e-6f);
-    EXPECT_NEAR(spot.direction.y, -1.0f, 1e-5f); // rotated -90 degrees about x: -z becomes -y
+    EXPECT_NEAR(spot.direction.y, -1.0f, 1e-5f);                       // rotated -90 degrees about x: -z becomes -y
     EXPECT_NEAR(std::pow(std::cos(0.4f), spot.exponent), 0.5f, 1e-4f); // half at the middle angle
     EXPECT_NEAR(std::get<DirectionalLight>(m.lights[2]).direction.z, -1.0f, 1e-6f);
     const Material& gold = m.materials[0];
@@ -71,7 +72,7 @@ TEST(Gltf, CameraLightsAndMaterials) {
     EXPECT_EQ(gold.base_color, (Rgb{1, 0.5f, 0}));
     EXPECT_EQ(gold.metallic, 1.0f);
     EXPECT_EQ(gold.roughness, 0.5f);
-    EXPECT_NEAR(gold.emission.z, 0.6f, 1e-6f);           // x emissive strength 2
+    EXPECT_NEAR(gold.emission.z, 0.6f, 1e-6f); // x emissive strength 2
     EXPECT_FLOAT_EQ(gold.ior, 1.4f);
     // Forced to Blinn-Phong (--model): metallic gives no diffuse, F0 = base colour as ks.
     const Material classic = convert_model(gold, ReflectionModel::blinn_phong);
@@ -86,7 +87,8 @@ TEST(Gltf, CameraLightsAndMaterials) {
 }
 
 TEST(Gltf, BrokenFilesAreErrors) {
-    EXPECT_NE(first_error(kData / "bad_accessor.gltf").find("accessor 0 reaches past the end of its buffer"), std::string::npos);
+    EXPECT_NE(first_error(kData / "bad_accessor.gltf").find("accessor 0 reaches past the end of its buffer"),
+              std::string::npos);
     EXPECT_NE(first_error(kData / "broken.gltf").find("not a readable glTF file"), std::string::npos);
     EXPECT_NE(first_error(kData / "missing.glb").find("cannot open file"), std::string::npos);
     EXPECT_NE(first_error(kData / "strip.fbx").find("unknown model format"), std::string::npos);
@@ -106,8 +108,9 @@ TEST(Assimp, StlAndPly) {
 
 TEST(ModelsInScenes, PlacedWithATransformAndLightsMoveAlong) {
     RenderOptions o;
-    const Scene s = parse_scene(R"({"objects": [{"mesh": "models/strip.gltf", "transform": {"translate": [0, 10, 0]}}]})",
-                                "s.json", SHADE_TEST_DATA, o);
+    const Scene s =
+        parse_scene(R"({"objects": [{"mesh": "models/strip.gltf", "transform": {"translate": [0, 10, 0]}}]})", "s.json",
+                    SHADE_TEST_DATA, o);
     ASSERT_EQ(s.objects.size(), 2u);
     EXPECT_EQ(transform_point(s.objects[0].world_from_object, {0, 0, 0}), (Vec3{1, 10, 0}));
     EXPECT_EQ(std::get<PointLight>(s.lights[0]).position, (Vec3{0, 13, 0}));
@@ -158,7 +161,8 @@ TEST(ModelAssets, KhronosSamplesDracoAndTheDuck) {
 TEST(ModelsInScenes, OverrideMaterialsByName) {
     RenderOptions o;
     const Scene s = parse_scene(R"({"materials": {"red": {"diffuse": [1, 0, 0]}},
-        "objects": [{"mesh": "models/strip.gltf", "override_materials": {"glass": "red"}}]})", "s.json", SHADE_TEST_DATA, o);
+        "objects": [{"mesh": "models/strip.gltf", "override_materials": {"glass": "red"}}]})",
+                                "s.json", SHADE_TEST_DATA, o);
     EXPECT_EQ(s.materials[s.objects[0].material].name, "models/strip.gltf:gold-ish"); // kept
     EXPECT_EQ(s.materials[s.objects[1].material].name, "red");                        // replaced
     try {
@@ -166,14 +170,17 @@ TEST(ModelsInScenes, OverrideMaterialsByName) {
                     SHADE_TEST_DATA, o);
         FAIL();
     } catch (const InputError& e) {
-        EXPECT_NE(std::string(e.what()).find("the model has no material 'glas' (did you mean 'glass'?)"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("the model has no material 'glas' (did you mean 'glass'?)"),
+                  std::string::npos)
+            << e.what();
     }
 }
 
 TEST(ModelSafety, ReferencesMayNotEscapeTheModelsFolder) {
     EXPECT_EQ(load_model(kData / "external.gltf").meshes.size(), 2u); // a buffer beside the file is fine
     EXPECT_NE(first_error(kData / "escape" / "escape.gltf").find("outside the model's folder"), std::string::npos);
-    EXPECT_NE(first_error(kData / "escape" / "escape.obj").find("refers to '../../mtl/illum.mtl', outside the model's folder"),
+    EXPECT_NE(first_error(kData / "escape" / "escape.obj")
+                  .find("refers to '../../mtl/illum.mtl', outside the model's folder"),
               std::string::npos);
     EXPECT_EQ(load_model(kData / "escape" / "escape.gltf", kDefaultCreaseAngle, nullptr, true).meshes.size(), 2u);
     const Model obj = load_model(kData / "escape" / "escape.obj", kDefaultCreaseAngle, nullptr, true);

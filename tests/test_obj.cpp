@@ -134,9 +134,9 @@ TEST(Mtl, IlluminationModelsMapToMaterials) {
     EXPECT_EQ(glossy.ambient, glossy.diffuse); // Ka defaults to Kd
     EXPECT_EQ(glossy.shininess, 50);
     EXPECT_EQ(glossy.emission, (Rgb{0, 0, 0.5f}));
-    EXPECT_EQ(m.materials[3].reflection, (Rgb{0.9f, 0.8f, 0.7f})); // illum 3: mirror weight Ks
+    EXPECT_EQ(m.materials[3].reflection, (Rgb{0.9f, 0.8f, 0.7f}));      // illum 3: mirror weight Ks
     EXPECT_EQ(m.materials[4].transmission, (Rgb{0.75f, 0.75f, 0.75f})); // illum 4: 1 - d
-    EXPECT_EQ(m.materials[5].fresnel, FresnelMode::schlick);           // illum 5: Fresnel mirror
+    EXPECT_EQ(m.materials[5].fresnel, FresnelMode::schlick);            // illum 5: Fresnel mirror
     EXPECT_EQ(*m.materials[5].f0, (Rgb{0.04f, 0.04f, 0.04f}));
     const auto& glass = m.materials[6];
     EXPECT_EQ(glass.fresnel, FresnelMode::dielectric); // illum 7: refraction with Fresnel

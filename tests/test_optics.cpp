@@ -21,9 +21,9 @@ TEST(Refract, SnellsLawHolds) {
             }
             ASSERT_TRUE(wt.has_value());
             EXPECT_NEAR(length(*wt), 1.0f, 1e-6f);
-            EXPECT_LT(wt->y, 0.0f);                               // into the other side
-            EXPECT_NEAR(-wt->x, sin_t, 1e-6f);                    // eta_i sin_i = eta_t sin_t
-            EXPECT_NEAR(dot(cross(wi, n), *wt), 0.0f, 1e-6f);     // in the plane of incidence
+            EXPECT_LT(wt->y, 0.0f);                           // into the other side
+            EXPECT_NEAR(-wt->x, sin_t, 1e-6f);                // eta_i sin_i = eta_t sin_t
+            EXPECT_NEAR(dot(cross(wi, n), *wt), 0.0f, 1e-6f); // in the plane of incidence
         }
 }
 
@@ -93,11 +93,13 @@ TEST(Fresnel, LectureConductorFormIsCloseForMetals) {
         for (int ch = 0; ch < 3; ++ch)
             for (int i = 0; i <= 90; ++i) {
                 const float c = std::cos(radians(static_cast<float>(i)));
-                EXPECT_NEAR(fresnel_conductor_approx(c, m.eta[ch], m.k[ch]), fresnel_conductor(c, m.eta[ch], m.k[ch]), 0.03f)
+                EXPECT_NEAR(fresnel_conductor_approx(c, m.eta[ch], m.k[ch]), fresnel_conductor(c, m.eta[ch], m.k[ch]),
+                            0.03f)
                     << m.name << " channel " << ch << " angle " << i;
             }
     // For glass-like (small) indices it is far off: it is no dielectric formula.
-    EXPECT_GT(std::abs(fresnel_conductor_approx(std::cos(radians(60)), 1.5f, 0) - fresnel_dielectric(std::cos(radians(60)), 1.5f)),
+    EXPECT_GT(std::abs(fresnel_conductor_approx(std::cos(radians(60)), 1.5f, 0) -
+                       fresnel_dielectric(std::cos(radians(60)), 1.5f)),
               0.01f);
 }
 
@@ -180,7 +182,8 @@ TEST(Pbr, GgxDistributionIsNormalised) {
         const int n = 4000;
         for (int i = 0; i < n; ++i) {
             const double theta = (i + 0.5) * (kPi / 2) / n;
-            sum += ggx_distribution(static_cast<float>(std::cos(theta)), alpha) * std::cos(theta) * std::sin(theta) * (kPi / 2) / n;
+            sum += ggx_distribution(static_cast<float>(std::cos(theta)), alpha) * std::cos(theta) * std::sin(theta) *
+                   (kPi / 2) / n;
         }
         EXPECT_NEAR(2 * kPi * sum, 1.0, 2e-3) << alpha;
     }

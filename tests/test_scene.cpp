@@ -207,7 +207,8 @@ TEST(SceneOptics, MaterialsEnvironmentAndLightRadius) {
       "objects": [{"shape": "sphere", "radius": 0.5, "material": "glass"},
                   {"shape": "plane", "checker": {"squares": 4, "material": "gold"}}],
       "render": {"renderer": "trace", "max_depth": 9, "light_samples": 25, "seed": 3}
-    })", o);
+    })",
+                          o);
     EXPECT_EQ(o.renderer, Renderer::trace);
     EXPECT_EQ(o.max_depth, 9);
     EXPECT_EQ(o.light_samples, 25);
@@ -238,8 +239,10 @@ TEST(SceneOptics, MaterialsEnvironmentAndLightRadius) {
 }
 
 TEST(SceneOptics, Diagnostics) {
-    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"metal": "gould"}}})"), "unknown metal 'gould' (did you mean 'gold'?)"));
-    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"metal": "gold", "transmission": 1}}})"), "a conductor transmits nothing"));
+    EXPECT_TRUE(
+        has(errors(R"({"materials": {"m": {"metal": "gould"}}})"), "unknown metal 'gould' (did you mean 'gold'?)"));
+    EXPECT_TRUE(
+        has(errors(R"({"materials": {"m": {"metal": "gold", "transmission": 1}}})"), "a conductor transmits nothing"));
     EXPECT_TRUE(has(errors(R"({"materials": {"m": {"reflection": 1.5}}})"), "would create energy"));
     EXPECT_TRUE(has(errors(R"({"materials": {"m": {"fresnel": "fresnel"}}})"), "unknown value 'fresnel'"));
     EXPECT_TRUE(has(errors(R"({"materials": {"m": {"f0": 0.04}}})"), "only used with"));
@@ -251,7 +254,8 @@ TEST(SceneOptics, Diagnostics) {
     EXPECT_TRUE(has(errors(R"({"render": {"renderer": "path"}})"), "unknown value 'path'"));
     EXPECT_TRUE(has(errors(R"({"render": {"max_depth": 100}})"), "max_depth"));
     EXPECT_TRUE(has(errors(R"({"objects": [{"shape": "box", "checker": {}}]})"), "not a parameter of shape 'box'"));
-    EXPECT_TRUE(has(errors(R"({"objects": [{"shape": "plane", "checker": {"material": "x"}}]})"), "no material named 'x'"));
+    EXPECT_TRUE(
+        has(errors(R"({"objects": [{"shape": "plane", "checker": {"material": "x"}}]})"), "no material named 'x'"));
 }
 
 TEST(SceneOptics, BlenderEnvironmentImages) {
@@ -272,5 +276,5 @@ TEST(SceneOptics, BlenderEnvironmentImages) {
     }
     EXPECT_GT(peak, 100.0f); // the assets README: "studio.exr peaks at about 111"
     EXPECT_LT(peak, 125.0f);
-    EXPECT_LT(diff / sum, 0.02);         // RGBE keeps 8 bits of mantissa: about 1% apart
+    EXPECT_LT(diff / sum, 0.02); // RGBE keeps 8 bits of mantissa: about 1% apart
 }

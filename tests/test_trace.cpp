@@ -337,7 +337,8 @@ TEST(TraceDeterminism, IdenticalForAnyThreadCount) {
     glass.fresnel = FresnelMode::dielectric;
     const std::uint32_t g = add_material(s, glass);
     add_object(s, make_sphere(0.7f, 8), g, translate({0, 0.7f, 0}), 0.7f);
-    add_object(s, make_teapot(3), add_material(s, lambert(0.7f)), translate({-1.5f, 0, -1}) * scale({0.4f, 0.4f, 0.4f}));
+    add_object(s, make_teapot(3), add_material(s, lambert(0.7f)),
+               translate({-1.5f, 0, -1}) * scale({0.4f, 0.4f, 0.4f}));
     add_object(s, make_plane(10), add_material(s, lambert(0.5f)));
     RenderOptions o = opts(70, 50);
     o.spp = 3;
@@ -382,7 +383,12 @@ TEST(TraceEnvironment, EscapingRaysSeeTheEnvironmentAndRasterMatches) {
     o.renderer = Renderer::raster;
     const Film r = render_raster(s, o);
     // Looking down -z: u = 0.5, v = 0.5 (the horizon at the middle of the image).
-    EXPECT_NEAR(t.at(0, 5).y, environment_radiance(s.environment, camera_ray(s.camera, camera_matrices(s.camera, 2, s.bounds()), 0.5f, 5.5f, 20, 10).direction).y, 1e-5f);
+    EXPECT_NEAR(
+        t.at(0, 5).y,
+        environment_radiance(
+            s.environment, camera_ray(s.camera, camera_matrices(s.camera, 2, s.bounds()), 0.5f, 5.5f, 20, 10).direction)
+            .y,
+        1e-5f);
     for (std::size_t i = 0; i < t.pixels.size(); ++i)
         if (i != 10 * 5 + 10 && i != 10 * 4 + 10) EXPECT_NEAR(t.pixels[i].x, r.pixels[i].x, 1e-4f) << i;
 }

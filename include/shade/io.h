@@ -37,7 +37,8 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
 /// Parse a JSON scene held in memory; `name` is used in diagnostics and relative mesh paths
 /// resolve against `base_dir`.
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                  RenderOptions& options, Warnings* warnings = nullptr, const std::vector<SceneOverride>& overrides = {});
+                  RenderOptions& options, Warnings* warnings = nullptr,
+                  const std::vector<SceneOverride>& overrides = {});
 
 /// Load a Wavefront OBJ file as one mesh. `vn` normals are used per face-vertex as given;
 /// missing ones are generated with `crease_angle` (radians). Polygons are fan-triangulated.
@@ -50,10 +51,10 @@ Mesh parse_obj(std::string_view text, const std::string& name, float crease_angl
 
 /// How `write_image` stores a film, beyond what the extension says.
 struct OutputOptions {
-    int png_bits = 8;        ///< 8 or 16 bits per channel for PNG
-    bool exr_half = false;   ///< EXR channels as 16-bit half floats instead of 32-bit floats
-    bool alpha = false;      ///< write the film's coverage as alpha (PNG, EXR) when it has one
-    int jpeg_quality = 95;   ///< 1..100
+    int png_bits = 8;      ///< 8 or 16 bits per channel for PNG
+    bool exr_half = false; ///< EXR channels as 16-bit half floats instead of 32-bit floats
+    bool alpha = false;    ///< write the film's coverage as alpha (PNG, EXR) when it has one
+    int jpeg_quality = 95; ///< 1..100
 };
 
 /// A model file's content in shade's terms: meshes, materials, objects placing them (their
@@ -73,8 +74,8 @@ inline constexpr std::string_view kModelExtensions[] = {".obj", ".gltf", ".glb",
 /// COLLADA (.dae), PLY and STL.
 /// Files a model refers to (OBJ material libraries, glTF buffers) must lie inside the model's
 /// folder unless `allow_outside_paths`; one that escapes is an error naming it.
-Model load_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr,
-                 bool allow_outside_paths = false);
+Model load_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
+                 Warnings* warnings = nullptr, bool allow_outside_paths = false);
 
 /// `base_dir / relative` when it lies inside `base_dir` (or `allow_outside`); otherwise throws
 /// InputError naming `referrer` and the path.
@@ -88,7 +89,8 @@ Model load_obj_model(const std::filesystem::path& path, float crease_angle = kDe
                      Warnings* warnings = nullptr, bool allow_outside_paths = false);
 /// The same, from text in memory; `mtllib` files resolve against `base_dir`.
 Model parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                      float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr, bool allow_outside_paths = false);
+                      float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr,
+                      bool allow_outside_paths = false);
 
 /// Write `film` to `path`, the format chosen by extension: `.png` (8 or 16-bit sRGB through the
 /// sensor, optional alpha), `.jpg`/`.jpeg` (8-bit sRGB through the sensor), and the linear HDR
@@ -108,7 +110,8 @@ inline constexpr std::string_view kImageExtensions[] = {".png", ".jpg", ".jpeg",
 
 /// Write several films of the same size as the layers of one OpenEXR file: channels
 /// "<name>.R", "<name>.G", "<name>.B" (32-bit float), atomically.
-void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers, const std::filesystem::path& path);
+void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers,
+                      const std::filesystem::path& path);
 
 /// Whether an extension names a linear HDR format (.exr, .hdr, .pfm).
 bool is_hdr_extension(const std::filesystem::path& path);

@@ -44,9 +44,9 @@ struct RenderOptions {
     bool two_sided = true; ///< back faces are lit with the flipped normal
     SensorSettings sensor; ///< exposure and tone mapping
     Renderer renderer = Renderer::raster;
-    int max_depth = 5;       ///< ray tracer: bounces after the primary hit, 0..64
-    int light_samples = 16;  ///< ray tracer: shadow samples per spherical light, 1..4096
-    std::uint32_t seed = 0;  ///< ray tracer: random-number seed
+    int max_depth = 5;      ///< ray tracer: bounces after the primary hit, 0..64
+    int light_samples = 16; ///< ray tracer: shadow samples per spherical light, 1..4096
+    std::uint32_t seed = 0; ///< ray tracer: random-number seed
     /// Loading: model files may refer to files outside their folder (`--allow-outside-paths`;
     /// not settable from a scene file).
     bool allow_outside_paths = false;

@@ -42,7 +42,7 @@ struct Object {
 /// Everything a renderer needs.
 struct Scene {
     Camera camera;
-    Rgb ambient{0, 0, 0}; ///< global ambient light La
+    Rgb ambient{0, 0, 0};    ///< global ambient light La
     Environment environment; ///< what escaping rays see; black by default
     std::vector<Light> lights;
     std::vector<Material> materials;

@@ -63,9 +63,9 @@ struct Material {
     float ior = 1.5f;          ///< index of refraction of the inside (outside is 1), > 0
     Rgb absorption{0, 0, 0};   ///< Beer-Lambert coefficient per unit length inside, >= 0
     FresnelMode fresnel = FresnelMode::none;
-    std::optional<Rgb> f0;     ///< Schlick's normal-incidence reflectance; default from `ior`
-    Rgb eta{1, 1, 1};          ///< conductor: real part of the complex index, per channel
-    Rgb k{0, 0, 0};            ///< conductor: imaginary part (extinction), per channel
+    std::optional<Rgb> f0;         ///< Schlick's normal-incidence reflectance; default from `ior`
+    Rgb eta{1, 1, 1};              ///< conductor: real part of the complex index, per channel
+    Rgb k{0, 0, 0};                ///< conductor: imaginary part (extinction), per channel
     bool fresnel_specular = false; ///< weight the local specular highlight by F(h.v)
 
     // Physically based (model pbr, glTF metallic-roughness); the classic fields are ignored by it.
@@ -106,10 +106,10 @@ struct EnvironmentImage {
 /// Light from infinitely far away in every direction (lecture, "Environment light map"): what
 /// escaping rays see and what mirrors reflect. Black (the default) is no environment.
 struct Environment {
-    Rgb color{0, 0, 0};                          ///< uniform radiance, used when there is no image
+    Rgb color{0, 0, 0};                            ///< uniform radiance, used when there is no image
     std::shared_ptr<const EnvironmentImage> image; ///< equirectangular radiance, or null
-    float intensity = 1;                         ///< scales the radiance, >= 0
-    float rotation = 0;                          ///< radians about +y, counter-clockwise from above
+    float intensity = 1;                           ///< scales the radiance, >= 0
+    float rotation = 0;                            ///< radians about +y, counter-clockwise from above
 };
 
 /// Radiance of the environment seen in unit direction `d` (pointing away from the scene).

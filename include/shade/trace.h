@@ -26,14 +26,14 @@ struct TraceStats {
 
 /// A surface hit.
 struct SurfaceHit {
-    float t = 0;         ///< distance along the (unit) ray direction
-    Vec3 p;              ///< world position
-    Vec3 p_error;        ///< conservative bound on the floating-point error of p, per axis
-    Vec3 ng;             ///< unit geometric normal (counter-clockwise front for meshes, outward for spheres)
-    Vec3 n;              ///< unit shading normal, on the same side as ng
+    float t = 0;  ///< distance along the (unit) ray direction
+    Vec3 p;       ///< world position
+    Vec3 p_error; ///< conservative bound on the floating-point error of p, per axis
+    Vec3 ng;      ///< unit geometric normal (counter-clockwise front for meshes, outward for spheres)
+    Vec3 n;       ///< unit shading normal, on the same side as ng
     std::uint32_t object = 0;
     std::uint32_t primitive = 0;
-    Vec3 barycentric;    ///< of p in the triangle (meshes)
+    Vec3 barycentric; ///< of p in the triangle (meshes)
     /// p lifted onto the smooth surface of the vertex normals, for rays leaving the front [0] and
     /// the back [1] (the shadow-terminator fix; equal to p for exact spheres)
     Vec3 p_smooth[2];
@@ -42,7 +42,7 @@ struct SurfaceHit {
 /// The acceleration structure over a scene's geometry (Embree BVH over world-space triangles,
 /// exact spheres as user geometry). Build once, then query from any number of threads.
 class TraceScene {
-public:
+  public:
     /// `scene` must outlive this object and be valid.
     explicit TraceScene(const Scene& scene);
     ~TraceScene();
@@ -56,7 +56,7 @@ public:
 
     struct Impl;
 
-private:
+  private:
     std::unique_ptr<Impl> m_impl;
 };
 

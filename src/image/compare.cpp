@@ -60,12 +60,14 @@ ImageDifference compare_images(const Film& ref, const Film& test, float peak) {
     if (size == 11) {
         double sum = 0;
         for (int j = 0; j < 11; ++j)
-            for (int i = 0; i < 11; ++i) sum += w[j * 11 + i] = std::exp(-((i - 5) * (i - 5) + (j - 5) * (j - 5)) / (2 * 1.5 * 1.5));
+            for (int i = 0; i < 11; ++i)
+                sum += w[j * 11 + i] = std::exp(-((i - 5) * (i - 5) + (j - 5) * (j - 5)) / (2 * 1.5 * 1.5));
         for (double& x : w) x /= sum;
         double total = 0;
         int count = 0;
         for (int y = 0; y + 11 <= ref.height; ++y)
-            for (int x = 0; x + 11 <= ref.width; ++x, ++count) total += ssim_window(ya, yb, ref.width, x, y, 11, w, c1, c2);
+            for (int x = 0; x + 11 <= ref.width; ++x, ++count)
+                total += ssim_window(ya, yb, ref.width, x, y, 11, w, c1, c2);
         d.ssim = total / count;
     } else {
         // Small image: one uniform window over all of it.

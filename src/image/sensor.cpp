@@ -35,7 +35,8 @@ Rgb curve_agx(Rgb c) {
         const float e = std::clamp(std::log2(std::max(v[i], 1e-10f)), min_ev, max_ev);
         const float x = (e - min_ev) / (max_ev - min_ev);
         const float x2 = x * x, x4 = x2 * x2;
-        v[i] = 15.5f * x4 * x2 - 40.14f * x4 * x + 31.96f * x4 - 6.868f * x2 * x + 0.4298f * x2 + 0.1191f * x - 0.00232f;
+        v[i] =
+            15.5f * x4 * x2 - 40.14f * x4 * x + 31.96f * x4 - 6.868f * x2 * x + 0.4298f * x2 + 0.1191f * x - 0.00232f;
     }
     v = mul(outset, v);
     for (int i = 0; i < 3; ++i) v[i] = std::pow(std::clamp(v[i], 0.0f, 1.0f), 2.2f);
@@ -64,7 +65,8 @@ float tpdf(std::uint64_t index) {
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     z ^= z >> 31;
-    const float a = static_cast<float>(z & 0xFFFFFF) * 0x1p-24f, b = static_cast<float>((z >> 24) & 0xFFFFFF) * 0x1p-24f;
+    const float a = static_cast<float>(z & 0xFFFFFF) * 0x1p-24f,
+                b = static_cast<float>((z >> 24) & 0xFFFFFF) * 0x1p-24f;
     return a + b - 1;
 }
 
@@ -85,7 +87,8 @@ Rgb tonemap(const SensorSettings& s, Rgb c) {
     for (int i = 0; i < 3; ++i)
         if (!(c[i] > 0)) c[i] = 0; // negatives and NaN
     switch (s.tonemap) {
-    case ToneMap::clamp: return min(c, Rgb{1, 1, 1});
+    case ToneMap::clamp:
+        return min(c, Rgb{1, 1, 1});
     case ToneMap::reinhard: {
         const float inv_w2 = std::isinf(s.white) ? 0.0f : 1 / (s.white * s.white);
         Rgb r;
@@ -93,9 +96,12 @@ Rgb tonemap(const SensorSettings& s, Rgb c) {
             r[i] = std::isinf(c[i]) ? 1.0f : std::min(1.0f, c[i] * (1 + c[i] * inv_w2) / (1 + c[i]));
         return r;
     }
-    case ToneMap::aces: return {curve_narkowicz(c.x), curve_narkowicz(c.y), curve_narkowicz(c.z)};
-    case ToneMap::agx: return curve_agx(min(c, Rgb{1e30f, 1e30f, 1e30f}));
-    case ToneMap::neutral: return min(curve_neutral(min(c, Rgb{1e30f, 1e30f, 1e30f})), Rgb{1, 1, 1});
+    case ToneMap::aces:
+        return {curve_narkowicz(c.x), curve_narkowicz(c.y), curve_narkowicz(c.z)};
+    case ToneMap::agx:
+        return curve_agx(min(c, Rgb{1e30f, 1e30f, 1e30f}));
+    case ToneMap::neutral:
+        return min(curve_neutral(min(c, Rgb{1e30f, 1e30f, 1e30f})), Rgb{1, 1, 1});
     }
     return {0, 0, 0};
 }
@@ -121,7 +127,9 @@ DisplayImage develop(const Film& film, const SensorSettings& s) {
     return img;
 }
 
-std::vector<std::uint8_t> quantize8(const DisplayImage& img, bool dither) { return quantize<std::uint8_t>(img, 255, dither); }
+std::vector<std::uint8_t> quantize8(const DisplayImage& img, bool dither) {
+    return quantize<std::uint8_t>(img, 255, dither);
+}
 std::vector<std::uint16_t> quantize16(const DisplayImage& img, bool dither) {
     return quantize<std::uint16_t>(img, 65535, dither);
 }

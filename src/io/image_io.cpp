@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include <Imath/half.h>
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -13,7 +14,6 @@
 #include <ImfOutputFile.h>
 #include <ImfRgbaFile.h>
 #include <ImfStdIO.h>
-#include <Imath/half.h>
 #include <png.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
@@ -52,7 +52,9 @@ void write_file_atomic(const std::filesystem::path& path, const std::string& byt
     }
 }
 
-void sink_to_string(void* ctx, void* data, int size) { static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size); }
+void sink_to_string(void* ctx, void* data, int size) {
+    static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size);
+}
 
 // PNG through libpng, 8 or 16 bits per channel, RGB or RGBA (16-bit samples are big-endian).
 std::string encode_png(const DisplayImage& img, int bits, bool dither) {
@@ -82,7 +84,8 @@ std::string encode_png(const DisplayImage& img, int bits, bool dither) {
         throw IoError("PNG encoding failed");
     }
     png_set_write_fn(
-        png, &out, [](png_structp p, png_bytep data, png_size_t n) {
+        png, &out,
+        [](png_structp p, png_bytep data, png_size_t n) {
             static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
         },
         nullptr);
@@ -99,7 +102,8 @@ std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
     if (img.has_alpha) { // JPEG has no alpha: drop it
         std::vector<float> rgb;
         rgb.reserve(img.values.size() / 4 * 3);
-        for (std::size_t i = 0; i < img.values.size(); i += 4) rgb.insert(rgb.end(), img.values.begin() + i, img.values.begin() + i + 3);
+        for (std::size_t i = 0; i < img.values.size(); i += 4)
+            rgb.insert(rgb.end(), img.values.begin() + i, img.values.begin() + i + 3);
         img.values = std::move(rgb);
         img.has_alpha = false;
     }
@@ -113,7 +117,8 @@ std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
 std::string encode_hdr(const Film& film) {
     std::vector<float> rgb;
     rgb.reserve(film.pixels.size() * 3);
-    for (const Rgb& c : film.pixels) rgb.insert(rgb.end(), {std::max(c.x, 0.0f), std::max(c.y, 0.0f), std::max(c.z, 0.0f)});
+    for (const Rgb& c : film.pixels)
+        rgb.insert(rgb.end(), {std::max(c.x, 0.0f), std::max(c.y, 0.0f), std::max(c.z, 0.0f)});
     std::string out;
     if (!stbi_write_hdr_to_func(sink_to_string, &out, film.width, film.height, 3, rgb.data()))
         throw IoError("Radiance HDR encoding failed");
@@ -160,7 +165,8 @@ std::string encode_exr(const Film& film, bool half, bool alpha) {
     for (std::size_t i = 0; half && i < planes.size(); ++i) hplanes[i] = Imath::half(planes[i]);
     const char* names[4] = {"R", "G", "B", "A"};
     for (int c = 0; c < (with_alpha ? 4 : 3); ++c) {
-        char* base = half ? reinterpret_cast<char*>(hplanes.data() + c * n) : reinterpret_cast<char*>(planes.data() + c * n);
+        char* base =
+            half ? reinterpret_cast<char*>(hplanes.data() + c * n) : reinterpret_cast<char*>(planes.data() + c * n);
         const std::size_t es = half ? sizeof(Imath::half) : sizeof(float);
         fb.insert(names[c], Imf::Slice(type, base, es, es * film.width));
     }
@@ -182,13 +188,17 @@ void write_display_image(const DisplayImage& image, const std::filesystem::path&
                          bool dither) {
     const std::string ext = lower_extension(path);
     std::string bytes;
-    if (ext == ".png") bytes = encode_png(image, output.png_bits == 16 ? 16 : 8, dither);
-    else if (ext == ".jpg" || ext == ".jpeg") bytes = encode_jpeg(image, dither, std::clamp(output.jpeg_quality, 1, 100));
-    else throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
+    if (ext == ".png")
+        bytes = encode_png(image, output.png_bits == 16 ? 16 : 8, dither);
+    else if (ext == ".jpg" || ext == ".jpeg")
+        bytes = encode_jpeg(image, dither, std::clamp(output.jpeg_quality, 1, 100));
+    else
+        throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
     write_file_atomic(path, bytes);
 }
 
-void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers, const std::filesystem::path& path) {
+void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers,
+                      const std::filesystem::path& path) {
     if (layers.empty()) throw IoError(path.string() + ": no layers to write");
     const int w = layers[0].second->width, h = layers[0].second->height;
     std::string bytes;
@@ -233,12 +243,19 @@ void write_image(const Film& film, const std::filesystem::path& path, const Sens
         return develop(opaque, sensor);
     };
     try {
-        if (ext == ".png") bytes = encode_png(display(), output.png_bits == 16 ? 16 : 8, sensor.dither);
-        else if (ext == ".jpg" || ext == ".jpeg") bytes = encode_jpeg(display(), sensor.dither, std::clamp(output.jpeg_quality, 1, 100));
-        else if (ext == ".pfm") bytes = encode_pfm(film);
-        else if (ext == ".hdr") bytes = encode_hdr(film);
-        else if (ext == ".exr") bytes = encode_exr(film, output.exr_half, output.alpha);
-        else throw IoError(path.string() + ": unknown output format '" + ext + "' (expected .png, .jpg, .exr, .hdr or .pfm)");
+        if (ext == ".png")
+            bytes = encode_png(display(), output.png_bits == 16 ? 16 : 8, sensor.dither);
+        else if (ext == ".jpg" || ext == ".jpeg")
+            bytes = encode_jpeg(display(), sensor.dither, std::clamp(output.jpeg_quality, 1, 100));
+        else if (ext == ".pfm")
+            bytes = encode_pfm(film);
+        else if (ext == ".hdr")
+            bytes = encode_hdr(film);
+        else if (ext == ".exr")
+            bytes = encode_exr(film, output.exr_half, output.alpha);
+        else
+            throw IoError(path.string() + ": unknown output format '" + ext +
+                          "' (expected .png, .jpg, .exr, .hdr or .pfm)");
     } catch (const IoError&) {
         throw;
     } catch (const std::exception& e) {
@@ -295,14 +312,17 @@ Film read_image(const std::filesystem::path& path) {
     if (ext == ".hdr") {
         float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
         if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
-        for (std::size_t i = 0; i < film.pixels.size(); ++i) film.pixels[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
+        for (std::size_t i = 0; i < film.pixels.size(); ++i)
+            film.pixels[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
         stbi_image_free(data);
     } else {
         // Display values as stored (16-bit PNGs keep their precision); no linearisation.
         stbi_us* data = stbi_load_16(path.c_str(), &w, &h, &n, 3);
         if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
         for (std::size_t i = 0; i < film.pixels.size(); ++i)
-            film.pixels[i] = Rgb{static_cast<float>(data[3 * i]), static_cast<float>(data[3 * i + 1]), static_cast<float>(data[3 * i + 2])} / 65535.0f;
+            film.pixels[i] = Rgb{static_cast<float>(data[3 * i]), static_cast<float>(data[3 * i + 1]),
+                                 static_cast<float>(data[3 * i + 2])} /
+                             65535.0f;
         stbi_image_free(data);
     }
     return film;
@@ -338,8 +358,10 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
     EnvironmentImage img;
     if (ext == ".hdr") {
         int w = 0, h = 0, n = 0;
-        if (!stbi_info(path.c_str(), &w, &h, &n)) fail(std::string("not a readable Radiance HDR image: ") + stbi_failure_reason());
-        if (w > kMaxWidth || h > kMaxHeight) fail("image of " + std::to_string(w) + " x " + std::to_string(h) + " is too large");
+        if (!stbi_info(path.c_str(), &w, &h, &n))
+            fail(std::string("not a readable Radiance HDR image: ") + stbi_failure_reason());
+        if (w > kMaxWidth || h > kMaxHeight)
+            fail("image of " + std::to_string(w) + " x " + std::to_string(h) + " is too large");
         float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
         if (!data) fail(std::string("cannot decode the Radiance HDR image: ") + stbi_failure_reason());
         img.width = w;
@@ -356,7 +378,8 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
             if (w <= 0 || h <= 0 || w > kMaxWidth || h > kMaxHeight)
                 fail("image of " + std::to_string(w) + " x " + std::to_string(h) + " is too large or empty");
             std::vector<Imf::Rgba> px(static_cast<std::size_t>(w) * h);
-            file.setFrameBuffer(px.data() - dw.min.x - static_cast<std::ptrdiff_t>(dw.min.y) * w, 1, static_cast<std::size_t>(w));
+            file.setFrameBuffer(px.data() - dw.min.x - static_cast<std::ptrdiff_t>(dw.min.y) * w, 1,
+                                static_cast<std::size_t>(w));
             file.readPixels(dw.min.y, dw.max.y);
             img.width = static_cast<int>(w);
             img.height = static_cast<int>(h);

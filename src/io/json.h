@@ -24,9 +24,9 @@ struct Value {
     bool boolean = false;
     double number = 0;
     std::string string;
-    std::vector<Value> items;                           // array
-    std::vector<Member> members;                        // object, in file order
-    std::vector<Position> key_pos;                      // object: where each key starts
+    std::vector<Value> items;      // array
+    std::vector<Member> members;   // object, in file order
+    std::vector<Position> key_pos; // object: where each key starts
 
     const Value* find(std::string_view key) const;
     bool is_object() const { return type == Type::object; }

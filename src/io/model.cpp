@@ -14,13 +14,16 @@ std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, c
     const fs::path target = fs::weakly_canonical(full, ec);
     const auto [b, t] = std::mismatch(base.begin(), base.end(), target.begin(), target.end());
     if (ec || b != base.end())
-        throw InputError(Diagnostic{referrer, 0, 0, "refers to '" + relative + "', outside the model's folder (pass --allow-outside-paths to allow it)"});
+        throw InputError(Diagnostic{referrer, 0, 0,
+                                    "refers to '" + relative +
+                                        "', outside the model's folder (pass --allow-outside-paths to allow it)"});
     return full;
 }
 
 Model load_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".obj") return load_obj_model(path, crease_angle, warnings, allow_outside_paths);
     if (ext == ".gltf" || ext == ".glb") return detail::load_gltf(path, warnings, allow_outside_paths);
     if (ext == ".dae" || ext == ".ply" || ext == ".stl") {
@@ -29,7 +32,8 @@ Model load_model(const std::filesystem::path& path, float crease_angle, Warnings
             throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
         return detail::load_assimp(path, crease_angle, warnings);
     }
-    throw InputError(Diagnostic{path.string(), 0, 0, "unknown model format '" + ext + "' (expected .obj, .gltf, .glb, .dae, .ply or .stl)"});
+    throw InputError(Diagnostic{path.string(), 0, 0,
+                                "unknown model format '" + ext + "' (expected .obj, .gltf, .glb, .dae, .ply or .stl)"});
 }
 
 } // namespace shade

@@ -52,8 +52,12 @@ Material to_material(const aiMaterial& src) {
         m.model = ReflectionModel::lambert;
         m.specular = {0, 0, 0};
         break;
-    case aiShadingMode_Blinn: m.model = ReflectionModel::blinn_phong; break;
-    default: m.model = ReflectionModel::phong; break; // <phong>, and what Assimp calls Phong
+    case aiShadingMode_Blinn:
+        m.model = ReflectionModel::blinn_phong;
+        break;
+    default:
+        m.model = ReflectionModel::phong;
+        break; // <phong>, and what Assimp calls Phong
     }
     return m;
 }
@@ -71,8 +75,9 @@ void check_ply_header(const std::filesystem::path& path) {
         for (std::string x; ss >> x;) w.push_back(x);
         return w;
     };
-    static const std::set<std::string> kTypes = {"char", "uchar", "short", "ushort", "int", "uint", "float", "double",
-                                                 "int8", "uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"};
+    static const std::set<std::string> kTypes = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
+                                                 "float", "double", "int8",    "uint8",  "int16", "uint16",
+                                                 "int32", "uint32", "float32", "float64"};
     bool element = false;
     while (std::getline(in, line)) {
         ++n;
@@ -104,7 +109,8 @@ void check_ply_header(const std::filesystem::path& path) {
         if (w[0] == "property") {
             if (!element) fail("a property before any element");
             const bool list = w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) && kTypes.count(w[3]);
-            if (!list && !(w.size() == 3 && kTypes.count(w[1]))) fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
+            if (!list && !(w.size() == 3 && kTypes.count(w[1])))
+                fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
             continue;
         }
         fail("unexpected '" + w[0] + "' in the PLY header");
@@ -116,16 +122,19 @@ void check_ply_header(const std::filesystem::path& path) {
 
 Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     if (ext == ".ply") check_ply_header(path);
     Assimp::Importer importer;
     // Refuse absurd files before Assimp allocates for them.
     importer.SetPropertyInteger(AI_CONFIG_PP_SLM_VERTEX_LIMIT, 1 << 24);
-    const aiScene* sc = importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType |
-                                                             aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
+    const aiScene* sc =
+        importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType |
+                                             aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
     if (!sc || !sc->mRootNode) {
         std::string e = importer.GetErrorString();
-        throw InputError(Diagnostic{path.string(), 0, 0, "cannot read the model: " + (e.empty() ? std::string("unknown error") : e)});
+        throw InputError(Diagnostic{path.string(), 0, 0,
+                                    "cannot read the model: " + (e.empty() ? std::string("unknown error") : e)});
     }
     if ((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0)
         throw InputError(Diagnostic{path.string(), 0, 0, "the model has no meshes (only cameras or lights?)"});
@@ -160,7 +169,8 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
         model.meshes.push_back(std::move(mesh));
     }
     if (skipped && warnings)
-        warnings->push_back({path.string(), 0, 0, std::to_string(skipped) + " point or line meshes skipped (shade draws triangles)"});
+        warnings->push_back(
+            {path.string(), 0, 0, std::to_string(skipped) + " point or line meshes skipped (shade draws triangles)"});
     // The node hierarchy places the meshes, lights and cameras.
     std::map<std::string, Mat4> node_world;
     const auto walk = [&](auto&& self, const aiNode& node, const Mat4& parent) -> void {
@@ -169,7 +179,8 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
         for (unsigned k = 0; k < node.mNumMeshes; ++k) {
             const int mi = mesh_index[node.mMeshes[k]];
             if (mi < 0) continue;
-            const unsigned mat = std::min(sc->mMeshes[node.mMeshes[k]]->mMaterialIndex, static_cast<unsigned>(model.materials.size() - 1));
+            const unsigned mat = std::min(sc->mMeshes[node.mMeshes[k]]->mMaterialIndex,
+                                          static_cast<unsigned>(model.materials.size() - 1));
             model.objects.push_back({node.mName.C_Str(), static_cast<std::uint32_t>(mi), mat, world, 0});
         }
         for (unsigned k = 0; k < node.mNumChildren; ++k) self(self, *node.mChildren[k], world);
@@ -198,7 +209,8 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
             s.color = c;
             model.lights.push_back(s);
         } else if (warnings) {
-            warnings->push_back({path.string(), 0, 0, "light '" + std::string(al.mName.C_Str()) + "' of an unsupported type skipped"});
+            warnings->push_back(
+                {path.string(), 0, 0, "light '" + std::string(al.mName.C_Str()) + "' of an unsupported type skipped"});
         }
     }
     if (sc->mNumCameras > 0) {
@@ -213,7 +225,8 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
         // although its documentation says half; shade's fov is the full vertical angle.
         const float aspect = ac.mAspect > 0 ? ac.mAspect : 4.0f / 3.0f;
         cam.fov = std::clamp(2 * std::atan(std::tan(ac.mHorizontalFOV / 2) / aspect), radians(1), radians(170));
-        if (length(cam.look_at - cam.position) > 0 && length(cross(cam.look_at - cam.position, cam.up)) > 1e-6f) model.camera = cam;
+        if (length(cam.look_at - cam.position) > 0 && length(cross(cam.look_at - cam.position, cam.up)) > 1e-6f)
+            model.camera = cam;
     }
     return model;
 }

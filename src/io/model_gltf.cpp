@@ -28,12 +28,14 @@ struct View {
     int component = 0, type = 0;
 };
 View view_of(const tinygltf::Model& m, int index, const std::filesystem::path& path) {
-    if (index < 0 || index >= static_cast<int>(m.accessors.size())) fail(path, "accessor " + std::to_string(index) + " does not exist");
+    if (index < 0 || index >= static_cast<int>(m.accessors.size()))
+        fail(path, "accessor " + std::to_string(index) + " does not exist");
     const tinygltf::Accessor& a = m.accessors[index];
     if (a.bufferView < 0 || a.bufferView >= static_cast<int>(m.bufferViews.size()))
         fail(path, "accessor " + std::to_string(index) + " has no buffer view (sparse accessors are not supported)");
     const tinygltf::BufferView& bv = m.bufferViews[a.bufferView];
-    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m.buffers.size())) fail(path, "buffer view of accessor " + std::to_string(index) + " names no buffer");
+    if (bv.buffer < 0 || bv.buffer >= static_cast<int>(m.buffers.size()))
+        fail(path, "buffer view of accessor " + std::to_string(index) + " names no buffer");
     const std::vector<unsigned char>& buf = m.buffers[bv.buffer].data;
     View v;
     v.component = a.componentType;
@@ -55,7 +57,8 @@ View view_of(const tinygltf::Model& m, int index, const std::filesystem::path& p
 std::vector<Vec3> read_vec3(const tinygltf::Model& m, int index, const std::filesystem::path& path) {
     const View v = view_of(m, index, path);
     if (v.type != TINYGLTF_TYPE_VEC3 || v.component != TINYGLTF_COMPONENT_TYPE_FLOAT)
-        fail(path, "accessor " + std::to_string(index) + ": expected float VEC3 (quantised attributes are not supported)");
+        fail(path,
+             "accessor " + std::to_string(index) + ": expected float VEC3 (quantised attributes are not supported)");
     std::vector<Vec3> out(v.count);
     for (std::size_t i = 0; i < v.count; ++i) {
         float f[3];
@@ -73,15 +76,20 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int index, con
     for (std::size_t i = 0; i < v.count; ++i) {
         const unsigned char* p = v.data + i * v.stride;
         switch (v.component) {
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: out[i] = *p; break;
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+            out[i] = *p;
+            break;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
             std::uint16_t s;
             std::memcpy(&s, p, 2);
             out[i] = s;
             break;
         }
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&out[i], p, 4); break;
-        default: fail(path, "index accessor " + std::to_string(index) + " is not an unsigned integer type");
+        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT:
+            std::memcpy(&out[i], p, 4);
+            break;
+        default:
+            fail(path, "index accessor " + std::to_string(index) + " is not an unsigned integer type");
         }
     }
     return out;
@@ -95,9 +103,11 @@ Mat4 node_matrix(const tinygltf::Node& n) {
         return m;
     }
     Mat4 t, r, s;
-    if (n.translation.size() == 3) t = translate({float(n.translation[0]), float(n.translation[1]), float(n.translation[2])});
+    if (n.translation.size() == 3)
+        t = translate({float(n.translation[0]), float(n.translation[1]), float(n.translation[2])});
     if (n.rotation.size() == 4) { // unit quaternion (x, y, z, w)
-        const float x = float(n.rotation[0]), y = float(n.rotation[1]), z = float(n.rotation[2]), w = float(n.rotation[3]);
+        const float x = float(n.rotation[0]), y = float(n.rotation[1]), z = float(n.rotation[2]),
+                    w = float(n.rotation[3]);
         r.m[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w), 0};
         r.m[1] = {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w), 0};
         r.m[2] = {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y), 0};
@@ -115,7 +125,8 @@ Material to_material(const tinygltf::Material& g) {
     Material m;
     m.name = g.name.empty() ? "material" : g.name;
     const auto& pbr = g.pbrMetallicRoughness;
-    const Rgb base = pbr.baseColorFactor.size() >= 3 ? Rgb{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])}
+    const Rgb base = pbr.baseColorFactor.size() >= 3 ? Rgb{float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]),
+                                                           float(pbr.baseColorFactor[2])}
                                                      : Rgb{1, 1, 1};
     const float metal = std::clamp(float(pbr.metallicFactor), 0.0f, 1.0f);
     const float rough = std::clamp(float(pbr.roughnessFactor), 0.02f, 1.0f);
@@ -124,10 +135,12 @@ Material to_material(const tinygltf::Material& g) {
     m.metallic = metal;
     m.roughness = rough;
     m.ambient = base * (1 - metal); // the ambient term reflects the diffuse albedo
-    if (g.emissiveFactor.size() == 3) m.emission = {float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
+    if (g.emissiveFactor.size() == 3)
+        m.emission = {float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
     if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
         m.emission *= static_cast<float>(number(it->second, "emissiveStrength", 1));
-    if (auto it = g.extensions.find("KHR_materials_ior"); it != g.extensions.end()) m.ior = static_cast<float>(number(it->second, "ior", 1.5));
+    if (auto it = g.extensions.find("KHR_materials_ior"); it != g.extensions.end())
+        m.ior = static_cast<float>(number(it->second, "ior", 1.5));
     if (auto it = g.extensions.find("KHR_materials_specular"); it != g.extensions.end())
         m.specular_weight = static_cast<float>(number(it->second, "specularFactor", 1));
     if (auto it = g.extensions.find("KHR_materials_transmission"); it != g.extensions.end()) {
@@ -151,29 +164,31 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
         std::string file;
         std::string refused;
     } policy{path.parent_path(), allow_outside_paths, path.string(), {}};
-    tinygltf::FsCallbacks fs{&tinygltf::FileExists, &tinygltf::ExpandFilePath,
-                             [](std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
-                                 auto* p = static_cast<Policy*>(user);
-                                 try {
-                                     const std::string rel = std::filesystem::path(file).lexically_relative(p->base).string();
-                                     resolve_reference(p->base, rel.empty() ? file : rel, p->allow, p->file);
-                                 } catch (const InputError& e) {
-                                     p->refused = e.diagnostics()[0].message;
-                                     if (err) *err += p->refused;
-                                     return false;
-                                 }
-                                 return tinygltf::ReadWholeFile(out, err, file, nullptr);
-                             },
-                             &tinygltf::WriteWholeFile, &policy};
+    tinygltf::FsCallbacks fs{
+        &tinygltf::FileExists, &tinygltf::ExpandFilePath,
+        [](std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
+            auto* p = static_cast<Policy*>(user);
+            try {
+                const std::string rel = std::filesystem::path(file).lexically_relative(p->base).string();
+                resolve_reference(p->base, rel.empty() ? file : rel, p->allow, p->file);
+            } catch (const InputError& e) {
+                p->refused = e.diagnostics()[0].message;
+                if (err) *err += p->refused;
+                return false;
+            }
+            return tinygltf::ReadWholeFile(out, err, file, nullptr);
+        },
+        &tinygltf::WriteWholeFile, &policy};
     loader.SetFsCallbacks(fs);
     // Textures are not read yet: accept every image without decoding it.
-    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int,
-                             void*) { return true; },
+    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
+                             int, void*) { return true; },
                           nullptr);
     tinygltf::Model g;
     std::string err, warn;
     std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    std::transform(ext.begin(), ext.end(), ext.begin(),
+                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open file (does it exist and is it readable?)");
     const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&g, &err, &warn, path.string())
@@ -202,7 +217,8 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
     for (std::size_t mi = 0; mi < g.meshes.size(); ++mi)
         for (const tinygltf::Primitive& p : g.meshes[mi].primitives) {
             const int mode = p.mode < 0 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP && mode != TINYGLTF_MODE_TRIANGLE_FAN) {
+            if (mode != TINYGLTF_MODE_TRIANGLES && mode != TINYGLTF_MODE_TRIANGLE_STRIP &&
+                mode != TINYGLTF_MODE_TRIANGLE_FAN) {
                 ++skipped;
                 continue;
             }
@@ -211,38 +227,47 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
             const std::vector<Vec3> positions = read_vec3(g, pos->second, path);
             std::vector<Vec3> normals;
             if (auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) normals = read_vec3(g, n->second, path);
-            if (!normals.empty() && normals.size() != positions.size()) fail(path, "mesh " + std::to_string(mi) + ": NORMAL and POSITION counts differ");
+            if (!normals.empty() && normals.size() != positions.size())
+                fail(path, "mesh " + std::to_string(mi) + ": NORMAL and POSITION counts differ");
             std::vector<std::uint32_t> idx;
-            if (p.indices >= 0) idx = read_indices(g, p.indices, path);
+            if (p.indices >= 0)
+                idx = read_indices(g, p.indices, path);
             else {
                 idx.resize(positions.size());
                 for (std::uint32_t i = 0; i < idx.size(); ++i) idx[i] = i;
             }
             for (std::uint32_t i : idx)
-                if (i >= positions.size()) fail(path, "mesh " + std::to_string(mi) + ": index " + std::to_string(i) + " out of range");
+                if (i >= positions.size())
+                    fail(path, "mesh " + std::to_string(mi) + ": index " + std::to_string(i) + " out of range");
             // Strips and fans to lists (glTF 2.0 spec, 3.7.2.1: strip winding alternates).
             std::vector<std::uint32_t> tri;
-            if (mode == TINYGLTF_MODE_TRIANGLES) tri.assign(idx.begin(), idx.end() - static_cast<std::ptrdiff_t>(idx.size() % 3));
+            if (mode == TINYGLTF_MODE_TRIANGLES)
+                tri.assign(idx.begin(), idx.end() - static_cast<std::ptrdiff_t>(idx.size() % 3));
             else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP)
                 for (std::size_t i = 2; i < idx.size(); ++i) {
-                    if (i % 2 == 0) tri.insert(tri.end(), {idx[i - 2], idx[i - 1], idx[i]});
-                    else tri.insert(tri.end(), {idx[i - 1], idx[i - 2], idx[i]});
+                    if (i % 2 == 0)
+                        tri.insert(tri.end(), {idx[i - 2], idx[i - 1], idx[i]});
+                    else
+                        tri.insert(tri.end(), {idx[i - 1], idx[i - 2], idx[i]});
                 }
             else
                 for (std::size_t i = 2; i < idx.size(); ++i) tri.insert(tri.end(), {idx[0], idx[i - 1], idx[i]});
             std::vector<MeshCorner> corners;
             corners.reserve(tri.size());
-            for (std::uint32_t i : tri) corners.push_back({i, normals.empty() ? std::nullopt : std::optional<Vec3>(normals[i])});
+            for (std::uint32_t i : tri)
+                corners.push_back({i, normals.empty() ? std::nullopt : std::optional<Vec3>(normals[i])});
             // Without normals the specification asks for flat normals: a zero crease angle.
             Mesh mesh = build_mesh(positions, corners, 0.0f);
             if (mesh.indices.empty()) continue;
-            const std::uint32_t material =
-                p.material >= 0 && p.material < static_cast<int>(g.materials.size()) ? static_cast<std::uint32_t>(p.material) : default_material;
+            const std::uint32_t material = p.material >= 0 && p.material < static_cast<int>(g.materials.size())
+                                               ? static_cast<std::uint32_t>(p.material)
+                                               : default_material;
             mesh_parts[mi].push_back({static_cast<std::uint32_t>(model.meshes.size()), material});
             model.meshes.push_back(std::move(mesh));
         }
     if (skipped && warnings)
-        warnings->push_back({path.string(), 0, 0, std::to_string(skipped) + " point or line primitives skipped (shade draws triangles)"});
+        warnings->push_back({path.string(), 0, 0,
+                             std::to_string(skipped) + " point or line primitives skipped (shade draws triangles)"});
 
     // The node hierarchy of the default scene (or of every root node when there is none).
     std::vector<int> roots;
@@ -259,14 +284,16 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
     }
     std::vector<int> depth_guard(g.nodes.size(), 0);
     const auto walk = [&](auto&& self, int ni, const Mat4& parent, int depth) -> void {
-        if (ni < 0 || ni >= static_cast<int>(g.nodes.size())) fail(path, "node " + std::to_string(ni) + " does not exist");
+        if (ni < 0 || ni >= static_cast<int>(g.nodes.size()))
+            fail(path, "node " + std::to_string(ni) + " does not exist");
         if (depth > 256 || depth_guard[ni]) fail(path, "the node hierarchy has a cycle or is deeper than 256");
         depth_guard[ni] = 1;
         const tinygltf::Node& n = g.nodes[ni];
         const Mat4 world = parent * node_matrix(n);
         if (n.mesh >= 0 && n.mesh < static_cast<int>(mesh_parts.size()))
             for (auto [mesh, material] : mesh_parts[n.mesh])
-                model.objects.push_back({n.name.empty() ? "node " + std::to_string(ni) : n.name, mesh, material, world, 0});
+                model.objects.push_back(
+                    {n.name.empty() ? "node " + std::to_string(ni) : n.name, mesh, material, world, 0});
         if (n.camera >= 0 && n.camera < static_cast<int>(g.cameras.size()) && !model.camera) {
             const tinygltf::Camera& c = g.cameras[n.camera];
             Camera cam;
@@ -279,20 +306,24 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
             } else {
                 cam.fov = static_cast<float>(c.perspective.yfov);
             }
-            if (cam.fov > 0 && cam.fov < kPi && cam.height > 0 && length(cam.look_at - cam.position) > 0) model.camera = cam;
+            if (cam.fov > 0 && cam.fov < kPi && cam.height > 0 && length(cam.look_at - cam.position) > 0)
+                model.camera = cam;
         }
         if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end() && it->second.Has("light")) {
             const int li = it->second.Get("light").GetNumberAsInt();
             if (li >= 0 && li < static_cast<int>(g.lights.size())) {
                 const tinygltf::Light& l = g.lights[li];
-                const Rgb color = l.color.size() == 3 ? Rgb{float(l.color[0]), float(l.color[1]), float(l.color[2])} : Rgb{1, 1, 1};
+                const Rgb color =
+                    l.color.size() == 3 ? Rgb{float(l.color[0]), float(l.color[1]), float(l.color[2])} : Rgb{1, 1, 1};
                 // Units (docs/models.md#gltf): candela (point, spot) and lux (directional) / 683.
                 const Rgb c = color * static_cast<float>(l.intensity / 683.0);
                 const LightColor lc{{0, 0, 0}, c, c};
                 const Vec3 pos = transform_point(world, {0, 0, 0});
                 const Vec3 dir = normalize(transform_vector(world, {0, 0, -1}));
-                if (l.type == "directional") model.lights.push_back(DirectionalLight{dir, lc});
-                else if (l.type == "point") model.lights.push_back(PointLight{pos, {}, lc, 0});
+                if (l.type == "directional")
+                    model.lights.push_back(DirectionalLight{dir, lc});
+                else if (l.type == "point")
+                    model.lights.push_back(PointLight{pos, {}, lc, 0});
                 else if (l.type == "spot") {
                     SpotLight s;
                     s.position = pos;

@@ -11,7 +11,6 @@
 
 #include "shade/io.h"
 
-
 namespace shade {
 
 namespace {
@@ -46,6 +45,46 @@ std::optional<long> parse_int(std::string_view s) {
     if (!s.empty() && s[0] == '+') s.remove_prefix(1);
     const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
     if (res.ec != std::errc() || res.ptr != s.data() + s.size()) return std::nullopt;
+    return v;
+}
+
+// Calls fn(line_number, line, tokens) for every line that holds a statement (comments after '#'
+// removed), while fn returns true: the line loop the OBJ and MTL readers share.
+template <class F> void for_each_statement(std::string_view text, F&& fn) {
+    int line_no = 0;
+    std::size_t pos = 0;
+    while (pos <= text.size()) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string_view::npos) end = text.size();
+        std::string_view line = text.substr(pos, end - pos);
+        pos = end + 1;
+        ++line_no;
+        if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
+        const std::vector<Token> tok = split(line);
+        if (tok.empty()) continue;
+        if (!fn(line_no, line, tok)) return;
+    }
+}
+
+// The statement's numbers (min..max of them, each finite), or nothing after reporting the first
+// problem to error(column, message). `expected` describes them for the message.
+template <class E>
+std::optional<std::vector<float>> statement_numbers(const std::vector<Token>& tok, std::size_t min, std::size_t max,
+                                                    const std::string& expected, E&& error) {
+    if (tok.size() - 1 < min || tok.size() - 1 > max) {
+        error(tok[0].column, "expected " + expected + " after '" + std::string(tok[0].text) + "', found " +
+                                 std::to_string(tok.size() - 1) + " values");
+        return std::nullopt;
+    }
+    std::vector<float> v;
+    for (std::size_t k = 1; k < tok.size(); ++k) {
+        const auto f = parse_float(tok[k].text);
+        if (!f) {
+            error(tok[k].column, "expected a finite number, found '" + std::string(tok[k].text) + "'");
+            return std::nullopt;
+        }
+        v.push_back(*f);
+    }
     return v;
 }
 
@@ -87,34 +126,11 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
         if (errors.size() < kMaxErrors) errors.push_back({name, line_no, col, std::move(msg)});
     };
 
-    std::size_t pos = 0;
-    while (pos <= text.size() && errors.size() < kMaxErrors) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string_view::npos) end = text.size();
-        std::string_view line = text.substr(pos, end - pos);
-        pos = end + 1;
-        ++line_no;
-        if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-        const std::vector<Token> tok = split(line);
-        if (tok.empty()) continue;
+    for_each_statement(text, [&](int number, std::string_view line, const std::vector<Token>& tok) {
+        line_no = number;
         const std::string_view kw = tok[0].text;
-
         auto read_numbers = [&](std::size_t min_count, std::size_t max_count, const char* what) {
-            std::vector<float> v;
-            if (tok.size() - 1 < min_count || tok.size() - 1 > max_count) {
-                error(tok[0].column, std::string("expected ") + what + " after '" + std::string(kw) + "', found " +
-                                         std::to_string(tok.size() - 1) + " values");
-                return v;
-            }
-            for (std::size_t k = 1; k < tok.size(); ++k) {
-                const auto f = parse_float(tok[k].text);
-                if (!f) {
-                    error(tok[k].column, "expected a finite number, found '" + std::string(tok[k].text) + "'");
-                    return std::vector<float>{};
-                }
-                v.push_back(*f);
-            }
-            return v;
+            return statement_numbers(tok, min_count, max_count, what, error).value_or(std::vector<float>{});
         };
 
         if (kw == "v") {
@@ -130,7 +146,7 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
         } else if (kw == "f") {
             if (tok.size() < 4) {
                 error(tok[0].column, "a face needs at least 3 vertices, found " + std::to_string(tok.size() - 1));
-                continue;
+                return true;
             }
             std::vector<MeshCorner> poly;
             bool ok = true;
@@ -184,7 +200,7 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
                 }
                 poly.push_back(c);
             }
-            if (!ok) continue;
+            if (!ok) return true;
             auto& corners = data.groups[current].corners;
             for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
                 corners.push_back(poly[0]);
@@ -204,7 +220,8 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
         } else {
             ignored.emplace(kw);
         }
-    }
+        return errors.size() < kMaxErrors;
+    });
     if (errors.size() >= kMaxErrors)
         errors.push_back({name, 0, 0, "too many errors; stopped reading after line " + std::to_string(line_no)});
     if (!errors.empty()) throw InputError(std::move(errors));
@@ -245,34 +262,14 @@ std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, 
     std::vector<MtlRecord> out;
     std::set<std::string, std::less<>> ignored;
     int line_no = 0;
-    std::size_t pos = 0;
-    while (pos <= text.size() && errors.size() < 50) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string_view::npos) end = text.size();
-        std::string_view line = text.substr(pos, end - pos);
-        pos = end + 1;
-        ++line_no;
-        if (const auto hash = line.find('#'); hash != std::string_view::npos) line = line.substr(0, hash);
-        const std::vector<Token> tok = split(line);
-        if (tok.empty()) continue;
+    auto error = [&](int col, std::string msg) { errors.push_back({name, line_no, col, std::move(msg)}); };
+    for_each_statement(text, [&](int number, std::string_view line, const std::vector<Token>& tok) {
+        line_no = number;
         const std::string_view kw = tok[0].text;
-        auto error = [&](int col, std::string msg) { errors.push_back({name, line_no, col, std::move(msg)}); };
-        auto numbers = [&](std::size_t n_min, std::size_t n_max) -> std::optional<std::vector<float>> {
-            if (tok.size() - 1 < n_min || tok.size() - 1 > n_max) {
-                error(tok[0].column, "expected " + std::to_string(n_min) + (n_max > n_min ? " to " + std::to_string(n_max) : "") +
-                                         " numbers after '" + std::string(kw) + "'");
-                return std::nullopt;
-            }
-            std::vector<float> v;
-            for (std::size_t k = 1; k < tok.size(); ++k) {
-                const auto f = parse_float(tok[k].text);
-                if (!f) {
-                    error(tok[k].column, "expected a finite number, found '" + std::string(tok[k].text) + "'");
-                    return std::nullopt;
-                }
-                v.push_back(*f);
-            }
-            return v;
+        auto numbers = [&](std::size_t n_min, std::size_t n_max) {
+            return statement_numbers(
+                tok, n_min, n_max,
+                std::to_string(n_min) + (n_max > n_min ? " to " + std::to_string(n_max) : "") + " numbers", error);
         };
         auto color = [&]() -> std::optional<Rgb> {
             if (tok.size() > 1 && (tok[1].text == "spectral" || tok[1].text == "xyz")) {
@@ -281,7 +278,8 @@ std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, 
             }
             const auto v = numbers(1, 3);
             if (!v) return std::nullopt;
-            return v->size() == 1 ? Rgb{(*v)[0], (*v)[0], (*v)[0]} : Rgb{(*v)[0], v->size() > 1 ? (*v)[1] : 0, v->size() > 2 ? (*v)[2] : 0};
+            return v->size() == 1 ? Rgb{(*v)[0], (*v)[0], (*v)[0]}
+                                  : Rgb{(*v)[0], v->size() > 1 ? (*v)[1] : 0, v->size() > 2 ? (*v)[2] : 0};
         };
         auto scalar = [&]() -> std::optional<float> {
             const auto v = numbers(1, 1);
@@ -291,35 +289,49 @@ std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, 
             MtlRecord rec;
             rec.name = rest_of_line(line, tok[0]);
             out.push_back(std::move(rec));
-            continue;
+            return true;
         }
         if (out.empty()) {
             error(tok[0].column, "'" + std::string(kw) + "' before any 'newmtl'");
-            continue;
+            return true;
         }
         MtlRecord& m = out.back();
-        if (kw == "Ka") m.ka = color();
-        else if (kw == "Kd") m.kd = color();
-        else if (kw == "Ks") m.ks = color();
-        else if (kw == "Ke") m.ke = color();
-        else if (kw == "Tf") m.tf = color();
-        else if (kw == "Ns") m.ns = scalar();
-        else if (kw == "Ni") m.ni = scalar();
-        else if (kw == "d") m.d = tok.size() > 1 && tok[1].text == "-halo" ? std::nullopt : scalar();
-        else if (kw == "Tr") m.tr = scalar();
+        if (kw == "Ka")
+            m.ka = color();
+        else if (kw == "Kd")
+            m.kd = color();
+        else if (kw == "Ks")
+            m.ks = color();
+        else if (kw == "Ke")
+            m.ke = color();
+        else if (kw == "Tf")
+            m.tf = color();
+        else if (kw == "Ns")
+            m.ns = scalar();
+        else if (kw == "Ni")
+            m.ni = scalar();
+        else if (kw == "d")
+            m.d = tok.size() > 1 && tok[1].text == "-halo" ? std::nullopt : scalar();
+        else if (kw == "Tr")
+            m.tr = scalar();
         else if (kw == "illum") {
             const auto v = scalar();
-            if (v && (*v < 0 || *v > 10 || std::floor(*v) != *v)) error(tok[1].column, "illum must be a whole number from 0 to 10");
-            else if (v) m.illum = static_cast<int>(*v);
-        } else if (kw.substr(0, 4) == "map_" || kw == "bump" || kw == "disp" || kw == "decal" || kw == "refl" || kw == "norm") {
+            if (v && (*v < 0 || *v > 10 || std::floor(*v) != *v))
+                error(tok[1].column, "illum must be a whole number from 0 to 10");
+            else if (v)
+                m.illum = static_cast<int>(*v);
+        } else if (kw.substr(0, 4) == "map_" || kw == "bump" || kw == "disp" || kw == "decal" || kw == "refl" ||
+                   kw == "norm") {
             m.maps.push_back(std::string(kw));
         } else {
             ignored.emplace(kw);
         }
-    }
+        return errors.size() < 50;
+    });
     if (!errors.empty()) throw InputError(std::move(errors));
     if (warnings)
-        for (const auto& kw : ignored) warnings->push_back({name, 0, 0, "ignored unsupported MTL statement '" + kw + "'"});
+        for (const auto& kw : ignored)
+            warnings->push_back({name, 0, 0, "ignored unsupported MTL statement '" + kw + "'"});
     return out;
 }
 
@@ -346,9 +358,10 @@ Material material_from_mtl(const MtlRecord& r) {
         m.model = ReflectionModel::lambert;
         m.specular = {0, 0, 0};
         break;
-    case 2: break; // highlight on
-    case 3:        // reflection on, ray trace on
-    case 8:        // reflection on, ray trace off
+    case 2:
+        break; // highlight on
+    case 3:    // reflection on, ray trace on
+    case 8:    // reflection on, ray trace off
         m.reflection = min(m.specular, Rgb{1, 1, 1});
         break;
     case 4: // transparency: glass on, reflection: ray trace on
@@ -371,7 +384,8 @@ Material material_from_mtl(const MtlRecord& r) {
         m.transmission = min(see_through, Rgb{1, 1, 1});
         m.fresnel = FresnelMode::dielectric;
         break;
-    case 10: break; // casts shadows onto invisible surfaces: shaded as illum 2
+    case 10:
+        break; // casts shadows onto invisible surfaces: shaded as illum 2
     }
     return m;
 }
@@ -396,7 +410,8 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
             found = true;
             break;
         }
-        if (!found && warnings) warnings->push_back({name, 0, 0, "material library '" + lib + "' not found; using the default material"});
+        if (!found && warnings)
+            warnings->push_back({name, 0, 0, "material library '" + lib + "' not found; using the default material"});
     }
     Model model;
     for (const ObjGroup& g : data.groups) {
@@ -407,9 +422,11 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
         if (r != records.end()) {
             mat = material_from_mtl(*r);
             if (!r->maps.empty() && warnings)
-                warnings->push_back({name, 0, 0, "material '" + r->name + "': texture maps are not supported yet; using its colours"});
+                warnings->push_back(
+                    {name, 0, 0, "material '" + r->name + "': texture maps are not supported yet; using its colours"});
         } else if (!g.material.empty() && warnings) {
-            warnings->push_back({name, 0, 0, "no material named '" + g.material + "' in the material libraries; using the default"});
+            warnings->push_back(
+                {name, 0, 0, "no material named '" + g.material + "' in the material libraries; using the default"});
         }
         if (r == records.end()) mat.name = g.material.empty() ? "default" : g.material;
         const auto index = static_cast<std::uint32_t>(model.meshes.size());
@@ -421,8 +438,10 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
     return model;
 }
 
-Model load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
-    return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings, allow_outside_paths);
+Model load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings,
+                     bool allow_outside_paths) {
+    return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings,
+                           allow_outside_paths);
 }
 
 } // namespace shade

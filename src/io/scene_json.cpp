@@ -340,10 +340,11 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         const std::string what = "materials." + name;
         Material mat;
         mat.name = name;
-        if (!r.object(m, what,
-                      {"model", "emission", "ambient", "diffuse", "specular", "shininess", "reflection", "transmission",
-                       "ior", "absorption", "fresnel", "f0", "eta", "k", "metal", "fresnel_specular", "base_color",
-                       "metallic", "roughness", "specular_weight"}))
+        if (!r.object(m, what, {"model",      "emission",   "ambient",    "diffuse",
+                                "specular",   "shininess",  "reflection", "transmission",
+                                "ior",        "absorption", "fresnel",    "f0",
+                                "eta",        "k",          "metal",      "fresnel_specular",
+                                "base_color", "metallic",   "roughness",  "specular_weight"}))
             continue;
         // A named metal is a conductor mirror: its measured eta and k, reflection 1 and no diffuse
         // unless the material says otherwise (docs/scene-format.md#materials).
@@ -373,7 +374,8 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         read_if(m, "shininess", mat.shininess,
                 [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
         read_if(m, "reflection", mat.reflection, [&](const Value& x) { return r.color(x, what + ".reflection"); });
-        read_if(m, "transmission", mat.transmission, [&](const Value& x) { return r.color(x, what + ".transmission"); });
+        read_if(m, "transmission", mat.transmission,
+                [&](const Value& x) { return r.color(x, what + ".transmission"); });
         read_if(m, "ior", mat.ior, [&](const Value& x) { return r.number(x, what + ".ior", 1e-3, 100); });
         read_if(m, "absorption", mat.absorption, [&](const Value& x) { return r.color(x, what + ".absorption"); });
         read_if(m, "fresnel", mat.fresnel, [&](const Value& x) { return r.name(x, what + ".fresnel", kFresnel); });
@@ -542,8 +544,11 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
             else
                 continue;
         }
-        static const std::vector<std::string_view> kParams[] = {
-            {"radius", "segments"}, {"size", "checker"}, {"size"}, {"subdivisions"}, {"crease_angle", "override_materials"}};
+        static const std::vector<std::string_view> kParams[] = {{"radius", "segments"},
+                                                                {"size", "checker"},
+                                                                {"size"},
+                                                                {"subdivisions"},
+                                                                {"crease_angle", "override_materials"}};
         const auto& params = kParams[shape_id >= 0 ? shape_id : 4];
         for (auto key : {"radius", "segments", "size", "subdivisions", "crease_angle", "checker", "override_materials"})
             if (const Value* p = o.find(key); p && std::find(params.begin(), params.end(), key) == params.end())
@@ -569,7 +574,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                     read_if(*c, "squares", squares,
                             [&](const Value& x) { return r.integer(x, what + ".checker.squares", 1, 4096); });
                     std::string other;
-                    read_if(*c, "material", other, [&](const Value& x) { return r.string(x, what + ".checker.material"); });
+                    read_if(*c, "material", other,
+                            [&](const Value& x) { return r.string(x, what + ".checker.material"); });
                     checker = Checker{squares, other, c->find("material") ? c->find("material") : c};
                     m = make_plane(size, squares, 0);
                     checker_mesh = make_plane(size, squares, 1);
@@ -607,15 +613,20 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                 std::string ext = path.extension().string();
                 std::transform(ext.begin(), ext.end(), ext.begin(),
                                [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-                if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) == std::end(kModelExtensions)) {
-                    r.error(*mesh, what + ".mesh: '" + *file +
-                                       "' is not a supported model format (expected .obj, .gltf, .glb, .dae, .ply or .stl)");
+                if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) ==
+                    std::end(kModelExtensions)) {
+                    r.error(*mesh,
+                            what + ".mesh: '" + *file +
+                                "' is not a supported model format (expected .obj, .gltf, .glb, .dae, .ply or .stl)");
                     continue;
                 }
                 try {
                     Model loaded = load_model(path, crease, &r.warnings, r.allow_outside_paths);
-                    model = {static_cast<std::uint32_t>(s.meshes.size()), static_cast<std::uint32_t>(s.materials.size()),
-                             loaded.objects, loaded.lights, {}};
+                    model = {static_cast<std::uint32_t>(s.meshes.size()),
+                             static_cast<std::uint32_t>(s.materials.size()),
+                             loaded.objects,
+                             loaded.lights,
+                             {}};
                     for (const Material& m : loaded.materials) model.material_names.push_back(m.name);
                     for (Mesh& m : loaded.meshes) s.meshes.push_back(std::move(m));
                     for (Material m : loaded.materials) {
@@ -633,7 +644,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
         // Materials by name; "default" exists implicitly.
         const auto material_index = [&](const std::string& name, const Value* at,
                                         const std::string& field) -> std::optional<std::uint32_t> {
-            auto it = std::find_if(s.materials.begin(), s.materials.end(), [&](const Material& mt) { return mt.name == name; });
+            auto it = std::find_if(s.materials.begin(), s.materials.end(),
+                                   [&](const Material& mt) { return mt.name == name; });
             if (it == s.materials.end()) {
                 if (name != "default") {
                     r.error(*at, field + ": no material named '" + name + "'" + did_you_mean(name, material_names));
@@ -647,8 +659,9 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
         std::string material = "default";
         read_if(o, "material", material, [&](const Value& x) { return r.string(x, what + ".material"); });
         const bool own_materials = mesh && !o.find("material"); // a model file keeps its MTL materials
-        const auto mi = own_materials ? std::optional<std::uint32_t>(0)
-                                      : material_index(material, o.find("material") ? o.find("material") : &o, what + ".material");
+        const auto mi =
+            own_materials ? std::optional<std::uint32_t>(0)
+                          : material_index(material, o.find("material") ? o.find("material") : &o, what + ".material");
         if (!mi) continue;
         obj.material = *mi;
         if (const Value* t = o.find("transform")) {
@@ -658,12 +671,15 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
             // "override_materials": {"name in the file": "scene material"} replaces some of them.
             std::map<std::uint32_t, std::uint32_t> replaced;
             if (const Value* ov = o.find("override_materials")) {
-                if (!ov->is_object()) r.error(*ov, what + ".override_materials: expected an object of \"file material\": \"scene material\"");
+                if (!ov->is_object())
+                    r.error(*ov,
+                            what + ".override_materials: expected an object of \"file material\": \"scene material\"");
                 for (std::size_t k = 0; ov->is_object() && k < ov->members.size(); ++k) {
                     const auto& [from, to] = ov->members[k];
                     const auto at = std::find(model.material_names.begin(), model.material_names.end(), from);
                     if (at == model.material_names.end()) {
-                        const std::vector<std::string_view> names(model.material_names.begin(), model.material_names.end());
+                        const std::vector<std::string_view> names(model.material_names.begin(),
+                                                                  model.material_names.end());
                         r.error(ov->key_pos[k], what + ".override_materials: the model has no material '" + from + "'" +
                                                     did_you_mean(from, names));
                         continue;
@@ -678,7 +694,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                 Object part = obj;
                 part.mesh = model.first_mesh + mo.mesh;
                 if (own_materials) part.material = model.first_material + mo.material;
-                if (auto it = replaced.find(mo.material); own_materials && it != replaced.end()) part.material = it->second;
+                if (auto it = replaced.find(mo.material); own_materials && it != replaced.end())
+                    part.material = it->second;
                 part.world_from_object = obj.world_from_object * mo.world_from_object;
                 if (model.objects.size() > 1) part.name = obj.name + " [" + mo.name + "]";
                 s.objects.push_back(part);
@@ -739,7 +756,8 @@ void apply_override(Value& root, const SceneOverride& o, const std::string& file
             std::size_t index = 0;
             const auto res = std::from_chars(key.data(), key.data() + key.size(), index);
             if (res.ec != std::errc() || res.ptr != key.data() + key.size() || index >= at->items.size())
-                fail("'" + key + "' is not an index of the array (it has " + std::to_string(at->items.size()) + " items)");
+                fail("'" + key + "' is not an index of the array (it has " + std::to_string(at->items.size()) +
+                     " items)");
             next = &at->items[index];
         } else {
             if (at->type == Value::Type::null) at->type = Value::Type::object;
@@ -767,9 +785,9 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
     Reader r(name, base_dir);
     r.allow_outside_paths = options.allow_outside_paths;
     Scene s;
-    if (r.object(root, "scene",
-                 {"camera", "image", "ambient", "environment", "lights", "materials", "objects", "render",
-                  "description"})) {
+    if (r.object(
+            root, "scene",
+            {"camera", "image", "ambient", "environment", "lights", "materials", "objects", "render", "description"})) {
         RenderOptions o = options;
         if (const Value* v = root.find("camera")) read_camera(r, *v, s.camera);
         if (const Value* v = root.find("image")) read_image(r, *v, o);
@@ -833,13 +851,15 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
         if (!overrides.empty())
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
-        Scene s = scene_for_model(load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths), options);
+        Scene s =
+            scene_for_model(load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths), options);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
     }
     if (ext != ".json")
-        throw InputError(
-            Diagnostic{path.string(), 0, 0, "unknown scene format '" + ext + "' (expected .json, or a model: .obj, .gltf, .glb, .dae, .ply, .stl)"});
+        throw InputError(Diagnostic{path.string(), 0, 0,
+                                    "unknown scene format '" + ext +
+                                        "' (expected .json, or a model: .obj, .gltf, .glb, .dae, .ply, .stl)"});
     return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings, overrides);
 }
 

@@ -467,8 +467,9 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         if (id == kNone) {
                             // Uncovered: the environment seen through this sample (black without one).
                             if (background) {
-                                const Ray r = camera_ray(scene.camera, cam, static_cast<float>(px) + so.x[s] * (1.0f / kSub),
-                                                         static_cast<float>(py) + so.y[s] * (1.0f / kSub), width, height);
+                                const Ray r =
+                                    camera_ray(scene.camera, cam, static_cast<float>(px) + so.x[s] * (1.0f / kSub),
+                                               static_cast<float>(py) + so.y[s] * (1.0f / kSub), width, height);
                                 sum += environment_radiance(scene.environment, r.direction);
                             }
                             continue;
@@ -510,7 +511,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);
-                    film.alpha[static_cast<std::size_t>(py) * width + px] = static_cast<float>(covered) / static_cast<float>(spp);
+                    film.alpha[static_cast<std::size_t>(py) * width + px] =
+                        static_cast<float>(covered) / static_cast<float>(spp);
                 }
             const int done = ++tiles_done;
             if (progress) {

@@ -59,7 +59,8 @@ float fresnel_conductor_approx(float cos_i, float eta, float k) {
 Rgb fresnel_reflectance(const Material& m, float cos_i, bool entering) {
     const float eta = entering ? m.ior : 1 / m.ior;
     switch (m.fresnel) {
-    case FresnelMode::none: return {1, 1, 1};
+    case FresnelMode::none:
+        return {1, 1, 1};
     case FresnelMode::schlick: {
         // Inside a denser medium, Schlick's formula takes the transmitted angle (and TIR gives 1).
         float c = cos_i;
@@ -131,8 +132,9 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
     if (n_dot_l <= 0 || scale == 0) return;
     if (m.model == ReflectionModel::pbr) {
         // glTF BRDF (appendix B): f = (1 - metallic)(1 - F) base / pi + F D V, F Schlick with
-        // F0 = lerp(0.04, base, metallic) at v.h (0.04 from ior 1.5, times specular_weight). Scaled by pi so that a white diffuse pbr surface
-        // matches the lecture's Lambert term kd max(n.l, 0) under the same light (theory.md#pbr).
+        // F0 = lerp(0.04, base, metallic) at v.h (0.04 from ior 1.5, times specular_weight). Scaled by pi so that a
+        // white diffuse pbr surface matches the lecture's Lambert term kd max(n.l, 0) under the same light
+        // (theory.md#pbr).
         const Vec3 h = normalize(inc.l + v);
         const float n_dot_v = std::max(dot(n, v), 1e-4f), n_dot_h = std::max(dot(n, h), 0.0f);
         const float v_dot_h = std::max(dot(v, h), 0.0f);
@@ -142,8 +144,9 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
         const Rgb F{fresnel_schlick(v_dot_h, f0.x), fresnel_schlick(v_dot_h, f0.y), fresnel_schlick(v_dot_h, f0.z)};
         const float f_d = fresnel_schlick(v_dot_h, dielectric_f0);
         t.diffuse += m.base_color * c.diffuse * ((1 - m.metallic) * (1 - f_d) * scale * n_dot_l);
-        t.specular += F * c.specular *
-                      (ggx_distribution(n_dot_h, alpha) * smith_ggx_visibility(n_dot_l, n_dot_v, alpha) * kPi * scale * n_dot_l);
+        t.specular +=
+            F * c.specular *
+            (ggx_distribution(n_dot_h, alpha) * smith_ggx_visibility(n_dot_l, n_dot_v, alpha) * kPi * scale * n_dot_l);
         return;
     }
     t.diffuse += m.diffuse * c.diffuse * (scale * n_dot_l);
@@ -161,7 +164,8 @@ Material convert_model(const Material& m, ReflectionModel to) {
     const bool from_pbr = m.model == ReflectionModel::pbr, to_pbr = to == ReflectionModel::pbr;
     if (from_pbr && !to_pbr) {
         r.diffuse = r.ambient = m.base_color * (1 - m.metallic);
-        r.specular = to == ReflectionModel::lambert ? Rgb{0, 0, 0} : lerp(Rgb{0.04f, 0.04f, 0.04f}, m.base_color, m.metallic);
+        r.specular =
+            to == ReflectionModel::lambert ? Rgb{0, 0, 0} : lerp(Rgb{0.04f, 0.04f, 0.04f}, m.base_color, m.metallic);
         const float alpha = std::max(m.roughness * m.roughness, 1e-3f);
         r.shininess = std::max(2 / (alpha * alpha) - 2, 1.0f); // Walter et al. 2007
     } else if (!from_pbr && to_pbr) {

@@ -19,7 +19,7 @@ inline std::uint64_t mix64(std::uint64_t z) {
 /// PCG32 (O'Neill 2014, "PCG: A family of simple fast space-efficient statistically good
 /// algorithms for random number generation").
 class Rng {
-public:
+  public:
     Rng(std::uint64_t pixel, std::uint64_t sample, std::uint64_t seed) {
         m_inc = (mix64(seed * 0x100000001B3ull + sample) << 1) | 1u;
         m_state = mix64(pixel ^ mix64(sample + (seed << 32)));
@@ -35,7 +35,7 @@ public:
     /// Uniform in [0, 1).
     float uniform() { return static_cast<float>(next() >> 8) * 0x1p-24f; }
 
-private:
+  private:
     std::uint64_t m_state, m_inc;
 };
 
@@ -44,7 +44,8 @@ private:
 inline Vec2 stratified(int s, int count, float u1, float u2) {
     int k = static_cast<int>(std::sqrt(static_cast<float>(count)) + 0.5f);
     if (k * k != count) return {(static_cast<float>(s) + u1) / static_cast<float>(count), u2};
-    return {(static_cast<float>(s % k) + u1) / static_cast<float>(k), (static_cast<float>(s / k) + u2) / static_cast<float>(k)};
+    return {(static_cast<float>(s % k) + u1) / static_cast<float>(k),
+            (static_cast<float>(s / k) + u2) / static_cast<float>(k)};
 }
 
 /// An orthonormal basis with `n` as its third axis (Duff et al. 2017, "Building an orthonormal

@@ -144,8 +144,9 @@ struct TraceScene::Impl {
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
         Bounds3 b;
         for (int i = 0; i < 8; ++i)
-            b.extend(transform_point(s.world_from_object, {(i & 1) ? s.radius : -s.radius, (i & 2) ? s.radius : -s.radius,
-                                                           (i & 4) ? s.radius : -s.radius}));
+            b.extend(
+                transform_point(s.world_from_object, {(i & 1) ? s.radius : -s.radius, (i & 2) ? s.radius : -s.radius,
+                                                      (i & 4) ? s.radius : -s.radius}));
         *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0, b.hi.x, b.hi.y, b.hi.z, 0};
     }
 
@@ -154,8 +155,8 @@ struct TraceScene::Impl {
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
         auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
         float t;
-        if (!sphere_root(s, {rh->ray.org_x, rh->ray.org_y, rh->ray.org_z}, {rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z},
-                         rh->ray.tnear, rh->ray.tfar, t))
+        if (!sphere_root(s, {rh->ray.org_x, rh->ray.org_y, rh->ray.org_z},
+                         {rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z}, rh->ray.tnear, rh->ray.tfar, t))
             return;
         rh->ray.tfar = t;
         rh->hit.u = rh->hit.v = 0;
@@ -182,8 +183,18 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh{};
-    rh.ray = {ray.origin.x, ray.origin.y, ray.origin.z, 0.0f, ray.direction.x, ray.direction.y, ray.direction.z,
-              0.0f, t_max, 0xFFFFFFFFu, 0, 0};
+    rh.ray = {ray.origin.x,
+              ray.origin.y,
+              ray.origin.z,
+              0.0f,
+              ray.direction.x,
+              ray.direction.y,
+              ray.direction.z,
+              0.0f,
+              t_max,
+              0xFFFFFFFFu,
+              0,
+              0};
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(m_impl->rtc, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
@@ -237,8 +248,18 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
 bool TraceScene::occluded(const Ray& ray, float t_max) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRay r{ray.origin.x, ray.origin.y, ray.origin.z, 0.0f, ray.direction.x, ray.direction.y, ray.direction.z,
-             0.0f, t_max, 0xFFFFFFFFu, 0, 0};
+    RTCRay r{ray.origin.x,
+             ray.origin.y,
+             ray.origin.z,
+             0.0f,
+             ray.direction.x,
+             ray.direction.y,
+             ray.direction.z,
+             0.0f,
+             t_max,
+             0xFFFFFFFFu,
+             0,
+             0};
     rtcOccluded1(m_impl->rtc, &ctx, &r);
     return r.tfar < 0;
 }
@@ -266,7 +287,7 @@ Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) {
 namespace {
 
 class Integrator {
-public:
+  public:
     Integrator(const Scene& scene, const TraceScene& accel, const RenderOptions& opt)
         : m_scene(scene), m_accel(accel), m_opt(opt) {}
 
@@ -303,7 +324,8 @@ public:
             if (!conductor && max_component(m.transmission) > 0) {
                 const float eta = front ? m.ior : 1 / m.ior;
                 if (const std::optional<Vec3> t = refract(v, nv, eta)) {
-                    const Rgb w_transmit = m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
+                    const Rgb w_transmit =
+                        m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
                     if (max_component(w_transmit * weight) > kMinPathWeight) {
                         const Ray next{offset_ray_origin(hit->p, hit->p_error, ng, *t), *t};
                         result += w_transmit * radiance(next, depth + 1, weight * w_transmit, rng, rays);
@@ -316,7 +338,7 @@ public:
         return result;
     }
 
-private:
+  private:
     const Scene& m_scene;
     const TraceScene& m_accel;
     const RenderOptions& m_opt;
@@ -328,7 +350,7 @@ private:
         return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, dot(ng, l) >= 0 ? l : ng);
     }
 
-public:
+  public:
     // The local model at a hit, with shadow rays: emission, ambient, diffuse, specular.
     ShadingTerms local(const SurfaceHit& h, const Material& m, Vec3 n, Vec3 ng, Vec3 v, bool front, detail::Rng& rng,
                        std::uint64_t& rays) const {
@@ -339,8 +361,10 @@ public:
             add_light_ambient(t, m, c, inc, m_opt.lighting);
             const float radius = std::visit(
                 [](const auto& l) {
-                    if constexpr (requires { l.radius; }) return l.radius;
-                    else return 0.0f;
+                    if constexpr (requires { l.radius; })
+                        return l.radius;
+                    else
+                        return 0.0f;
                 },
                 light);
             if (radius <= 0) {
@@ -351,10 +375,14 @@ public:
                 continue;
             }
             // A spherical light: stratified samples over the cone of directions it subtends.
-            const Vec3 centre = std::visit([](const auto& l) -> Vec3 {
-                if constexpr (requires { l.position; }) return l.position;
-                else return {};
-            }, light);
+            const Vec3 centre = std::visit(
+                [](const auto& l) -> Vec3 {
+                    if constexpr (requires { l.position; })
+                        return l.position;
+                    else
+                        return {};
+                },
+                light);
             const int count = m_opt.light_samples;
             for (int s = 0; s < count; ++s) {
                 const Vec2 u = detail::stratified(s, count, rng.uniform(), rng.uniform());
@@ -369,8 +397,7 @@ public:
         return t;
     }
 
-private:
-
+  private:
     // A point on the sphere (centre c, radius r) seen from p, uniform in the solid angle it
     // subtends (PBR 4th ed., 6.2.4); uniform on its surface when p is inside.
     static Vec3 sample_sphere(Vec3 c, float r, Vec3 p, Vec2 u) {
@@ -456,12 +483,14 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
         const bool per_light = a == Aov::ndotl || a == Aov::attenuation || a == Aov::spot;
         const bool radiance = a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission;
         for (std::size_t l = 0; l < (per_light ? nl : 1); ++l) {
-            AovImage img{std::string(kAovNames[k]) + (per_light ? ".light" + std::to_string(l) : ""), Film(width, height), radiance};
+            AovImage img{std::string(kAovNames[k]) + (per_light ? ".light" + std::to_string(l) : ""),
+                         Film(width, height), radiance};
             img.film.alpha.assign(img.film.pixels.size(), 0.0f);
             out.push_back(std::move(img));
         }
     }
-    const CameraMatrices cam = camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
+    const CameraMatrices cam =
+        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
     const bool shadowed = opt.renderer == Renderer::trace;
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
@@ -473,8 +502,10 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                 const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
                 for (int s = 0; s < opt.spp; ++s) {
                     detail::Rng rng(pixel, static_cast<std::uint64_t>(s), opt.seed);
-                    const Vec2 u = opt.spp == 1 ? Vec2{0.5f, 0.5f} : detail::stratified(s, opt.spp, rng.uniform(), rng.uniform());
-                    const Ray ray = camera_ray(scene.camera, cam, static_cast<float>(x) + u.x, static_cast<float>(y) + u.y, width, height);
+                    const Vec2 u =
+                        opt.spp == 1 ? Vec2{0.5f, 0.5f} : detail::stratified(s, opt.spp, rng.uniform(), rng.uniform());
+                    const Ray ray = camera_ray(scene.camera, cam, static_cast<float>(x) + u.x,
+                                               static_cast<float>(y) + u.y, width, height);
                     const std::optional<SurfaceHit> hit = accel.intersect(ray);
                     if (!hit) continue;
                     const Material& m = scene.materials[scene.objects[hit->object].material];
@@ -490,29 +521,45 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                             out[i].film.pixels[pixel] += c * w;
                             out[i].film.alpha[pixel] += w;
                         };
-                        if ((a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission) && !have_terms) {
-                            terms = shadowed ? integrator.local(*hit, m, n, ng, v, front, rng, rays)
-                                             : shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting});
+                        if ((a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission) &&
+                            !have_terms) {
+                            terms = shadowed
+                                        ? integrator.local(*hit, m, n, ng, v, front, rng, rays)
+                                        : shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting});
                             have_terms = true;
                         }
                         switch (a) {
-                        case Aov::normal: add(base, n); break;
+                        case Aov::normal:
+                            add(base, n);
+                            break;
                         case Aov::depth: {
                             const float d = dot(hit->p - scene.camera.position, cam.forward);
                             add(base, {d, d, d});
                             break;
                         }
-                        case Aov::fresnel: add(base, fresnel_reflectance(m, std::max(dot(n, v), 0.0f), front)); break;
-                        case Aov::diffuse: add(base, terms.diffuse); break;
-                        case Aov::specular: add(base, terms.specular); break;
-                        case Aov::ambient: add(base, terms.ambient); break;
-                        case Aov::emission: add(base, terms.emission); break;
+                        case Aov::fresnel:
+                            add(base, fresnel_reflectance(m, std::max(dot(n, v), 0.0f), front));
+                            break;
+                        case Aov::diffuse:
+                            add(base, terms.diffuse);
+                            break;
+                        case Aov::specular:
+                            add(base, terms.specular);
+                            break;
+                        case Aov::ambient:
+                            add(base, terms.ambient);
+                            break;
+                        case Aov::emission:
+                            add(base, terms.emission);
+                            break;
                         case Aov::ndotl:
                         case Aov::attenuation:
                         case Aov::spot:
                             for (std::size_t l = 0; l < nl; ++l) {
                                 const LightIncidence inc = light_incidence(scene.lights[l], hit->p);
-                                const float value = a == Aov::ndotl ? lambert(n, inc.l) : a == Aov::spot ? inc.spot : inc.attenuation;
+                                const float value = a == Aov::ndotl  ? lambert(n, inc.l)
+                                                    : a == Aov::spot ? inc.spot
+                                                                     : inc.attenuation;
                                 add(base + static_cast<int>(l), {value, value, value});
                             }
                             break;
