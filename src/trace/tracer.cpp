@@ -179,22 +179,19 @@ struct TraceScene::Impl {
 TraceScene::TraceScene(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {}
 TraceScene::~TraceScene() = default;
 
+namespace {
+// An Embree ray from ours, over (0, t_max).
+RTCRay to_rtc(const Ray& ray, float t_max) {
+    return {ray.origin.x, ray.origin.y, ray.origin.z, 0.0f, ray.direction.x, ray.direction.y, ray.direction.z, 0.0f,
+            t_max, 0xFFFFFFFFu, 0, 0};
+}
+} // namespace
+
 std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRayHit rh{};
-    rh.ray = {ray.origin.x,
-              ray.origin.y,
-              ray.origin.z,
-              0.0f,
-              ray.direction.x,
-              ray.direction.y,
-              ray.direction.z,
-              0.0f,
-              t_max,
-              0xFFFFFFFFu,
-              0,
-              0};
+    rh.ray = to_rtc(ray, t_max);
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(m_impl->rtc, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
@@ -248,18 +245,7 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
 bool TraceScene::occluded(const Ray& ray, float t_max) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
-    RTCRay r{ray.origin.x,
-             ray.origin.y,
-             ray.origin.z,
-             0.0f,
-             ray.direction.x,
-             ray.direction.y,
-             ray.direction.z,
-             0.0f,
-             t_max,
-             0xFFFFFFFFu,
-             0,
-             0};
+    RTCRay r = to_rtc(ray, t_max);
     rtcOccluded1(m_impl->rtc, &ctx, &r);
     return r.tfar < 0;
 }
