@@ -27,6 +27,7 @@ set(SHADE_SOURCES
   src/geometry/teapot_data.cpp
   src/shading/shading.cpp
   src/shading/environment.cpp
+  src/shading/texture.cpp
   src/shading/metals_data.cpp
   src/image/sensor.cpp
   src/image/compare.cpp

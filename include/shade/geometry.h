@@ -16,6 +16,7 @@ namespace shade {
 struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
+    std::vector<Vec2> uvs;              ///< texture coordinates, one per position, or empty; (0, 0) is the image's top-left
     std::vector<std::uint32_t> indices; ///< 3 per triangle
 
     std::size_t triangle_count() const { return indices.size() / 3; }
@@ -27,13 +28,15 @@ struct Mesh {
 struct MeshCorner {
     std::uint32_t position;
     std::optional<Vec3> normal;
+    std::optional<Vec2> uv; ///< texture coordinates, when the source gave them
 };
 
 /// Builds a `Mesh` from positions and triangle corners (3 per triangle). Corners with a normal
 /// keep it as given; corners without get an angle-weighted average of the face normals around
 /// their position, taken only over faces within `crease_angle` radians of their own face, so a
 /// box stays flat-faced and a sphere smooth (Thürmer & Wüthrich 1998, "Computing vertex
-/// normals from polygonal facets"). Corners with equal position and normal share a vertex.
+/// normals from polygonal facets"). Corners with equal position, normal and texture
+/// coordinates share a vertex; the mesh has `uvs` when any corner has them.
 /// Degenerate (zero-area) triangles are dropped. Precondition: indices are in range.
 Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle);
 

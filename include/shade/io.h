@@ -13,6 +13,7 @@
 #include "shade/image.h"
 #include "shade/options.h"
 #include "shade/scene.h"
+#include "shade/texture.h"
 
 namespace shade {
 
@@ -129,6 +130,16 @@ Film read_exr(const std::filesystem::path& path);
 /// `.exr` (any compression OpenEXR reads, DWAA/DWAB included; half or float). Images larger
 /// than 32768 x 16384 are refused before any pixel is allocated.
 EnvironmentImage load_environment_image(const std::filesystem::path& path);
+
+/// Read a texture image (PNG, JPEG, TGA, BMP, ... through stb_image): colour images (`srgb`) are
+/// decoded from sRGB to linear, data images are not. Images over 16384 x 16384 are refused
+/// before decoding. A texture that cannot be read is a warning and a visible fallback (a magenta
+/// and black checkerboard), not a failure.
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb, Wrap wrap_u, Wrap wrap_v,
+                                            Warnings* warnings);
+/// The same from encoded bytes in memory (glTF buffer views and data URIs); `name` for messages.
+std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::size_t size, const std::string& name,
+                                              bool srgb, Wrap wrap_u, Wrap wrap_v, Warnings* warnings);
 
 /// Read a whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);

@@ -21,7 +21,12 @@ constexpr float degrees(float radians) { return radians * (180.0f / kPi); }
 /// A 2-vector (texture coordinates, screen positions).
 struct Vec2 {
     float x = 0, y = 0;
+    friend constexpr bool operator==(Vec2, Vec2) = default;
 };
+constexpr Vec2 operator+(Vec2 a, Vec2 b) { return {a.x + b.x, a.y + b.y}; }
+constexpr Vec2 operator-(Vec2 a, Vec2 b) { return {a.x - b.x, a.y - b.y}; }
+constexpr Vec2 operator*(Vec2 a, float s) { return {a.x * s, a.y * s}; }
+constexpr Vec2 operator/(Vec2 a, float s) { return {a.x / s, a.y / s}; }
 
 /// A 3-vector: points, directions, normals and (through `Rgb`) linear RGB radiance.
 struct Vec3 {

@@ -15,6 +15,7 @@
 
 #include "shade/color.h"
 #include "shade/math.h"
+#include "shade/texture.h"
 
 namespace shade {
 
@@ -73,7 +74,43 @@ struct Material {
     float metallic = 0;               ///< [0, 1]
     float roughness = 0.5f;           ///< perceptual roughness, [0, 1]; GGX alpha = roughness^2
     float specular_weight = 1;        ///< scales the dielectric F0 = ((ior - 1) / (ior + 1))^2 (KHR_materials_specular)
+
+    // Textures (from model files; theory.md#textures): each multiplies the factor it names.
+    TextureRef color_map;              ///< RGB x diffuse and ambient (classic) or base_color (pbr); A x opacity
+    TextureRef specular_map;           ///< RGB x specular (classic)
+    TextureRef emission_map;           ///< RGB x emission
+    TextureRef metallic_roughness_map; ///< pbr: G x roughness, B x metallic (glTF)
+    TextureRef opacity_map;            ///< R x opacity (OBJ map_d)
+    TextureRef normal_map;             ///< tangent-space normals, glTF convention (+x along u, +y up)
+    float normal_scale = 1;            ///< scales the normal map's x and y
+    float opacity = 1;                 ///< alpha factor, [0, 1]
+    bool alpha_mask = false;           ///< where alpha < alpha_cutoff the surface is a hole (glTF MASK)
+    float alpha_cutoff = 0.5f;
 };
+
+/// Whether a material has any texture to apply.
+inline bool has_textures(const Material& m) {
+    return m.color_map || m.specular_map || m.emission_map || m.metallic_roughness_map || m.opacity_map || m.normal_map;
+}
+
+/// The material at texture coordinates `uv`, mip level `lod`: every texture applied to its
+/// factor, none left (theory.md#textures).
+Material textured(const Material& m, Vec2 uv, float lod);
+
+/// The material's alpha (opacity x colour-map alpha x opacity map) at `uv`.
+float material_alpha(const Material& m, Vec2 uv, float lod);
+
+/// A triangle's tangent frame for normal maps: unit tangent along +u (orthogonal to nothing yet)
+/// and the sign that makes the bitangent cross(n, t) * sign point along -v (texture "up").
+struct TangentFrame {
+    Vec3 tangent;
+    float sign = 1;
+};
+/// From positions and texture coordinates (Lengyel 2001); a zero tangent when the uvs are degenerate.
+TangentFrame triangle_tangent(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 uv0, Vec2 uv1, Vec2 uv2);
+
+/// The shading normal `n` perturbed by the material's normal map at `uv` in the frame `f`.
+Vec3 perturb_normal(const Material& m, Vec2 uv, float lod, Vec3 n, const TangentFrame& f);
 
 /// `m` as another reflection model, with the documented mapping (theory.md#pbr): pbr ->
 /// classic takes kd = base (1 - metallic), ks = lerp(0.04, base, metallic) and the Blinn exponent

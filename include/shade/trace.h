@@ -34,6 +34,9 @@ struct SurfaceHit {
     std::uint32_t object = 0;
     std::uint32_t primitive = 0;
     Vec3 barycentric; ///< of p in the triangle (meshes)
+    Vec2 uv;               ///< texture coordinates (meshes that have them)
+    float uv_per_area = 0; ///< texture-space area per world area of the triangle (for mip levels)
+    TangentFrame frame;    ///< for normal maps
     /// p lifted onto the smooth surface of the vertex normals, for rays leaving the front [0] and
     /// the back [1] (the shadow-terminator fix; equal to p for exact spheres)
     Vec3 p_smooth[2];

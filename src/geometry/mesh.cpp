@@ -18,7 +18,7 @@ Bounds3 Mesh::bounds() const {
 namespace {
 struct VertexKey {
     std::uint32_t position;
-    std::uint32_t n[3];
+    std::uint32_t n[5]; // normal and texture coordinates, bit patterns
     bool operator==(const VertexKey&) const = default;
 };
 struct VertexKeyHash {
@@ -72,6 +72,8 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
     }
     const float cos_crease = std::cos(crease_angle);
 
+    bool has_uvs = false;
+    for (const MeshCorner& c : corners) has_uvs |= c.uv.has_value();
     Mesh mesh;
     mesh.indices.reserve(faces.size() * 3);
     std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> vertex_of;
@@ -99,11 +101,13 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
                 n = normalize(n);
                 if (dot(n, n) == 0) n = face_normal[f];
             }
-            const VertexKey key{c.position, {bits(n.x), bits(n.y), bits(n.z)}};
+            const Vec2 uv = c.uv.value_or(Vec2{0, 0});
+            const VertexKey key{c.position, {bits(n.x), bits(n.y), bits(n.z), bits(uv.x), bits(uv.y)}};
             auto [it, inserted] = vertex_of.try_emplace(key, static_cast<std::uint32_t>(mesh.positions.size()));
             if (inserted) {
                 mesh.positions.push_back(positions[c.position]);
                 mesh.normals.push_back(n);
+                if (has_uvs) mesh.uvs.push_back(uv);
             }
             mesh.indices.push_back(it->second);
         }
@@ -167,7 +171,7 @@ Mesh make_box(Vec3 size) {
                                        {0, 1, 5, 4}, {4, 5, 7, 6}, {0, 2, 3, 1}};
     std::vector<MeshCorner> corners;
     for (const auto& q : quads)
-        for (std::uint32_t k : {q[0], q[1], q[2], q[0], q[2], q[3]}) corners.push_back({k, std::nullopt});
+        for (std::uint32_t k : {q[0], q[1], q[2], q[0], q[2], q[3]}) corners.push_back({k, std::nullopt, std::nullopt});
     return build_mesh(p, corners, 0.0f);
 }
 

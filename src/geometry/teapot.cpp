@@ -77,7 +77,7 @@ Mesh make_teapot(int subdivisions) {
             for (int j = 0; j < n; ++j) {
                 const int a = i * (n + 1) + j, b = a + (n + 1), c = b + 1, d = a + 1;
                 // Counter-clockwise about the outward normal -(du x dv).
-                for (int k : {a, c, b, a, d, c}) corners.push_back({grid_pos[k], grid_n[k]});
+                for (int k : {a, c, b, a, d, c}) corners.push_back({grid_pos[k], grid_n[k], std::nullopt});
             }
     }
     return build_mesh(positions, corners, 0.0f);

@@ -400,4 +400,54 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
     return img;
 }
 
+namespace {
+std::shared_ptr<const Texture> fallback_texture() {
+    static const std::shared_ptr<const Texture> t = [] {
+        std::vector<Vec4f> texels(64);
+        for (int i = 0; i < 64; ++i) texels[i] = ((i % 8) + (i / 8)) % 2 ? Vec4f{1, 0, 1, 1} : Vec4f{0, 0, 0, 1};
+        return std::shared_ptr<const Texture>(make_texture(8, 8, std::move(texels)));
+    }();
+    return t;
+}
+
+std::shared_ptr<const Texture> texture_from_rgba(const unsigned char* px, int w, int h, bool srgb, Wrap wu, Wrap wv) {
+    std::vector<Vec4f> texels(static_cast<std::size_t>(w) * h);
+    float lut[256];
+    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(static_cast<float>(i) / 255.0f) : static_cast<float>(i) / 255.0f;
+    for (std::size_t i = 0; i < texels.size(); ++i)
+        texels[i] = {lut[px[4 * i]], lut[px[4 * i + 1]], lut[px[4 * i + 2]], static_cast<float>(px[4 * i + 3]) / 255.0f};
+    return make_texture(w, h, std::move(texels), wu, wv);
+}
+} // namespace
+
+std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::size_t size, const std::string& name,
+                                              bool srgb, Wrap wrap_u, Wrap wrap_v, Warnings* warnings) {
+    int w = 0, h = 0, n = 0;
+    const auto warn = [&](const std::string& what) {
+        if (warnings) warnings->push_back({name, 0, 0, "texture: " + what + "; using a checkerboard in its place"});
+        return fallback_texture();
+    };
+    if (size > (1u << 31)) return warn("too large");
+    const int len = static_cast<int>(size);
+    if (!stbi_info_from_memory(data, len, &w, &h, &n)) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
+    if (w <= 0 || h <= 0 || w > 16384 || h > 16384) return warn(std::to_string(w) + " x " + std::to_string(h) + " is too large");
+    unsigned char* px = stbi_load_from_memory(data, len, &w, &h, &n, 4);
+    if (!px) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
+    auto t = texture_from_rgba(px, w, h, srgb, wrap_u, wrap_v);
+    stbi_image_free(px);
+    return t;
+}
+
+std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb, Wrap wrap_u, Wrap wrap_v,
+                                            Warnings* warnings) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        if (warnings) warnings->push_back({path.string(), 0, 0, "texture not found; using a checkerboard in its place"});
+        return fallback_texture();
+    }
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    return decode_texture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path.string(), srgb, wrap_u,
+                          wrap_v, warnings);
+}
+
 } // namespace shade

@@ -30,7 +30,7 @@ Model load_model(const std::filesystem::path& path, float crease_angle, Warnings
         std::error_code ec;
         if (!std::filesystem::is_regular_file(path, ec))
             throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
-        return detail::load_assimp(path, crease_angle, warnings);
+        return detail::load_assimp(path, crease_angle, warnings, allow_outside_paths);
     }
     throw InputError(Diagnostic{path.string(), 0, 0,
                                 "unknown model format '" + ext + "' (expected .obj, .gltf, .glb, .dae, .ply or .stl)"});

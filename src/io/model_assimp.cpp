@@ -2,6 +2,7 @@
 // transforms, triangle meshes (normals as the file gives them, else generated like ours), the
 // classic materials (constant, lambert, phong, blinn), lights with their attenuation and cone,
 // and cameras. docs/models.md#assimp gives the mapping.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -26,7 +27,7 @@ Mat4 to_mat4(const aiMatrix4x4& a) {
 Rgb to_rgb(const aiColor3D& c) { return {c.r, c.g, c.b}; }
 Vec3 to_vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
-Material to_material(const aiMaterial& src) {
+Material to_material(const aiMaterial& src, const std::filesystem::path& path, bool allow_outside, Warnings* warnings) {
     Material m;
     aiString name;
     if (src.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0) m.name = name.C_Str();
@@ -58,6 +59,19 @@ Material to_material(const aiMaterial& src) {
     default:
         m.model = ReflectionModel::phong;
         break; // <phong>, and what Assimp calls Phong
+    }
+    // The diffuse texture, relative to the model's folder.
+    aiString tex;
+    if (src.GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS && tex.length > 0) {
+        std::string file = tex.C_Str();
+        std::replace(file.begin(), file.end(), '\\', '/');
+        if (file[0] == '*') {
+            if (warnings)
+                warnings->push_back({path.string(), 0, 0, "embedded textures are not read; material '" + m.name + "' keeps its colour"});
+        } else {
+            const std::filesystem::path p = resolve_reference(path.parent_path(), file, allow_outside, path.string());
+            m.color_map.texture = load_texture(p, true, Wrap::repeat, Wrap::repeat, warnings);
+        }
     }
     return m;
 }
@@ -120,7 +134,7 @@ void check_ply_header(const std::filesystem::path& path) {
 
 } // namespace
 
-Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
+Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     std::string ext = path.extension().string();
     std::transform(ext.begin(), ext.end(), ext.begin(),
                    [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -139,7 +153,8 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
     if ((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0)
         throw InputError(Diagnostic{path.string(), 0, 0, "the model has no meshes (only cameras or lights?)"});
     Model model;
-    for (unsigned i = 0; i < sc->mNumMaterials; ++i) model.materials.push_back(to_material(*sc->mMaterials[i]));
+    for (unsigned i = 0; i < sc->mNumMaterials; ++i)
+        model.materials.push_back(to_material(*sc->mMaterials[i], path, allow_outside_paths, warnings));
     if (model.materials.empty()) model.materials.push_back(Material{});
     // Meshes: triangles only (points and lines are skipped).
     std::vector<int> mesh_index(sc->mNumMeshes, -1);
@@ -158,8 +173,10 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
             if (face.mNumIndices != 3) continue;
             for (int k = 0; k < 3; ++k) {
                 const unsigned idx = face.mIndices[k];
-                MeshCorner c{idx, std::nullopt};
+                MeshCorner c{idx, std::nullopt, std::nullopt};
                 if (am.mNormals) c.normal = to_vec(am.mNormals[idx]);
+                // Assimp's texture v points up; shade's down.
+                if (am.mTextureCoords[0]) c.uv = Vec2{am.mTextureCoords[0][idx].x, 1 - am.mTextureCoords[0][idx].y};
                 corners.push_back(c);
             }
         }

@@ -8,8 +8,10 @@
 #define TINYGLTF_ENABLE_DRACO
 #define TINYGLTF_NO_STB_IMAGE
 #define TINYGLTF_NO_STB_IMAGE_WRITE
-#define TINYGLTF_NO_EXTERNAL_IMAGE
 #include <tiny_gltf.h>
+
+#include <map>
+#include <tuple>
 
 #include "model_loaders.h"
 
@@ -95,6 +97,38 @@ std::vector<std::uint32_t> read_indices(const tinygltf::Model& m, int index, con
     return out;
 }
 
+std::vector<Vec2> read_uv(const tinygltf::Model& m, int index, const std::filesystem::path& path) {
+    const View v = view_of(m, index, path);
+    if (v.type != TINYGLTF_TYPE_VEC2) fail(path, "TEXCOORD accessor " + std::to_string(index) + " is not VEC2");
+    std::vector<Vec2> out(v.count);
+    for (std::size_t i = 0; i < v.count; ++i) {
+        const unsigned char* p = v.data + i * v.stride;
+        if (v.component == TINYGLTF_COMPONENT_TYPE_FLOAT) {
+            float f[2];
+            std::memcpy(f, p, sizeof f);
+            out[i] = {f[0], f[1]};
+        } else if (v.component == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE) { // normalised
+            out[i] = {p[0] / 255.0f, p[1] / 255.0f};
+        } else if (v.component == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT) {
+            std::uint16_t q[2];
+            std::memcpy(q, p, sizeof q);
+            out[i] = {q[0] / 65535.0f, q[1] / 65535.0f};
+        } else {
+            fail(path, "TEXCOORD accessor " + std::to_string(index) + ": unsupported component type");
+        }
+        if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y)) fail(path, "TEXCOORD accessor " + std::to_string(index) + ": non-finite value");
+    }
+    return out;
+}
+
+Wrap to_wrap(int mode) {
+    switch (mode) {
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::clamp;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::mirror;
+    default: return Wrap::repeat;
+    }
+}
+
 Mat4 node_matrix(const tinygltf::Node& n) {
     Mat4 m;
     if (n.matrix.size() == 16) { // column-major
@@ -120,8 +154,57 @@ double number(const tinygltf::Value& obj, const char* key, double fallback) {
     return obj.IsObject() && obj.Has(key) && obj.Get(key).IsNumber() ? obj.Get(key).GetNumberAsDouble() : fallback;
 }
 
-// glTF metallic-roughness factors as shade's pbr material (docs/models.md#gltf).
-Material to_material(const tinygltf::Material& g) {
+// A texture of the model, decoded once per (image, colour or data) and wrap modes.
+class TextureTable {
+public:
+    TextureTable(const tinygltf::Model& g, const std::filesystem::path& path, Warnings* w) : m_g(g), m_path(path), m_warnings(w) {}
+
+    TextureRef get(const tinygltf::TextureInfo& info, bool srgb) { return get(info.index, info.texCoord, info.extensions, srgb); }
+    TextureRef get(const tinygltf::NormalTextureInfo& info) { return get(info.index, info.texCoord, info.extensions, false); }
+
+private:
+    const tinygltf::Model& m_g;
+    const std::filesystem::path& m_path;
+    Warnings* m_warnings;
+    std::map<std::tuple<int, bool>, std::shared_ptr<const Texture>> m_cache;
+
+    TextureRef get(int index, int tex_coord, const tinygltf::ExtensionMap& ext, bool srgb) {
+        TextureRef ref;
+        if (index < 0 || index >= static_cast<int>(m_g.textures.size())) return ref;
+        const tinygltf::Texture& t = m_g.textures[index];
+        if (t.source < 0 || t.source >= static_cast<int>(m_g.images.size())) return ref;
+        int coord = tex_coord;
+        if (auto it = ext.find("KHR_texture_transform"); it != ext.end()) {
+            const tinygltf::Value& x = it->second;
+            if (x.Has("offset") && x.Get("offset").ArrayLen() == 2)
+                ref.offset = {float(x.Get("offset").Get(0).GetNumberAsDouble()), float(x.Get("offset").Get(1).GetNumberAsDouble())};
+            if (x.Has("scale") && x.Get("scale").ArrayLen() == 2)
+                ref.scale = {float(x.Get("scale").Get(0).GetNumberAsDouble()), float(x.Get("scale").Get(1).GetNumberAsDouble())};
+            ref.rotation = static_cast<float>(number(x, "rotation", 0));
+            if (x.Has("texCoord")) coord = x.Get("texCoord").GetNumberAsInt();
+        }
+        if (coord != 0 && m_warnings)
+            m_warnings->push_back({m_path.string(), 0, 0, "texture " + std::to_string(index) + " uses TEXCOORD_" + std::to_string(coord) +
+                                                              "; only TEXCOORD_0 is read, it is used instead"});
+        auto& cached = m_cache[{index, srgb}];
+        if (!cached) {
+            const tinygltf::Image& img = m_g.images[t.source];
+            Wrap wu = Wrap::repeat, wv = Wrap::repeat;
+            if (t.sampler >= 0 && t.sampler < static_cast<int>(m_g.samplers.size())) {
+                wu = to_wrap(m_g.samplers[t.sampler].wrapS);
+                wv = to_wrap(m_g.samplers[t.sampler].wrapT);
+            }
+            // The image loader below keeps the encoded bytes; decode them now, as colour or data.
+            cached = decode_texture(img.image.data(), img.image.size(), m_path.string() + " image " + std::to_string(t.source),
+                                    srgb, wu, wv, m_warnings);
+        }
+        ref.texture = cached;
+        return ref;
+    }
+};
+
+// glTF metallic-roughness factors and textures as shade's pbr material (docs/models.md#gltf).
+Material to_material(const tinygltf::Material& g, TextureTable& tex) {
     Material m;
     m.name = g.name.empty() ? "material" : g.name;
     const auto& pbr = g.pbrMetallicRoughness;
@@ -135,6 +218,16 @@ Material to_material(const tinygltf::Material& g) {
     m.metallic = metal;
     m.roughness = rough;
     m.ambient = base * (1 - metal); // the ambient term reflects the diffuse albedo
+    m.color_map = tex.get(pbr.baseColorTexture, true);
+    m.metallic_roughness_map = tex.get(pbr.metallicRoughnessTexture, false);
+    m.emission_map = tex.get(g.emissiveTexture, true);
+    m.normal_map = tex.get(g.normalTexture);
+    m.normal_scale = static_cast<float>(g.normalTexture.scale);
+    m.opacity = pbr.baseColorFactor.size() == 4 ? static_cast<float>(pbr.baseColorFactor[3]) : 1.0f;
+    if (g.alphaMode == "MASK") {
+        m.alpha_mask = true;
+        m.alpha_cutoff = static_cast<float>(g.alphaCutoff);
+    }
     if (g.emissiveFactor.size() == 3)
         m.emission = {float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
     if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
@@ -180,10 +273,14 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
         },
         &tinygltf::WriteWholeFile, &policy};
     loader.SetFsCallbacks(fs);
-    // Textures are not read yet: accept every image without decoding it.
-    loader.SetImageLoader([](tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*,
-                             int, void*) { return true; },
-                          nullptr);
+    // Keep every image's encoded bytes; a material that uses one decodes it as colour (sRGB) or data.
+    loader.SetImageLoader(
+        [](tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
+           void*) {
+            image->image.assign(bytes, bytes + std::max(size, 0));
+            return true;
+        },
+        nullptr);
     tinygltf::Model g;
     std::string err, warn;
     std::string ext = path.extension().string();
@@ -201,15 +298,13 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
     if (!warn.empty() && warnings) warnings->push_back({path.string(), 0, 0, "glTF: " + warn});
 
     Model model;
-    for (const tinygltf::Material& mat : g.materials) model.materials.push_back(to_material(mat));
+    TextureTable textures(g, path, warnings);
+    for (const tinygltf::Material& mat : g.materials) model.materials.push_back(to_material(mat, textures));
     const auto default_material = static_cast<std::uint32_t>(model.materials.size());
     model.materials.push_back(Material{});
-    bool used_textures = false;
     for (const tinygltf::Material& mat : g.materials)
-        used_textures |= mat.pbrMetallicRoughness.baseColorTexture.index >= 0 || mat.normalTexture.index >= 0 ||
-                         mat.emissiveTexture.index >= 0;
-    if (used_textures && warnings)
-        warnings->push_back({path.string(), 0, 0, "textures are not supported yet: materials keep their factors"});
+        if (mat.alphaMode == "BLEND" && warnings)
+            warnings->push_back({path.string(), 0, 0, "material '" + mat.name + "': alpha blending is drawn opaque"});
 
     // Each glTF mesh becomes one shade mesh per triangle primitive.
     std::vector<std::vector<std::pair<std::uint32_t, std::uint32_t>>> mesh_parts(g.meshes.size()); // (mesh, material)
@@ -229,6 +324,10 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
             if (auto n = p.attributes.find("NORMAL"); n != p.attributes.end()) normals = read_vec3(g, n->second, path);
             if (!normals.empty() && normals.size() != positions.size())
                 fail(path, "mesh " + std::to_string(mi) + ": NORMAL and POSITION counts differ");
+            std::vector<Vec2> uvs;
+            if (auto t = p.attributes.find("TEXCOORD_0"); t != p.attributes.end()) uvs = read_uv(g, t->second, path);
+            if (!uvs.empty() && uvs.size() != positions.size())
+                fail(path, "mesh " + std::to_string(mi) + ": TEXCOORD_0 and POSITION counts differ");
             std::vector<std::uint32_t> idx;
             if (p.indices >= 0)
                 idx = read_indices(g, p.indices, path);
@@ -255,7 +354,8 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
             std::vector<MeshCorner> corners;
             corners.reserve(tri.size());
             for (std::uint32_t i : tri)
-                corners.push_back({i, normals.empty() ? std::nullopt : std::optional<Vec3>(normals[i])});
+                corners.push_back({i, normals.empty() ? std::nullopt : std::optional<Vec3>(normals[i]),
+                                   uvs.empty() ? std::nullopt : std::optional<Vec2>(uvs[i])});
             // Without normals the specification asks for flat normals: a zero crease angle.
             Mesh mesh = build_mesh(positions, corners, 0.0f);
             if (mesh.indices.empty()) continue;

@@ -4,6 +4,7 @@
 // infinity, index 0 or an index out of range is an error with file:line:col. All errors of
 // the file are collected (up to 50) before failing.
 #include <algorithm>
+#include <map>
 #include <charconv>
 #include <cmath>
 #include <optional>
@@ -115,7 +116,7 @@ struct ObjData {
 ObjData read_obj(std::string_view text, const std::string& name, Warnings* warnings) {
     std::vector<Diagnostic> errors;
     std::vector<Vec3> positions, normals;
-    std::size_t uv_count = 0;
+    std::vector<Vec2> uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
     ObjData data;
     data.groups.push_back({"", {}});
     std::size_t current = 0;
@@ -141,8 +142,8 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
             const auto v = read_numbers(3, 3, "3 numbers (x y z)");
             normals.push_back(v.size() == 3 ? Vec3{v[0], v[1], v[2]} : Vec3{});
         } else if (kw == "vt") {
-            read_numbers(1, 3, "1 to 3 numbers (u [v [w]])");
-            ++uv_count;
+            const auto v = read_numbers(1, 3, "1 to 3 numbers (u [v [w]])");
+            uvs.push_back(v.empty() ? Vec2{} : Vec2{v[0], 1 - (v.size() > 1 ? v[1] : 0.0f)});
         } else if (kw == "f") {
             if (tok.size() < 4) {
                 error(tok[0].column, "a face needs at least 3 vertices, found " + std::to_string(tok.size() - 1));
@@ -189,8 +190,12 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
                     ok = false;
                     break;
                 }
-                MeshCorner c{*p, std::nullopt};
-                if (nparts >= 2 && !parts[1].empty() && !resolve(parts[1], uv_count, "texture")) ok = false;
+                MeshCorner c{*p, std::nullopt, std::nullopt};
+                if (nparts >= 2 && !parts[1].empty()) {
+                    const auto t = resolve(parts[1], uvs.size(), "texture");
+                    if (!t) ok = false;
+                    else c.uv = uvs[*t];
+                }
                 if (nparts == 3 && !parts[2].empty()) {
                     const auto n = resolve(parts[2], normals.size(), "normal");
                     if (!n)
@@ -254,8 +259,52 @@ struct MtlRecord {
     std::optional<Rgb> ka, kd, ks, ke, tf;
     std::optional<float> ns, ni, d, tr;
     int illum = 2;
-    std::vector<std::string> maps;
+    struct Map {
+        std::string keyword, file;
+        Vec2 offset{0, 0}, scale{1, 1};
+        bool clamp = false;
+    };
+    std::vector<Map> maps;
+    std::filesystem::path dir; // the library's folder: map files are relative to it
 };
+
+// A texture statement: "map_Kd [-o u v w] [-s u v w] [-clamp on] ... file name" (MTL spec,
+// "Texture map statements"). Options we do not use are skipped.
+MtlRecord::Map read_map(std::string_view line, const std::vector<Token>& tok) {
+    MtlRecord::Map m;
+    m.keyword = std::string(tok[0].text);
+    static const std::map<std::string_view, int> kArgs = {{"-bm", 1},     {"-blendu", 1}, {"-blendv", 1}, {"-boost", 1},
+                                                          {"-cc", 1},     {"-clamp", 1},  {"-imfchan", 1}, {"-mm", 2},
+                                                          {"-texres", 1}, {"-type", 1},   {"-o", 3},       {"-s", 3},
+                                                          {"-t", 3}};
+    std::size_t k = 1;
+    while (k < tok.size() && tok[k].text.size() > 1 && tok[k].text[0] == '-') {
+        const auto it = kArgs.find(tok[k].text);
+        if (it == kArgs.end()) break;
+        const std::string_view opt = tok[k].text;
+        std::vector<float> nums;
+        std::size_t taken = 0;
+        for (++k; k < tok.size() && taken < static_cast<std::size_t>(it->second); ++k, ++taken) {
+            const auto f = parse_float(tok[k].text);
+            if (opt == "-o" || opt == "-s" || opt == "-t") {
+                if (!f) break; // -o/-s/-t take 1 to 3 numbers
+                nums.push_back(*f);
+            } else if (opt == "-clamp") {
+                m.clamp = tok[k].text == "on";
+            }
+        }
+        if (opt == "-o" && !nums.empty()) m.offset = {nums[0], nums.size() > 1 ? nums[1] : 0.0f};
+        if (opt == "-s" && !nums.empty()) m.scale = {nums[0], nums.size() > 1 ? nums[1] : nums[0]};
+    }
+    if (k < tok.size()) {
+        // The file name is the rest of the line from token k (it may contain spaces).
+        const std::size_t start = static_cast<std::size_t>(tok[k].column - 1);
+        std::string_view r = line.substr(start);
+        while (!r.empty() && (r.back() == ' ' || r.back() == '\t' || r.back() == '\r')) r.remove_suffix(1);
+        m.file = std::string(r);
+    }
+    return m;
+}
 
 std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, Warnings* warnings) {
     std::vector<Diagnostic> errors;
@@ -322,7 +371,7 @@ std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, 
                 m.illum = static_cast<int>(*v);
         } else if (kw.substr(0, 4) == "map_" || kw == "bump" || kw == "disp" || kw == "decal" || kw == "refl" ||
                    kw == "norm") {
-            m.maps.push_back(std::string(kw));
+            m.maps.push_back(read_map(line, tok));
         } else {
             ignored.emplace(kw);
         }
@@ -406,6 +455,7 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
         for (const auto& p : candidates) {
             if (!std::filesystem::is_regular_file(p)) continue;
             std::vector<MtlRecord> r = read_mtl(read_text_file(p), p.string(), warnings);
+            for (MtlRecord& rec : r) rec.dir = p.parent_path();
             records.insert(records.end(), r.begin(), r.end());
             found = true;
             break;
@@ -413,6 +463,18 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
         if (!found && warnings)
             warnings->push_back({name, 0, 0, "material library '" + lib + "' not found; using the default material"});
     }
+    // Texture maps, each file read once.
+    std::map<std::pair<std::string, bool>, std::shared_ptr<const Texture>> textures;
+    const auto texture = [&](const MtlRecord& rec, const MtlRecord::Map& map, bool srgb) {
+        std::string file = map.file;
+        std::replace(file.begin(), file.end(), '\\', '/');
+        const std::filesystem::path p = resolve_reference(rec.dir, file, allow_outside_paths, name);
+        auto& t = textures[{p.lexically_normal().string(), srgb}];
+        const Wrap w = map.clamp ? Wrap::clamp : Wrap::repeat;
+        if (!t) t = load_texture(p, srgb, w, w, warnings);
+        TextureRef ref{t, map.offset, map.scale, 0};
+        return ref;
+    };
     Model model;
     for (const ObjGroup& g : data.groups) {
         Mesh mesh = build_mesh(data.positions, g.corners, crease_angle);
@@ -421,9 +483,20 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
         Material mat;
         if (r != records.end()) {
             mat = material_from_mtl(*r);
-            if (!r->maps.empty() && warnings)
-                warnings->push_back(
-                    {name, 0, 0, "material '" + r->name + "': texture maps are not supported yet; using its colours"});
+            for (const MtlRecord::Map& map : r->maps) {
+                if (map.file.empty()) continue;
+                if (map.keyword == "map_Kd") mat.color_map = texture(*r, map, true);
+                else if (map.keyword == "map_Ks") mat.specular_map = texture(*r, map, true);
+                else if (map.keyword == "map_Ke") mat.emission_map = texture(*r, map, true);
+                else if (map.keyword == "norm") mat.normal_map = texture(*r, map, false);
+                else if (map.keyword == "map_d") {
+                    mat.opacity_map = texture(*r, map, false);
+                    mat.alpha_mask = true;
+                } else if (warnings) {
+                    warnings->push_back({name, 0, 0, "material '" + r->name + "': '" + map.keyword +
+                                                         "' is not supported (height and other maps); ignored"});
+                }
+            }
         } else if (!g.material.empty() && warnings) {
             warnings->push_back(
                 {name, 0, 0, "no material named '" + g.material + "' in the material libraries; using the default"});

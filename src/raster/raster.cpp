@@ -51,6 +51,7 @@ struct RasterTri {
     std::int16_t px0, py0, px1, py1; // pixel bounding box of its samples, inclusive
     std::uint8_t swapped;            // raster vertices 1 and 2 are the source's 2 and 1
     std::uint8_t back;               // back-facing
+    float uv_per_pixel;              // texture-coordinate area per pixel of screen area (for mip levels)
 };
 
 // The edge function E(p) = A p.x + B p.y + C of the edge a -> b, positive inside, with the
@@ -199,9 +200,24 @@ struct Chunk {
     std::vector<std::uint32_t> tile_counts;
 };
 
+// The perspective-correct barycentrics, in the source triangle, of the sample whose screen-space
+// barycentrics of raster vertices 1 and 2 are l1, l2.
+Vec3 source_barycentrics(const Chunk& chunk, const RasterTri& t, float l1, float l2) {
+    const float q0 = (1 - l1 - l2) * t.inv_w[0], q1 = l1 * t.inv_w[1], q2 = l2 * t.inv_w[2];
+    const float qs = 1.0f / (q0 + q1 + q2);
+    Vec3 b{q0 * qs, q1 * qs, q2 * qs};
+    if (t.clip != kNone) {
+        const auto& cb = chunk.clip_bary[t.clip];
+        b = cb[0] * b.x + cb[1] * b.y + cb[2] * b.z;
+    } else if (t.swapped) {
+        std::swap(b.y, b.z);
+    }
+    return b;
+}
+
 // Screen-space setup of one (clipped) triangle into `chunk`; true when it was kept.
 bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, const std::uint32_t (&vi)[3], bool clipped, bool back,
-          int width, int height, const SampleOffsets& so) {
+          float uv_area, int width, int height, const SampleOffsets& so) {
     RasterTri t{};
     std::copy(vi, vi + 3, t.v);
     for (int k = 0; k < 3; ++k) {
@@ -217,6 +233,11 @@ bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, const std::uint32
     t.back = back;
     t.clip = kNone;
     if (!finish_setup(t, width, height, so)) return false;
+    // This piece's share of the source triangle's uv area, over its screen area in pixels.
+    const float piece = clipped ? 0.5f * std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) -
+                                                  (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z)) * 2
+                                : 1.0f;
+    t.uv_per_pixel = uv_area * piece * t.inv_area * (2.0f * kSub * kSub);
     if (clipped) {
         t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
         std::array<Vec3, 3> b{v[0].b, v[1].b, v[2].b};
@@ -232,6 +253,7 @@ struct VertexData {
     std::vector<Vec4> clip;
     std::vector<std::uint8_t> outcode;
     std::vector<Vec3> position, normal;
+    std::vector<Vec2> uv; // (0, 0) for meshes without texture coordinates
     std::vector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
 };
 
@@ -292,6 +314,11 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         const Vec3 v = view_dir(p);
         return surface_color(m, p, n, v, env) + environment_reflection(m, scene.environment, n, v);
     };
+    // The same with the material's textures at uv (mip level lod) and its normal map in frame f.
+    const auto shade_textured = [&](const Material& m, Vec3 p, Vec3 n, Vec2 uv, float lod, const TangentFrame& f) {
+        if (!has_textures(m)) return shade_point(m, p, n);
+        return shade_point(textured(m, uv, lod), p, perturb_normal(m, uv, lod, n, f));
+    };
     const bool background = has_environment(scene.environment);
 
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
@@ -320,6 +347,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         vd.outcode.resize(nverts);
         vd.position.resize(nverts);
         vd.normal.resize(nverts);
+        vd.uv.assign(nverts, Vec2{0, 0});
         if (need_vertex_colors) {
             vd.color_front.resize(nverts);
             if (opt.two_sided) vd.color_back.resize(nverts);
@@ -338,11 +366,13 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
                         vd.position[g] = p;
                         vd.normal[g] = n;
+                        if (!m.uvs.empty()) vd.uv[g] = m.uvs[i];
                         vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
                         vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
                         if (need_vertex_colors) {
-                            vd.color_front[g] = shade_point(mat, p, n);
-                            if (opt.two_sided) vd.color_back[g] = shade_point(mat, p, -n);
+                            const Material lit = has_textures(mat) ? textured(mat, vd.uv[g], 0) : mat;
+                            vd.color_front[g] = shade_point(lit, p, n);
+                            if (opt.two_sided) vd.color_back[g] = shade_point(lit, p, -n);
                         }
                     }
                 });
@@ -372,16 +402,19 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                 const bool back = dot(ng, perspective ? eye - p0 : -cam.forward) < 0;
                 if (back && opt.cull == CullMode::back) continue;
                 const std::size_t first = chunk.tris.size();
+                const Vec2 uv0 = vd.uv[vi[0]], uv1 = vd.uv[vi[1]], uv2 = vd.uv[vi[2]];
+                const float uv_area =
+                    0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
                 ClipVert poly[9] = {
                     {vd.clip[vi[0]], {1, 0, 0}}, {vd.clip[vi[1]], {0, 1, 0}}, {vd.clip[vi[2]], {0, 0, 1}}};
                 const int mask = oc0 | oc1 | oc2;
                 if (mask == 0) {
-                    emit(chunk, poly, prim, vi, false, back, width, height, so);
+                    emit(chunk, poly, prim, vi, false, back, uv_area, width, height, so);
                 } else {
                     const int n = clip_polygon(poly, 3, mask, gx, gy);
                     for (int k = 1; k + 1 < n; ++k) {
                         const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
-                        emit(chunk, fan, prim, vi, true, back, width, height, so);
+                        emit(chunk, fan, prim, vi, true, back, uv_area, width, height, so);
                     }
                 }
                 if (chunk.tris.size() == first) continue;
@@ -393,7 +426,9 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        flat_color[prim] = shade_point(scene.materials[obj.material], centroid, n);
+                        const Material& fm = scene.materials[obj.material];
+                        flat_color[prim] = shade_point(has_textures(fm) ? textured(fm, (uv0 + uv1 + uv2) / 3.0f, 0) : fm,
+                                                       centroid, n);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -445,12 +480,21 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             std::vector<std::uint32_t> visible(nsamples, kNone);
             for (std::uint32_t b = tile_begin[tile]; b < tile_begin[tile + 1]; ++b) {
                 const std::uint32_t id = bins[b];
-                const RasterTri& t = chunks[id >> 16].tris[id & 0xFFFF];
+                const Chunk& chunk = chunks[id >> 16];
+                const RasterTri& t = chunk.tris[id & 0xFFFF];
+                const Material& mat = scene.materials[scene.objects[chunk.object].material];
                 const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
                 raster_triangle(t, x0, y0, x1, y1, so, [&](int px, int py, int s, std::int64_t w1, std::int64_t w2) {
-                    const float z = t.depth[0] + dz1 * (static_cast<float>(w1) * t.inv_area) +
-                                    dz2 * (static_cast<float>(w2) * t.inv_area);
+                    const float l1 = static_cast<float>(w1) * t.inv_area, l2 = static_cast<float>(w2) * t.inv_area;
+                    const float z = t.depth[0] + dz1 * l1 + dz2 * l2;
                     const std::size_t i = (static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s;
+                    if (z < depth[i] && mat.alpha_mask) {
+                        // Alpha mask: a hole where the material's alpha is below its cut-off.
+                        const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
+                        const Vec2 uv = vd.uv[t.v[0]] * bc.x + vd.uv[t.v[1]] * bc.y + vd.uv[t.v[2]] * bc.z;
+                        if (material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp))) < mat.alpha_cutoff)
+                            return;
+                    }
                     if (z < depth[i]) {
                         depth[i] = z;
                         visible[i] = id;
@@ -488,15 +532,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
                         const float l1 = static_cast<float>(e1.a * sx + e1.b * sy + e1.c) * t.inv_area;
                         const float l2 = static_cast<float>(e2.a * sx + e2.b * sy + e2.c) * t.inv_area;
-                        const float q0 = (1 - l1 - l2) * t.inv_w[0], q1 = l1 * t.inv_w[1], q2 = l2 * t.inv_w[2];
-                        const float qs = 1.0f / (q0 + q1 + q2);
-                        Vec3 b{q0 * qs, q1 * qs, q2 * qs};
-                        if (t.clip != kNone) {
-                            const auto& cb = chunk.clip_bary[t.clip];
-                            b = cb[0] * b.x + cb[1] * b.y + cb[2] * b.z;
-                        } else if (t.swapped) {
-                            std::swap(b.y, b.z);
-                        }
+                        const Vec3 b = source_barycentrics(chunk, t, l1, l2);
                         const std::uint32_t* vi = t.v;
                         if (opt.shading == ShadingFrequency::gouraud) {
                             const auto& col = t.back && opt.two_sided ? vd.color_back : vd.color_front;
@@ -507,7 +543,16 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             Vec3 n =
                                 normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
                             if (t.back && opt.two_sided) n = -n;
-                            sum += shade_point(scene.materials[scene.objects[chunk.object].material], p, n);
+                            const Material& m = scene.materials[scene.objects[chunk.object].material];
+                            if (!has_textures(m)) {
+                                sum += shade_point(m, p, n);
+                            } else {
+                                const Vec2 uv = vd.uv[vi[0]] * b.x + vd.uv[vi[1]] * b.y + vd.uv[vi[2]] * b.z;
+                                const TangentFrame f = triangle_tangent(vd.position[vi[0]], vd.position[vi[1]], vd.position[vi[2]],
+                                                                        vd.uv[vi[0]], vd.uv[vi[1]], vd.uv[vi[2]]);
+                                const float lod = texture_lod(m, t.uv_per_pixel / static_cast<float>(spp));
+                                sum += shade_textured(m, p, n, uv, lod, f);
+                            }
                         }
                     }
                     film.at(px, py) = sum / static_cast<float>(spp);

@@ -53,6 +53,7 @@ std::vector<Diagnostic> Scene::validate() const {
         const std::string name = "meshes[" + std::to_string(i) + "]";
         check(d, m.indices.size() % 3 == 0, name + ": index count is not a multiple of 3");
         check(d, m.normals.size() == m.positions.size(), name + ": needs one normal per position");
+        check(d, m.uvs.empty() || m.uvs.size() == m.positions.size(), name + ": needs no or one uv per position");
         bool in_range = true, finite = true;
         for (auto idx : m.indices) in_range &= idx < m.positions.size();
         for (const Vec3& p : m.positions) finite &= is_finite(p);

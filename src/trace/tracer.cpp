@@ -44,6 +44,8 @@ struct TraceScene::Impl {
         std::uint32_t object;
         std::vector<Vec3> position, normal; // world space; position padded for Embree
         const std::vector<std::uint32_t>* indices;
+        const std::vector<Vec2>* uvs = nullptr; // the mesh's, or empty
+        const Material* material = nullptr;
     };
     struct SphereGeom {
         std::uint32_t object;
@@ -76,7 +78,7 @@ struct TraceScene::Impl {
             }
             const Mesh& m = scene.meshes[obj.mesh];
             if (m.indices.empty()) continue;
-            MeshGeom g{o, {}, {}, &m.indices};
+            MeshGeom g{o, {}, {}, &m.indices, &m.uvs, &scene.materials[obj.material]};
             const Mat4 n_from_o = transpose(inverse(obj.world_from_object));
             g.position.reserve(m.positions.size() + 1);
             for (const Vec3& p : m.positions) g.position.push_back(transform_point(obj.world_from_object, p));
@@ -87,12 +89,18 @@ struct TraceScene::Impl {
                                        sizeof(Vec3), m.positions.size());
             rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(), 0,
                                        3 * sizeof(std::uint32_t), m.triangle_count());
+            meshes.push_back(std::move(g));
+            if (meshes.back().material->alpha_mask && !m.uvs.empty()) {
+                // Alpha-masked surfaces: Embree asks the filter whether each hit counts.
+                rtcSetGeometryUserData(geom, &meshes.back()); // meshes is reserved: the address stays
+                rtcSetGeometryIntersectFilterFunction(geom, &alpha_filter);
+                rtcSetGeometryOccludedFilterFunction(geom, &alpha_filter);
+            }
             rtcCommitGeometry(geom);
             const unsigned id = rtcAttachGeometry(rtc, geom);
             rtcReleaseGeometry(geom);
             if (geoms.size() <= id) geoms.resize(id + 1);
-            geoms[id] = {Kind::mesh, static_cast<std::uint32_t>(meshes.size())};
-            meshes.push_back(std::move(g));
+            geoms[id] = {Kind::mesh, static_cast<std::uint32_t>(meshes.size() - 1)};
         }
         rtcCommitScene(rtc);
     }
@@ -138,6 +146,17 @@ struct TraceScene::Impl {
                 return true;
             }
         return false;
+    }
+
+    // A hit on an alpha-masked mesh counts only where the material's alpha reaches its cut-off.
+    static void alpha_filter(const RTCFilterFunctionNArguments* args) {
+        if (args->N != 1 || !args->valid[0]) return;
+        const auto& g = *static_cast<const MeshGeom*>(args->geometryUserPtr);
+        const auto* hit = reinterpret_cast<const RTCHit*>(args->hit);
+        const std::uint32_t* i = &(*g.indices)[3 * hit->primID];
+        const auto& uv = *g.uvs;
+        const Vec2 t = uv[i[0]] * (1 - hit->u - hit->v) + uv[i[1]] * hit->u + uv[i[2]] * hit->v;
+        if (material_alpha(*g.material, t, 0) < g.material->alpha_cutoff) args->valid[0] = 0;
     }
 
     static void sphere_bounds(const RTCBoundsFunctionArguments* args) {
@@ -224,6 +243,14 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
             h.p_smooth[0] -= vn[k] * (h.barycentric[k] * std::min(0.0f, d));
             h.p_smooth[1] -= vn[k] * (h.barycentric[k] * std::max(0.0f, d));
         }
+        if (!g.uvs->empty()) {
+            const Vec2 t0 = (*g.uvs)[i[0]], t1 = (*g.uvs)[i[1]], t2 = (*g.uvs)[i[2]];
+            h.uv = t0 * w + t1 * u + t2 * v;
+            const float uv_area = 0.5f * std::abs((t1.x - t0.x) * (t2.y - t0.y) - (t2.x - t0.x) * (t1.y - t0.y));
+            const float area = 0.5f * length(cross(p1 - p0, p2 - p0));
+            h.uv_per_area = area > 0 ? uv_area / area : 0;
+            h.frame = triangle_tangent(p0, p1, p2, t0, t1, t2);
+        }
     } else {
         const Impl::SphereGeom& s = m_impl->spheres[ref.index];
         h.object = s.object;
@@ -275,23 +302,43 @@ namespace {
 class Integrator {
   public:
     Integrator(const Scene& scene, const TraceScene& accel, const RenderOptions& opt)
-        : m_scene(scene), m_accel(accel), m_opt(opt) {}
+        : m_scene(scene), m_accel(accel), m_opt(opt) {
+        // The world-space side of one sample's footprint: per unit distance for a pinhole, fixed
+        // for an orthographic camera.
+        const float per_sample = 1 / (static_cast<float>(opt.height) * std::sqrt(static_cast<float>(std::max(opt.spp, 1))));
+        m_ortho = scene.camera.type == Camera::Type::orthographic;
+        m_spread = (m_ortho ? scene.camera.height : 2 * std::tan(scene.camera.fov / 2)) * per_sample;
+    }
+
+    float footprint(float distance) const { return m_ortho ? m_spread : m_spread * distance; }
 
     // Radiance arriving along `ray` (towards its origin), `depth` bounces after the primary hit.
     // `hit_geometry`, when given, tells whether the ray hit anything (the film's coverage).
+    // `travelled` is the path's length before this ray (for texture mip levels).
     Rgb radiance(const Ray& ray, int depth, Rgb weight, detail::Rng& rng, std::uint64_t& rays,
-                 bool* hit_geometry = nullptr) const {
+                 bool* hit_geometry = nullptr, float travelled = 0) const {
         ++rays;
         const std::optional<SurfaceHit> hit = m_accel.intersect(ray);
         if (hit_geometry) *hit_geometry = hit.has_value();
         if (!hit) return environment_radiance(m_scene.environment, ray.direction);
         const Object& obj = m_scene.objects[hit->object];
-        const Material& m = m_scene.materials[obj.material];
         const Vec3 v = -ray.direction;
         // Shade the side the ray arrives on (two-sided); `front` tells whether it is the outside.
         const bool front = dot(hit->ng, v) >= 0;
         const Vec3 ng = front ? hit->ng : -hit->ng;
-        const Vec3 n = front ? hit->n : -hit->n;
+        Vec3 n = front ? hit->n : -hit->n;
+        // Textures at the hit, with the mip level of the sample's footprint there.
+        const Material& untextured = m_scene.materials[obj.material];
+        Material with_textures;
+        const bool textures = has_textures(untextured) && hit->uv_per_area > 0;
+        if (textures) {
+            const float side = footprint(travelled + hit->t);
+            const float lod = texture_lod(untextured, hit->uv_per_area * side * side);
+            with_textures = textured(untextured, hit->uv, lod);
+            n = perturb_normal(untextured, hit->uv, lod, n, hit->frame);
+        }
+        const Material& m = textures ? with_textures : untextured;
+        const float next_travelled = travelled + hit->t;
 
         Rgb result = local(*hit, m, n, ng, v, front, rng, rays).total();
         if (depth < m_opt.max_depth) {
@@ -304,7 +351,7 @@ class Integrator {
             if (max_component(w_reflect * weight) > kMinPathWeight) {
                 const Vec3 r = normalize(reflect(v, nv));
                 const Ray next{offset_ray_origin(hit->p, hit->p_error, ng, r), r};
-                result += w_reflect * radiance(next, depth + 1, weight * w_reflect, rng, rays);
+                result += w_reflect * radiance(next, depth + 1, weight * w_reflect, rng, rays, nullptr, next_travelled);
             }
             const bool conductor = m.fresnel == FresnelMode::conductor || m.fresnel == FresnelMode::conductor_approx;
             if (!conductor && max_component(m.transmission) > 0) {
@@ -314,7 +361,7 @@ class Integrator {
                         m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
                     if (max_component(w_transmit * weight) > kMinPathWeight) {
                         const Ray next{offset_ray_origin(hit->p, hit->p_error, ng, *t), *t};
-                        result += w_transmit * radiance(next, depth + 1, weight * w_transmit, rng, rays);
+                        result += w_transmit * radiance(next, depth + 1, weight * w_transmit, rng, rays, nullptr, next_travelled);
                     }
                 }
             }
@@ -328,6 +375,8 @@ class Integrator {
     const Scene& m_scene;
     const TraceScene& m_accel;
     const RenderOptions& m_opt;
+    bool m_ortho = false;
+    float m_spread = 0;
 
     // Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe
     // (SurfaceHit::p_smooth), then offset past its error bound towards the lit side.
@@ -494,7 +543,8 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                                                static_cast<float>(y) + u.y, width, height);
                     const std::optional<SurfaceHit> hit = accel.intersect(ray);
                     if (!hit) continue;
-                    const Material& m = scene.materials[scene.objects[hit->object].material];
+                    const Material& m0 = scene.materials[scene.objects[hit->object].material];
+                    const Material m = has_textures(m0) && hit->uv_per_area > 0 ? textured(m0, hit->uv, 0) : m0;
                     const Vec3 v = -ray.direction;
                     const bool front = dot(hit->ng, v) >= 0;
                     const Vec3 ng = front ? hit->ng : -hit->ng, n = front ? hit->n : -hit->n;
