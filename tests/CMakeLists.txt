@@ -20,7 +20,7 @@ shade_test(test_unit unit
 shade_test(test_loaders unit
   test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_fuzz.cpp)
 shade_test(test_image image
-  test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp)
+  test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp)
 target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
 
 # The loaders again, under AddressSanitizer and UndefinedBehaviorSanitizer.
