@@ -202,3 +202,19 @@ TEST(MtlAssets, CornellBoxAndParserCases) {
     for (const auto& d : w) mtl3 |= d.message.find("'mtl3'") != std::string::npos;
     EXPECT_TRUE(mtl3);
 }
+
+TEST(Obj, SmoothingGroups) {
+    // Two faces folded by 90 degrees (more than the 60-degree crease): without `s` they stay
+    // faceted; in one smoothing group they share the averaged normal; `s off` is flat.
+    const std::string base = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+    const Mesh plain = parse_obj(base + "f 1 2 3\nf 1 4 2\n", "m.obj");
+    EXPECT_EQ(plain.positions.size(), 6u);
+    const Mesh smooth = parse_obj(base + "s 1\nf 1 2 3\nf 1 4 2\n", "m.obj");
+    EXPECT_EQ(smooth.positions.size(), 4u);
+    for (const Vec3& n : smooth.normals) EXPECT_NEAR(length(n), 1.0f, 1e-5f);
+    const Mesh split = parse_obj(base + "s 1\nf 1 2 3\ns 2\nf 1 4 2\n", "m.obj");
+    EXPECT_EQ(split.positions.size(), 6u);
+    const Mesh off = parse_obj(base + "s off\nf 1 2 3\nf 1 4 2\n", "m.obj");
+    EXPECT_EQ(off.positions.size(), 6u);
+    EXPECT_NE(first_error(base + "s x\nf 1 2 3\n").message.find("smoothing group"), std::string::npos);
+}

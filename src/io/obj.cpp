@@ -106,20 +106,56 @@ std::string rest_of_line(std::string_view line, const Token& keyword) {
 struct ObjGroup {
     std::string material; // "" before any usemtl
     std::vector<MeshCorner> corners;
+    std::vector<long> smoothing; // per triangle: its smoothing group, 0 = off (flat)
 };
 struct ObjData {
     std::vector<Vec3> positions;
     std::vector<ObjGroup> groups;
     std::vector<std::string> mtllibs;
+    bool smoothing_groups = false; // the file has `s` statements: they, not the crease angle, decide
 };
+
+// Smoothing groups (`s N`, `s off`): corners without a `vn` get the angle-weighted mean of the
+// normals of the faces around their position in the same group; faces in group 0 stay flat.
+void apply_smoothing_groups(const std::vector<Vec3>& positions, ObjGroup& g, const std::vector<ObjGroup>& all) {
+    // Sums over every group of the file, so smoothing crosses material boundaries.
+    std::map<std::pair<std::uint32_t, long>, Vec3> sums;
+    const auto face_normal = [&](const MeshCorner* c, int k, Vec3& n, float& angle) {
+        const Vec3 p = positions[c[k].position], a = positions[c[(k + 1) % 3].position], b = positions[c[(k + 2) % 3].position];
+        n = normalize(cross(positions[c[1].position] - positions[c[0].position], positions[c[2].position] - positions[c[0].position]));
+        const Vec3 e1 = normalize(a - p), e2 = normalize(b - p);
+        angle = std::acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
+    };
+    for (const ObjGroup& o : all)
+        for (std::size_t t = 0; t < o.smoothing.size(); ++t) {
+            if (o.smoothing[t] == 0) continue;
+            for (int k = 0; k < 3; ++k) {
+                Vec3 n;
+                float angle;
+                face_normal(&o.corners[3 * t], k, n, angle);
+                sums[{o.corners[3 * t + k].position, o.smoothing[t]}] += n * angle;
+            }
+        }
+    for (std::size_t t = 0; t < g.smoothing.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            MeshCorner& c = g.corners[3 * t + k];
+            if (c.normal) continue;
+            Vec3 n;
+            float angle;
+            face_normal(&g.corners[3 * t], k, n, angle);
+            if (g.smoothing[t] != 0) n = normalize(sums[{c.position, g.smoothing[t]}]);
+            if (dot(n, n) > 0) c.normal = n;
+        }
+}
 
 ObjData read_obj(std::string_view text, const std::string& name, Warnings* warnings) {
     std::vector<Diagnostic> errors;
     std::vector<Vec3> positions, normals;
     std::vector<Vec2> uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
     ObjData data;
-    data.groups.push_back({"", {}});
+    data.groups.push_back({"", {}, {}});
     std::size_t current = 0;
+    long smoothing = 0;
     std::set<std::string, std::less<>> ignored;
     int line_no = 0;
     constexpr std::size_t kMaxErrors = 50;
@@ -211,17 +247,31 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
                 corners.push_back(poly[0]);
                 corners.push_back(poly[k]);
                 corners.push_back(poly[k + 1]);
+                data.groups[current].smoothing.push_back(smoothing);
             }
         } else if (kw == "usemtl") {
             const std::string m = rest_of_line(line, tok[0]);
             current = data.groups.size();
             for (std::size_t g = 0; g < data.groups.size(); ++g)
                 if (data.groups[g].material == m) current = g;
-            if (current == data.groups.size()) data.groups.push_back({m, {}});
+            if (current == data.groups.size()) data.groups.push_back({m, {}, {}});
         } else if (kw == "mtllib") {
             data.mtllibs.push_back(rest_of_line(line, tok[0]));
-        } else if (kw == "o" || kw == "g" || kw == "s" || kw == "l" || kw == "p") {
-            // Grouping, smoothing groups, lines and points: not used.
+        } else if (kw == "s") {
+            data.smoothing_groups = true;
+            if (tok.size() != 2) {
+                error(tok[0].column, "expected 's N' or 's off'");
+                return true;
+            }
+            if (tok[1].text == "off") {
+                smoothing = 0;
+            } else if (const auto v = parse_int(tok[1].text); v && *v >= 0) {
+                smoothing = *v;
+            } else {
+                error(tok[1].column, "expected a smoothing group number or 'off', found '" + std::string(tok[1].text) + "'");
+            }
+        } else if (kw == "o" || kw == "g" || kw == "l" || kw == "p") {
+            // Grouping, lines and points: not used.
         } else {
             ignored.emplace(kw);
         }
@@ -235,6 +285,10 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
     if (warnings)
         for (const auto& kw : ignored) warnings->push_back({name, 0, 0, "ignored unsupported statement '" + kw + "'"});
     data.positions = std::move(positions);
+    if (data.smoothing_groups) {
+        const std::vector<ObjGroup> all = data.groups;
+        for (ObjGroup& g : data.groups) apply_smoothing_groups(data.positions, g, all);
+    }
     return data;
 }
 
