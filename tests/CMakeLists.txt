@@ -18,7 +18,8 @@ endfunction()
 shade_test(test_unit unit
   test_math.cpp test_shading.cpp test_optics.cpp test_sensor.cpp test_geometry.cpp)
 shade_test(test_loaders unit
-  test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_fuzz.cpp)
+  test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_draco.cpp test_fuzz.cpp)
+target_link_libraries(test_loaders PRIVATE draco::draco)
 shade_test(test_image image
   test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp)
 target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
@@ -29,9 +30,9 @@ if(SHADE_SANITIZED_LOADER_TESTS)
   shade_add_library(shade_sanitized)
   target_compile_options(shade_sanitized PRIVATE ${SHADE_SANITIZE} -O1)
   target_link_options(shade_sanitized PUBLIC ${SHADE_SANITIZE})
-  add_executable(test_loaders_sanitized test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_fuzz.cpp)
+  add_executable(test_loaders_sanitized test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_draco.cpp test_fuzz.cpp)
   target_compile_options(test_loaders_sanitized PRIVATE ${SHADE_SANITIZE} -O1)
-  target_link_libraries(test_loaders_sanitized PRIVATE shade_sanitized GTest::gtest_main)
+  target_link_libraries(test_loaders_sanitized PRIVATE shade_sanitized GTest::gtest_main draco::draco)
   target_include_directories(test_loaders_sanitized PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(test_loaders_sanitized PRIVATE SHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                                              SHADE_ASSETS="${SHADE_ASSETS_DIR}")
