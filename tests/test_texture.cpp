@@ -160,9 +160,10 @@ TEST(TextureLoaders, ObjMtlMapsAndGltfImages) {
     ASSERT_TRUE(m.materials[0].color_map);
     EXPECT_EQ(m.materials[0].color_map.texture->width(), 2);
     ASSERT_EQ(m.meshes[0].uvs.size(), 3u);
-    bool bump_warned = false;
-    for (const auto& x : w) bump_warned |= x.message.find("map_bump") != std::string::npos;
-    EXPECT_TRUE(bump_warned);
+    bool missing_warned = false; // map_bump h.png does not exist: a warning and a checkerboard
+    for (const auto& x : w) missing_warned |= x.file.find("h.png") != std::string::npos && x.message.find("not found") != std::string::npos;
+    EXPECT_TRUE(missing_warned);
+    EXPECT_TRUE(m.materials[0].normal_map); // a height map becomes a normal map
     // vt (0, 0) is the bottom-left of the image: shade's uv (0, 1).
     for (std::size_t i = 0; i < 3; ++i)
         if (m.meshes[0].positions[i] == Vec3{0, 0, 0}) EXPECT_EQ(m.meshes[0].uvs[i], (Vec2{0, 1}));
@@ -173,4 +174,19 @@ TEST(TextureLoaders, ObjMtlMapsAndGltfImages) {
     ASSERT_TRUE(box.materials[0].color_map);
     EXPECT_GT(box.materials[0].color_map.texture->width(), 100);
     EXPECT_EQ(box.meshes[0].uvs.size(), box.meshes[0].positions.size());
+}
+
+TEST(Texture, HeightMapsBecomeNormalMaps) {
+    // Heights rising along +u tilt the normal towards -u; rising towards the top (-v), towards -v's "up".
+    std::vector<Vec4f> h;
+    for (int y = 0; y < 4; ++y)
+        for (int x = 0; x < 4; ++x) h.push_back({x * 0.25f, 0, 0, 1});
+    const auto n = normal_map_from_heights(*make_texture(4, 4, h), 1);
+    const Vec4f c = n->levels[0].texels[1 * 4 + 1];
+    EXPECT_LT(c.r, 0.5f);               // x component negative
+    EXPECT_NEAR(c.g, 0.5f, 1e-6f);      // no slope along v
+    EXPECT_GT(c.b, 0.5f);               // still facing out
+    std::vector<Vec4f> flat(16, Vec4f{0.3f, 0, 0, 1});
+    const Vec4f f = normal_map_from_heights(*make_texture(4, 4, flat), 1)->levels[0].texels[5];
+    EXPECT_FLOAT_EQ(f.b, 1.0f);         // a flat height map is the unperturbed normal
 }

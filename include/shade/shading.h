@@ -78,6 +78,7 @@ struct Material {
     // Textures (from model files; theory.md#textures): each multiplies the factor it names.
     TextureRef color_map;              ///< RGB x diffuse and ambient (classic) or base_color (pbr); A x opacity
     TextureRef specular_map;           ///< RGB x specular (classic)
+    TextureRef shininess_map;          ///< R x shininess (classic; OBJ map_Ns)
     TextureRef emission_map;           ///< RGB x emission
     TextureRef metallic_roughness_map; ///< pbr: G x roughness, B x metallic (glTF)
     TextureRef opacity_map;            ///< R x opacity (OBJ map_d)
@@ -90,7 +91,8 @@ struct Material {
 
 /// Whether a material has any texture to apply.
 inline bool has_textures(const Material& m) {
-    return m.color_map || m.specular_map || m.emission_map || m.metallic_roughness_map || m.opacity_map || m.normal_map;
+    return m.color_map || m.specular_map || m.shininess_map || m.emission_map || m.metallic_roughness_map || m.opacity_map ||
+           m.normal_map;
 }
 
 /// The material at texture coordinates `uv`, mip level `lod`: every texture applied to its

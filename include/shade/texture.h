@@ -41,6 +41,10 @@ std::shared_ptr<Texture> make_texture(int width, int height, std::vector<Vec4f> 
 /// (0 = full resolution; clamped to the pyramid).
 Vec4f sample_texture(const Texture& t, Vec2 uv, float lod);
 
+/// A tangent-space normal map from a height map (its red channel, 0..1): central differences,
+/// the height range 1 standing for 1/32 of the map's larger side times `strength` (MTL -bm).
+std::shared_ptr<Texture> normal_map_from_heights(const Texture& heights, float strength);
+
 /// The mip level for a footprint: `texels_per_sample` is the texture area (in texels of level 0)
 /// that one sample covers; lod = 0.5 log2 of it (Williams 1983, "Pyramidal parametrics").
 inline float mip_level(float texels_per_sample) {

@@ -317,6 +317,7 @@ struct MtlRecord {
         std::string keyword, file;
         Vec2 offset{0, 0}, scale{1, 1};
         bool clamp = false;
+        float bump = 1; // -bm multiplier
     };
     std::vector<Map> maps;
     std::filesystem::path dir; // the library's folder: map files are relative to it
@@ -345,6 +346,8 @@ MtlRecord::Map read_map(std::string_view line, const std::vector<Token>& tok) {
                 nums.push_back(*f);
             } else if (opt == "-clamp") {
                 m.clamp = tok[k].text == "on";
+            } else if (opt == "-bm" && f) {
+                m.bump = *f;
             }
         }
         if (opt == "-o" && !nums.empty()) m.offset = {nums[0], nums.size() > 1 ? nums[1] : 0.0f};
@@ -543,6 +546,12 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
                 else if (map.keyword == "map_Ks") mat.specular_map = texture(*r, map, true);
                 else if (map.keyword == "map_Ke") mat.emission_map = texture(*r, map, true);
                 else if (map.keyword == "norm") mat.normal_map = texture(*r, map, false);
+                else if (map.keyword == "map_Ns") mat.shininess_map = texture(*r, map, false);
+                else if (map.keyword == "bump" || map.keyword == "map_bump") {
+                    const TextureRef heights = texture(*r, map, false);
+                    mat.normal_map = heights;
+                    mat.normal_map.texture = normal_map_from_heights(*heights.texture, map.bump);
+                }
                 else if (map.keyword == "map_d") {
                     mat.opacity_map = texture(*r, map, false);
                     mat.alpha_mask = true;

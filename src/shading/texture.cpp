@@ -77,7 +77,8 @@ Vec4f sample_texture(const Texture& t, Vec2 uv, float lod) {
 }
 
 float texture_lod(const Material& m, float uv_area) {
-    for (const TextureRef* t : {&m.color_map, &m.normal_map, &m.metallic_roughness_map, &m.specular_map, &m.emission_map, &m.opacity_map})
+    for (const TextureRef* t : {&m.color_map, &m.normal_map, &m.metallic_roughness_map, &m.specular_map, &m.shininess_map,
+                                &m.emission_map, &m.opacity_map})
         if (*t) {
             const float s = std::abs(t->scale.x * t->scale.y);
             return mip_level(uv_area * s * static_cast<float>(t->texture->width()) * static_cast<float>(t->texture->height()));
@@ -98,6 +99,7 @@ Material textured(const Material& m, Vec2 uv, float lod) {
         const Vec4f c = m.specular_map.sample(uv, lod);
         r.specular *= Rgb{c.r, c.g, c.b};
     }
+    if (m.shininess_map) r.shininess *= m.shininess_map.sample(uv, lod).r;
     if (m.emission_map) {
         const Vec4f c = m.emission_map.sample(uv, lod);
         r.emission *= Rgb{c.r, c.g, c.b};
@@ -108,7 +110,7 @@ Material textured(const Material& m, Vec2 uv, float lod) {
         r.metallic *= c.b;
     }
     r.opacity = material_alpha(m, uv, lod);
-    r.color_map = r.specular_map = r.emission_map = r.metallic_roughness_map = r.opacity_map = r.normal_map = {};
+    r.color_map = r.specular_map = r.shininess_map = r.emission_map = r.metallic_roughness_map = r.opacity_map = r.normal_map = {};
     return r;
 }
 
@@ -139,6 +141,25 @@ Vec3 perturb_normal(const Material& m, Vec2 uv, float lod, Vec3 n, const Tangent
     const Vec3 b = cross(n, t) * f.sign;
     const Vec3 p = normalize(t * local.x + b * local.y + n * local.z);
     return dot(p, p) > 0 ? p : n;
+}
+
+std::shared_ptr<Texture> normal_map_from_heights(const Texture& heights, float strength) {
+    const Texture::Level& h = heights.levels.at(0);
+    const float k = strength * static_cast<float>(std::max(h.width, h.height)) / 32;
+    const auto at = [&](int x, int y) {
+        x = std::clamp(x, 0, h.width - 1);
+        y = std::clamp(y, 0, h.height - 1);
+        return h.texels[static_cast<std::size_t>(y) * h.width + x].r;
+    };
+    std::vector<Vec4f> n(h.texels.size());
+    for (int y = 0; y < h.height; ++y)
+        for (int x = 0; x < h.width; ++x) {
+            // Central differences; texture "up" (+y in tangent space) is towards smaller rows.
+            const float dx = (at(x + 1, y) - at(x - 1, y)) * 0.5f, dup = (at(x, y - 1) - at(x, y + 1)) * 0.5f;
+            const Vec3 v = normalize(Vec3{-k * dx, -k * dup, 1});
+            n[static_cast<std::size_t>(y) * h.width + x] = {v.x * 0.5f + 0.5f, v.y * 0.5f + 0.5f, v.z * 0.5f + 0.5f, 1};
+        }
+    return make_texture(h.width, h.height, std::move(n), heights.wrap_u, heights.wrap_v);
 }
 
 } // namespace shade
