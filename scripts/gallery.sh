@@ -78,6 +78,12 @@ if [ -f ../shared/assets/hdri/blender/city.hdr ]; then
 else
   echo "gallery: skipping environment.png (needs ../shared/assets/hdri)" >&2
 fi
+if [ -d ../shared/assets/gltf ]; then
+  entry "Real models: a textured glTF box" box_textured.png "Khronos' BoxTextured.glb given directly: its camera-less scene framed automatically, its base-colour texture (sRGB, mip-mapped) on the pbr material, ray traced." -- \
+    "$shade" render ../shared/assets/gltf/BoxTextured-glTF-Binary/BoxTextured.glb --renderer trace --spp 4 --width 320 --height 240 -o $out/box_textured.png
+  entry "Real models: the COLLADA duck" duck.png "The Khronos COLLADA duck through Assimp: its camera, its directional light, its Blinn material and TGA texture." -- \
+    "$shade" render ../shared/assets/collada/duck.dae --spp 4 --width 320 --height 240 -o $out/duck.png
+fi
 entry "Tone mappers" tonemaps.png "The same HDR film through clamp, Reinhard, ACES (Narkowicz), AgX and Khronos PBR Neutral." -- \
   "$shade" grid $g/hdr_scene.json --vary render.tonemap=clamp,reinhard,aces,agx,neutral -o $out/tonemaps.png
 entry "The lecture's and OpenGL's lighting equations" lighting.png "The default scene with the lecture's equation and with OpenGL 2.1's (per-light ambient inside attenuation and spot)." -- \
