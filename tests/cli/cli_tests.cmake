@@ -73,3 +73,5 @@ shade_cli_test(model_escape_allowed 0 "render ${D}/../models/escape/escape.obj -
 shade_cli_test(model_gltf 0 "render ${D}/../models/strip.gltf -o strip.png --renderer trace -q" FILE strip.png)
 shade_cli_test(model_force 0 "info ${D}/../models/strip.gltf" REGEX "gold-ish +pbr, base \\(1, 0.5, 0\\), metallic 1, roughness 0.5")
 shade_cli_test(model_force_render 0 "render ${D}/../models/strip.gltf -o forced.png --model blinn-phong -q" FILE forced.png)
+shade_cli_test(model_textured 0 "render ${D}/../models/textured/quad.obj -o textured.png --spp 4" REGEX "quad.obj: 800x600, 2 triangles" FILE textured.png FORBID "warning")
+shade_cli_test(model_textured_trace 0 "render ${D}/../models/textured/quad.obj -o textured_t.png --renderer trace -q" FILE textured_t.png)
