@@ -123,3 +123,26 @@ TEST(Teapot, ExactNormalsMatchFiniteDifferenceOfTheSurface) {
     }
     EXPECT_GT(checked, 1000);
 }
+
+TEST(BuildMesh, TangentsFollowTheTextureAndFlipWhenMirrored) {
+    // A square in the xy-plane, u along +x and v down (-y): the tangent is +x, and cross(n, t) * w
+    // is texture "up" = +y, so w = +1. Mirroring u (u along -x) turns the tangent and keeps "up".
+    const std::vector<Vec3> p = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+    const auto corners = [](bool mirror) {
+        const auto u = [&](float x) { return mirror ? 1 - x : x; };
+        return std::vector<MeshCorner>{{0, {}, Vec2{u(0), 1}}, {1, {}, Vec2{u(1), 1}}, {2, {}, Vec2{u(1), 0}},
+                                       {0, {}, Vec2{u(0), 1}}, {2, {}, Vec2{u(1), 0}}, {3, {}, Vec2{u(0), 0}}};
+    };
+    for (bool mirror : {false, true}) {
+        const Mesh m = build_mesh(p, corners(mirror), kDefaultCreaseAngle);
+        ASSERT_EQ(m.tangents.size(), m.positions.size());
+        for (std::size_t i = 0; i < m.tangents.size(); ++i) {
+            const Vec3 t{m.tangents[i].x, m.tangents[i].y, m.tangents[i].z};
+            EXPECT_NEAR(t.x, mirror ? -1.0f : 1.0f, 1e-6f);
+            EXPECT_NEAR(dot(t, m.normals[i]), 0.0f, 1e-6f);
+            const Vec3 up = cross(m.normals[i], t) * m.tangents[i].w;
+            EXPECT_NEAR(up.y, 1.0f, 1e-6f);
+        }
+    }
+    EXPECT_TRUE(build_mesh(p, {{0, {}, {}}, {1, {}, {}}, {2, {}, {}}}, 0).tangents.empty()); // no uvs, no tangents
+}

@@ -17,6 +17,7 @@ struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
     std::vector<Vec2> uvs;              ///< texture coordinates, one per position, or empty; (0, 0) is the image's top-left
+    std::vector<Vec4> tangents;         ///< with uvs: unit tangent along +u (xyz) and bitangent sign (w), see build_mesh
     std::vector<std::uint32_t> indices; ///< 3 per triangle
 
     std::size_t triangle_count() const { return indices.size() / 3; }
@@ -36,7 +37,9 @@ struct MeshCorner {
 /// their position, taken only over faces within `crease_angle` radians of their own face, so a
 /// box stays flat-faced and a sphere smooth (Thürmer & Wüthrich 1998, "Computing vertex
 /// normals from polygonal facets"). Corners with equal position, normal and texture
-/// coordinates share a vertex; the mesh has `uvs` when any corner has them.
+/// coordinates share a vertex; the mesh has `uvs` when any corner has them, and then per-vertex
+/// `tangents` for normal maps: the area-weighted sum of its triangles' dP/du, orthogonalised
+/// against the normal, and the sign that turns cross(n, t) into texture "up" (Lengyel 2001).
 /// Degenerate (zero-area) triangles are dropped. Precondition: indices are in range.
 Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle);
 

@@ -40,6 +40,38 @@ float corner_angle(Vec3 p, Vec3 a, Vec3 b) {
 }
 } // namespace
 
+namespace {
+// Per-vertex tangents from the triangles' texture-space derivatives (Lengyel 2001, "Computing
+// tangent space basis vectors for an arbitrary mesh"); cross(e1, e2)-sized sums weight by area.
+void generate_tangents(Mesh& m) {
+    std::vector<Vec3> tu(m.positions.size()), tv(m.positions.size());
+    for (std::size_t t = 0; t < m.triangle_count(); ++t) {
+        const std::uint32_t* i = &m.indices[3 * t];
+        const Vec3 e1 = m.positions[i[1]] - m.positions[i[0]], e2 = m.positions[i[2]] - m.positions[i[0]];
+        const Vec2 d1 = m.uvs[i[1]] - m.uvs[i[0]], d2 = m.uvs[i[2]] - m.uvs[i[0]];
+        const float det = d1.x * d2.y - d2.x * d1.y;
+        if (!(std::abs(det) > 1e-20f)) continue;
+        const float sign = det > 0 ? 1.0f : -1.0f; // |det| cancels: area weighting
+        const Vec3 dpdu = (e1 * d2.y - e2 * d1.y) * sign, dpdv = (e2 * d1.x - e1 * d2.x) * sign;
+        for (int k = 0; k < 3; ++k) {
+            tu[i[k]] += dpdu;
+            tv[i[k]] += dpdv;
+        }
+    }
+    m.tangents.resize(m.positions.size());
+    for (std::size_t v = 0; v < m.positions.size(); ++v) {
+        const Vec3 n = m.normals[v];
+        Vec3 t = normalize(tu[v] - n * dot(n, tu[v]));
+        if (dot(t, t) == 0) { // no usable uv gradient: any tangent orthogonal to n
+            t = normalize(std::abs(n.x) < 0.9f ? cross(n, Vec3{1, 0, 0}) : cross(n, Vec3{0, 1, 0}));
+        }
+        // Texture "up" is -v (v grows downwards).
+        const float w = dot(cross(n, t), -tv[v]) < 0 ? -1.0f : 1.0f;
+        m.tangents[v] = {t.x, t.y, t.z, w};
+    }
+}
+} // namespace
+
 Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle) {
     const std::size_t tri_count = corners.size() / 3;
     std::vector<Vec3> face_normal;
@@ -112,6 +144,7 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
             mesh.indices.push_back(it->second);
         }
     }
+    if (has_uvs) generate_tangents(mesh);
     return mesh;
 }
 

@@ -253,7 +253,8 @@ struct VertexData {
     std::vector<Vec4> clip;
     std::vector<std::uint8_t> outcode;
     std::vector<Vec3> position, normal;
-    std::vector<Vec2> uv; // (0, 0) for meshes without texture coordinates
+    std::vector<Vec2> uv;      // (0, 0) for meshes without texture coordinates
+    std::vector<Vec4> tangent; // world tangent and bitangent sign (zero without texture coordinates)
     std::vector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
 };
 
@@ -348,6 +349,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         vd.position.resize(nverts);
         vd.normal.resize(nverts);
         vd.uv.assign(nverts, Vec2{0, 0});
+        vd.tangent.assign(nverts, Vec4{});
         if (need_vertex_colors) {
             vd.color_front.resize(nverts);
             if (opt.two_sided) vd.color_back.resize(nverts);
@@ -357,6 +359,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
             const Mesh& m = scene.meshes[obj.mesh];
             const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
             const Material& mat = scene.materials[obj.material];
+            const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
             tbb::parallel_for(
                 tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
                 [&](const auto& r) {
@@ -367,6 +370,11 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         vd.position[g] = p;
                         vd.normal[g] = n;
                         if (!m.uvs.empty()) vd.uv[g] = m.uvs[i];
+                        if (!m.tangents.empty()) {
+                            const Vec4 t = m.tangents[i];
+                            const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
+                            vd.tangent[g] = {tw.x, tw.y, tw.z, t.w * handedness}; // a mirroring transform flips it
+                        }
                         vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
                         vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
                         if (need_vertex_colors) {
@@ -548,8 +556,13 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                                 sum += shade_point(m, p, n);
                             } else {
                                 const Vec2 uv = vd.uv[vi[0]] * b.x + vd.uv[vi[1]] * b.y + vd.uv[vi[2]] * b.z;
-                                const TangentFrame f = triangle_tangent(vd.position[vi[0]], vd.position[vi[1]], vd.position[vi[2]],
-                                                                        vd.uv[vi[0]], vd.uv[vi[1]], vd.uv[vi[2]]);
+                                const Vec4 t0 = vd.tangent[vi[0]], t1 = vd.tangent[vi[1]], t2 = vd.tangent[vi[2]];
+                                TangentFrame f{normalize(Vec3{t0.x, t0.y, t0.z} * b.x + Vec3{t1.x, t1.y, t1.z} * b.y +
+                                                         Vec3{t2.x, t2.y, t2.z} * b.z),
+                                               t0.w < 0 ? -1.0f : 1.0f};
+                                if (dot(f.tangent, f.tangent) == 0) // a mesh built without tangents
+                                    f = triangle_tangent(vd.position[vi[0]], vd.position[vi[1]], vd.position[vi[2]],
+                                                         vd.uv[vi[0]], vd.uv[vi[1]], vd.uv[vi[2]]);
                                 const float lod = texture_lod(m, t.uv_per_pixel / static_cast<float>(spp));
                                 sum += shade_textured(m, p, n, uv, lod, f);
                             }

@@ -43,6 +43,7 @@ struct TraceScene::Impl {
     struct MeshGeom {
         std::uint32_t object;
         std::vector<Vec3> position, normal; // world space; position padded for Embree
+        std::vector<Vec4> tangent;          // world space, with the bitangent sign (meshes with uvs)
         const std::vector<std::uint32_t>* indices;
         const std::vector<Vec2>* uvs = nullptr; // the mesh's, or empty
         const Material* material = nullptr;
@@ -78,11 +79,16 @@ struct TraceScene::Impl {
             }
             const Mesh& m = scene.meshes[obj.mesh];
             if (m.indices.empty()) continue;
-            MeshGeom g{o, {}, {}, &m.indices, &m.uvs, &scene.materials[obj.material]};
+            MeshGeom g{o, {}, {}, {}, &m.indices, &m.uvs, &scene.materials[obj.material]};
             const Mat4 n_from_o = transpose(inverse(obj.world_from_object));
             g.position.reserve(m.positions.size() + 1);
             for (const Vec3& p : m.positions) g.position.push_back(transform_point(obj.world_from_object, p));
             for (const Vec3& n : m.normals) g.normal.push_back(normalize(transform_vector(n_from_o, n)));
+            const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
+            for (const Vec4& t : m.tangents) {
+                const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
+                g.tangent.push_back({tw.x, tw.y, tw.z, t.w * handedness});
+            }
             g.position.push_back({}); // Embree reads 16 bytes at the last vertex
             RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
             rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.position.data(), 0,
@@ -249,7 +255,13 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
             const float uv_area = 0.5f * std::abs((t1.x - t0.x) * (t2.y - t0.y) - (t2.x - t0.x) * (t1.y - t0.y));
             const float area = 0.5f * length(cross(p1 - p0, p2 - p0));
             h.uv_per_area = area > 0 ? uv_area / area : 0;
-            h.frame = triangle_tangent(p0, p1, p2, t0, t1, t2);
+            if (!g.tangent.empty()) {
+                const Vec4 a = g.tangent[i[0]], b = g.tangent[i[1]], c = g.tangent[i[2]];
+                h.frame = {normalize(Vec3{a.x, a.y, a.z} * w + Vec3{b.x, b.y, b.z} * u + Vec3{c.x, c.y, c.z} * v),
+                           a.w < 0 ? -1.0f : 1.0f};
+            } else {
+                h.frame = triangle_tangent(p0, p1, p2, t0, t1, t2);
+            }
         }
     } else {
         const Impl::SphereGeom& s = m_impl->spheres[ref.index];
