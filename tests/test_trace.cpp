@@ -424,3 +424,18 @@ TEST(TraceEnvironment, EquirectangularLookupConvention) {
     EXPECT_EQ(environment_radiance(uniform, {0, 1, 0}), (Rgb{0.5f, 1, 2}));
     EXPECT_EQ(environment_mean(uniform), (Rgb{0.5f, 1, 2}));
 }
+
+TEST(TraceGeometry, ManyExactSpheres) {
+    // Embree keeps a pointer to each sphere: adding more must not move the earlier ones.
+    Scene s;
+    s.materials.push_back(Material{});
+    s.meshes.push_back(make_sphere(1, 6));
+    for (int i = 0; i < 9; ++i) s.objects.push_back({"ball", 0, 0, translate({3.0f * i, 0, 0}), 1.0f});
+    const TraceScene accel(s);
+    for (int i = 0; i < 9; ++i) {
+        const auto h = accel.intersect({{3.0f * i, 0, 10}, {0, 0, -1}});
+        ASSERT_TRUE(h) << i;
+        EXPECT_NEAR(h->t, 9.0f, 1e-5f) << i;
+        EXPECT_EQ(h->object, static_cast<std::uint32_t>(i));
+    }
+}

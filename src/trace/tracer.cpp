@@ -70,7 +70,9 @@ struct TraceScene::Impl {
         if (!device) throw std::runtime_error("Embree: cannot create a device");
         rtc = rtcNewScene(device);
         rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_ROBUST);
+        // Embree keeps pointers to these elements (filter and sphere callbacks): no reallocation.
         meshes.reserve(scene.objects.size());
+        spheres.reserve(scene.objects.size());
         for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
             const Object& obj = scene.objects[o];
             if (obj.sphere_radius > 0) {
@@ -102,11 +104,7 @@ struct TraceScene::Impl {
                 rtcSetGeometryIntersectFilterFunction(geom, &alpha_filter);
                 rtcSetGeometryOccludedFilterFunction(geom, &alpha_filter);
             }
-            rtcCommitGeometry(geom);
-            const unsigned id = rtcAttachGeometry(rtc, geom);
-            rtcReleaseGeometry(geom);
-            if (geoms.size() <= id) geoms.resize(id + 1);
-            geoms[id] = {Kind::mesh, static_cast<std::uint32_t>(meshes.size() - 1)};
+            attach(geom, Kind::mesh, meshes.size() - 1);
         }
         rtcCommitScene(rtc);
     }
@@ -124,11 +122,16 @@ struct TraceScene::Impl {
         rtcSetGeometryBoundsFunction(geom, &sphere_bounds, nullptr);
         rtcSetGeometryIntersectFunction(geom, &sphere_intersect);
         rtcSetGeometryOccludedFunction(geom, &sphere_occluded);
+        attach(geom, Kind::sphere, spheres.size() - 1);
+    }
+
+    // Commit `geom`, attach it to the scene and remember what its Embree id stands for.
+    void attach(RTCGeometry geom, Kind kind, std::size_t index) {
         rtcCommitGeometry(geom);
         const unsigned id = rtcAttachGeometry(rtc, geom);
         rtcReleaseGeometry(geom);
         if (geoms.size() <= id) geoms.resize(id + 1);
-        geoms[id] = {Kind::sphere, static_cast<std::uint32_t>(spheres.size() - 1)};
+        geoms[id] = {kind, static_cast<std::uint32_t>(index)};
     }
 
     // The nearest root of |o + t d|^2 = r^2 in object space, in (t_near, t_far), in double
