@@ -34,6 +34,7 @@ set(SHADE_SOURCES
   src/scene/scene.cpp
   src/raster/raster.cpp
   src/trace/tracer.cpp
+  src/io/files.cpp
   src/io/json.cpp
   src/io/obj.cpp
   src/io/scene_json.cpp

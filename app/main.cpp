@@ -161,9 +161,7 @@ struct OutputFlags {
 };
 
 bool known_output(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string ext = shade::lower_extension(path);
     return std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) !=
            std::end(shade::kImageExtensions);
 }

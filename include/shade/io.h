@@ -141,6 +141,12 @@ std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, b
 std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::size_t size, const std::string& name,
                                               bool srgb, Wrap wrap_u, Wrap wrap_v, Warnings* warnings);
 
+/// The extension of `path`, lowercased (".png"): what picks a file's format.
+std::string lower_extension(const std::filesystem::path& path);
+
+/// Throws InputError naming `path` unless it is a regular file.
+void require_file(const std::filesystem::path& path);
+
 /// Read a whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 

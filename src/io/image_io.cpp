@@ -175,12 +175,6 @@ std::string encode_exr(const Film& film, bool half, bool alpha) {
     return stream.str();
 }
 
-std::string lower_extension(const std::filesystem::path& p) {
-    std::string ext = p.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
-    return ext;
-}
 
 } // namespace
 
@@ -303,8 +297,7 @@ Film read_image(const std::filesystem::path& path) {
     const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
     if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".hdr")
         fail("unknown image format '" + ext + "' (expected .png, .jpg, .exr, .hdr or .pfm)");
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) fail("cannot open file (does it exist and is it readable?)");
+    require_file(path);
     int w = 0, h = 0, n = 0;
     if (!stbi_info(path.c_str(), &w, &h, &n)) fail(std::string("not a readable image: ") + stbi_failure_reason());
     if (w > 65536 || h > 65536 || static_cast<long long>(w) * h > (1ll << 30)) fail("image is too large");
@@ -353,8 +346,7 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
     constexpr int kMaxWidth = 32768, kMaxHeight = 16384;
     const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
     const std::string ext = lower_extension(path);
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) fail("cannot open file (does it exist and is it readable?)");
+    require_file(path);
     EnvironmentImage img;
     if (ext == ".hdr") {
         int w = 0, h = 0, n = 0;

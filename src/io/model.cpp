@@ -21,15 +21,11 @@ std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, c
 }
 
 Model load_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string ext = lower_extension(path);
     if (ext == ".obj") return load_obj_model(path, crease_angle, warnings, allow_outside_paths);
     if (ext == ".gltf" || ext == ".glb") return detail::load_gltf(path, warnings, allow_outside_paths);
     if (ext == ".dae" || ext == ".ply" || ext == ".stl") {
-        std::error_code ec;
-        if (!std::filesystem::is_regular_file(path, ec))
-            throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
+        require_file(path);
         return detail::load_assimp(path, crease_angle, warnings, allow_outside_paths);
     }
     throw InputError(Diagnostic{path.string(), 0, 0,

@@ -135,9 +135,7 @@ void check_ply_header(const std::filesystem::path& path) {
 } // namespace
 
 Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+    const std::string ext = lower_extension(path);
     if (ext == ".ply") check_ply_header(path);
     Assimp::Importer importer;
     // Refuse absurd files before Assimp allocates for them.

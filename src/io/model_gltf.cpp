@@ -283,11 +283,8 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
         nullptr);
     tinygltf::Model g;
     std::string err, warn;
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec)) fail(path, "cannot open file (does it exist and is it readable?)");
+    const std::string ext = lower_extension(path);
+    require_file(path);
     const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&g, &err, &warn, path.string())
                                   : loader.LoadASCIIFromFile(&g, &err, &warn, path.string());
     if (!ok && !policy.refused.empty()) fail(path, policy.refused);

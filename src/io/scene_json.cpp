@@ -610,9 +610,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
             if (auto it = mesh_cache.find(key); it != mesh_cache.end()) {
                 model = it->second;
             } else {
-                std::string ext = path.extension().string();
-                std::transform(ext.begin(), ext.end(), ext.begin(),
-                               [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+                const std::string ext = lower_extension(path);
                 if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) ==
                     std::end(kModelExtensions)) {
                     r.error(*mesh,
@@ -720,17 +718,6 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
 
 } // namespace
 
-std::string read_text_file(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw InputError(Diagnostic{path.string(), 0, 0, "is a directory, expected a file"});
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw InputError(Diagnostic{path.string(), 0, 0, "read error"});
-    return s.str();
-}
 
 namespace {
 // Apply one override to the parsed document (see SceneOverride).
@@ -845,9 +832,7 @@ Scene scene_for_model(Model model, RenderOptions&) {
 
 Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings,
                  const std::vector<SceneOverride>& overrides) {
-    std::string ext = path.extension().string();
-    std::transform(ext.begin(), ext.end(), ext.begin(),
-                   [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+    const std::string ext = lower_extension(path);
     if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
         if (!overrides.empty())
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
