@@ -229,19 +229,15 @@ bool is_hdr_extension(const std::filesystem::path& path) {
 void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
                  const OutputOptions& output) {
     const std::string ext = lower_extension(path);
-    std::string bytes;
-    const auto display = [&] {
-        if (output.alpha) return develop(film, sensor);
+    if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") { // display formats: through the sensor
+        if (output.alpha) return write_display_image(develop(film, sensor), path, output, sensor.dither);
         Film opaque = film;
         opaque.alpha.clear();
-        return develop(opaque, sensor);
-    };
+        return write_display_image(develop(opaque, sensor), path, output, sensor.dither);
+    }
+    std::string bytes;
     try {
-        if (ext == ".png")
-            bytes = encode_png(display(), output.png_bits == 16 ? 16 : 8, sensor.dither);
-        else if (ext == ".jpg" || ext == ".jpeg")
-            bytes = encode_jpeg(display(), sensor.dither, std::clamp(output.jpeg_quality, 1, 100));
-        else if (ext == ".pfm")
+        if (ext == ".pfm")
             bytes = encode_pfm(film);
         else if (ext == ".hdr")
             bytes = encode_hdr(film);
