@@ -234,9 +234,10 @@ bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, const std::uint32
     t.clip = kNone;
     if (!finish_setup(t, width, height, so)) return false;
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
-    const float piece = clipped ? 0.5f * std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) -
-                                                  (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z)) * 2
-                                : 1.0f;
+    const float piece =
+        clipped
+            ? std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) - (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z))
+            : 1.0f;
     t.uv_per_pixel = uv_area * piece * t.inv_area * (2.0f * kSub * kSub);
     if (clipped) {
         t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
@@ -253,8 +254,8 @@ struct VertexData {
     std::vector<Vec4> clip;
     std::vector<std::uint8_t> outcode;
     std::vector<Vec3> position, normal;
-    std::vector<Vec2> uv;      // (0, 0) for meshes without texture coordinates
-    std::vector<Vec4> tangent; // world tangent and bitangent sign (zero without texture coordinates)
+    std::vector<Vec2> uv;                     // (0, 0) for meshes without texture coordinates
+    std::vector<Vec4> tangent;                // world tangent and bitangent sign (zero without texture coordinates)
     std::vector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
 };
 
@@ -320,6 +321,10 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         if (!has_textures(m)) return shade_point(m, p, n);
         return shade_point(textured(m, uv, lod), p, perturb_normal(m, uv, lod, n, f));
     };
+    // The same with the textures at uv, mip level 0, without the normal map (per vertex, per face).
+    const auto shade_at_uv = [&](const Material& m, Vec3 p, Vec3 n, Vec2 uv) {
+        return has_textures(m) ? shade_point(textured(m, uv, 0), p, n) : shade_point(m, p, n);
+    };
     const bool background = has_environment(scene.environment);
 
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
@@ -348,8 +353,15 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         vd.outcode.resize(nverts);
         vd.position.resize(nverts);
         vd.normal.resize(nverts);
-        vd.uv.assign(nverts, Vec2{0, 0});
-        vd.tangent.assign(nverts, Vec4{});
+        // Texture coordinates and tangents only when some mesh has them (kept off the common path).
+        bool any_uvs = false;
+        for (const Object& obj : scene.objects) any_uvs |= !scene.meshes[obj.mesh].uvs.empty();
+        if (any_uvs) {
+            vd.uv.assign(nverts, Vec2{0, 0});
+            vd.tangent.assign(nverts, Vec4{});
+        }
+        const auto uv_at = [&](std::uint32_t v) { return vd.uv.empty() ? Vec2{0, 0} : vd.uv[v]; };
+        const auto tangent_at = [&](std::uint32_t v) { return vd.tangent.empty() ? Vec4{} : vd.tangent[v]; };
         if (need_vertex_colors) {
             vd.color_front.resize(nverts);
             if (opt.two_sided) vd.color_back.resize(nverts);
@@ -378,9 +390,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
                         vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
                         if (need_vertex_colors) {
-                            const Material lit = has_textures(mat) ? textured(mat, vd.uv[g], 0) : mat;
-                            vd.color_front[g] = shade_point(lit, p, n);
-                            if (opt.two_sided) vd.color_back[g] = shade_point(lit, p, -n);
+                            vd.color_front[g] = shade_at_uv(mat, p, n, uv_at(g));
+                            if (opt.two_sided) vd.color_back[g] = shade_at_uv(mat, p, -n, uv_at(g));
                         }
                     }
                 });
@@ -410,7 +421,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                 const bool back = dot(ng, perspective ? eye - p0 : -cam.forward) < 0;
                 if (back && opt.cull == CullMode::back) continue;
                 const std::size_t first = chunk.tris.size();
-                const Vec2 uv0 = vd.uv[vi[0]], uv1 = vd.uv[vi[1]], uv2 = vd.uv[vi[2]];
+                const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
                 const float uv_area =
                     0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
                 ClipVert poly[9] = {
@@ -434,9 +445,8 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        const Material& fm = scene.materials[obj.material];
-                        flat_color[prim] = shade_point(has_textures(fm) ? textured(fm, (uv0 + uv1 + uv2) / 3.0f, 0) : fm,
-                                                       centroid, n);
+                        flat_color[prim] =
+                            shade_at_uv(scene.materials[obj.material], centroid, n, (uv0 + uv1 + uv2) / 3.0f);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -499,8 +509,9 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                     if (z < depth[i] && mat.alpha_mask) {
                         // Alpha mask: a hole where the material's alpha is below its cut-off.
                         const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
-                        const Vec2 uv = vd.uv[t.v[0]] * bc.x + vd.uv[t.v[1]] * bc.y + vd.uv[t.v[2]] * bc.z;
-                        if (material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp))) < mat.alpha_cutoff)
+                        const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
+                        if (material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp))) <
+                            mat.alpha_cutoff)
                             return;
                     }
                     if (z < depth[i]) {
@@ -555,14 +566,14 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             if (!has_textures(m)) {
                                 sum += shade_point(m, p, n);
                             } else {
-                                const Vec2 uv = vd.uv[vi[0]] * b.x + vd.uv[vi[1]] * b.y + vd.uv[vi[2]] * b.z;
-                                const Vec4 t0 = vd.tangent[vi[0]], t1 = vd.tangent[vi[1]], t2 = vd.tangent[vi[2]];
+                                const Vec2 uv = uv_at(vi[0]) * b.x + uv_at(vi[1]) * b.y + uv_at(vi[2]) * b.z;
+                                const Vec4 t0 = tangent_at(vi[0]), t1 = tangent_at(vi[1]), t2 = tangent_at(vi[2]);
                                 TangentFrame f{normalize(Vec3{t0.x, t0.y, t0.z} * b.x + Vec3{t1.x, t1.y, t1.z} * b.y +
                                                          Vec3{t2.x, t2.y, t2.z} * b.z),
                                                t0.w < 0 ? -1.0f : 1.0f};
                                 if (dot(f.tangent, f.tangent) == 0) // a mesh built without tangents
                                     f = triangle_tangent(vd.position[vi[0]], vd.position[vi[1]], vd.position[vi[2]],
-                                                         vd.uv[vi[0]], vd.uv[vi[1]], vd.uv[vi[2]]);
+                                                         uv_at(vi[0]), uv_at(vi[1]), uv_at(vi[2]));
                                 const float lod = texture_lod(m, t.uv_per_pixel / static_cast<float>(spp));
                                 sum += shade_textured(m, p, n, uv, lod, f);
                             }

@@ -210,8 +210,18 @@ TraceScene::~TraceScene() = default;
 namespace {
 // An Embree ray from ours, over (0, t_max).
 RTCRay to_rtc(const Ray& ray, float t_max) {
-    return {ray.origin.x, ray.origin.y, ray.origin.z, 0.0f, ray.direction.x, ray.direction.y, ray.direction.z, 0.0f,
-            t_max, 0xFFFFFFFFu, 0, 0};
+    return {ray.origin.x,
+            ray.origin.y,
+            ray.origin.z,
+            0.0f,
+            ray.direction.x,
+            ray.direction.y,
+            ray.direction.z,
+            0.0f,
+            t_max,
+            0xFFFFFFFFu,
+            0,
+            0};
 }
 } // namespace
 
@@ -320,7 +330,8 @@ class Integrator {
         : m_scene(scene), m_accel(accel), m_opt(opt) {
         // The world-space side of one sample's footprint: per unit distance for a pinhole, fixed
         // for an orthographic camera.
-        const float per_sample = 1 / (static_cast<float>(opt.height) * std::sqrt(static_cast<float>(std::max(opt.spp, 1))));
+        const float per_sample =
+            1 / (static_cast<float>(opt.height) * std::sqrt(static_cast<float>(std::max(opt.spp, 1))));
         m_ortho = scene.camera.type == Camera::Type::orthographic;
         m_spread = (m_ortho ? scene.camera.height : 2 * std::tan(scene.camera.fov / 2)) * per_sample;
     }
@@ -376,7 +387,8 @@ class Integrator {
                         m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
                     if (max_component(w_transmit * weight) > kMinPathWeight) {
                         const Ray next{offset_ray_origin(hit->p, hit->p_error, ng, *t), *t};
-                        result += w_transmit * radiance(next, depth + 1, weight * w_transmit, rng, rays, nullptr, next_travelled);
+                        result += w_transmit *
+                                  radiance(next, depth + 1, weight * w_transmit, rng, rays, nullptr, next_travelled);
                     }
                 }
             }
@@ -559,7 +571,10 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                     const std::optional<SurfaceHit> hit = accel.intersect(ray);
                     if (!hit) continue;
                     const Material& m0 = scene.materials[scene.objects[hit->object].material];
-                    const Material m = has_textures(m0) && hit->uv_per_area > 0 ? textured(m0, hit->uv, 0) : m0;
+                    Material with_textures;
+                    const bool textures = has_textures(m0) && hit->uv_per_area > 0;
+                    if (textures) with_textures = textured(m0, hit->uv, 0);
+                    const Material& m = textures ? with_textures : m0;
                     const Vec3 v = -ray.direction;
                     const bool front = dot(hit->ng, v) >= 0;
                     const Vec3 ng = front ? hit->ng : -hit->ng, n = front ? hit->n : -hit->n;
