@@ -1,7 +1,8 @@
 // The rasterizer against closed forms and invariants: coverage (watertight, top-left rule),
 // the inverse-square cosine law on a plane, the spot cut-off, the three shading frequencies on
 // a flat triangle, clipping at the near plane, perspective-correct interpolation, culling,
-// two-sided lighting, supersampling, and identical output for any thread count.
+// two-sided lighting, emission from the front side only, supersampling, and identical output
+// for any thread count.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -440,6 +441,40 @@ TEST(RasterImage, TwoSidedLightingFlipsBackFaceNormals) {
     EXPECT_EQ(render_raster(s, o).at(4, 4).x, 0.0f);
     o.cull = CullMode::back;
     EXPECT_EQ(render_raster(s, o).at(4, 4).x, 0.0f);
+}
+
+TEST(RasterImage, EmissionLeavesTheFrontSideOnly) {
+    // An emissive plane (normal +y) and no lights: seen from above it shows its emission, from
+    // below it is black, in every shading frequency and with or without two-sided lighting;
+    // with two_sided_emission it shows the emission from both sides.
+    Material glow;
+    glow.diffuse = glow.ambient = {0, 0, 0};
+    glow.emission = {0.25f, 0.5f, 1};
+    for (bool two_sided_emission : {false, true}) {
+        glow.two_sided_emission = two_sided_emission;
+        for (float eye_y : {5.0f, -5.0f}) {
+            Scene s;
+            s.camera.type = Camera::Type::orthographic;
+            s.camera.position = {0, eye_y, 0};
+            s.camera.look_at = {0, 0, 0};
+            s.camera.up = {0, 0, 1};
+            add_mesh(s, make_plane(10), add_material(s, glow));
+            const bool lit = eye_y > 0 || two_sided_emission;
+            for (auto f : {ShadingFrequency::flat, ShadingFrequency::gouraud, ShadingFrequency::phong})
+                for (auto eq : {LightingEquation::lecture, LightingEquation::opengl})
+                    for (bool two_sided : {true, false}) {
+                        RenderOptions o = options(8, 8, f);
+                        o.lighting = eq;
+                        o.two_sided = two_sided;
+                        const Film film = render_raster(s, o);
+                        EXPECT_EQ(film.at(4, 4), lit ? glow.emission : (Rgb{0, 0, 0}))
+                            << "eye y " << eye_y << ", two-sided emission " << two_sided_emission << ", shading "
+                            << static_cast<int>(f) << ", lighting " << static_cast<int>(eq) << ", two-sided "
+                            << two_sided;
+                        EXPECT_EQ(film.alpha[4 * 8 + 4], 1.0f); // covered either way
+                    }
+        }
+    }
 }
 
 TEST(RasterImage, IdenticalForAnyThreadCount) {

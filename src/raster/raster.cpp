@@ -311,19 +311,24 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
     const bool need_vertex_colors = opt.shading == ShadingFrequency::gouraud ||
                                     (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl);
     const auto view_dir = [&](Vec3 p) { return perspective ? normalize(eye - p) : -cam.forward; };
-    // The local model plus the environment-map reflection, at one point.
-    const auto shade_point = [&](const Material& m, Vec3 p, Vec3 n) {
+    // The local model plus the environment-map reflection, at one point of a surface seen from its
+    // front (the side its geometric normal faces) or its back: emission leaves the front only,
+    // unless the material emits from both sides (Material::two_sided_emission).
+    const auto shade_point = [&](const Material& m, Vec3 p, Vec3 n, bool front) {
         const Vec3 v = view_dir(p);
-        return surface_color(m, p, n, v, env) + environment_reflection(m, scene.environment, n, v);
+        ShadingTerms t = shade_terms(m, p, n, v, env);
+        if (!front && !m.two_sided_emission) t.emission = {0, 0, 0};
+        return t.total() + environment_reflection(m, scene.environment, n, v);
     };
     // The same with the material's textures at uv (mip level lod) and its normal map in frame f.
-    const auto shade_textured = [&](const Material& m, Vec3 p, Vec3 n, Vec2 uv, float lod, const TangentFrame& f) {
-        if (!has_textures(m)) return shade_point(m, p, n);
-        return shade_point(textured(m, uv, lod), p, perturb_normal(m, uv, lod, n, f));
+    const auto shade_textured = [&](const Material& m, Vec3 p, Vec3 n, bool front, Vec2 uv, float lod,
+                                    const TangentFrame& f) {
+        if (!has_textures(m)) return shade_point(m, p, n, front);
+        return shade_point(textured(m, uv, lod), p, perturb_normal(m, uv, lod, n, f), front);
     };
     // The same with the textures at uv, mip level 0, without the normal map (per vertex, per face).
-    const auto shade_at_uv = [&](const Material& m, Vec3 p, Vec3 n, Vec2 uv) {
-        return has_textures(m) ? shade_point(textured(m, uv, 0), p, n) : shade_point(m, p, n);
+    const auto shade_at_uv = [&](const Material& m, Vec3 p, Vec3 n, bool front, Vec2 uv) {
+        return has_textures(m) ? shade_point(textured(m, uv, 0), p, n, front) : shade_point(m, p, n, front);
     };
     const bool background = has_environment(scene.environment);
 
@@ -364,7 +369,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         const auto tangent_at = [&](std::uint32_t v) { return vd.tangent.empty() ? Vec4{} : vd.tangent[v]; };
         if (need_vertex_colors) {
             vd.color_front.resize(nverts);
-            if (opt.two_sided) vd.color_back.resize(nverts);
+            vd.color_back.resize(nverts);
         }
         for (std::size_t o = 0; o < scene.objects.size(); ++o) {
             const Object& obj = scene.objects[o];
@@ -390,8 +395,9 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
                         vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
                         if (need_vertex_colors) {
-                            vd.color_front[g] = shade_at_uv(mat, p, n, uv_at(g));
-                            if (opt.two_sided) vd.color_back[g] = shade_at_uv(mat, p, -n, uv_at(g));
+                            vd.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
+                            // Seen from behind: lit with the flipped normal when two-sided, no emission.
+                            vd.color_back[g] = shade_at_uv(mat, p, opt.two_sided ? -n : n, false, uv_at(g));
                         }
                     }
                 });
@@ -440,13 +446,13 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                 if (!flat_color.empty()) {
                     if (opt.lighting == LightingEquation::opengl) {
                         // OpenGL flat shading: the provoking (last) vertex's colour.
-                        flat_color[prim] = (back && opt.two_sided ? vd.color_back : vd.color_front)[vi[2]];
+                        flat_color[prim] = (back ? vd.color_back : vd.color_front)[vi[2]];
                     } else {
                         // Once per triangle: the face normal at the centroid.
                         const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                         const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
                         flat_color[prim] =
-                            shade_at_uv(scene.materials[obj.material], centroid, n, (uv0 + uv1 + uv2) / 3.0f);
+                            shade_at_uv(scene.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
                     }
                 }
                 for (std::size_t i = first; i < chunk.tris.size(); ++i) {
@@ -554,7 +560,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                         const Vec3 b = source_barycentrics(chunk, t, l1, l2);
                         const std::uint32_t* vi = t.v;
                         if (opt.shading == ShadingFrequency::gouraud) {
-                            const auto& col = t.back && opt.two_sided ? vd.color_back : vd.color_front;
+                            const auto& col = t.back ? vd.color_back : vd.color_front;
                             sum += col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
                         } else {
                             const Vec3 p =
@@ -564,7 +570,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                             if (t.back && opt.two_sided) n = -n;
                             const Material& m = scene.materials[scene.objects[chunk.object].material];
                             if (!has_textures(m)) {
-                                sum += shade_point(m, p, n);
+                                sum += shade_point(m, p, n, !t.back);
                             } else {
                                 const Vec2 uv = uv_at(vi[0]) * b.x + uv_at(vi[1]) * b.y + uv_at(vi[2]) * b.z;
                                 const Vec4 t0 = tangent_at(vi[0]), t1 = tangent_at(vi[1]), t2 = tangent_at(vi[2]);
@@ -575,7 +581,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
                                     f = triangle_tangent(vd.position[vi[0]], vd.position[vi[1]], vd.position[vi[2]],
                                                          uv_at(vi[0]), uv_at(vi[1]), uv_at(vi[2]));
                                 const float lod = texture_lod(m, t.uv_per_pixel / static_cast<float>(spp));
-                                sum += shade_textured(m, p, n, uv, lod, f);
+                                sum += shade_textured(m, p, n, !t.back, uv, lod, f);
                             }
                         }
                     }
