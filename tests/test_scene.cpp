@@ -1,6 +1,8 @@
 // The scene format: fields, defaults, transforms, and diagnostics (position, "did you mean",
-// all errors of a file collected).
+// all errors of a file collected); the path tracer's settings and a model's own emitters.
 #include <gtest/gtest.h>
+
+#include <fstream>
 
 #include "shade/io.h"
 
@@ -251,8 +253,8 @@ TEST(SceneOptics, Diagnostics) {
     EXPECT_TRUE(has(errors(R"({"environment": {"file": "quad.obj"}})"), "unknown environment image format"));
     EXPECT_TRUE(has(errors(R"({"environment": {"colour": 1}})"), "did you mean 'color'"));
     EXPECT_TRUE(has(errors(R"({"lights": [{"type": "directional", "radius": 1}]})"), "unknown field 'radius'"));
-    EXPECT_TRUE(has(errors(R"({"render": {"renderer": "path"}})"), "unknown value 'path'"));
-    EXPECT_TRUE(has(errors(R"({"render": {"max_depth": 100}})"), "max_depth"));
+    EXPECT_TRUE(has(errors(R"({"render": {"renderer": "photon"}})"), "unknown value 'photon'"));
+    EXPECT_TRUE(has(errors(R"({"render": {"max_depth": 2000}})"), "max_depth"));
     EXPECT_TRUE(has(errors(R"({"objects": [{"shape": "box", "checker": {}}]})"), "not a parameter of shape 'box'"));
     EXPECT_TRUE(
         has(errors(R"({"objects": [{"shape": "plane", "checker": {"material": "x"}}]})"), "no material named 'x'"));
@@ -277,4 +279,123 @@ TEST(SceneOptics, BlenderEnvironmentImages) {
     EXPECT_GT(peak, 100.0f); // the assets README: "studio.exr peaks at about 111"
     EXPECT_LT(peak, 125.0f);
     EXPECT_LT(diff / sum, 0.02); // RGBE keeps 8 bits of mantissa: about 1% apart
+}
+
+// ---- the path tracer's settings, the thin lens, emission -------------------------------------
+
+TEST(ScenePath, RenderCameraAndMaterialFields) {
+    RenderOptions o;
+    const Scene s = parse(R"({
+      "camera": {"position": [0, 0, 5], "aperture": 0.1, "focus_distance": 4},
+      "materials": {"lamp": {"emission": 2, "two_sided_emission": true, "normalized": true}, "plain": {}},
+      "render": {"renderer": "path", "spp": 1048576, "path_sampling": "bsdf", "russian_roulette": false,
+                 "time": 2.5, "max_depth": 1024}
+    })",
+                          o);
+    EXPECT_EQ(s.camera.aperture, 0.1f);
+    EXPECT_EQ(s.camera.focus_distance, 4.0f);
+    ASSERT_EQ(s.materials.size(), 2u);
+    EXPECT_TRUE(s.materials[0].two_sided_emission);
+    EXPECT_TRUE(s.materials[0].normalized);
+    EXPECT_FALSE(s.materials[1].two_sided_emission); // documented defaults
+    EXPECT_FALSE(s.materials[1].normalized);
+    EXPECT_EQ(o.renderer, Renderer::path);
+    EXPECT_EQ(o.spp, 1048576);
+    EXPECT_EQ(o.path_sampling, PathSampling::bsdf);
+    EXPECT_FALSE(o.russian_roulette);
+    EXPECT_EQ(o.time_limit, 2.5);
+    EXPECT_EQ(o.max_depth, 1024);
+    RenderOptions d;
+    const Scene e = parse("{}", d);
+    EXPECT_EQ(e.camera.aperture, 0.0f); // a pinhole
+    EXPECT_EQ(e.camera.focus_distance, 0.0f);
+    EXPECT_EQ(d.path_sampling, PathSampling::mis);
+    EXPECT_TRUE(d.russian_roulette);
+    EXPECT_EQ(d.time_limit, 0.0);
+}
+
+TEST(ScenePath, DefaultDepthIsSixteenForThePathTracerOnly) {
+    const auto depth = [](std::string_view text, RenderOptions o = {}) {
+        parse(text, o);
+        return o.max_depth;
+    };
+    EXPECT_EQ(depth(R"({"render": {"renderer": "path"}})"), 16);
+    EXPECT_EQ(depth(R"({"render": {"renderer": "path", "max_depth": 5}})"), 5); // the file's own choice
+    EXPECT_EQ(depth(R"({"render": {"renderer": "trace"}})"), 5);
+    EXPECT_EQ(depth("{}"), 5);
+    RenderOptions path;
+    path.renderer = Renderer::path;
+    EXPECT_EQ(depth("{}", path), 16); // the caller's renderer
+    EXPECT_EQ(depth(R"({"render": {"renderer": "raster"}})", path), 5);
+    path.max_depth = 7;
+    EXPECT_EQ(depth("{}", path), 7); // the caller's own depth
+    RenderOptions model;
+    model.renderer = Renderer::path;
+    load_scene(std::string(SHADE_TEST_DATA) + "/quad.obj", model);
+    EXPECT_EQ(model.max_depth, 16);
+}
+
+TEST(ScenePath, Diagnostics) {
+    EXPECT_TRUE(has(errors(R"({"render": {"spp": 1048577}})"), "render.spp: 1.04858e+06 is out of range"));
+    EXPECT_TRUE(has(errors(R"({"render": {"max_depth": 1025}})"), "render.max_depth: 1025 is out of range"));
+    EXPECT_TRUE(has(errors(R"({"render": {"path_sampling": "light-only"}})"),
+                    "render.path_sampling: unknown value 'light-only'"));
+    EXPECT_TRUE(has(errors(R"({"render": {"path_sampling": "mus"}})"), "did you mean 'mis'"));
+    EXPECT_TRUE(has(errors(R"({"render": {"russian_roulete": true}})"), "did you mean 'russian_roulette'"));
+    EXPECT_TRUE(has(errors(R"({"render": {"russian_roulette": 1}})"), "expected true or false"));
+    EXPECT_TRUE(has(errors(R"({"render": {"time": -1}})"), "render.time: -1 is out of range"));
+    EXPECT_TRUE(has(errors(R"({"render": {"time": "1s"}})"), "render.time: expected a number"));
+    EXPECT_TRUE(has(errors(R"({"camera": {"aperture": -0.1}})"), "camera.aperture: -0.1 is out of range"));
+    EXPECT_TRUE(has(errors(R"({"camera": {"focus_distance": -1}})"), "camera.focus_distance"));
+    EXPECT_TRUE(has(errors(R"({"camera": {"apperture": 0.1}})"), "did you mean 'aperture'"));
+    EXPECT_TRUE(has(errors(R"({"camera": {"type": "orthographic", "aperture": 0.1}})"),
+                    "camera.aperture: only a perspective camera has a lens", 1, 49));
+    EXPECT_TRUE(has(errors(R"({"camera": {"type": "orthographic", "focus_distance": 2}})"), "camera.focus_distance"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"two_sided_emission": "yes"}}})"), "expected true or false"));
+    EXPECT_TRUE(has(errors(R"({"materials": {"m": {"normalised": true}}})"), "did you mean 'normalized'"));
+}
+
+namespace {
+// A one-quad glTF (a triangle strip over the unit square in z = 0) per material given.
+std::filesystem::path write_gltf(const std::string& name, const std::string& materials, int count) {
+    std::string prims;
+    for (int i = 0; i < count; ++i)
+        prims += std::string(i ? "," : "") +
+                 R"({"attributes": {"POSITION": 0}, "indices": 1, "mode": 5, "material": )" + std::to_string(i) + "}";
+    const std::filesystem::path p = std::filesystem::path(testing::TempDir()) / name;
+    std::ofstream(p) << R"({"asset": {"version": "2.0"},
+      "buffers": [{"byteLength": 56, "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAAAACAPwAAgD8AAAAAAAABAAIAAwA="}],
+      "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 48}, {"buffer": 0, "byteOffset": 48, "byteLength": 8}],
+      "accessors": [{"bufferView": 0, "componentType": 5126, "count": 4, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+                    {"bufferView": 1, "componentType": 5123, "count": 4, "type": "SCALAR"}],
+      "materials": [)" + materials +
+                            R"(],
+      "meshes": [{"primitives": [)" +
+                            prims + R"(]}],
+      "nodes": [{"mesh": 0}], "scenes": [{"nodes": [0]}], "scene": 0})";
+    return p;
+}
+} // namespace
+
+TEST(ScenePath, GltfDoubleSidedEmittersEmitFromBothSides) {
+    const Model m = load_model(write_gltf("emitters.gltf",
+                                          R"({"name": "lamp", "emissiveFactor": [1, 1, 1], "doubleSided": true},
+                                             {"name": "front", "emissiveFactor": [1, 0, 0]},
+                                             {"name": "plain", "doubleSided": true})",
+                                          3));
+    ASSERT_GE(m.materials.size(), 3u); // and the loader's default material for primitives without one
+    EXPECT_TRUE(m.materials[0].two_sided_emission);
+    EXPECT_FALSE(m.materials[1].two_sided_emission); // single-sided: the front only
+    EXPECT_FALSE(m.materials[2].two_sided_emission); // double-sided but emits nothing
+}
+
+TEST(ScenePath, EmissiveModelGetsNoLightRig) {
+    RenderOptions o;
+    const Scene lit = load_scene(write_gltf("lamp.gltf", R"({"name": "lamp", "emissiveFactor": [1, 1, 1]})", 1), o);
+    EXPECT_TRUE(lit.lights.empty()); // its emitters are its lights
+    EXPECT_EQ(lit.ambient, (Rgb{0, 0, 0}));
+    EXPECT_TRUE(lit.validate().empty());
+    const Scene dark = load_scene(write_gltf("plain.gltf", R"({"name": "plain"})", 1), o);
+    EXPECT_EQ(dark.lights.size(), 2u); // key and fill
+    EXPECT_GT(dark.ambient.x, 0.0f);
 }

@@ -232,6 +232,8 @@ Material to_material(const tinygltf::Material& g, TextureTable& tex) {
         m.emission = {float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])};
     if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
         m.emission *= static_cast<float>(number(it->second, "emissiveStrength", 1));
+    // A double-sided glTF material is one surface seen from both sides, so it also emits from both.
+    m.two_sided_emission = g.doubleSided && max_component(m.emission) > 0;
     if (auto it = g.extensions.find("KHR_materials_ior"); it != g.extensions.end())
         m.ior = static_cast<float>(number(it->second, "ior", 1.5));
     if (auto it = g.extensions.find("KHR_materials_specular"); it != g.extensions.end())

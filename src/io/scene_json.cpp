@@ -158,6 +158,16 @@ class Reader {
     std::filesystem::path m_base;
 };
 
+constexpr int kMaxPathSpp = 1048576; // RenderOptions::spp with the path tracer
+constexpr int kPathMaxDepth = 16;    // RenderOptions::max_depth for the path tracer when the file sets none
+
+/// The path tracer's own default depth: when neither the file nor the caller chose a depth (the
+/// caller left RenderOptions' default), path tracing gets kPathMaxDepth, the others keep 5.
+void settle_max_depth(RenderOptions& o, bool file_sets_depth) {
+    if (!file_sets_depth && o.renderer == Renderer::path && o.max_depth == RenderOptions{}.max_depth)
+        o.max_depth = kPathMaxDepth;
+}
+
 template <class T, class F> void read_if(const Value& obj, std::string_view key, T& target, F&& read) {
     if (const Value* v = obj.find(key))
         if (auto r = read(*v)) target = static_cast<T>(*r);
@@ -166,7 +176,9 @@ template <class T, class F> void read_if(const Value& obj, std::string_view key,
 // ---- camera, image, render -------------------------------------------------------------------
 
 void read_camera(Reader& r, const Value& v, Camera& c) {
-    if (!r.object(v, "camera", {"type", "position", "look_at", "up", "fov", "height", "near", "far"})) return;
+    if (!r.object(v, "camera",
+                  {"type", "position", "look_at", "up", "fov", "height", "near", "far", "aperture", "focus_distance"}))
+        return;
     static constexpr std::string_view kTypes[] = {"perspective", "orthographic"};
     read_if(v, "type", c.type, [&](const Value& x) { return r.name(x, "camera.type", kTypes); });
     read_if(v, "position", c.position, [&](const Value& x) { return r.vec3(x, "camera.position"); });
@@ -182,6 +194,13 @@ void read_camera(Reader& r, const Value& v, Camera& c) {
             r.error(*h, "camera.height: only an orthographic camera has a height (use fov)");
         read_if(v, "height", c.height, [&](const Value& x) { return r.number(x, "camera.height", 1e-9, 1e30); });
     }
+    // The thin lens: only a perspective camera has one (an orthographic camera's rays are parallel).
+    for (const char* field : {"aperture", "focus_distance"})
+        if (const Value* x = v.find(field); x && c.type != Camera::Type::perspective)
+            r.error(*x, std::string("camera.") + field + ": only a perspective camera has a lens");
+    read_if(v, "aperture", c.aperture, [&](const Value& x) { return r.number(x, "camera.aperture", 0, 1e30); });
+    read_if(v, "focus_distance", c.focus_distance,
+            [&](const Value& x) { return r.number(x, "camera.focus_distance", 0, 1e30); });
     read_if(v, "near", c.near, [&](const Value& x) { return r.number(x, "camera.near", 0, 1e30); });
     read_if(v, "far", c.far, [&](const Value& x) { return r.number(x, "camera.far", 0, 1e30); });
     if (c.near > 0 && c.far > 0 && c.far <= c.near) r.error(v, "camera: far must be greater than near");
@@ -200,19 +219,27 @@ void read_image(Reader& r, const Value& v, RenderOptions& o) {
 void read_render(Reader& r, const Value& v, RenderOptions& o) {
     if (!r.object(v, "render",
                   {"renderer", "shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap",
-                   "max_depth", "light_samples", "seed", "white", "dither"}))
+                   "max_depth", "light_samples", "seed", "white", "dither", "path_sampling", "russian_roulette",
+                   "time"}))
         return;
     read_if(v, "white", o.sensor.white, [&](const Value& x) { return r.number(x, "render.white", 1e-6, 1e30); });
     read_if(v, "dither", o.sensor.dither, [&](const Value& x) { return r.boolean(x, "render.dither"); });
     read_if(v, "renderer", o.renderer, [&](const Value& x) { return r.name(x, "render.renderer", kRendererNames); });
-    read_if(v, "max_depth", o.max_depth, [&](const Value& x) { return r.integer(x, "render.max_depth", 0, 64); });
+    read_if(v, "max_depth", o.max_depth, [&](const Value& x) { return r.integer(x, "render.max_depth", 0, 1024); });
+    read_if(v, "path_sampling", o.path_sampling,
+            [&](const Value& x) { return r.name(x, "render.path_sampling", kPathSamplingNames); });
+    read_if(v, "russian_roulette", o.russian_roulette,
+            [&](const Value& x) { return r.boolean(x, "render.russian_roulette"); });
+    read_if(v, "time", o.time_limit, [&](const Value& x) { return r.number(x, "render.time", 0, 1e30); });
     read_if(v, "light_samples", o.light_samples,
             [&](const Value& x) { return r.integer(x, "render.light_samples", 1, 4096); });
     if (const Value* x = v.find("seed"))
         if (auto d = r.number(*x, "render.seed", 0, 4294967295.0)) o.seed = static_cast<std::uint32_t>(*d);
     read_if(v, "shading", o.shading, [&](const Value& x) { return r.name(x, "render.shading", kShadingNames); });
     read_if(v, "lighting", o.lighting, [&](const Value& x) { return r.name(x, "render.lighting", kLightingNames); });
-    read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, 256); });
+    // The widest range of any renderer: the limit of the renderer finally chosen (256 for raster
+    // and trace) is checked by the caller, once the command line has had its say.
+    read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, kMaxPathSpp); });
     read_if(v, "threads", o.threads, [&](const Value& x) { return r.integer(x, "render.threads", 0, 1024); });
     read_if(v, "cull", o.cull, [&](const Value& x) { return r.name(x, "render.cull", kCullNames); });
     read_if(v, "two_sided", o.two_sided, [&](const Value& x) { return r.boolean(x, "render.two_sided"); });
@@ -340,11 +367,29 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         const std::string what = "materials." + name;
         Material mat;
         mat.name = name;
-        if (!r.object(m, what, {"model",      "emission",   "ambient",    "diffuse",
-                                "specular",   "shininess",  "reflection", "transmission",
-                                "ior",        "absorption", "fresnel",    "f0",
-                                "eta",        "k",          "metal",      "fresnel_specular",
-                                "base_color", "metallic",   "roughness",  "specular_weight"}))
+        if (!r.object(m, what,
+                      {"model",
+                       "emission",
+                       "ambient",
+                       "diffuse",
+                       "specular",
+                       "shininess",
+                       "reflection",
+                       "transmission",
+                       "ior",
+                       "absorption",
+                       "fresnel",
+                       "f0",
+                       "eta",
+                       "k",
+                       "metal",
+                       "fresnel_specular",
+                       "base_color",
+                       "metallic",
+                       "roughness",
+                       "specular_weight",
+                       "two_sided_emission",
+                       "normalized"}))
             continue;
         // A named metal is a conductor mirror: its measured eta and k, reflection 1 and no diffuse
         // unless the material says otherwise (docs/scene-format.md#materials).
@@ -367,6 +412,9 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
             }
         read_if(m, "model", mat.model, [&](const Value& x) { return r.name(x, what + ".model", kModels); });
         read_if(m, "emission", mat.emission, [&](const Value& x) { return r.color(x, what + ".emission"); });
+        read_if(m, "two_sided_emission", mat.two_sided_emission,
+                [&](const Value& x) { return r.boolean(x, what + ".two_sided_emission"); });
+        read_if(m, "normalized", mat.normalized, [&](const Value& x) { return r.boolean(x, what + ".normalized"); });
         read_if(m, "diffuse", mat.diffuse, [&](const Value& x) { return r.color(x, what + ".diffuse"); });
         mat.ambient = mat.diffuse; // documented default: ka = kd
         read_if(m, "ambient", mat.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
@@ -718,7 +766,6 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
 
 } // namespace
 
-
 namespace {
 // Apply one override to the parsed document (see SceneOverride).
 void apply_override(Value& root, const SceneOverride& o, const std::string& file) {
@@ -778,7 +825,9 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
         RenderOptions o = options;
         if (const Value* v = root.find("camera")) read_camera(r, *v, s.camera);
         if (const Value* v = root.find("image")) read_image(r, *v, o);
-        if (const Value* v = root.find("render")) read_render(r, *v, o);
+        const Value* render = root.find("render");
+        if (render) read_render(r, *render, o);
+        settle_max_depth(o, render && render->is_object() && render->find("max_depth"));
         read_if(root, "ambient", s.ambient, [&](const Value& x) { return r.color(x, "ambient"); });
         if (const Value* v = root.find("environment")) read_environment(r, *v, s);
         if (const Value* v = root.find("lights")) read_lights(r, *v, s);
@@ -800,7 +849,8 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
 
 namespace {
 // A model given directly: frame its bounds from the front-right, above, with a key light,
-// a fill light and a little ambient (docs/cli.md#rendering-a-model-file).
+// a fill light and a little ambient unless the model brings lights or emissive surfaces of its
+// own (docs/cli.md#rendering-a-model-file).
 Scene scene_for_model(Model model, RenderOptions&) {
     Scene s;
     s.meshes = std::move(model.meshes);
@@ -821,6 +871,11 @@ Scene scene_for_model(Model model, RenderOptions&) {
         s.lights = std::move(model.lights); // the file's own lights, and nothing added
         return s;
     }
+    // Emissive surfaces are the model's own lights: a rig added to them would light it twice.
+    const bool emissive = std::any_of(s.objects.begin(), s.objects.end(), [&](const Object& o) {
+        return o.material < s.materials.size() && max_component(s.materials[o.material].emission) > 0;
+    });
+    if (emissive) return s;
     s.ambient = {0.1f, 0.1f, 0.1f};
     s.lights.push_back(
         DirectionalLight{normalize(Vec3{-0.5f, -1.0f, -0.6f}), {{0, 0, 0}, {0.9f, 0.9f, 0.9f}, {0.9f, 0.9f, 0.9f}}});
@@ -838,6 +893,7 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
         Scene s =
             scene_for_model(load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths), options);
+        settle_max_depth(options, false);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
     }
