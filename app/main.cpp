@@ -1,8 +1,11 @@
 // The `shade` command line: flags -> RenderOptions -> library calls -> exit code. It binds
 // flags and reports; it holds no rendering logic. Exit codes (docs/cli.md): 0 success,
 // 1 bad input or failure, 2 bad usage, 3 `shade compare` found the images differ beyond the
-// threshold.
+// threshold; a second Ctrl-C during a path-traced render ends it by SIGINT (130 in a shell).
+#include <atomic>
 #include <chrono>
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -14,6 +17,7 @@
 #include "plot.h"
 #include "shade/compare.h"
 #include "shade/io.h"
+#include "shade/path.h"
 #include "shade/raster.h"
 #include "shade/trace.h"
 #include "shade/version.h"
@@ -26,9 +30,40 @@ constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitDifferent = 3;
 template <std::size_t N> std::vector<std::string> names(const std::string_view (&n)[N]) {
     return {std::begin(n), std::end(n)};
 }
-template <std::size_t N, class E> E enum_of(const std::string& s, const std::string_view (&n)[N]) {
+template <class E, std::size_t N> E enum_of(const std::string& s, const std::string_view (&n)[N]) {
     return static_cast<E>(shade::find_name(s, n));
 }
+
+// A number that is finite and >= 0 (CLI::Range lets NaN through).
+const CLI::Validator kFiniteNonNegative(
+    [](std::string& s) {
+        double d = 0;
+        if (!CLI::detail::lexical_cast(s, d) || !std::isfinite(d) || d < 0)
+            return "expected a finite number >= 0, found '" + s + "'";
+        return std::string();
+    },
+    "NUMBER >= 0");
+
+// The most samples per pixel a renderer takes: the rasterizer's and the Whitted tracer's sample
+// patterns stop at 256; the progressive path tracer goes to 2^20.
+int max_spp(shade::Renderer r) { return r == shade::Renderer::path ? 1048576 : 256; }
+
+// The bounces the scene reader gives a renderer when neither the file nor a flag chooses
+// (docs/scene-format.md#render: 16 for path, 5 otherwise), asked of the reader so that the
+// rule lives in one place.
+int default_max_depth(shade::Renderer r) {
+    shade::RenderOptions o;
+    o.renderer = r;
+    shade::parse_scene("{}", "defaults", {}, o);
+    return o.max_depth;
+}
+
+// Marks "not chosen by the scene file" in the options handed to the loader, resolved once the
+// flags have been applied and the renderer is known.
+constexpr int kUnset = -1;
+
+// The `--aov` view that is the path tracer's own: the variance of its mean per pixel.
+constexpr std::string_view kVarianceAov = "variance";
 
 template <class... F> struct Overload : F... { using F::operator()...; };
 template <class... F> Overload(F...) -> Overload<F...>;
@@ -37,46 +72,68 @@ void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* lev
     for (const auto& d : ds) std::cerr << "shade: " << level << ": " << d.to_string() << "\n";
 }
 
-// A progress bar with ETA on stderr, drawn only when stderr is a terminal.
+// A progress bar with ETA on stderr, drawn only when stderr is a terminal, at most 20 times a
+// second. Called from one thread at a time.
 class Progress {
   public:
     explicit Progress(bool enabled) : m_enabled(enabled), m_start(std::chrono::steady_clock::now()) {}
-    void operator()(float f) {
+    bool enabled() const { return m_enabled; }
+    /// `f`: the fraction done, 0..1; `detail` follows the bar (e.g. samples and rays/s).
+    void operator()(float f, const std::string& detail = {}) {
         if (!m_enabled) return;
-        const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - m_start).count();
+        const auto now = std::chrono::steady_clock::now();
+        if (f < 1 && now - m_drawn < std::chrono::milliseconds(50)) return;
+        m_drawn = now;
+        f = std::clamp(f, 0.0f, 1.0f);
+        const double t = std::chrono::duration<double>(now - m_start).count();
         const int width = 30, filled = static_cast<int>(f * width);
         const double eta = f > 0 ? t * (1 - f) / f : 0;
-        std::fprintf(stderr, "\r[%-*s] %3d%%  ETA %5.1f s", width, std::string(filled, '#').c_str(),
-                     static_cast<int>(f * 100), eta);
+        const int n = std::fprintf(stderr, "\r[%-*s] %3d%%  %sETA %5.1f s", width, std::string(filled, '#').c_str(),
+                                   static_cast<int>(f * 100), detail.empty() ? "" : (detail + "  ").c_str(), eta);
+        m_columns = std::max(m_columns, n);
         std::fflush(stderr);
     }
     void finish() {
-        if (m_enabled) std::fprintf(stderr, "\r%*s\r", 60, "");
+        if (m_enabled) std::fprintf(stderr, "\r%*s\r", m_columns, "");
     }
 
   private:
     bool m_enabled;
-    std::chrono::steady_clock::time_point m_start;
+    std::chrono::steady_clock::time_point m_start, m_drawn{};
+    int m_columns = 0;
 };
+
+// SIGINT during a path-traced render (docs/cli.md#interrupting-a-path-traced-render): the first
+// sets the flag (the render stops after the passes done so far and the picture is written) and
+// gives SIGINT back its default action, so a second one ends the process at once.
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+extern "C" void on_sigint(int) {
+    g_interrupted.store(true);
+    std::signal(SIGINT, SIG_DFL);
+}
 
 // The flags every rendering command shares, bound to RenderOptions field by field: a flag given
 // on the command line overrides the scene file's setting.
 struct RenderFlags {
     int width = 0, height = 0, spp = 1, threads = 0, max_depth = 5, light_samples = 16;
-    float exposure = 0, white = 0;
+    float exposure = 0, white = 0, aperture = 0, focus_distance = 0;
+    double time_limit = 0;
     std::uint32_t seed = 0;
-    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model;
+    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model, path_sampling;
     std::vector<std::string> sets;
-    bool allow_outside_paths = false;
+    bool allow_outside_paths = false, no_russian_roulette = false;
     CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
-        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model;
+        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model, *o_time,
+        *o_path_sampling, *o_no_rr, *o_aperture, *o_focus;
 
     void bind(CLI::App* app) {
         o_width = app->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
         o_height = app->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
         o_shading = app->add_option("--shading", shading, "shading frequency")
                         ->check(CLI::IsMember(names(shade::kShadingNames)));
-        o_spp = app->add_option("--spp", spp, "samples per pixel (1 = pixel centre)")->check(CLI::Range(1, 256));
+        o_spp = app->add_option("--spp", spp, "samples per pixel: 1..256, path 1..1048576 (1 = pixel centre)")
+                    ->check(CLI::Range(1, max_spp(shade::Renderer::path)));
         o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
         o_exposure =
             app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
@@ -89,10 +146,19 @@ struct RenderFlags {
         o_cull = app->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
         o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
                           ->check(CLI::IsMember({"on", "off"}));
-        o_renderer = app->add_option("--renderer", renderer, "rasterizer or ray tracer")
+        o_renderer = app->add_option("--renderer", renderer, "rasterizer, Whitted ray tracer or path tracer")
                          ->check(CLI::IsMember(names(shade::kRendererNames)));
-        o_depth = app->add_option("--max-depth", max_depth, "ray tracer: bounces after the primary hit")
-                      ->check(CLI::Range(0, 64));
+        o_depth = app->add_option("--max-depth", max_depth, "ray tracers: bounces after the primary hit (5, path 16)")
+                      ->check(CLI::Range(0, 1024));
+        o_time = app->add_option("--time", time_limit, "path: stop after the pass that passes SECONDS of sampling")
+                     ->check(kFiniteNonNegative);
+        o_path_sampling = app->add_option("--path-sampling", path_sampling, "path: estimators for emitters")
+                              ->check(CLI::IsMember(names(shade::kPathSamplingNames)));
+        o_no_rr = app->add_flag("--no-russian-roulette", no_russian_roulette, "path: trace every path to --max-depth");
+        o_aperture = app->add_option("--aperture", aperture, "camera lens diameter (0 = pinhole; ray tracers)")
+                         ->check(kFiniteNonNegative);
+        o_focus = app->add_option("--focus-distance", focus_distance, "camera focus distance (0 = to look_at)")
+                      ->check(kFiniteNonNegative);
         o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")
                               ->check(CLI::Range(1, 4096));
         o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
@@ -123,27 +189,62 @@ struct RenderFlags {
     void apply(shade::RenderOptions& o) const {
         if (*o_width) o.width = width;
         if (*o_height) o.height = height;
-        if (*o_shading) o.shading = enum_of<3, shade::ShadingFrequency>(shading, shade::kShadingNames);
+        if (*o_shading) o.shading = enum_of<shade::ShadingFrequency>(shading, shade::kShadingNames);
         if (*o_spp) o.spp = spp;
         if (*o_threads) o.threads = threads;
         if (*o_exposure) o.sensor.exposure = exposure;
         if (*o_tonemap) shade::parse_tonemap(tonemap, o.sensor.tonemap);
         if (*o_white) o.sensor.white = white;
-        if (*o_lighting) o.lighting = enum_of<2, shade::LightingEquation>(lighting, shade::kLightingNames);
-        if (*o_cull) o.cull = enum_of<2, shade::CullMode>(cull, shade::kCullNames);
+        if (*o_lighting) o.lighting = enum_of<shade::LightingEquation>(lighting, shade::kLightingNames);
+        if (*o_cull) o.cull = enum_of<shade::CullMode>(cull, shade::kCullNames);
         if (*o_two_sided) o.two_sided = two_sided == "on";
-        if (*o_renderer) o.renderer = enum_of<2, shade::Renderer>(renderer, shade::kRendererNames);
+        if (*o_renderer) o.renderer = enum_of<shade::Renderer>(renderer, shade::kRendererNames);
         if (*o_depth) o.max_depth = max_depth;
         if (*o_light_samples) o.light_samples = light_samples;
         if (*o_seed) o.seed = seed;
         if (*o_dither) o.sensor.dither = dither == "on";
+        if (*o_time) o.time_limit = time_limit;
+        if (*o_path_sampling) o.path_sampling = enum_of<shade::PathSampling>(path_sampling, shade::kPathSamplingNames);
+        if (*o_no_rr) o.russian_roulette = false;
     }
 
-    // --model: every material converted to one reflection model.
+    // --model: every material converted to one reflection model; --aperture, --focus-distance.
     void apply(shade::Scene& s) const {
+        if ((*o_aperture || *o_focus) && s.camera.type != shade::Camera::Type::perspective)
+            throw CLI::ValidationError(*o_aperture ? "--aperture" : "--focus-distance",
+                                       "only a perspective camera has a lens");
+        if (*o_aperture) s.camera.aperture = aperture;
+        if (*o_focus) s.camera.focus_distance = focus_distance;
         if (!*o_model) return;
-        const auto to = enum_of<4, shade::ReflectionModel>(model, shade::kReflectionModelNames);
+        const auto to = enum_of<shade::ReflectionModel>(model, shade::kReflectionModelNames);
         for (shade::Material& m : s.materials) m = shade::convert_model(m, to);
+    }
+
+    // Loads a scene to render and settles its options: the file's settings, then the flags, then
+    // what depends on the renderer the two chose together (the depth's default, the spp limit).
+    shade::Scene load(const std::string& path, shade::RenderOptions& o, shade::Warnings* warnings,
+                      const std::vector<shade::SceneOverride>& extra = {}) const {
+        o.allow_outside_paths = allow_outside_paths;
+        o.spp = o.max_depth = kUnset;
+        std::vector<shade::SceneOverride> all = overrides();
+        all.insert(all.end(), extra.begin(), extra.end());
+        shade::Scene scene = shade::load_scene(path, o, warnings, all);
+        apply(o);
+        apply(scene);
+        if (o.max_depth == kUnset) o.max_depth = default_max_depth(o.renderer);
+        // A time limit without a sample count: as many samples as the time allows.
+        const bool timed = o.renderer == shade::Renderer::path && o.time_limit > 0;
+        if (o.spp == kUnset) o.spp = timed ? max_spp(o.renderer) : 1;
+        if (o.spp > max_spp(o.renderer)) {
+            const std::string name(shade::kRendererNames[static_cast<int>(o.renderer)]);
+            const std::string msg = std::to_string(o.spp) + " samples per pixel is more than the " + name +
+                                    " renderer takes: at most " + std::to_string(max_spp(o.renderer)) +
+                                    " (the path renderer takes up to " +
+                                    std::to_string(max_spp(shade::Renderer::path)) + ")";
+            if (*o_spp) throw CLI::ValidationError("--spp", msg);
+            throw shade::InputError(shade::Diagnostic{path, 0, 0, "render.spp: " + msg});
+        }
+        return scene;
     }
 };
 
@@ -166,22 +267,93 @@ bool known_output(const std::string& path) {
            std::end(shade::kImageExtensions);
 }
 
-// Render with the chosen renderer; `work` describes what was done, for the summary.
-shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, const shade::ProgressFn& progress,
-                        std::string& work) {
+// The path tracer in passes (docs/cli.md#the-path-tracer): each pass adds samples to every pixel
+// and is sized from the last one's time to take about kPassSeconds, so the progress bar moves,
+// a time limit is met closely and Ctrl-C is answered quickly; the film does not depend on the
+// split. Stops when `spp` samples are in, after the pass that passes `time_limit`, or on the
+// first SIGINT. The first pass always completes, so the picture has at least one sample.
+shade::Film render_progressive(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress,
+                               std::string& work, shade::Film* variance) {
+    using Clock = std::chrono::steady_clock;
+    constexpr double kPassSeconds = 0.35;
+    constexpr int kMaxGrowth = 8; // a pass takes at most this many times the last one's samples
+    shade::PathTracer tracer(scene, o);
+    const auto start = Clock::now(); // sampling time: the BVH build is not counted
+    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    const int total = o.spp;
+    int pass = 1;              // samples per pixel of the next pass
+    double sample_seconds = 0; // one sample per pixel, as the last pass measured it
+    double rays_per_second = 0;
+    bool interrupted = false, timed_out = false;
+    const auto fraction = [&](double samples) {
+        const double f = samples / total;
+        return static_cast<float>(o.time_limit > 0 ? std::max(f, elapsed() / o.time_limit) : f);
+    };
+    const auto detail = [&](double samples) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%.0f/%d spp  %.3g rays/s", samples, total, rays_per_second);
+        return std::string(buf);
+    };
+    while (tracer.samples() < total) {
+        int count = std::min(pass, total - tracer.samples());
+        if (o.time_limit > 0 && sample_seconds > 0) // the pass that reaches the limit ends near it
+            count = static_cast<int>(
+                std::clamp(std::ceil((o.time_limit - elapsed()) / sample_seconds), 1.0, static_cast<double>(count)));
+        const int before = tracer.samples();
+        const std::uint64_t rays_before = tracer.rays();
+        const double t0 = elapsed();
+        const bool completed = tracer.render_pass(
+            count,
+            [&](float f) {
+                const double done = before + static_cast<double>(f) * count;
+                progress(fraction(done), detail(done));
+            },
+            before > 0 ? &g_interrupted : nullptr);
+        const double dt = std::max(elapsed() - t0, 1e-9);
+        if (!completed || g_interrupted.load()) {
+            interrupted = true;
+            break;
+        }
+        sample_seconds = dt / count;
+        rays_per_second = static_cast<double>(tracer.rays() - rays_before) / dt;
+        progress(fraction(tracer.samples()), detail(tracer.samples()));
+        if (o.time_limit > 0 && elapsed() >= o.time_limit) {
+            timed_out = tracer.samples() < total;
+            break;
+        }
+        pass = static_cast<int>(
+            std::clamp(std::round(kPassSeconds / sample_seconds), 1.0, static_cast<double>(count) * kMaxGrowth));
+    }
+    const double seconds = std::max(elapsed(), 1e-9);
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "path tracer, depth %d, %s%d spp%s, %.3g rays (%.3g rays/s)", o.max_depth,
+                  interrupted ? "interrupted after " : "", tracer.samples(), timed_out ? " (time limit reached)" : "",
+                  static_cast<double>(tracer.rays()), static_cast<double>(tracer.rays()) / seconds);
+    work = buf;
+    if (variance) *variance = tracer.variance();
+    return tracer.film();
+}
+
+// Render with the chosen renderer; `work` describes what was done and how many samples, for the
+// summary. `variance` (path tracer only) receives the variance of the mean per pixel.
+shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress, std::string& work,
+                        shade::Film* variance = nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
+    const shade::ProgressFn report = [&](float f) { progress(f); };
+    if (o.renderer == shade::Renderer::path) return render_progressive(scene, o, progress, work, variance);
     if (o.renderer == shade::Renderer::trace) {
         shade::TraceStats stats;
-        shade::Film f = shade::render_trace(scene, o, progress, &stats);
+        shade::Film f = shade::render_trace(scene, o, report, &stats);
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         char buf[160];
-        std::snprintf(buf, sizeof buf, "ray tracer, depth %d, %.3g rays (%.3g rays/s)", o.max_depth,
-                      static_cast<double>(stats.rays), static_cast<double>(stats.rays) / s);
+        std::snprintf(buf, sizeof buf, "ray tracer, depth %d, %.3g rays (%.3g rays/s), %d spp", o.max_depth,
+                      static_cast<double>(stats.rays), static_cast<double>(stats.rays) / s, o.spp);
         work = buf;
         return f;
     }
-    work = std::string(shade::kShadingNames[static_cast<int>(o.shading)]) + " shading";
-    return shade::render_raster(scene, o, progress);
+    work =
+        std::string(shade::kShadingNames[static_cast<int>(o.shading)]) + " shading, " + std::to_string(o.spp) + " spp";
+    return shade::render_raster(scene, o, report);
 }
 
 // An AOV film made displayable: radiance views go through the sensor; value views are stored
@@ -189,33 +361,52 @@ shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o
 shade::Film displayable_aov(const shade::AovImage& a) {
     shade::Film f = a.film;
     if (a.radiance) return f;
+    const auto alpha = [&](std::size_t i) { return f.alpha.empty() ? 1.0f : f.alpha[i]; }; // empty: opaque
     float lo = INFINITY, hi = -INFINITY;
     if (a.name == "depth")
         for (std::size_t i = 0; i < f.pixels.size(); ++i)
-            if (f.alpha[i] > 0)
-                lo = std::min(lo, f.pixels[i].x / f.alpha[i]), hi = std::max(hi, f.pixels[i].x / f.alpha[i]);
+            if (alpha(i) > 0) lo = std::min(lo, f.pixels[i].x / alpha(i)), hi = std::max(hi, f.pixels[i].x / alpha(i));
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
-        shade::Rgb v = f.alpha[i] > 0 ? f.pixels[i] / f.alpha[i] : shade::Rgb{0, 0, 0};
+        shade::Rgb v = alpha(i) > 0 ? f.pixels[i] / alpha(i) : shade::Rgb{0, 0, 0};
         if (a.name == "normal") v = (v + shade::Rgb{1, 1, 1}) * 0.5f;
         if (a.name == "depth") v = shade::Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
-        if (f.alpha[i] == 0) v = {0, 0, 0};
+        if (alpha(i) == 0) v = {0, 0, 0};
         f.pixels[i] = {shade::srgb_decode(v.x), shade::srgb_decode(v.y), shade::srgb_decode(v.z)}; // stored as is
     }
     f.alpha.clear();
     return f;
 }
 
+// The debug views of the first hit (render_aovs), and with the path tracer the variance of its
+// mean per pixel ("variance", from a full render: samples, time limit and Ctrl-C as for the picture).
 int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const std::vector<std::string>& list,
                const std::string& out_path, const shade::OutputOptions& output, bool quiet) {
+    const bool path = o.renderer == shade::Renderer::path;
     std::vector<shade::Aov> aovs;
+    bool with_variance = false;
     for (const std::string& n : list) {
         if (n == "all") {
             for (std::size_t i = 0; i < std::size(shade::kAovNames); ++i) aovs.push_back(static_cast<shade::Aov>(i));
-            continue;
+            with_variance |= path;
+        } else if (n == kVarianceAov) {
+            if (!path) throw CLI::ValidationError("--aov", "'variance' is the path tracer's: add --renderer path");
+            with_variance = true;
+        } else {
+            aovs.push_back(static_cast<shade::Aov>(shade::find_name(n, shade::kAovNames)));
         }
-        aovs.push_back(static_cast<shade::Aov>(shade::find_name(n, shade::kAovNames)));
     }
-    const std::vector<shade::AovImage> images = shade::render_aovs(scene, o, aovs);
+    std::vector<shade::AovImage> images;
+    if (!aovs.empty()) images = shade::render_aovs(scene, o, aovs);
+    if (with_variance) {
+        Progress progress(!quiet && ::isatty(2));
+        std::string work;
+        shade::AovImage v{std::string(kVarianceAov), {}, false};
+        render_film(scene, o, progress, work, &v.film);
+        progress.finish();
+        v.film.alpha.clear(); // a value per pixel, covered or not
+        images.push_back(std::move(v));
+        if (!quiet) std::printf("variance of the mean: %s\n", work.c_str());
+    }
     const std::filesystem::path out(out_path);
     if (shade::is_hdr_extension(out) && out.extension() == ".exr") {
         std::vector<std::pair<std::string, const shade::Film*>> layers;
@@ -348,7 +539,7 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
     const auto t0 = std::chrono::steady_clock::now();
     shade::SensorSettings sensor;
     for (std::size_t i = 0; i < count; ++i) {
-        std::vector<shade::SceneOverride> overrides = flags.overrides();
+        std::vector<shade::SceneOverride> overrides;
         std::string label;
         std::size_t rest = i;
         for (const Axis& a : axes) { // the first axis varies fastest: it runs along the columns
@@ -358,12 +549,10 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
             label += (label.empty() ? "" : "  ") + a.label + "=" + v;
         }
         shade::RenderOptions o;
-        o.allow_outside_paths = flags.allow_outside_paths;
-        shade::Scene scene = shade::load_scene(scene_path, o, nullptr, overrides);
-        flags.apply(o);
-        flags.apply(scene);
+        const shade::Scene scene = flags.load(scene_path, o, nullptr, overrides);
         std::string work;
-        shade::Film film = render_film(scene, o, {}, work);
+        Progress silent(false);
+        shade::Film film = render_film(scene, o, silent, work);
         film.alpha.clear();
         cells.push_back({shade::develop(film, o.sensor), label});
         sensor = o.sensor;
@@ -444,6 +633,7 @@ int main(int argc, char** argv) {
     render_flags.bind(render);
     output_flags.bind(render);
     std::vector<std::string> aov_names = names(shade::kAovNames);
+    aov_names.push_back(std::string(kVarianceAov));
     aov_names.push_back("all");
     render->add_option("--aov", aov, "debug views instead of the picture: " + CLI::detail::join(aov_names, ","))
         ->delimiter(',')
@@ -530,12 +720,9 @@ int main(int argc, char** argv) {
         }
 
         shade::RenderOptions options;
-        options.allow_outside_paths = render_flags.allow_outside_paths;
         shade::Warnings warnings;
-        shade::Scene scene = shade::load_scene(scene_path, options, &warnings, render_flags.overrides());
+        const shade::Scene scene = render_flags.load(scene_path, options, &warnings);
         print_diagnostics(warnings, "warning");
-        render_flags.apply(options);
-        render_flags.apply(scene);
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         if (!known_output(out_path)) {
             std::cerr << "shade: error: " << out_path << ": unknown output format '"
@@ -543,20 +730,24 @@ int main(int argc, char** argv) {
                       << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
             return kExitUsage;
         }
+        if (options.renderer == shade::Renderer::path) {
+            if (!quiet)
+                for (const std::string& note : shade::path_notes(scene)) std::cerr << "shade: note: " << note << "\n";
+            std::signal(SIGINT, on_sigint); // Ctrl-C: stop after the passes done, write the picture
+        }
         if (!aov.empty()) return write_aovs(scene, options, aov, out_path, output_flags.options(), quiet);
 
         Progress progress(!quiet && ::isatty(2));
         const auto t0 = std::chrono::steady_clock::now();
         std::string work;
-        const shade::Film film = render_film(
-            scene, options, [&](float f) { progress(f); }, work);
+        const shade::Film film = render_film(scene, options, progress, work);
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();
         shade::write_image(film, out_path, options.sensor, output_flags.options());
         if (!quiet)
-            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, %d spp, %.3f s -> %s\n", scene_path.c_str(),
-                        options.width, options.height, scene.triangle_count(), scene.lights.size(), work.c_str(),
-                        options.spp, seconds, out_path.c_str());
+            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, %.3f s -> %s\n", scene_path.c_str(), options.width,
+                        options.height, scene.triangle_count(), scene.lights.size(), work.c_str(), seconds,
+                        out_path.c_str());
         return kExitOk;
     } catch (const CLI::ValidationError& e) {
         std::cerr << "shade: error: " << e.what() << "\n";

@@ -47,8 +47,33 @@ shade_cli_test(info 0 "info ${D}/tiny.json" REGEX "objects +1 \\(1 meshes\\), [0
 shade_cli_test(info_bad 1 "info ${D}/unknown_field.json" REGEX "did you mean 'position'")
 shade_cli_test(render_trace 0 "render ${D}/tiny.json -o trace.png --renderer trace --max-depth 2 --spp 2 --light-samples 4 --seed 1"
   REGEX "ray tracer, depth 2, [0-9.e+]+ rays" FILE trace.png)
-shade_cli_test(bad_renderer 2 "render ${D}/tiny.json --renderer path" REGEX "path")
-shade_cli_test(bad_depth 2 "render ${D}/tiny.json --max-depth 65" REGEX "max-depth")
+shade_cli_test(bad_renderer 2 "render ${D}/tiny.json --renderer photon" REGEX "photon")
+shade_cli_test(bad_depth 2 "render ${D}/tiny.json --max-depth 1025" REGEX "max-depth")
+# The path tracer: structure (exit codes, messages, files), not pixel values.
+shade_cli_test(render_path 0 "render ${D}/tiny.json -o path.png --renderer path --spp 4"
+  REGEX "path tracer, depth 16, 4 spp, [0-9.e+]+ rays" FILE path.png)
+shade_cli_test(render_path_flags 0 "render ${D}/tiny.json -o path_flags.exr --renderer path --spp 2 --max-depth 3 --path-sampling light --no-russian-roulette --aperture 0.05 --focus-distance 4 --seed 3"
+  REGEX "path tracer, depth 3, 2 spp" FILE path_flags.exr)
+shade_cli_test(render_path_time 0 "render ${D}/tiny.json -o path_time.png --renderer path --time 0.5 --spp 1000000"
+  REGEX "path tracer, depth 16, [0-9]+ spp" FILE path_time.png)
+shade_cli_test(path_spp_limit_raster 2 "render ${D}/tiny.json -o spp300.png --spp 300" REGEX "--spp: 300 .*at most 256" NOFILE spp300.png)
+shade_cli_test(path_spp_limit_file 1 "render ${D}/tiny.json -o spp300f.png --set render.spp=300 --renderer trace"
+  REGEX "render.spp: 300 .*at most 256" NOFILE spp300f.png)
+shade_cli_test(path_spp_from_file 0 "render ${D}/tiny.json -o spp300p.png --set render.spp=300 --set render.renderer=path -q" FILE spp300p.png)
+shade_cli_test(path_bad_sampling 2 "render ${D}/tiny.json --renderer path --path-sampling bogus" REGEX "bogus")
+shade_cli_test(path_bad_time 2 "render ${D}/tiny.json --renderer path --time -1" REGEX "--time")
+shade_cli_test(path_ortho_aperture 2 "render ${D}/tiny.json --set camera.type=orthographic --aperture 0.1"
+  REGEX "--aperture: only a perspective camera")
+shade_cli_test(path_variance_png 0 "render ${D}/tiny.json -o var.png --renderer path --spp 4 --aov variance,normal"
+  REGEX "variance -> var.variance.png" FILE var.variance.png)
+shade_cli_test(path_variance_exr 0 "render ${D}/tiny.json -o var.exr --renderer path --spp 4 --aov variance" REGEX "debug views -> var.exr" FILE var.exr)
+shade_cli_test(path_variance_needs_path 2 "render ${D}/tiny.json -o var2.png --aov variance" REGEX "--renderer path" NOFILE var2.variance.png)
+shade_cli_test(path_grid 0 "grid ${D}/tiny.json --vary render.max_depth=1,4 --renderer path --spp 2 -o path_grid.png -q" FILE path_grid.png)
+shade_cli_test(path_model 0 "render ${D}/../quad.obj -o path_quad.png --renderer path --spp 2" REGEX "path tracer" FILE path_quad.png)
+# Ctrl-C: the first stops after the passes done and writes the picture (a shell script: it
+# needs a background process and a signal).
+add_test(NAME cli.path_sigint COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint.sh $<TARGET_FILE:shade_cli> ${SHADE_CLI_WORK} ${D}/tiny.json)
+set_tests_properties(cli.path_sigint PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 120)
 shade_cli_test(render_set 0 "render ${D}/tiny.json -o set.png --set materials.m.shininess=64 --set image.width=25 -q" FILE set.png)
 shade_cli_test(render_set_bad 1 "render ${D}/tiny.json --set lights.9.intensity=2" REGEX "lights.9.intensity=2: '9' is not an index")
 shade_cli_test(render_formats_jpg 0 "render ${D}/tiny.json -o tiny.jpg --tonemap agx --dither off" FILE tiny.jpg)
