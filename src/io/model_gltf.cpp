@@ -116,16 +116,20 @@ std::vector<Vec2> read_uv(const tinygltf::Model& m, int index, const std::filesy
         } else {
             fail(path, "TEXCOORD accessor " + std::to_string(index) + ": unsupported component type");
         }
-        if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y)) fail(path, "TEXCOORD accessor " + std::to_string(index) + ": non-finite value");
+        if (!std::isfinite(out[i].x) || !std::isfinite(out[i].y))
+            fail(path, "TEXCOORD accessor " + std::to_string(index) + ": non-finite value");
     }
     return out;
 }
 
 Wrap to_wrap(int mode) {
     switch (mode) {
-    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE: return Wrap::clamp;
-    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT: return Wrap::mirror;
-    default: return Wrap::repeat;
+    case TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE:
+        return Wrap::clamp;
+    case TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT:
+        return Wrap::mirror;
+    default:
+        return Wrap::repeat;
     }
 }
 
@@ -156,13 +160,18 @@ double number(const tinygltf::Value& obj, const char* key, double fallback) {
 
 // A texture of the model, decoded once per (image, colour or data) and wrap modes.
 class TextureTable {
-public:
-    TextureTable(const tinygltf::Model& g, const std::filesystem::path& path, Warnings* w) : m_g(g), m_path(path), m_warnings(w) {}
+  public:
+    TextureTable(const tinygltf::Model& g, const std::filesystem::path& path, Warnings* w)
+        : m_g(g), m_path(path), m_warnings(w) {}
 
-    TextureRef get(const tinygltf::TextureInfo& info, bool srgb) { return get(info.index, info.texCoord, info.extensions, srgb); }
-    TextureRef get(const tinygltf::NormalTextureInfo& info) { return get(info.index, info.texCoord, info.extensions, false); }
+    TextureRef get(const tinygltf::TextureInfo& info, bool srgb) {
+        return get(info.index, info.texCoord, info.extensions, srgb);
+    }
+    TextureRef get(const tinygltf::NormalTextureInfo& info) {
+        return get(info.index, info.texCoord, info.extensions, false);
+    }
 
-private:
+  private:
     const tinygltf::Model& m_g;
     const std::filesystem::path& m_path;
     Warnings* m_warnings;
@@ -177,15 +186,18 @@ private:
         if (auto it = ext.find("KHR_texture_transform"); it != ext.end()) {
             const tinygltf::Value& x = it->second;
             if (x.Has("offset") && x.Get("offset").ArrayLen() == 2)
-                ref.offset = {float(x.Get("offset").Get(0).GetNumberAsDouble()), float(x.Get("offset").Get(1).GetNumberAsDouble())};
+                ref.offset = {float(x.Get("offset").Get(0).GetNumberAsDouble()),
+                              float(x.Get("offset").Get(1).GetNumberAsDouble())};
             if (x.Has("scale") && x.Get("scale").ArrayLen() == 2)
-                ref.scale = {float(x.Get("scale").Get(0).GetNumberAsDouble()), float(x.Get("scale").Get(1).GetNumberAsDouble())};
+                ref.scale = {float(x.Get("scale").Get(0).GetNumberAsDouble()),
+                             float(x.Get("scale").Get(1).GetNumberAsDouble())};
             ref.rotation = static_cast<float>(number(x, "rotation", 0));
             if (x.Has("texCoord")) coord = x.Get("texCoord").GetNumberAsInt();
         }
         if (coord != 0 && m_warnings)
-            m_warnings->push_back({m_path.string(), 0, 0, "texture " + std::to_string(index) + " uses TEXCOORD_" + std::to_string(coord) +
-                                                              "; only TEXCOORD_0 is read, it is used instead"});
+            m_warnings->push_back({m_path.string(), 0, 0,
+                                   "texture " + std::to_string(index) + " uses TEXCOORD_" + std::to_string(coord) +
+                                       "; only TEXCOORD_0 is read, it is used instead"});
         auto& cached = m_cache[{index, srgb}];
         if (!cached) {
             const tinygltf::Image& img = m_g.images[t.source];
@@ -195,8 +207,8 @@ private:
                 wv = to_wrap(m_g.samplers[t.sampler].wrapT);
             }
             // The image loader below keeps the encoded bytes; decode them now, as colour or data.
-            cached = decode_texture(img.image.data(), img.image.size(), m_path.string() + " image " + std::to_string(t.source),
-                                    srgb, wu, wv, m_warnings);
+            cached = decode_texture(img.image.data(), img.image.size(),
+                                    m_path.string() + " image " + std::to_string(t.source), srgb, wu, wv, m_warnings);
         }
         ref.texture = cached;
         return ref;
@@ -277,8 +289,8 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
     loader.SetFsCallbacks(fs);
     // Keep every image's encoded bytes; a material that uses one decodes it as colour (sRGB) or data.
     loader.SetImageLoader(
-        [](tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes, int size,
-           void*) {
+        [](tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
+           int size, void*) {
             image->image.assign(bytes, bytes + std::max(size, 0));
             return true;
         },
