@@ -22,6 +22,7 @@ set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow $<$<CXX_COMPILER_ID:GNU>:-W
 set(SHADE_SOURCES
   src/math/math.cpp
   src/math/error.cpp
+  src/math/sampling.cpp
   src/geometry/mesh.cpp
   src/geometry/teapot.cpp
   src/geometry/teapot_data.cpp
@@ -29,11 +30,17 @@ set(SHADE_SOURCES
   src/shading/environment.cpp
   src/shading/texture.cpp
   src/shading/metals_data.cpp
+  src/shading/bsdf.cpp
+  src/shading/light_sampling.cpp
   src/image/sensor.cpp
   src/image/compare.cpp
   src/scene/scene.cpp
   src/raster/raster.cpp
-  src/trace/tracer.cpp
+  src/trace/embree_scene.cpp
+  src/trace/whitted.cpp
+  src/trace/aov.cpp
+  src/trace/lights.cpp
+  src/trace/path.cpp
   src/io/files.cpp
   src/io/json.cpp
   src/io/obj.cpp

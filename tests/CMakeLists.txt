@@ -23,6 +23,9 @@ target_link_libraries(test_loaders PRIVATE draco::draco)
 shade_test(test_image image
   test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp)
 target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
+# The path tracer: samplers against their pdfs (chi-square) and renders against closed forms.
+shade_test(test_sampling stat test_sampling.cpp)
+shade_test(test_path stat test_path.cpp)
 
 # The loaders again, under AddressSanitizer and UndefinedBehaviorSanitizer.
 if(SHADE_SANITIZED_LOADER_TESTS)

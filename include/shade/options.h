@@ -25,8 +25,19 @@ inline constexpr std::string_view kLightingNames[] = {"lecture", "opengl"};
 enum class Renderer {
     raster, ///< the software rasterizer (local shading, environment-map reflection)
     trace,  ///< the Whitted ray tracer (shadows, mirror reflection, refraction)
+    path,   ///< the path tracer: direct and indirect light (docs/pathtracer.md)
 };
-inline constexpr std::string_view kRendererNames[] = {"raster", "trace"};
+inline constexpr std::string_view kRendererNames[] = {"raster", "trace", "path"};
+
+/// Which estimators the path tracer combines for light that reaches a surface from emitters and
+/// the environment (docs/pathtracer.md#mis). Delta lights (point, spot, directional) are always
+/// sampled: no BSDF sample can hit them.
+enum class PathSampling {
+    mis,   ///< light and BSDF samples weighted by the power heuristic (Veach 1997)
+    light, ///< light samples only (emission found by a BSDF ray is not counted, except by the camera)
+    bsdf,  ///< BSDF samples only (no shadow rays towards area lights or the environment)
+};
+inline constexpr std::string_view kPathSamplingNames[] = {"mis", "light", "bsdf"};
 
 /// Which faces the rasterizer discards.
 enum class CullMode { none, back };
@@ -38,15 +49,20 @@ struct RenderOptions {
     int height = 600; ///< pixels, 1..16384
     ShadingFrequency shading = ShadingFrequency::phong;
     LightingEquation lighting = LightingEquation::lecture;
-    int spp = 1;     ///< samples per pixel, 1..256 (docs/rasterizer.md#sampling)
+    int spp = 1;     ///< samples per pixel: 1..256 (raster, trace), 1..1048576 (path)
     int threads = 0; ///< worker threads; 0 = all hardware threads
     CullMode cull = CullMode::none;
     bool two_sided = true; ///< back faces are lit with the flipped normal
     SensorSettings sensor; ///< exposure and tone mapping
     Renderer renderer = Renderer::raster;
-    int max_depth = 5;      ///< ray tracer: bounces after the primary hit, 0..64
+    int max_depth = 5;      ///< ray tracers: bounces after the primary hit, 0..1024 (path: default 16)
     int light_samples = 16; ///< ray tracer: shadow samples per spherical light, 1..4096
-    std::uint32_t seed = 0; ///< ray tracer: random-number seed
+    std::uint32_t seed = 0; ///< ray tracers: random-number seed
+    /// Path tracer: stop after the pass during which this many seconds of sampling have passed;
+    /// 0 = no limit (then `spp` samples are taken). Finite, >= 0.
+    double time_limit = 0;
+    PathSampling path_sampling = PathSampling::mis; ///< path tracer: estimators for emitters
+    bool russian_roulette = true;                   ///< path tracer: unbiased Russian roulette after 3 bounces
     /// Loading: model files may refer to files outside their folder (`--allow-outside-paths`;
     /// not settable from a scene file).
     bool allow_outside_paths = false;

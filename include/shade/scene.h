@@ -26,6 +26,10 @@ struct Camera {
     float height = 2;        ///< world-space height of the view (orthographic), > 0
     float near = 0;          ///< near plane distance; 0 = derived from the scene bounds
     float far = 0;           ///< far plane distance; 0 = derived from the scene bounds
+    /// Thin lens (ray tracers; perspective only): the lens diameter in world units, >= 0; 0 is
+    /// a pinhole. Points at `focus_distance` along the view axis are sharp.
+    float aperture = 0;
+    float focus_distance = 0; ///< > 0; 0 = the distance from position to look_at
 };
 
 /// One placed mesh.
@@ -78,7 +82,11 @@ struct Ray {
 
 /// The camera ray through image position (x, y) in pixels (y down, (0, 0) the top-left corner)
 /// of a width x height image: exactly the line the rasterizer projects onto that position.
-/// Perspective rays start at the eye, orthographic ones on the near plane.
-Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height);
+/// Perspective rays start at the eye, orthographic ones on the near plane. With an aperture,
+/// `lens` in [0, 1)^2 picks the point on the lens (uniform over the disc, concentric map) and
+/// the ray passes through the point of the pinhole ray at the focus distance (thin lens, PBR
+/// 4th ed., 5.2.3); (0.5, 0.5) is the lens centre, the pinhole ray.
+Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height,
+               Vec2 lens = {0.5f, 0.5f});
 
 } // namespace shade

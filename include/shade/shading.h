@@ -52,11 +52,16 @@ enum class FresnelMode {
 struct Material {
     std::string name = "default";
     ReflectionModel model = ReflectionModel::blinn_phong;
-    Rgb emission{0, 0, 0};         ///< emitted radiance, ke
-    Rgb ambient{0.8f, 0.8f, 0.8f}; ///< ka; the loader defaults it to `diffuse`
-    Rgb diffuse{0.8f, 0.8f, 0.8f}; ///< kd
-    Rgb specular{0, 0, 0};         ///< ks
-    float shininess = 32;          ///< the exponent alpha, >= 0
+    Rgb emission{0, 0, 0};           ///< emitted radiance, ke, leaving the front side (see two_sided_emission)
+    bool two_sided_emission = false; ///< emission leaves both sides, not only the side the normal faces
+    Rgb ambient{0.8f, 0.8f, 0.8f};   ///< ka; the loader defaults it to `diffuse`
+    Rgb diffuse{0.8f, 0.8f, 0.8f};   ///< kd
+    Rgb specular{0, 0, 0};           ///< ks
+    float shininess = 32;            ///< the exponent alpha, >= 0
+    /// The energy-normalised lobe (theory.md#normalised-lobes): the specular term is multiplied
+    /// by (alpha + 2) / 2 n.l (Phong) or (alpha + 2)(alpha + 4) / (8 (2^(-alpha/2) + alpha)) n.l
+    /// (Blinn-Phong), pi times the normalised BRDF. The path tracer always uses these lobes.
+    bool normalized = false;
 
     // Optics (ray tracer; the rasterizer uses `reflection` for environment-map reflection).
     Rgb reflection{0, 0, 0};   ///< mirror weight, [0, 1] per channel
@@ -91,8 +96,8 @@ struct Material {
 
 /// Whether a material has any texture to apply.
 inline bool has_textures(const Material& m) {
-    return m.color_map || m.specular_map || m.shininess_map || m.emission_map || m.metallic_roughness_map || m.opacity_map ||
-           m.normal_map;
+    return m.color_map || m.specular_map || m.shininess_map || m.emission_map || m.metallic_roughness_map ||
+           m.opacity_map || m.normal_map;
 }
 
 /// The material at texture coordinates `uv`, mip level `lod`: every texture applied to its
@@ -316,6 +321,25 @@ inline float smith_ggx_visibility(float n_dot_l, float n_dot_v, float alpha) {
     const float gl = n_dot_l + std::sqrt(a2 + (1 - a2) * n_dot_l * n_dot_l);
     const float gv = n_dot_v + std::sqrt(a2 + (1 - a2) * n_dot_v * n_dot_v);
     return 1 / (gl * gv);
+}
+
+/// The factor N that makes the lecture's specular lobe an energy-conserving BRDF
+/// f_s = ks N lobe (theory.md#normalised-lobes): Phong (r.l)^alpha with N = (alpha + 2) / (2 pi)
+/// (Lafortune & Willems 1994, "Using the modified Phong reflectance model for physically based
+/// rendering"); Blinn-Phong (n.h)^alpha with N = (alpha + 2)(alpha + 4) / (8 pi (2^(-alpha/2) +
+/// alpha)) (Akenine-Moller et al., "Real-Time Rendering", 4th ed., 9.8). Either way the
+/// directional albedo is ks at normal incidence and below it elsewhere. 0 for lambert and pbr.
+inline float specular_normalization(ReflectionModel model, float alpha) {
+    switch (model) {
+    case ReflectionModel::phong:
+        return (alpha + 2) / (2 * kPi);
+    case ReflectionModel::blinn_phong:
+        return (alpha + 2) * (alpha + 4) / (8 * kPi * (std::exp2(-alpha / 2) + alpha));
+    case ReflectionModel::lambert:
+    case ReflectionModel::pbr:
+        break;
+    }
+    return 0.0f;
 }
 
 /// The specular lobe of `model` (0 for lambert and pbr, which add_light_direct evaluates whole).

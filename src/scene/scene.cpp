@@ -1,5 +1,6 @@
 // Scene queries, validation and the camera's matrices.
 #include "shade/scene.h"
+#include "shade/sampling.h"
 
 #include <cmath>
 #include <string>
@@ -100,7 +101,7 @@ CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& sce
     return r;
 }
 
-Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height) {
+Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height, Vec2 lens) {
     // Unproject the image position on the near and far planes (OpenGL NDC z = -1 and 1).
     const float nx = 2 * x / static_cast<float>(width) - 1, ny = 1 - 2 * y / static_cast<float>(height);
     const Vec3 near_cam = transform_point(m.camera_from_clip, {nx, ny, -1});
@@ -109,6 +110,15 @@ Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int w
     if (c.type == Camera::Type::perspective) {
         r.origin = c.position;
         r.direction = normalize(transform_vector(m.world_from_camera, far_cam));
+        if (c.aperture > 0) {
+            // Thin lens: from a point on the lens through where the pinhole ray meets the plane
+            // of focus (PBR 4th ed., 5.2.3).
+            const float focus = c.focus_distance > 0 ? c.focus_distance : length(c.look_at - c.position);
+            const Vec3 focal_point = r.origin + r.direction * (focus / dot(r.direction, m.forward));
+            const Vec2 d = sample_disc_concentric(lens) * (c.aperture / 2);
+            r.origin = transform_point(m.world_from_camera, {d.x, d.y, 0});
+            r.direction = normalize(focal_point - r.origin);
+        }
     } else {
         r.origin = transform_point(m.world_from_camera, near_cam);
         r.direction = m.forward;

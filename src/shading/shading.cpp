@@ -150,7 +150,10 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
         return;
     }
     t.diffuse += m.diffuse * c.diffuse * (scale * n_dot_l);
-    Rgb spec = m.specular * c.specular * (scale * specular_lobe(m.model, n, inc.l, v, m.shininess));
+    float lobe = specular_lobe(m.model, n, inc.l, v, m.shininess);
+    // The normalised lobe: pi f_s cos(theta_i) in the lecture's units (theory.md#normalised-lobes).
+    if (m.normalized) lobe *= kPi * specular_normalization(m.model, m.shininess) * n_dot_l;
+    Rgb spec = m.specular * c.specular * (scale * lobe);
     if (m.fresnel_specular && m.model != ReflectionModel::lambert) {
         const Vec3 h = normalize(inc.l + v);
         spec *= fresnel_reflectance(m, std::max(dot(h, v), 0.0f), true);

@@ -48,14 +48,66 @@ inline Vec2 stratified(int s, int count, float u1, float u2) {
             (static_cast<float>(s / k) + u2) / static_cast<float>(k)};
 }
 
-/// An orthonormal basis with `n` as its third axis (Duff et al. 2017, "Building an orthonormal
-/// basis, revisited").
-inline void basis(Vec3 n, Vec3& t, Vec3& b) {
-    const float sign = std::copysign(1.0f, n.z);
-    const float a = -1.0f / (sign + n.z);
-    const float bb = n.x * n.y * a;
-    t = {1.0f + sign * n.x * n.x * a, sign * bb, -sign * n.x};
-    b = {bb, sign + n.y * n.y * a, -n.y};
+/// Reverses the bits of a 32-bit word.
+inline std::uint32_t reverse_bits(std::uint32_t x) {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+    return (x >> 16) | (x << 16);
 }
+
+/// A hash-based nested uniform (Owen) scramble of a 32-bit fixed-point number in [0, 1):
+/// each bit is flipped by a hash of the bits above it (Laine & Karras 2011, "Stratified
+/// sampling for stochastic transparency", with Burley's constants). Works on the reversed bits,
+/// where "above" becomes "below", so one multiply-xor chain carries the dependence.
+inline std::uint32_t owen_scramble(std::uint32_t x, std::uint32_t seed) {
+    x = reverse_bits(x);
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return reverse_bits(x);
+}
+
+/// The first two dimensions of the Sobol sequence as 32-bit fixed point: the van der Corput
+/// sequence and the dimension whose direction numbers are all 1 (v_k = v_{k-1} ^ (v_{k-1} >> 1)).
+/// Together they are a (0, 2)-sequence in base 2: every power-of-two prefix is stratified.
+inline void sobol2(std::uint32_t index, std::uint32_t& x, std::uint32_t& y) {
+    x = reverse_bits(index);
+    y = 0;
+    for (std::uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
+        if (index & 1u) y ^= v;
+}
+
+/// A pixel's low-discrepancy sample stream (Burley 2020, "Practical hash-based Owen
+/// scrambling"): each pair of dimensions is a 2D Sobol point whose index is shuffled by an Owen
+/// scramble and whose coordinates are Owen-scrambled, all seeded by (pixel, dimension, seed).
+/// Sample s of a pixel always gives the same numbers, so the picture is independent of threads
+/// and passes; within one pixel the first 2^k samples of every dimension pair are stratified.
+class SobolSampler {
+  public:
+    SobolSampler(std::uint64_t pixel, std::uint32_t sample, std::uint32_t seed)
+        : m_key(mix64(pixel * 0x9E3779B97F4A7C15ull ^ (static_cast<std::uint64_t>(seed) << 32))), m_sample(sample) {}
+    /// The next two dimensions, each in [0, 1).
+    Vec2 next2() {
+        const std::uint64_t h = mix64(m_key + m_dimension++);
+        const auto hash = [&](int k) {
+            return static_cast<std::uint32_t>(mix64(h + static_cast<std::uint64_t>(k)) >> 32);
+        };
+        std::uint32_t x, y;
+        sobol2(owen_scramble(m_sample, hash(0)), x, y);
+        return {to_unit(owen_scramble(x, hash(1))), to_unit(owen_scramble(y, hash(2)))};
+    }
+    /// The next dimension in [0, 1) (one of a fresh pair).
+    float next1() { return next2().x; }
+
+  private:
+    std::uint64_t m_key;
+    std::uint32_t m_sample;
+    std::uint64_t m_dimension = 0;
+    static float to_unit(std::uint32_t v) { return static_cast<float>(v >> 8) * 0x1p-24f; }
+};
 
 } // namespace shade::detail

@@ -1,0 +1,67 @@
+// The path tracer (docs/pathtracer.md): an unbiased Monte Carlo estimator of the rendering
+// equation over the same scenes, shading core and sensor as the rasterizer and the Whitted
+// tracer. Next-event estimation on every light with multiple importance sampling, emissive
+// surfaces and the environment as lights, Russian roulette, a scrambled Sobol sequence per pixel.
+// It renders in passes that a caller can stop, inspect and continue: the film after any pass is
+// the mean of the samples so far, and it does not depend on the thread count or on how the
+// samples were split into passes.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "shade/image.h"
+#include "shade/options.h"
+#include "shade/scene.h"
+
+namespace shade {
+
+/// A progressive path tracer over one scene. The scene must outlive it and must not change.
+class PathTracer {
+  public:
+    /// Builds the acceleration structure and the light distributions (options.width, height,
+    /// max_depth, seed, path_sampling, russian_roulette, threads are read here and kept).
+    PathTracer(const Scene& scene, const RenderOptions& options);
+    ~PathTracer();
+    PathTracer(const PathTracer&) = delete;
+    PathTracer& operator=(const PathTracer&) = delete;
+
+    /// Adds samples [samples(), samples() + count) to every pixel, in sample order, so any
+    /// split into passes gives the same film. `progress` gets the fraction of this pass done.
+    /// When `cancel` becomes true the pass is abandoned and the film stays as it was before it.
+    /// Returns whether the pass completed.
+    bool render_pass(int count, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+    /// Samples per pixel accumulated so far.
+    int samples() const;
+    /// Rays cast so far (camera, bounce and shadow rays).
+    std::uint64_t rays() const;
+    /// Seconds spent building the BVH and the light distributions.
+    double build_seconds() const;
+
+    /// The mean radiance per pixel (alpha: coverage); an all-zero film before the first pass.
+    Film film() const;
+    /// The variance of that mean per pixel and channel (sample variance / samples); zero with
+    /// fewer than two samples.
+    Film variance() const;
+
+    struct Impl;
+
+  private:
+    std::unique_ptr<Impl> m_impl;
+};
+
+/// Render `options.spp` samples per pixel (or as many passes as `options.time_limit` allows)
+/// in one call; `stats` receives the rays cast.
+Film render_path(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
+                 std::uint64_t* rays = nullptr);
+
+/// What a user should know before path tracing `scene`: terms it does not use (global and
+/// per-light ambient light), materials scaled down because they would reflect more than they
+/// receive, and so on. One line each, without a prefix.
+std::vector<std::string> path_notes(const Scene& scene);
+
+} // namespace shade

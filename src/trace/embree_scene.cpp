@@ -1,0 +1,310 @@
+// The acceleration structure every ray tracer shares (docs/raytracer.md#geometry): an Embree BVH
+// over world-space triangles, exact spheres as Embree user geometry intersected in double
+// precision, alpha masks through Embree filters, hit points with floating-point error bounds and
+// robust ray origins from them.
+#include <cstring>
+#include <stdexcept>
+
+#include <embree3/rtcore.h>
+
+#include "shade/trace.h"
+#include "surface.h"
+
+namespace shade {
+
+using detail::abs;
+using detail::gamma_bound;
+
+namespace {
+Vec3 abs_transform(const Mat4& m, Vec3 v) {
+    Vec3 r;
+    for (int i = 0; i < 3; ++i)
+        r[i] = std::abs(m.m[i][0]) * v.x + std::abs(m.m[i][1]) * v.y + std::abs(m.m[i][2]) * v.z;
+    return r;
+}
+} // namespace
+
+struct TraceScene::Impl {
+    struct MeshGeom {
+        std::uint32_t object;
+        std::vector<Vec3> position, normal; // world space; position padded for Embree
+        std::vector<Vec4> tangent;          // world space, with the bitangent sign (meshes with uvs)
+        const std::vector<std::uint32_t>* indices;
+        const std::vector<Vec2>* uvs = nullptr; // the mesh's, or empty
+        const Material* material = nullptr;
+    };
+    struct SphereGeom {
+        std::uint32_t object;
+        float radius;
+        Mat4 world_from_object, object_from_world, normal_from_object;
+    };
+    enum class Kind : std::uint8_t { mesh, sphere };
+    struct GeomRef {
+        Kind kind;
+        std::uint32_t index;
+    };
+
+    RTCDevice device = nullptr;
+    RTCScene rtc = nullptr;
+    std::vector<MeshGeom> meshes;
+    std::vector<SphereGeom> spheres;
+    std::vector<GeomRef> geoms; // by Embree geometry id
+
+    explicit Impl(const Scene& scene) {
+        device = rtcNewDevice(nullptr);
+        if (!device) throw std::runtime_error("Embree: cannot create a device");
+        rtc = rtcNewScene(device);
+        rtcSetSceneFlags(rtc, RTC_SCENE_FLAG_ROBUST);
+        // Embree keeps pointers to these elements (filter and sphere callbacks): no reallocation.
+        meshes.reserve(scene.objects.size());
+        spheres.reserve(scene.objects.size());
+        for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
+            const Object& obj = scene.objects[o];
+            if (obj.sphere_radius > 0) {
+                add_sphere(o, obj);
+                continue;
+            }
+            const Mesh& m = scene.meshes[obj.mesh];
+            if (m.indices.empty()) continue;
+            MeshGeom g{o, {}, {}, {}, &m.indices, &m.uvs, &scene.materials[obj.material]};
+            const Mat4 n_from_o = transpose(inverse(obj.world_from_object));
+            g.position.reserve(m.positions.size() + 1);
+            for (const Vec3& p : m.positions) g.position.push_back(transform_point(obj.world_from_object, p));
+            for (const Vec3& n : m.normals) g.normal.push_back(normalize(transform_vector(n_from_o, n)));
+            const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
+            for (const Vec4& t : m.tangents) {
+                const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
+                g.tangent.push_back({tw.x, tw.y, tw.z, t.w * handedness});
+            }
+            g.position.push_back({}); // Embree reads 16 bytes at the last vertex
+            RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+            rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, g.position.data(), 0,
+                                       sizeof(Vec3), m.positions.size());
+            rtcSetSharedGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, m.indices.data(), 0,
+                                       3 * sizeof(std::uint32_t), m.triangle_count());
+            meshes.push_back(std::move(g));
+            if (meshes.back().material->alpha_mask && !m.uvs.empty()) {
+                // Alpha-masked surfaces: Embree asks the filter whether each hit counts.
+                rtcSetGeometryUserData(geom, &meshes.back()); // meshes is reserved: the address stays
+                rtcSetGeometryIntersectFilterFunction(geom, &alpha_filter);
+                rtcSetGeometryOccludedFilterFunction(geom, &alpha_filter);
+            }
+            attach(geom, Kind::mesh, meshes.size() - 1);
+        }
+        rtcCommitScene(rtc);
+    }
+    ~Impl() {
+        if (rtc) rtcReleaseScene(rtc);
+        if (device) rtcReleaseDevice(device);
+    }
+
+    void add_sphere(std::uint32_t o, const Object& obj) {
+        spheres.push_back({o, obj.sphere_radius, obj.world_from_object, inverse(obj.world_from_object),
+                           transpose(inverse(obj.world_from_object))});
+        RTCGeometry geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+        rtcSetGeometryUserPrimitiveCount(geom, 1);
+        rtcSetGeometryUserData(geom, &spheres.back());
+        rtcSetGeometryBoundsFunction(geom, &sphere_bounds, nullptr);
+        rtcSetGeometryIntersectFunction(geom, &sphere_intersect);
+        rtcSetGeometryOccludedFunction(geom, &sphere_occluded);
+        attach(geom, Kind::sphere, spheres.size() - 1);
+    }
+
+    // Commit `geom`, attach it to the scene and remember what its Embree id stands for.
+    void attach(RTCGeometry geom, Kind kind, std::size_t index) {
+        rtcCommitGeometry(geom);
+        const unsigned id = rtcAttachGeometry(rtc, geom);
+        rtcReleaseGeometry(geom);
+        if (geoms.size() <= id) geoms.resize(id + 1);
+        geoms[id] = {kind, static_cast<std::uint32_t>(index)};
+    }
+
+    // The nearest root of |o + t d|^2 = r^2 in object space, in (t_near, t_far), in double
+    // precision; t is shared with the world ray since the transform is affine.
+    static bool sphere_root(const SphereGeom& s, Vec3 o_world, Vec3 d_world, float t_near, float t_far, float& t) {
+        const Vec3 o = transform_point(s.object_from_world, o_world);
+        const Vec3 d = transform_vector(s.object_from_world, d_world);
+        const double a = double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
+        const double b = double(o.x) * d.x + double(o.y) * d.y + double(o.z) * d.z;
+        const double c = double(o.x) * o.x + double(o.y) * o.y + double(o.z) * o.z - double(s.radius) * s.radius;
+        const double disc = b * b - a * c;
+        if (disc < 0) return false;
+        const double sq = std::sqrt(disc);
+        // Numerically stable roots (Press et al., "Numerical Recipes", 5.6).
+        const double q = b < 0 ? -b + sq : -b - sq;
+        double t0 = q / a, t1 = q != 0 ? c / q : t0;
+        if (t0 > t1) std::swap(t0, t1);
+        for (double cand : {t0, t1})
+            if (cand > t_near && cand < t_far) {
+                t = static_cast<float>(cand);
+                return true;
+            }
+        return false;
+    }
+
+    // A hit on an alpha-masked mesh counts only where the material's alpha reaches its cut-off.
+    static void alpha_filter(const RTCFilterFunctionNArguments* args) {
+        if (args->N != 1 || !args->valid[0]) return;
+        const auto& g = *static_cast<const MeshGeom*>(args->geometryUserPtr);
+        const auto* hit = reinterpret_cast<const RTCHit*>(args->hit);
+        const std::uint32_t* i = &(*g.indices)[3 * hit->primID];
+        const auto& uv = *g.uvs;
+        const Vec2 t = uv[i[0]] * (1 - hit->u - hit->v) + uv[i[1]] * hit->u + uv[i[2]] * hit->v;
+        if (material_alpha(*g.material, t, 0) < g.material->alpha_cutoff) args->valid[0] = 0;
+    }
+
+    static void sphere_bounds(const RTCBoundsFunctionArguments* args) {
+        const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
+        Bounds3 b;
+        for (int i = 0; i < 8; ++i)
+            b.extend(
+                transform_point(s.world_from_object, {(i & 1) ? s.radius : -s.radius, (i & 2) ? s.radius : -s.radius,
+                                                      (i & 4) ? s.radius : -s.radius}));
+        *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0, b.hi.x, b.hi.y, b.hi.z, 0};
+    }
+
+    static void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
+        if (args->N != 1 || !args->valid[0]) return;
+        const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
+        auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
+        float t;
+        if (!sphere_root(s, {rh->ray.org_x, rh->ray.org_y, rh->ray.org_z},
+                         {rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z}, rh->ray.tnear, rh->ray.tfar, t))
+            return;
+        rh->ray.tfar = t;
+        rh->hit.u = rh->hit.v = 0;
+        rh->hit.Ng_x = rh->hit.Ng_y = rh->hit.Ng_z = 0; // computed exactly in `intersect`
+        rh->hit.primID = args->primID;
+        rh->hit.geomID = args->geomID;
+        rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+    }
+
+    static void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
+        if (args->N != 1 || !args->valid[0]) return;
+        const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
+        auto* r = reinterpret_cast<RTCRay*>(args->ray);
+        float t;
+        if (sphere_root(s, {r->org_x, r->org_y, r->org_z}, {r->dir_x, r->dir_y, r->dir_z}, r->tnear, r->tfar, t))
+            r->tfar = -INFINITY; // Embree's "occluded" marker
+    }
+};
+
+TraceScene::TraceScene(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {}
+TraceScene::~TraceScene() = default;
+
+namespace {
+// An Embree ray from ours, over (0, t_max).
+RTCRay to_rtc(const Ray& ray, float t_max) {
+    return {ray.origin.x,
+            ray.origin.y,
+            ray.origin.z,
+            0.0f,
+            ray.direction.x,
+            ray.direction.y,
+            ray.direction.z,
+            0.0f,
+            t_max,
+            0xFFFFFFFFu,
+            0,
+            0};
+}
+} // namespace
+
+std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh{};
+    rh.ray = to_rtc(ray, t_max);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(m_impl->rtc, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    SurfaceHit h;
+    h.t = rh.ray.tfar;
+    h.primitive = rh.hit.primID;
+    const Impl::GeomRef ref = m_impl->geoms[rh.hit.geomID];
+    if (ref.kind == Impl::Kind::mesh) {
+        const Impl::MeshGeom& g = m_impl->meshes[ref.index];
+        h.object = g.object;
+        const std::uint32_t* i = &(*g.indices)[3 * h.primitive];
+        const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+        h.barycentric = {w, u, v};
+        const Vec3 p0 = g.position[i[0]], p1 = g.position[i[1]], p2 = g.position[i[2]];
+        // The hit from barycentrics, with its error bound (PBR 4th ed., 6.8.4).
+        h.p = p0 * w + p1 * u + p2 * v;
+        h.p_error = (abs(p0 * w) + abs(p1 * u) + abs(p2 * v)) * gamma_bound(7);
+        h.ng = normalize(cross(p1 - p0, p2 - p0));
+        h.n = normalize(g.normal[i[0]] * w + g.normal[i[1]] * u + g.normal[i[2]] * v);
+        if (dot(h.n, h.n) == 0) h.n = h.ng;
+        if (dot(h.ng, h.n) < 0) h.ng = -h.ng; // trust the mesh's normals over its winding
+        // Hanika 2021, "Hacking the shadow terminator" (Ray Tracing Gems II, ch. 4): project p onto
+        // the tangent plane of each vertex it lies below, and blend with the barycentrics. Done for
+        // both sides, for rays leaving the front (vertex normals) or the back (their negation).
+        const Vec3 vn[3] = {g.normal[i[0]], g.normal[i[1]], g.normal[i[2]]};
+        const Vec3 vp[3] = {p0, p1, p2};
+        h.p_smooth[0] = h.p_smooth[1] = h.p;
+        for (int k = 0; k < 3; ++k) {
+            const float d = dot(h.p - vp[k], vn[k]);
+            h.p_smooth[0] -= vn[k] * (h.barycentric[k] * std::min(0.0f, d));
+            h.p_smooth[1] -= vn[k] * (h.barycentric[k] * std::max(0.0f, d));
+        }
+        if (!g.uvs->empty()) {
+            const Vec2 t0 = (*g.uvs)[i[0]], t1 = (*g.uvs)[i[1]], t2 = (*g.uvs)[i[2]];
+            h.uv = t0 * w + t1 * u + t2 * v;
+            const float uv_area = 0.5f * std::abs((t1.x - t0.x) * (t2.y - t0.y) - (t2.x - t0.x) * (t1.y - t0.y));
+            const float area = 0.5f * length(cross(p1 - p0, p2 - p0));
+            h.uv_per_area = area > 0 ? uv_area / area : 0;
+            if (!g.tangent.empty()) {
+                const Vec4 a = g.tangent[i[0]], b = g.tangent[i[1]], c = g.tangent[i[2]];
+                h.frame = {normalize(Vec3{a.x, a.y, a.z} * w + Vec3{b.x, b.y, b.z} * u + Vec3{c.x, c.y, c.z} * v),
+                           a.w < 0 ? -1.0f : 1.0f};
+            } else {
+                h.frame = triangle_tangent(p0, p1, p2, t0, t1, t2);
+            }
+        }
+    } else {
+        const Impl::SphereGeom& s = m_impl->spheres[ref.index];
+        h.object = s.object;
+        // Reproject the hit onto the exact sphere in object space (PBR 4th ed., 6.8.5).
+        Vec3 po = transform_point(s.object_from_world, ray.origin + ray.direction * h.t);
+        po = po * (s.radius / length(po));
+        const Vec3 po_error = abs(po) * gamma_bound(5);
+        h.p = transform_point(s.world_from_object, po);
+        const Vec3 translation{s.world_from_object.m[0][3], s.world_from_object.m[1][3], s.world_from_object.m[2][3]};
+        h.p_error = abs_transform(s.world_from_object, po_error) +
+                    (abs_transform(s.world_from_object, abs(po)) + abs(translation)) * gamma_bound(3);
+        h.ng = h.n = normalize(transform_vector(s.normal_from_object, po));
+        h.barycentric = {1, 0, 0};
+        h.p_smooth[0] = h.p_smooth[1] = h.p; // exact normals: no terminator problem
+    }
+    return h;
+}
+
+bool TraceScene::occluded(const Ray& ray, float t_max) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRay r = to_rtc(ray, t_max);
+    rtcOccluded1(m_impl->rtc, &ctx, &r);
+    return r.tfar < 0;
+}
+
+Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) {
+    const Vec3 n = dot(w, ng) < 0 ? -ng : ng;
+    // 1. Past the hit point's own error bound (PBR 4th ed., 6.8.6).
+    Vec3 po = p + n * dot(abs(ng), p_error);
+    // 2. Past the intersector's rounding: 256 ulps along the normal, or 2^-16 near the origin
+    // where ulps vanish (Wachter & Binder 2019, "A fast and robust method for avoiding
+    // self-intersection", Ray Tracing Gems ch. 6). Both scale with the floating-point numbers,
+    // not with the scene.
+    for (int i = 0; i < 3; ++i) {
+        const auto of = static_cast<std::int32_t>(256.0f * n[i]);
+        std::int32_t bits;
+        std::memcpy(&bits, &po[i], sizeof bits);
+        bits += po[i] < 0 ? -of : of;
+        float moved;
+        std::memcpy(&moved, &bits, sizeof moved);
+        po[i] = std::abs(po[i]) < 1.0f / 32 ? po[i] + (1.0f / 65536) * n[i] : moved;
+    }
+    return po;
+}
+
+} // namespace shade

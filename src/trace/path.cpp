@@ -1,0 +1,304 @@
+// The path tracer (include/shade/path.h, docs/pathtracer.md): a unidirectional estimator of
+// the rendering equation (Kajiya 1986) with next-event estimation at every vertex: every delta
+// light, plus one emitter or the environment chosen by power and weighted against BSDF sampling
+// by the power heuristic (Veach 1997, ch. 9); Russian roulette after three bounces. Pixels own
+// their accumulators, and each adds its samples in sample order, so the film is the same for
+// any thread count and any split into passes.
+#include "shade/path.h"
+
+#include <chrono>
+#include <cstring>
+#include <mutex>
+#include <optional>
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include "lights.h"
+#include "sampling.h"
+#include "shade/bsdf.h"
+#include "surface.h"
+
+namespace shade {
+
+namespace {
+constexpr int kTile = 16;
+constexpr int kRouletteDepth = 3; // bounces before Russian roulette may end a path
+
+float power_heuristic(float a, float b) {
+    const float a2 = a * a, b2 = b * b;
+    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
+}
+} // namespace
+
+struct PathTracer::Impl {
+    const Scene& scene;
+    RenderOptions opt;
+    tbb::task_arena arena;
+    std::unique_ptr<TraceScene> accel;
+    std::unique_ptr<detail::LightSet> lights;
+    CameraMatrices cam;
+    detail::Footprint footprint;
+    // Per pixel: the sums of the samples and of their squares (3 channels each) and the hits.
+    std::vector<double> sum, sum_sq, hits;
+    int samples = 0;
+    std::atomic<std::uint64_t> rays{0};
+    double build_seconds = 0;
+
+    Impl(const Scene& s, const RenderOptions& o)
+        : scene(s), opt(o), arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic),
+          cam(camera_matrices(s.camera, static_cast<float>(o.width) / static_cast<float>(o.height), s.bounds())),
+          footprint(s.camera, o.height, 1) {
+        const auto t0 = std::chrono::steady_clock::now();
+        arena.execute([&] {
+            accel = std::make_unique<TraceScene>(scene);
+            lights = std::make_unique<detail::LightSet>(scene);
+        });
+        build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const std::size_t n = static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height);
+        sum.assign(3 * n, 0.0);
+        sum_sq.assign(3 * n, 0.0);
+        hits.assign(n, 0.0);
+    }
+
+    // The MIS weight of emission found by a BSDF sample of density `bsdf_pdf` that a light sample
+    // would have found with density `light_pdf`.
+    float bsdf_hit_weight(bool delta, float bsdf_pdf, float light_pdf) const {
+        if (delta) return 1;
+        switch (opt.path_sampling) {
+        case PathSampling::mis:
+            return power_heuristic(bsdf_pdf, light_pdf);
+        case PathSampling::light:
+            return light_pdf > 0 ? 0.0f : 1.0f; // what no light sample can find still counts
+        case PathSampling::bsdf:
+            return 1;
+        }
+        return 1;
+    }
+
+    // Radiance arriving along a camera ray; `covered` tells whether it hit geometry.
+    Rgb radiance(Ray ray, detail::SobolSampler& sampler, std::uint64_t& n_rays, bool& covered) const {
+        Rgb l{0, 0, 0}, beta{1, 1, 1};
+        bool delta = true; // the last bounce was the camera or a delta lobe
+        float prev_pdf = 0;
+        Vec3 prev_p{};
+        float travelled = 0;
+        detail::SurfacePoint sp;
+        for (int depth = 0;; ++depth) {
+            ++n_rays;
+            const std::optional<SurfaceHit> hit = accel->intersect(ray);
+            if (depth == 0) covered = hit.has_value();
+            if (!hit) {
+                if (has_environment(scene.environment)) {
+                    const float w = bsdf_hit_weight(delta, prev_pdf, lights->pdf_environment(ray.direction));
+                    l += beta * environment_radiance(scene.environment, ray.direction) * w;
+                }
+                break;
+            }
+            travelled += hit->t;
+            detail::surface_point(scene, *hit, ray.direction, footprint.side(travelled), sp);
+            const Material& m = sp.material();
+            // The segment just travelled was inside this object's medium: Beer-Lambert.
+            if (!sp.front && max_component(m.absorption) > 0) beta *= detail::exp(m.absorption * -hit->t);
+            if (max_component(m.emission) > 0 && detail::emission_visible(sp)) {
+                const float w =
+                    bsdf_hit_weight(delta, prev_pdf, lights->pdf_emitter(hit->object, hit->primitive, prev_p, hit->p));
+                l += beta * m.emission * w;
+            }
+            if (depth > opt.max_depth) break;
+
+            const Bsdf bsdf(m, sp.n, sp.ng, sp.v, sp.front);
+            if (bsdf.has_smooth()) l += beta * direct(*hit, sp, bsdf, sampler, n_rays);
+
+            const float u_lobe = sampler.next1();
+            const std::optional<BsdfSample> bs = bsdf.sample(u_lobe, sampler.next2());
+            if (!bs) break;
+            beta *= bs->weight;
+            delta = bs->delta;
+            prev_pdf = bs->pdf;
+            prev_p = hit->p;
+            if (opt.russian_roulette && depth + 1 >= kRouletteDepth) {
+                const float q = std::min(0.95f, max_component(beta));
+                if (sampler.next1() >= q) break;
+                beta = beta / q;
+            }
+            if (!(max_component(beta) > 0)) break;
+            ray = {offset_ray_origin(hit->p, hit->p_error, sp.ng, bs->wi), bs->wi};
+        }
+        return l;
+    }
+
+    // Next-event estimation at a vertex: every delta light, and one emitter or the environment.
+    Rgb direct(const SurfaceHit& h, const detail::SurfacePoint& sp, const Bsdf& bsdf, detail::SobolSampler& sampler,
+               std::uint64_t& n_rays) const {
+        Rgb l{0, 0, 0};
+        for (const Light& light : lights->delta_lights()) {
+            const LightSample ls = sample_light(light, h.p, sampler.next2());
+            if (max_component(ls.radiance) <= 0) continue;
+            const Rgb f = bsdf.eval(ls.wi);
+            if (max_component(f) <= 0) continue;
+            ++n_rays;
+            if (!accel->occluded({detail::shadow_origin(h, sp.ng, ls.wi, sp.front), ls.wi}, ls.distance))
+                l += f * ls.radiance * std::abs(dot(sp.n, ls.wi));
+        }
+        if (!lights->has_emitters() || opt.path_sampling == PathSampling::bsdf) return l;
+        const float u_choose = sampler.next1();
+        const std::optional<LightSample> ls = lights->sample(h.p, u_choose, sampler.next2());
+        if (!ls) return l;
+        const Rgb f = bsdf.eval(ls->wi);
+        if (max_component(f) <= 0 || max_component(ls->radiance) <= 0) return l;
+        const Vec3 o = detail::shadow_origin(h, sp.ng, ls->wi, sp.front);
+        const float t_max = std::isfinite(ls->distance) ? length(ls->point - o) * (1 - 1e-4f) : INFINITY;
+        ++n_rays;
+        if (accel->occluded({o, ls->wi}, t_max)) return l;
+        const float w = opt.path_sampling == PathSampling::mis ? power_heuristic(ls->pdf, bsdf.pdf(ls->wi)) : 1.0f;
+        return l + f * ls->radiance * (std::abs(dot(sp.n, ls->wi)) * w / ls->pdf);
+    }
+};
+
+PathTracer::PathTracer(const Scene& scene, const RenderOptions& options)
+    : m_impl(std::make_unique<Impl>(scene, options)) {}
+PathTracer::~PathTracer() = default;
+
+bool PathTracer::render_pass(int count, const ProgressFn& progress, const std::atomic<bool>* cancel) {
+    Impl& im = *m_impl;
+    if (count <= 0) return true;
+    const int width = im.opt.width, height = im.opt.height;
+    // With a way to cancel, keep the accumulators as they were before the pass to restore them.
+    std::vector<double> keep_sum, keep_sq, keep_hits;
+    if (cancel) keep_sum = im.sum, keep_sq = im.sum_sq, keep_hits = im.hits;
+    const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+    const int first = im.samples;
+    std::atomic<int> done{0};
+    std::mutex progress_mutex;
+    im.arena.execute([&] {
+        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+            if (cancel && cancel->load(std::memory_order_relaxed)) return;
+            std::uint64_t n_rays = 0;
+            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+            for (int y = y0; y < std::min(height, y0 + kTile); ++y)
+                for (int x = x0; x < std::min(width, x0 + kTile); ++x) {
+                    const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+                    double* s = &im.sum[3 * pixel];
+                    double* q = &im.sum_sq[3 * pixel];
+                    for (int k = first; k < first + count; ++k) {
+                        detail::SobolSampler sampler(pixel, static_cast<std::uint32_t>(k), im.opt.seed);
+                        const Vec2 u = sampler.next2();
+                        const Vec2 lens = im.scene.camera.aperture > 0 ? sampler.next2() : Vec2{0.5f, 0.5f};
+                        const Ray ray = camera_ray(im.scene.camera, im.cam, static_cast<float>(x) + u.x,
+                                                   static_cast<float>(y) + u.y, width, height, lens);
+                        bool covered = false;
+                        Rgb c = im.radiance(ray, sampler, n_rays, covered);
+                        if (!is_finite(c)) c = {0, 0, 0}; // a NaN or inf sample would poison the mean
+                        for (int ch = 0; ch < 3; ++ch) {
+                            s[ch] += c[ch];
+                            q[ch] += static_cast<double>(c[ch]) * c[ch];
+                        }
+                        im.hits[pixel] += covered ? 1.0 : 0.0;
+                    }
+                }
+            im.rays += n_rays;
+            const int d = ++done;
+            if (progress) {
+                std::unique_lock lock(progress_mutex, std::try_to_lock);
+                if (lock.owns_lock()) progress(static_cast<float>(d) / static_cast<float>(tiles_x * tiles_y));
+            }
+        });
+    });
+    if (cancel && cancel->load()) {
+        im.sum = std::move(keep_sum);
+        im.sum_sq = std::move(keep_sq);
+        im.hits = std::move(keep_hits);
+        return false;
+    }
+    im.samples += count;
+    return true;
+}
+
+int PathTracer::samples() const { return m_impl->samples; }
+std::uint64_t PathTracer::rays() const { return m_impl->rays; }
+double PathTracer::build_seconds() const { return m_impl->build_seconds; }
+
+Film PathTracer::film() const {
+    const Impl& im = *m_impl;
+    Film f(im.opt.width, im.opt.height);
+    f.alpha.assign(f.pixels.size(), 0.0f);
+    if (im.samples == 0) return f;
+    const double inv = 1.0 / im.samples;
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) {
+        f.pixels[i] = {static_cast<float>(im.sum[3 * i] * inv), static_cast<float>(im.sum[3 * i + 1] * inv),
+                       static_cast<float>(im.sum[3 * i + 2] * inv)};
+        f.alpha[i] = static_cast<float>(im.hits[i] * inv);
+    }
+    return f;
+}
+
+Film PathTracer::variance() const {
+    const Impl& im = *m_impl;
+    Film f(im.opt.width, im.opt.height);
+    const double n = im.samples;
+    if (n < 2) return f;
+    for (std::size_t i = 0; i < f.pixels.size(); ++i)
+        for (int ch = 0; ch < 3; ++ch) {
+            const double mean = im.sum[3 * i + ch] / n;
+            const double sample_var = std::max(0.0, (im.sum_sq[3 * i + ch] - n * mean * mean) / (n - 1));
+            f.pixels[i][ch] = static_cast<float>(sample_var / n);
+        }
+    return f;
+}
+
+Film render_path(const Scene& scene, const RenderOptions& options, const ProgressFn& progress, std::uint64_t* rays) {
+    PathTracer pt(scene, options);
+    if (options.time_limit > 0) {
+        const auto t0 = std::chrono::steady_clock::now();
+        while (pt.samples() < options.spp) {
+            pt.render_pass(1);
+            const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (progress) progress(std::min(1.0f, static_cast<float>(t / options.time_limit)));
+            if (t >= options.time_limit) break;
+        }
+    } else {
+        pt.render_pass(options.spp, progress);
+    }
+    if (rays) *rays = pt.rays();
+    return pt.film();
+}
+
+std::vector<std::string> path_notes(const Scene& scene) {
+    std::vector<std::string> notes;
+    bool ambient = max_component(scene.ambient) > 0;
+    for (const Light& l : scene.lights) ambient |= max_component(light_color(l).ambient) > 0;
+    if (ambient)
+        notes.push_back("the path tracer computes indirect light; the scene's ambient terms (global and per-light "
+                        "ambient), which stand in for it, are not used");
+    std::vector<bool> used(scene.materials.size(), false);
+    for (const Object& o : scene.objects) used[o.material] = true;
+    std::string plain;
+    bool emits = has_environment(scene.environment) || !scene.lights.empty();
+    for (std::size_t i = 0; i < scene.materials.size(); ++i) {
+        if (!used[i]) continue;
+        const Material& m = scene.materials[i];
+        emits |= max_component(m.emission) > 0;
+        const float s = Bsdf::energy_scale(m);
+        if (s < 1) {
+            char buf[64];
+            std::snprintf(buf, sizeof buf, "%.3g", static_cast<double>(s));
+            notes.push_back("material '" + m.name +
+                            "' would reflect more light than it receives (diffuse + specular + mirror/refraction "
+                            "weights > 1); its diffuse and specular lobes are scaled by " +
+                            buf);
+        }
+        const bool classic_spec = (m.model == ReflectionModel::phong || m.model == ReflectionModel::blinn_phong) &&
+                                  max_component(m.specular) > 0;
+        if (classic_spec && !m.normalized) plain += (plain.empty() ? "'" : ", '") + m.name + "'";
+    }
+    if (!plain.empty())
+        notes.push_back("the path tracer uses the energy-normalised specular lobe for " + plain +
+                        " (\"normalized\": true makes the rasterizer and the Whitted tracer use it too)");
+    if (!emits)
+        notes.push_back("nothing in the scene emits light (no lights, emissive materials or environment): the "
+                        "picture is black");
+    return notes;
+}
+
+} // namespace shade

@@ -1,0 +1,72 @@
+// What every ray tracer does at a hit, in one place: floating-point error bounds, the side the
+// ray arrives on, the material with its textures at the mip level of the sample's footprint,
+// and shadow-ray origins (internal to the trace module).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+#include "shade/trace.h"
+
+namespace shade::detail {
+
+inline constexpr float kMachineEps = std::numeric_limits<float>::epsilon() * 0.5f;
+/// PBR 4th ed., 6.8.1: the bound gamma_n on n rounded operations.
+constexpr float gamma_bound(int n) { return (n * kMachineEps) / (1 - n * kMachineEps); }
+inline Vec3 abs(Vec3 v) { return {std::abs(v.x), std::abs(v.y), std::abs(v.z)}; }
+inline Rgb exp(Rgb a) { return {std::exp(a.x), std::exp(a.y), std::exp(a.z)}; }
+
+/// The world-space side of one sample's footprint at a distance (for texture mip levels): per
+/// unit distance for a pinhole, fixed for an orthographic camera.
+class Footprint {
+  public:
+    Footprint(const Camera& c, int height, int spp) {
+        const float per_sample = 1 / (static_cast<float>(height) * std::sqrt(static_cast<float>(std::max(spp, 1))));
+        m_ortho = c.type == Camera::Type::orthographic;
+        m_spread = (m_ortho ? c.height : 2 * std::tan(c.fov / 2)) * per_sample;
+    }
+    float side(float distance) const { return m_ortho ? m_spread : m_spread * distance; }
+
+  private:
+    bool m_ortho = false;
+    float m_spread = 0;
+};
+
+/// A hit as the ray that found it sees it: the side, both normals turned to that side, the
+/// shading normal with the normal map applied, and the material with its textures.
+struct SurfacePoint {
+    bool front = true; ///< the ray arrives on the side the surface's normal faces
+    Vec3 ng, n, v;     ///< geometric and shading normals on the ray's side; v = -ray direction
+    const Material* base = nullptr;
+    Material with_textures;
+    bool textured = false;
+    const Material& material() const { return textured ? with_textures : *base; }
+};
+
+/// The surface point of `hit` for a ray along `dir`; `footprint` is the world-space side of the
+/// sample's footprint at the hit (0: the finest mip level).
+inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, float footprint, SurfacePoint& sp) {
+    sp.v = -dir;
+    sp.front = dot(hit.ng, sp.v) >= 0;
+    sp.ng = sp.front ? hit.ng : -hit.ng;
+    sp.n = sp.front ? hit.n : -hit.n;
+    sp.base = &scene.materials[scene.objects[hit.object].material];
+    sp.textured = has_textures(*sp.base) && hit.uv_per_area > 0;
+    if (sp.textured) {
+        const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
+        sp.with_textures = textured(*sp.base, hit.uv, lod);
+        sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);
+    }
+}
+
+/// Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe
+/// (SurfaceHit::p_smooth), then offset past its error bound towards the lit side.
+inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {
+    const Vec3 p = h.p_smooth[front ? 0 : 1];
+    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, dot(ng, l) >= 0 ? l : ng);
+}
+
+/// Whether the emission of the surface at `sp` reaches the viewer (front side, or two-sided).
+inline bool emission_visible(const SurfacePoint& sp) { return sp.front || sp.material().two_sided_emission; }
+
+} // namespace shade::detail
