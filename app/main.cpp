@@ -44,20 +44,6 @@ const CLI::Validator kFiniteNonNegative(
     },
     "NUMBER >= 0");
 
-// The most samples per pixel a renderer takes: the rasterizer's and the Whitted tracer's sample
-// patterns stop at 256; the progressive path tracer goes to 2^20.
-int max_spp(shade::Renderer r) { return r == shade::Renderer::path ? 1048576 : 256; }
-
-// The bounces the scene reader gives a renderer when neither the file nor a flag chooses
-// (docs/scene-format.md#render: 16 for path, 5 otherwise), asked of the reader so that the
-// rule lives in one place.
-int default_max_depth(shade::Renderer r) {
-    shade::RenderOptions o;
-    o.renderer = r;
-    shade::parse_scene("{}", "defaults", {}, o);
-    return o.max_depth;
-}
-
 // Marks "not chosen by the scene file" in the options handed to the loader, resolved once the
 // flags have been applied and the renderer is known.
 constexpr int kUnset = -1;
@@ -133,7 +119,7 @@ struct RenderFlags {
         o_shading = app->add_option("--shading", shading, "shading frequency")
                         ->check(CLI::IsMember(names(shade::kShadingNames)));
         o_spp = app->add_option("--spp", spp, "samples per pixel: 1..256, path 1..1048576 (1 = pixel centre)")
-                    ->check(CLI::Range(1, max_spp(shade::Renderer::path)));
+                    ->check(CLI::Range(1, shade::max_spp(shade::Renderer::path)));
         o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
         o_exposure =
             app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
@@ -231,16 +217,16 @@ struct RenderFlags {
         shade::Scene scene = shade::load_scene(path, o, warnings, all);
         apply(o);
         apply(scene);
-        if (o.max_depth == kUnset) o.max_depth = default_max_depth(o.renderer);
+        if (o.max_depth == kUnset) o.max_depth = shade::default_max_depth(o.renderer);
         // A time limit without a sample count: as many samples as the time allows.
         const bool timed = o.renderer == shade::Renderer::path && o.time_limit > 0;
-        if (o.spp == kUnset) o.spp = timed ? max_spp(o.renderer) : 1;
-        if (o.spp > max_spp(o.renderer)) {
+        if (o.spp == kUnset) o.spp = timed ? shade::max_spp(o.renderer) : 1;
+        if (o.spp > shade::max_spp(o.renderer)) {
             const std::string name(shade::kRendererNames[static_cast<int>(o.renderer)]);
             const std::string msg = std::to_string(o.spp) + " samples per pixel is more than the " + name +
-                                    " renderer takes: at most " + std::to_string(max_spp(o.renderer)) +
+                                    " renderer takes: at most " + std::to_string(shade::max_spp(o.renderer)) +
                                     " (the path renderer takes up to " +
-                                    std::to_string(max_spp(shade::Renderer::path)) + ")";
+                                    std::to_string(shade::max_spp(shade::Renderer::path)) + ")";
             if (*o_spp) throw CLI::ValidationError("--spp", msg);
             throw shade::InputError(shade::Diagnostic{path, 0, 0, "render.spp: " + msg});
         }

@@ -1,4 +1,4 @@
-// Light sampling for the ray tracers (docs/pathtracer.md#lights, theory.md#unit-convention):
+// Light sampling for the ray tracers (docs/theory.md#light-sampling, theory.md#unit-convention):
 // for every light a direction from a shading point, the radiance arriving along it and the
 // density of the choice. The lecture's lights are delta lights (point, spot, directional; the
 // spherical lights of the ray tracer are not geometry either): their sample carries the whole

@@ -29,8 +29,16 @@ enum class Renderer {
 };
 inline constexpr std::string_view kRendererNames[] = {"raster", "trace", "path"};
 
+/// The most samples per pixel a renderer takes: the rasterizer's and the Whitted tracer's
+/// sample patterns stop at 256; the progressive path tracer goes to 2^20.
+constexpr int max_spp(Renderer r) { return r == Renderer::path ? 1048576 : 256; }
+
+/// The bounces after the primary hit a renderer gets when neither the scene file nor a flag
+/// chooses: 16 for the path tracer (indirect light needs them), 5 for the Whitted tracer.
+constexpr int default_max_depth(Renderer r) { return r == Renderer::path ? 16 : 5; }
+
 /// Which estimators the path tracer combines for light that reaches a surface from emitters and
-/// the environment (docs/pathtracer.md#mis). Delta lights (point, spot, directional) are always
+/// the environment (docs/theory.md#the-estimator). Delta lights (point, spot, directional) are always
 /// sampled: no BSDF sample can hit them.
 enum class PathSampling {
     mis,   ///< light and BSDF samples weighted by the power heuristic (Veach 1997)
@@ -55,9 +63,9 @@ struct RenderOptions {
     bool two_sided = true; ///< back faces are lit with the flipped normal
     SensorSettings sensor; ///< exposure and tone mapping
     Renderer renderer = Renderer::raster;
-    int max_depth = 5;      ///< ray tracers: bounces after the primary hit, 0..1024 (path: default 16)
-    int light_samples = 16; ///< ray tracer: shadow samples per spherical light, 1..4096
-    std::uint32_t seed = 0; ///< ray tracers: random-number seed
+    int max_depth = default_max_depth(Renderer::trace); ///< ray tracers: bounces after the primary hit, 0..1024
+    int light_samples = 16;                             ///< ray tracer: shadow samples per spherical light, 1..4096
+    std::uint32_t seed = 0;                             ///< ray tracers: random-number seed
     /// Path tracer: stop after the pass during which this many seconds of sampling have passed;
     /// 0 = no limit (then `spp` samples are taken). Finite, >= 0.
     double time_limit = 0;

@@ -158,14 +158,11 @@ class Reader {
     std::filesystem::path m_base;
 };
 
-constexpr int kMaxPathSpp = 1048576; // RenderOptions::spp with the path tracer
-constexpr int kPathMaxDepth = 16;    // RenderOptions::max_depth for the path tracer when the file sets none
-
 /// The path tracer's own default depth: when neither the file nor the caller chose a depth (the
-/// caller left RenderOptions' default), path tracing gets kPathMaxDepth, the others keep 5.
+/// caller left RenderOptions' default), path tracing gets default_max_depth(path).
 void settle_max_depth(RenderOptions& o, bool file_sets_depth) {
     if (!file_sets_depth && o.renderer == Renderer::path && o.max_depth == RenderOptions{}.max_depth)
-        o.max_depth = kPathMaxDepth;
+        o.max_depth = default_max_depth(Renderer::path);
 }
 
 template <class T, class F> void read_if(const Value& obj, std::string_view key, T& target, F&& read) {
@@ -239,7 +236,7 @@ void read_render(Reader& r, const Value& v, RenderOptions& o) {
     read_if(v, "lighting", o.lighting, [&](const Value& x) { return r.name(x, "render.lighting", kLightingNames); });
     // The widest range of any renderer: the limit of the renderer finally chosen (256 for raster
     // and trace) is checked by the caller, once the command line has had its say.
-    read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, kMaxPathSpp); });
+    read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, max_spp(Renderer::path)); });
     read_if(v, "threads", o.threads, [&](const Value& x) { return r.integer(x, "render.threads", 0, 1024); });
     read_if(v, "cull", o.cull, [&](const Value& x) { return r.name(x, "render.cull", kCullNames); });
     read_if(v, "two_sided", o.two_sided, [&](const Value& x) { return r.boolean(x, "render.two_sided"); });

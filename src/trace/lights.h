@@ -1,4 +1,4 @@
-// The lights a path tracer samples (docs/pathtracer.md#lights), built once from a Scene: the
+// The lights a path tracer samples (docs/theory.md#light-sampling), built once from a Scene: the
 // lecture's delta lights (each sampled at every vertex), every emissive triangle and sphere and
 // the environment (one of them chosen by power per vertex), with the densities that multiple
 // importance sampling needs when a BSDF ray finds an emitter. Internal to trace/.

@@ -128,18 +128,37 @@ struct PathTracer::Impl {
         return l;
     }
 
-    // Next-event estimation at a vertex: every delta light, and one emitter or the environment.
+    // Next-event estimation at a vertex: one delta light and one emitter or the environment.
     Rgb direct(const SurfaceHit& h, const detail::SurfacePoint& sp, const Bsdf& bsdf, detail::SobolSampler& sampler,
                std::uint64_t& n_rays) const {
         Rgb l{0, 0, 0};
+        // Delta lights: one shadow ray, towards one light chosen in proportion to its unshadowed
+        // contribution f Li |cos| here (weighted reservoir sampling with one uniform number), so
+        // the estimate is exact wherever nothing casts a shadow.
+        float u = sampler.next1(), total = 0, chosen_w = 0;
+        Rgb chosen_c{0, 0, 0};
+        LightSample chosen;
         for (const Light& light : lights->delta_lights()) {
             const LightSample ls = sample_light(light, h.p, sampler.next2());
             if (max_component(ls.radiance) <= 0) continue;
-            const Rgb f = bsdf.eval(ls.wi);
-            if (max_component(f) <= 0) continue;
+            const Rgb c = bsdf.eval(ls.wi) * ls.radiance * std::abs(dot(sp.n, ls.wi));
+            const float w = c.x + c.y + c.z;
+            if (!(w > 0)) continue;
+            total += w;
+            const float p = w / total;
+            if (u < p) {
+                chosen = ls;
+                chosen_c = c;
+                chosen_w = w;
+                u = std::min(u / p, 0x1.fffffep-1f);
+            } else {
+                u = std::min((u - p) / (1 - p), 0x1.fffffep-1f);
+            }
+        }
+        if (chosen_w > 0) {
             ++n_rays;
-            if (!accel->occluded({detail::shadow_origin(h, sp.ng, ls.wi, sp.front), ls.wi}, ls.distance))
-                l += f * ls.radiance * std::abs(dot(sp.n, ls.wi));
+            if (!accel->occluded({detail::shadow_origin(h, sp.ng, chosen.wi, sp.front), chosen.wi}, chosen.distance))
+                l += chosen_c * (total / chosen_w);
         }
         if (!lights->has_emitters() || opt.path_sampling == PathSampling::bsdf) return l;
         const float u_choose = sampler.next1();

@@ -71,14 +71,33 @@ inline std::uint32_t owen_scramble(std::uint32_t x, std::uint32_t seed) {
     return reverse_bits(x);
 }
 
+/// The generator matrix of the second Sobol dimension (direction numbers all 1:
+/// v_0 = 2^31, v_k = v_{k-1} ^ (v_{k-1} >> 1)), applied a byte at a time: t[b][x] is the XOR
+/// of the columns that the set bits x of byte b of the index select.
+struct Sobol1Table {
+    std::uint32_t t[4][256];
+    constexpr Sobol1Table() : t{} {
+        std::uint32_t v[32] = {};
+        v[0] = 1u << 31;
+        for (int k = 1; k < 32; ++k) v[k] = v[k - 1] ^ (v[k - 1] >> 1);
+        for (int b = 0; b < 4; ++b)
+            for (int x = 0; x < 256; ++x) {
+                std::uint32_t r = 0;
+                for (int bit = 0; bit < 8; ++bit)
+                    if (x & (1 << bit)) r ^= v[8 * b + bit];
+                t[b][x] = r;
+            }
+    }
+};
+inline constexpr Sobol1Table kSobol1{};
+
 /// The first two dimensions of the Sobol sequence as 32-bit fixed point: the van der Corput
-/// sequence and the dimension whose direction numbers are all 1 (v_k = v_{k-1} ^ (v_{k-1} >> 1)).
-/// Together they are a (0, 2)-sequence in base 2: every power-of-two prefix is stratified.
+/// sequence and the dimension whose direction numbers are all 1. Together they are a
+/// (0, 2)-sequence in base 2: every aligned power-of-two block of indices is stratified.
 inline void sobol2(std::uint32_t index, std::uint32_t& x, std::uint32_t& y) {
     x = reverse_bits(index);
-    y = 0;
-    for (std::uint32_t v = 1u << 31; index != 0; index >>= 1, v ^= v >> 1)
-        if (index & 1u) y ^= v;
+    y = kSobol1.t[0][index & 0xFF] ^ kSobol1.t[1][(index >> 8) & 0xFF] ^ kSobol1.t[2][(index >> 16) & 0xFF] ^
+        kSobol1.t[3][index >> 24];
 }
 
 /// A pixel's low-discrepancy sample stream (Burley 2020, "Practical hash-based Owen
@@ -92,16 +111,18 @@ class SobolSampler {
         : m_key(mix64(pixel * 0x9E3779B97F4A7C15ull ^ (static_cast<std::uint64_t>(seed) << 32))), m_sample(sample) {}
     /// The next two dimensions, each in [0, 1).
     Vec2 next2() {
-        const std::uint64_t h = mix64(m_key + m_dimension++);
-        const auto hash = [&](int k) {
-            return static_cast<std::uint32_t>(mix64(h + static_cast<std::uint64_t>(k)) >> 32);
-        };
+        const std::uint64_t h = mix64(m_key + m_dimension++), h2 = mix64(h);
         std::uint32_t x, y;
-        sobol2(owen_scramble(m_sample, hash(0)), x, y);
-        return {to_unit(owen_scramble(x, hash(1))), to_unit(owen_scramble(y, hash(2)))};
+        sobol2(owen_scramble(m_sample, static_cast<std::uint32_t>(h)), x, y);
+        return {to_unit(owen_scramble(x, static_cast<std::uint32_t>(h >> 32))),
+                to_unit(owen_scramble(y, static_cast<std::uint32_t>(h2)))};
     }
-    /// The next dimension in [0, 1) (one of a fresh pair).
-    float next1() { return next2().x; }
+    /// The next dimension in [0, 1): the scrambled van der Corput coordinate of a fresh pair.
+    float next1() {
+        const std::uint64_t h = mix64(m_key + m_dimension++);
+        const std::uint32_t x = reverse_bits(owen_scramble(m_sample, static_cast<std::uint32_t>(h)));
+        return to_unit(owen_scramble(x, static_cast<std::uint32_t>(h >> 32)));
+    }
 
   private:
     std::uint64_t m_key;
