@@ -56,6 +56,8 @@ entry "Diffuse, diffuse + specular, diffuse + ambient" three_terms.png "The lect
   "$shade" render $g/three_terms.json -o $out/three_terms.png
 entry "Phong and Blinn-Phong highlights" phong_blinn.png "(r.v)^a against (n.h)^a at the same exponents: Blinn-Phong's highlight is wider; an exponent about 4 times larger matches Phong's (2 psi = phi)." -- \
   "$shade" grid $g/sphere.json --vary materials.m.model=phong,blinn-phong --vary materials.m.shininess=8,32,128 -o $out/phong_blinn.png
+entry "Plain and energy-normalised lobes" normalized.png "The lecture's Blinn-Phong lobe (left) keeps its peak and loses energy as the exponent grows (8, 32, 128 down); the normalised lobe (right, \"normalized\": true: ks (a+2)(a+4)/(8 pi (2^(-a/2) + a)), the path tracer's BRDF) keeps the reflected energy, so a tighter highlight is brighter." -- \
+  "$shade" grid $g/sphere.json --vary materials.m.normalized=false,true --vary materials.m.shininess=8,32,128 -o $out/normalized.png
 entry "Flat, Gouraud and Phong shading" shading.png "The same coarse teapot (3 x 3 quads per patch): once per triangle, at the vertices, per pixel." -- \
   "$shade" grid scenes/coarse_teapot.json --vary render.shading=flat,gouraud,phong --width 320 --height 240 -o $out/shading.png
 entry "A highlight Gouraud misses" gouraud_miss.png "A 2-triangle square under a near point light: the highlight lies between the vertices, so lighting only at the vertices (Gouraud) cannot show it." -- \
@@ -77,6 +79,10 @@ if [ -f ../shared/assets/hdri/blender/city.hdr ]; then
     "$shade" render $g/environment.json -o $out/environment.png
 else
   echo "gallery: skipping environment.png (needs ../shared/assets/hdri)" >&2
+fi
+if [ -d ../shared/assets/meshes/cornell_box ]; then
+  entry "Ambient light against indirect light" ambient_vs_indirect.png "The Cornell box under one spot light, the same direct light in both: the rasterizer adds the lecture's constant ambient term (0.25); the path tracer computes the light the walls pass to each other (the red and green bleed onto the white), and ignores the ambient term." -- \
+    "$shade" grid $g/cornell_indirect.json --vary render.renderer=raster,path -o $out/ambient_vs_indirect.png
 fi
 if [ -d ../shared/assets/gltf ]; then
   entry "Real models: a textured glTF box" box_textured.png "Khronos' BoxTextured.glb given directly: its camera-less scene framed automatically, its base-colour texture (sRGB, mip-mapped) on the pbr material, ray traced." -- \

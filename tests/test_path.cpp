@@ -177,7 +177,7 @@ TEST(PathFurnace, NormalisedAndPbrMaterialsNeverExceedOne) {
     }
 }
 
-TEST(PathClosedSphere, GeometricSeriesAtEachDepthAndWithRoussianRoulette) {
+TEST(PathClosedSphere, GeometricSeriesAtEachDepthAndWithRussianRoulette) {
     // Inside a closed sphere that emits Le from both sides and reflects with Lambert albedo rho,
     // every bounce adds rho times the previous term: paths with up to d + 1 scattering events
     // (max depth d = bounces after the primary hit) give Le (1 - rho^(d+2)) / (1 - rho); Russian
@@ -282,7 +282,8 @@ TEST(PathUnits, DepthZeroEqualsTheRasterizerAndTheWhittedTracer) {
 
 TEST(PathConvergence, ErrorFallsAsOneOverSqrtN) {
     // Against an independent high-sample reference (another seed): the RMSE falls at least as
-    // fast as N^-1/2 (Owen-scrambled Sobol may do better), and so there is no bias floor.
+    // fast as N^-1/2 (Owen-scrambled Sobol may do better). This proves the noise vanishes; that
+    // the mean is right is what the closed-form tests (furnaces, closed sphere, area lights) prove.
     const Scene s = little_box();
     RenderOptions o = opts(24, 24, 16384);
     o.max_depth = 4;
@@ -319,14 +320,28 @@ TEST(PathDeterminism, SameFilmForAnyThreadCountAndAnySplitIntoPasses) {
 }
 
 TEST(PathProgressive, CancelledPassLeavesTheFilmAsItWas) {
+    // Cancelled from the progress callback in the middle of a pass (some tiles already added
+    // their samples): the film, the sample count and the ray count are those before the pass.
     const Scene s = little_box();
-    RenderOptions o = opts(16, 16, 4);
+    RenderOptions o = opts(64, 64, 4);
+    o.threads = 1;
     PathTracer pt(s, o);
     pt.render_pass(2);
     const Film before = pt.film();
-    std::atomic<bool> cancel{true};
-    EXPECT_FALSE(pt.render_pass(2, {}, &cancel));
+    const std::uint64_t rays = pt.rays();
+    std::atomic<bool> cancel{false};
+    float seen = 0;
+    EXPECT_FALSE(pt.render_pass(
+        2,
+        [&](float f) {
+            seen = f;
+            if (f > 0.25f) cancel = true;
+        },
+        &cancel));
+    EXPECT_GT(seen, 0.25f);
+    EXPECT_LT(seen, 1.0f);
     EXPECT_EQ(pt.samples(), 2);
+    EXPECT_EQ(pt.rays(), rays);
     const Film after = pt.film();
     EXPECT_EQ(std::memcmp(before.pixels.data(), after.pixels.data(), before.pixels.size() * sizeof(Rgb)), 0);
 }
@@ -383,6 +398,36 @@ TEST(PathAreaLight, SmallSphereLightObeysTheInverseSquareLaw) {
     o.max_depth = 0;
     const Stats st = over_covered(render_path(s, o), 0);
     EXPECT_NEAR(st.mean, kd * le * (r * r) / (h * h), 0.01 * kd * le * (r * r) / (h * h));
+}
+
+TEST(PathAreaLight, SquareLightFarFromTheOriginObeysTheFormFactor) {
+    // A square emitter of side a facing down at height h over a Lambert floor, both 20 units
+    // above the origin (where ray offsets are largest): the floor below its centre has radiance
+    // kd Le F, F the form factor of a differential area to a parallel square (four corner
+    // rectangles of a/2 x a/2: F = 4/(2 pi) [A/sqrt(1+A^2) atan(A/sqrt(1+A^2)) x 2], A = a/(2h)).
+    // A one-sided emitter turned away gives nothing by either estimator.
+    const float a = 1, h = 0.5f, kd = 0.5f, le = 2, y0 = 20;
+    const double A = a / (2.0 * h), q = A / std::sqrt(1 + A * A);
+    const double form = 4 / (2 * kPi) * (2 * q * std::atan(q));
+    for (bool facing : {true, false})
+        for (PathSampling ps : {PathSampling::mis, PathSampling::light, PathSampling::bsdf}) {
+            Scene s;
+            s.camera.type = Camera::Type::orthographic;
+            s.camera.position = {3, y0 + 2.5f, 0}; // steep enough for a small footprint, under the light
+            s.camera.look_at = {0, y0, 0};
+            s.camera.height = 0.01f;
+            add_object(s, make_plane(10), add_material(s, lambert(kd)), translate({0, y0, 0}));
+            Material light = black();
+            light.emission = {le, le, le};
+            add_object(s, make_plane(a), add_material(s, light),
+                       translate({0, y0 + h, 0}) * rotate(facing ? kPi : 0, {1, 0, 0}));
+            RenderOptions o = opts(4, 4, 1024);
+            o.max_depth = 0;
+            o.path_sampling = ps;
+            const Stats st = over_covered(render_path(s, o), 0);
+            const double expected = facing ? kd * le * form : 0;
+            EXPECT_NEAR(st.mean, expected, 0.01 * kd * le * form) << facing << " " << kPathSamplingNames[int(ps)];
+        }
 }
 
 TEST(ThinLens, EveryLensRayOfAPixelMeetsAtTheFocusDistance) {

@@ -217,6 +217,13 @@ TEST(SamplingChi2, EveryBsdfSamplesItsPdf) {
         {"pbr dielectric r0.5", pbr(0.8f, 0, 0.5f)},
         {"pbr metal r0.3", pbr(0.9f, 1, 0.3f)},
         {"pbr metal r0.9", pbr(0.9f, 1, 0.9f)},
+        {"diffuse + glass",
+         [] {
+             Material m = classic(ReflectionModel::blinn_phong, 0.3f, 0.2f, 40);
+             m.reflection = m.transmission = {0.5f, 0.5f, 0.5f};
+             m.fresnel = FresnelMode::dielectric;
+             return m;
+         }()},
     };
     for (const Case& c : cases)
         for (float theta : {0.0f, 35.0f, 70.0f, 85.0f})
@@ -341,7 +348,7 @@ TEST(LightSampling, AreaLightPdfsIntegrateToTheSolidAngle) {
     // function agrees with the density each sample reports.
     const Vec3 p{0.1f, 0.2f, 0.3f};
     const Vec3 a{-1, 2, -1}, b{2, 2, 0}, c{0, 3, 2};
-    const EmissiveTriangle tri{a, b, c, normalize(cross(b - a, c - a)), 0.5f * length(cross(b - a, c - a)), true};
+    const EmissiveTriangle tri{a, b, c, normalize(cross(b - a, c - a)), 0.5f * length(cross(b - a, c - a))};
     const Vec3 ra = a - p, rb = b - p, rc = c - p;
     const double la = length(ra), lb = length(rb), lc = length(rc);
     const double omega_tri =

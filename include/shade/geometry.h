@@ -16,8 +16,8 @@ namespace shade {
 struct Mesh {
     std::vector<Vec3> positions;
     std::vector<Vec3> normals;
-    std::vector<Vec2> uvs;              ///< texture coordinates, one per position, or empty; (0, 0) is the image's top-left
-    std::vector<Vec4> tangents;         ///< with uvs: unit tangent along +u (xyz) and bitangent sign (w), see build_mesh
+    std::vector<Vec2> uvs;      ///< texture coordinates, one per position, or empty; (0, 0) is the image's top-left
+    std::vector<Vec4> tangents; ///< with uvs: unit tangent along +u (xyz) and bitangent sign (w), see build_mesh
     std::vector<std::uint32_t> indices; ///< 3 per triangle
 
     std::size_t triangle_count() const { return indices.size() / 3; }

@@ -36,17 +36,15 @@ Vec3 sample_sphere_light_point(Vec3 c, float r, Vec3 p, Vec2 u);
 /// The radiance is pi x the diffuse colour x attenuation x spot factor; zero outside a spot's cone.
 LightSample sample_light(const Light& light, Vec3 p, Vec2 u);
 
-/// An emitting triangle in world space. `normal` is the side it emits from (both sides when
-/// `two_sided`).
+/// An emitting triangle in world space.
 struct EmissiveTriangle {
     Vec3 p0, p1, p2;
-    Vec3 normal; ///< unit
+    Vec3 normal; ///< unit, the side the surface's normals face (which side emits is the caller's test)
     float area = 0;
-    bool two_sided = false;
 };
 /// A point on the triangle, uniform by area, as a sample from `p`; the caller fills in the
-/// radiance (the material's emission there). pdf is converted to solid angle; 0 when the point
-/// is on the triangle's back (one-sided) or degenerate.
+/// radiance (the material's emission there, on the side it leaves). pdf is converted to solid
+/// angle, p_area d^2 / |cos theta_l|; 0 for a degenerate triangle.
 LightSample sample_emissive_triangle(const EmissiveTriangle& t, Vec3 p, Vec2 u);
 /// The solid-angle density of that sampling for the point `x` on the triangle seen from `p`.
 float emissive_triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 x);
@@ -55,7 +53,6 @@ float emissive_triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 x);
 struct EmissiveSphere {
     float radius = 0;
     Mat4 world_from_object, object_from_world, normal_from_object;
-    bool two_sided = false;
 };
 /// A point on the part of the sphere visible from `p` (the cap the tangent cone touches; the
 /// whole sphere from inside), uniform by object-space area; pdf converted to world solid angle.

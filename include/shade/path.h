@@ -1,6 +1,7 @@
 // The path tracer (docs/pathtracer.md): an unbiased Monte Carlo estimator of the rendering
 // equation over the same scenes, shading core and sensor as the rasterizer and the Whitted
-// tracer. Next-event estimation on every light with multiple importance sampling, emissive
+// tracer. Next-event estimation (one delta light and one emitter per vertex) with multiple
+// importance sampling, emissive
 // surfaces and the environment as lights, Russian roulette, a scrambled Sobol sequence per pixel.
 // It renders in passes that a caller can stop, inspect and continue: the film after any pass is
 // the mean of the samples so far, and it does not depend on the thread count or on how the
@@ -55,7 +56,7 @@ class PathTracer {
 };
 
 /// Render `options.spp` samples per pixel (or as many passes as `options.time_limit` allows)
-/// in one call; `stats` receives the rays cast.
+/// in one call; `rays` receives the rays cast.
 Film render_path(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
                  std::uint64_t* rays = nullptr);
 

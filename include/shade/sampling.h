@@ -68,7 +68,8 @@ class Distribution1D {
     std::size_t size() const { return m_pmf.size(); }
     /// The sum of the weights.
     double total() const { return m_total; }
-    /// The bin holding u in [0, 1), with its probability and u remapped to [0, 1) within it.
+    /// The bin holding u in [0, 1), with its probability and u remapped to [0, 1) within it
+    /// (bin 0 with probability 0 when the distribution is empty).
     std::size_t sample(float u, float& pmf, float& u_remapped) const;
     /// The probability of bin i.
     float pmf(std::size_t i) const { return i < m_pmf.size() ? m_pmf[i] : 0.0f; }

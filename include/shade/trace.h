@@ -33,7 +33,7 @@ struct SurfaceHit {
     Vec3 n;       ///< unit shading normal, on the same side as ng
     std::uint32_t object = 0;
     std::uint32_t primitive = 0;
-    Vec3 barycentric; ///< of p in the triangle (meshes)
+    Vec3 barycentric;      ///< of p in the triangle (meshes)
     Vec2 uv;               ///< texture coordinates (meshes that have them)
     float uv_per_area = 0; ///< texture-space area per world area of the triangle (for mip levels)
     TangentFrame frame;    ///< for normal maps

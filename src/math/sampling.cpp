@@ -80,6 +80,11 @@ Distribution1D::Distribution1D(std::span<const float> weights) : m_pmf(weights.s
 }
 
 std::size_t Distribution1D::sample(float u, float& pmf, float& u_remapped) const {
+    if (empty()) {
+        pmf = 0;
+        u_remapped = u;
+        return 0;
+    }
     // The last bin whose cdf is <= u and whose probability is positive.
     const auto it = std::upper_bound(m_cdf.begin(), m_cdf.end() - 1, static_cast<double>(u));
     std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - m_cdf.begin() - 1, 0));

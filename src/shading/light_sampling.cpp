@@ -67,7 +67,7 @@ LightSample sample_emissive_triangle(const EmissiveTriangle& t, Vec3 p, Vec2 u) 
     if (!(s.distance > 0) || !(t.area > 0)) return s;
     s.wi = d / s.distance;
     const float cos_l = dot(t.normal, -s.wi);
-    s.pdf = to_solid_angle(1 / t.area, s.distance, t.two_sided ? std::abs(cos_l) : cos_l);
+    s.pdf = to_solid_angle(1 / t.area, s.distance, std::abs(cos_l));
     return s;
 }
 
@@ -76,7 +76,7 @@ float emissive_triangle_pdf(const EmissiveTriangle& t, Vec3 p, Vec3 x) {
     const float dist = length(d);
     if (!(dist > 0) || !(t.area > 0)) return 0;
     const float cos_l = dot(t.normal, -d / dist);
-    return to_solid_angle(1 / t.area, dist, t.two_sided ? std::abs(cos_l) : cos_l);
+    return to_solid_angle(1 / t.area, dist, std::abs(cos_l));
 }
 
 namespace {
@@ -107,7 +107,7 @@ LightSample sample_emissive_sphere(const EmissiveSphere& s, Vec3 p, Vec2 u) {
     if (!(ls.distance > 0)) return ls;
     ls.wi = d / ls.distance;
     const float cos_l = dot(ls.normal, -ls.wi);
-    ls.pdf = to_solid_angle(pdf_area_o / area_stretch(s, n_o), ls.distance, s.two_sided ? std::abs(cos_l) : cos_l);
+    ls.pdf = to_solid_angle(pdf_area_o / area_stretch(s, n_o), ls.distance, std::abs(cos_l));
     return ls;
 }
 
@@ -124,7 +124,7 @@ float emissive_sphere_pdf(const EmissiveSphere& s, Vec3 p, Vec3 x) {
     const float dist = length(d);
     if (!(dist > 0)) return 0;
     const float cos_l = dot(normal, -d / dist);
-    return to_solid_angle(pdf_area_o / area_stretch(s, n_o), dist, s.two_sided ? std::abs(cos_l) : cos_l);
+    return to_solid_angle(pdf_area_o / area_stretch(s, n_o), dist, std::abs(cos_l));
 }
 
 float emissive_sphere_area(const EmissiveSphere& s) {

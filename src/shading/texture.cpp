@@ -10,14 +10,16 @@ namespace shade {
 namespace {
 int wrap_index(int i, int n, Wrap w) {
     switch (w) {
-    case Wrap::clamp: return std::clamp(i, 0, n - 1);
+    case Wrap::clamp:
+        return std::clamp(i, 0, n - 1);
     case Wrap::mirror: {
         const int period = 2 * n;
         int m = i % period;
         if (m < 0) m += period;
         return m < n ? m : period - 1 - m;
     }
-    case Wrap::repeat: break;
+    case Wrap::repeat:
+        break;
     }
     int m = i % n;
     return m < 0 ? m + n : m;
@@ -77,11 +79,12 @@ Vec4f sample_texture(const Texture& t, Vec2 uv, float lod) {
 }
 
 float texture_lod(const Material& m, float uv_area) {
-    for (const TextureRef* t : {&m.color_map, &m.normal_map, &m.metallic_roughness_map, &m.specular_map, &m.shininess_map,
-                                &m.emission_map, &m.opacity_map})
+    for (const TextureRef* t : {&m.color_map, &m.normal_map, &m.metallic_roughness_map, &m.specular_map,
+                                &m.shininess_map, &m.emission_map, &m.opacity_map})
         if (*t) {
             const float s = std::abs(t->scale.x * t->scale.y);
-            return mip_level(uv_area * s * static_cast<float>(t->texture->width()) * static_cast<float>(t->texture->height()));
+            return mip_level(uv_area * s * static_cast<float>(t->texture->width()) *
+                             static_cast<float>(t->texture->height()));
         }
     return 0;
 }
@@ -91,8 +94,10 @@ Material textured(const Material& m, Vec2 uv, float lod) {
     if (m.color_map) {
         const Vec4f c = m.color_map.sample(uv, lod);
         const Rgb k{c.r, c.g, c.b};
-        if (m.model == ReflectionModel::pbr) r.base_color *= k;
-        else r.diffuse *= k;
+        if (m.model == ReflectionModel::pbr)
+            r.base_color *= k;
+        else
+            r.diffuse *= k;
         r.ambient *= k;
     }
     if (m.specular_map) {
@@ -110,7 +115,8 @@ Material textured(const Material& m, Vec2 uv, float lod) {
         r.metallic *= c.b;
     }
     r.opacity = material_alpha(m, uv, lod);
-    r.color_map = r.specular_map = r.shininess_map = r.emission_map = r.metallic_roughness_map = r.opacity_map = r.normal_map = {};
+    r.color_map = r.specular_map = r.shininess_map = r.emission_map = r.metallic_roughness_map = r.opacity_map =
+        r.normal_map = {};
     return r;
 }
 

@@ -2,6 +2,8 @@
 // chosen by power; their densities for multiple importance sampling.
 #include "lights.h"
 
+#include <array>
+
 namespace shade::detail {
 
 namespace {
@@ -48,9 +50,13 @@ Vec3 EnvironmentLight::sample(Vec2 u, float& pdf) const {
     const Vec2 uv = m_distribution.sample(u, pdf_uv);
     const Vec3 r = uv_to_direction(uv);
     const float sin_t = std::sin(uv.y * kPi);
-    pdf = sin_t > 0 ? pdf_uv / (2 * kPi * kPi * sin_t) : 0.0f;
+    (void)pdf_uv;
     // Undo the rotation environment_radiance applies: r = R d.
-    return {m_cos * r.x + m_sin * r.z, r.y, -m_sin * r.x + m_cos * r.z};
+    const Vec3 d{m_cos * r.x + m_sin * r.z, r.y, -m_sin * r.x + m_cos * r.z};
+    // The density of the direction as `pdf` computes it, so that a sample on a texel border
+    // that rounds into the neighbour reports the same density a BSDF ray would find.
+    pdf = sin_t > 0 ? this->pdf(d) : 0.0f;
+    return d;
 }
 
 float EnvironmentLight::pdf(Vec3 d) const {
@@ -72,7 +78,7 @@ LightSet::LightSet(const Scene& scene) : m_scene(scene), m_first(scene.objects.s
         m_first[o] = static_cast<std::int64_t>(m_emitters.size());
         if (obj.sphere_radius > 0) {
             const Mat4 inv = inverse(obj.world_from_object);
-            m_spheres.push_back({obj.sphere_radius, obj.world_from_object, inv, transpose(inv), m.two_sided_emission});
+            m_spheres.push_back({obj.sphere_radius, obj.world_from_object, inv, transpose(inv)});
             m_emitters.push_back({o, 0, -1, static_cast<std::int32_t>(m_spheres.size() - 1)});
             power.push_back(luminance(m.emission) * kPi * sides * emissive_sphere_area(m_spheres.back()));
             continue;
@@ -88,14 +94,11 @@ LightSet::LightSet(const Scene& scene) : m_scene(scene), m_first(scene.objects.s
             const Vec3 c = cross(tri.p1 - tri.p0, tri.p2 - tri.p0);
             tri.area = 0.5f * length(c);
             tri.normal = tri.area > 0 ? normalize(c) : Vec3{0, 0, 1};
-            // The emitting side is the side the mesh's normals face, as at a hit (trace.h).
-            if (!mesh.normals.empty()) {
-                const Vec3 ns =
-                    transform_vector(n_from_o, mesh.normals[i[0]] + mesh.normals[i[1]] + mesh.normals[i[2]]);
-                if (dot(ns, tri.normal) < 0) tri.normal = -tri.normal;
-            }
-            tri.two_sided = m.two_sided_emission;
             m_triangles.push_back(tri);
+            std::array<Vec3, 3> vn{};
+            if (!mesh.normals.empty())
+                for (int k = 0; k < 3; ++k) vn[k] = normalize(transform_vector(n_from_o, mesh.normals[i[k]]));
+            m_vertex_normals.push_back(vn);
             m_emitters.push_back({o, t, static_cast<std::int32_t>(m_triangles.size() - 1), -1});
             power.push_back(luminance(m.emission) * kPi * sides * tri.area);
         }
@@ -134,16 +137,34 @@ std::optional<LightSample> LightSet::sample(Vec3 p, float u_choose, Vec2 u) cons
         s.radiance = m_env.radiance(s.wi);
     } else {
         const Emitter& e = m_emitters[k];
+        const Material& m = m_scene.materials[m_scene.objects[e.object].material];
+        Vec3 side; // the normal of the side that emits, by the rule a hit uses (trace.h, SurfaceHit::ng)
         if (e.triangle >= 0) {
-            s = sample_emissive_triangle(m_triangles[static_cast<std::size_t>(e.triangle)], p, u);
+            const auto t = static_cast<std::size_t>(e.triangle);
+            s = sample_emissive_triangle(m_triangles[t], p, u);
+            const std::array<Vec3, 3>& vn = m_vertex_normals[t];
+            const Vec3 n =
+                vn[0] * (1 - s.barycentric.x - s.barycentric.y) + vn[1] * s.barycentric.x + vn[2] * s.barycentric.y;
+            side = dot(m_triangles[t].normal, n) < 0 ? -m_triangles[t].normal : m_triangles[t].normal;
+            if (m.alpha_mask && alpha_at(e.object, e.primitive, s.barycentric) < m.alpha_cutoff) return std::nullopt;
         } else {
             s = sample_emissive_sphere(m_spheres[static_cast<std::size_t>(e.sphere)], p, u);
+            side = s.normal;
         }
         s.pdf *= choice_pdf;
-        if (s.pdf > 0) s.radiance = emission(e.object, e.primitive, s.barycentric);
+        if (s.pdf > 0 && emits_towards(m, side, -s.wi)) s.radiance = emission(e.object, e.primitive, s.barycentric);
     }
-    if (!(s.pdf > 0) || !is_finite(s.radiance)) return std::nullopt;
+    if (!(s.pdf > 0) || !is_finite(s.radiance) || max_component(s.radiance) <= 0) return std::nullopt;
     return s;
+}
+
+float LightSet::alpha_at(std::uint32_t object, std::uint32_t primitive, Vec2 b) const {
+    const Object& obj = m_scene.objects[object];
+    const Mesh& mesh = m_scene.meshes[obj.mesh];
+    if (mesh.uvs.empty()) return 1;
+    const std::uint32_t* i = &mesh.indices[3 * primitive];
+    const Vec2 uv = mesh.uvs[i[0]] * (1 - b.x - b.y) + mesh.uvs[i[1]] * b.x + mesh.uvs[i[2]] * b.y;
+    return material_alpha(m_scene.materials[obj.material], uv, 0);
 }
 
 float LightSet::pdf_emitter(std::uint32_t object, std::uint32_t primitive, Vec3 p, Vec3 x) const {

@@ -1,9 +1,10 @@
 // The lights a path tracer samples (docs/theory.md#light-sampling), built once from a Scene: the
-// lecture's delta lights (each sampled at every vertex), every emissive triangle and sphere and
-// the environment (one of them chosen by power per vertex), with the densities that multiple
-// importance sampling needs when a BSDF ray finds an emitter. Internal to trace/.
+// lecture's delta lights, every emissive triangle and sphere and the environment (one of them
+// chosen by power per vertex), with the densities that multiple importance sampling needs when
+// a BSDF ray finds an emitter. Internal to trace/.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <span>
@@ -54,7 +55,10 @@ class LightSet {
     /// The density with which `sample` picks direction d towards the environment.
     float pdf_environment(Vec3 d) const;
 
-    /// The emission of `object` at barycentrics `b` of triangle `primitive` (textured emission).
+    /// The alpha of `object`'s material at barycentrics `b` of triangle `primitive`.
+    float alpha_at(std::uint32_t object, std::uint32_t primitive, Vec2 b) const;
+    /// The emission of `object` at barycentrics `b` of triangle `primitive` (textured emission,
+    /// finest mip level).
     Rgb emission(std::uint32_t object, std::uint32_t primitive, Vec2 b) const;
 
   private:
@@ -64,6 +68,7 @@ class LightSet {
     };
     const Scene& m_scene;
     std::vector<EmissiveTriangle> m_triangles;
+    std::vector<std::array<Vec3, 3>> m_vertex_normals; // per triangle, world space (zero without normals)
     std::vector<EmissiveSphere> m_spheres;
     std::vector<Emitter> m_emitters;   // environment: the choice after the last emitter
     std::vector<std::int64_t> m_first; // per object: its first emitter, or -1

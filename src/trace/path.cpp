@@ -1,7 +1,8 @@
 // The path tracer (include/shade/path.h, docs/pathtracer.md): a unidirectional estimator of
-// the rendering equation (Kajiya 1986) with next-event estimation at every vertex: every delta
-// light, plus one emitter or the environment chosen by power and weighted against BSDF sampling
-// by the power heuristic (Veach 1997, ch. 9); Russian roulette after three bounces. Pixels own
+// the rendering equation (Kajiya 1986) with next-event estimation at every vertex: one delta
+// light chosen by its unshadowed contribution, plus one emitter or the environment chosen by
+// power and weighted against BSDF sampling by the power heuristic (Veach 1997, ch. 9); Russian
+// roulette after three bounces. Pixels own
 // their accumulators, and each adds its samples in sample order, so the film is the same for
 // any thread count and any split into passes.
 #include "shade/path.h"
@@ -25,9 +26,11 @@ namespace {
 constexpr int kTile = 16;
 constexpr int kRouletteDepth = 3; // bounces before Russian roulette may end a path
 
+// a^2 / (a^2 + b^2), in a form that does not overflow for the huge densities of grazing lights.
 float power_heuristic(float a, float b) {
-    const float a2 = a * a, b2 = b * b;
-    return a2 + b2 > 0 ? a2 / (a2 + b2) : 0.0f;
+    if (!(a > 0)) return 0;
+    const float r = b / a;
+    return 1 / (1 + r * r);
 }
 } // namespace
 
@@ -101,13 +104,24 @@ struct PathTracer::Impl {
             // The segment just travelled was inside this object's medium: Beer-Lambert.
             if (!sp.front && max_component(m.absorption) > 0) beta *= detail::exp(m.absorption * -hit->t);
             if (max_component(m.emission) > 0 && detail::emission_visible(sp)) {
-                const float w =
-                    bsdf_hit_weight(delta, prev_pdf, lights->pdf_emitter(hit->object, hit->primitive, prev_p, hit->p));
-                l += beta * m.emission * w;
+                if (delta) {
+                    l += beta * m.emission; // seen by the camera or through a mirror: at the footprint's mip level
+                } else {
+                    // Weighted against the light sample that could have found it, and the emission
+                    // that sample would see (the finest mip level), so both estimate one integrand.
+                    const Vec2 b{hit->barycentric.y, hit->barycentric.z};
+                    const float w = bsdf_hit_weight(false, prev_pdf,
+                                                    lights->pdf_emitter(hit->object, hit->primitive, prev_p, hit->p));
+                    l += beta * lights->emission(hit->object, hit->primitive, b) * w;
+                }
             }
             if (depth > opt.max_depth) break;
 
-            const Bsdf bsdf(m, sp.n, sp.ng, sp.v, sp.front);
+            // Near silhouettes an interpolated normal may face away from the viewer; the BSDF then
+            // takes the true one, as the Whitted tracer's mirror and refraction do.
+            const Vec3 n = dot(sp.n, sp.v) > 0 ? sp.n : sp.ng;
+            sp.n = n;
+            const Bsdf bsdf(m, n, sp.ng, sp.v, sp.front);
             if (bsdf.has_smooth()) l += beta * direct(*hit, sp, bsdf, sampler, n_rays);
 
             const float u_lobe = sampler.next1();
@@ -167,9 +181,16 @@ struct PathTracer::Impl {
         const Rgb f = bsdf.eval(ls->wi);
         if (max_component(f) <= 0 || max_component(ls->radiance) <= 0) return l;
         const Vec3 o = detail::shadow_origin(h, sp.ng, ls->wi, sp.front);
-        const float t_max = std::isfinite(ls->distance) ? length(ls->point - o) * (1 - 1e-4f) : INFINITY;
         ++n_rays;
-        if (accel->occluded({o, ls->wi}, t_max)) return l;
+        if (std::isfinite(ls->distance)) {
+            // Aim from the shadow ray's own origin at the sampled point and stop just short of it,
+            // so the emitter does not occlude itself.
+            const Vec3 to = ls->point - o;
+            const float d = length(to);
+            if (accel->occluded({o, to / d}, d * (1 - 1e-4f))) return l;
+        } else if (accel->occluded({o, ls->wi}, INFINITY)) {
+            return l;
+        }
         const float w = opt.path_sampling == PathSampling::mis ? power_heuristic(ls->pdf, bsdf.pdf(ls->wi)) : 1.0f;
         return l + f * ls->radiance * (std::abs(dot(sp.n, ls->wi)) * w / ls->pdf);
     }
@@ -186,6 +207,7 @@ bool PathTracer::render_pass(int count, const ProgressFn& progress, const std::a
     // With a way to cancel, keep the accumulators as they were before the pass to restore them.
     std::vector<double> keep_sum, keep_sq, keep_hits;
     if (cancel) keep_sum = im.sum, keep_sq = im.sum_sq, keep_hits = im.hits;
+    const std::uint64_t keep_rays = im.rays;
     const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
     const int first = im.samples;
     std::atomic<int> done{0};
@@ -228,6 +250,7 @@ bool PathTracer::render_pass(int count, const ProgressFn& progress, const std::a
         im.sum = std::move(keep_sum);
         im.sum_sq = std::move(keep_sq);
         im.hits = std::move(keep_hits);
+        im.rays = keep_rays;
         return false;
     }
     im.samples += count;
