@@ -12,6 +12,13 @@ endif()
 option(SHADE_BUILD_TESTS "Build the test suite" ON)
 option(SHADE_BUILD_BENCH "Build the benchmarks" ON)
 option(SHADE_SANITIZED_LOADER_TESTS "Also build the loader tests under ASan and UBSan" ON)
+# MPI (docs/distributed.md): `shade render` and `shade grid` under mpirun/srun split their work
+# over the ranks. Optional: without it the CLI is built for one process.
+find_package(MPI COMPONENTS CXX QUIET)
+option(SHADE_MPI "Build the CLI with MPI (needs an MPI implementation, e.g. Open MPI)" ${MPI_CXX_FOUND})
+if(SHADE_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "SHADE_MPI=ON but no MPI was found (Debian: libopenmpi-dev openmpi-bin)")
+endif()
 
 include(GNUInstallDirs)
 include(cmake/ShadeDependencies.cmake)
@@ -76,6 +83,13 @@ set_target_properties(shade_cli PROPERTIES OUTPUT_NAME shade)
 target_compile_options(shade_cli PRIVATE ${SHADE_WARNINGS})
 target_include_directories(shade_cli PRIVATE ${SHADE_STB_INCLUDE_DIR})
 target_link_libraries(shade_cli PRIVATE shade::shade CLI11::CLI11 ${SHADE_STB_LIBRARY})
+# The processes of a job: MPI in the app layer only; the library's renderers know nothing of it.
+if(SHADE_MPI)
+  target_sources(shade_cli PRIVATE app/distributed_mpi.cpp)
+  target_link_libraries(shade_cli PRIVATE MPI::MPI_CXX)
+else()
+  target_sources(shade_cli PRIVATE app/distributed_single.cpp)
+endif()
 
 # ---- install: headers, library, CLI and a CMake package config ---------------------------------
 include(CMakePackageConfigHelpers)

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 #include <unistd.h>
 
+#include "distributed.h"
 #include "plot.h"
 #include "shade/compare.h"
 #include "shade/io.h"
@@ -56,6 +57,64 @@ template <class... F> Overload(F...) -> Overload<F...>;
 
 void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* level) {
     for (const auto& d : ds) std::cerr << "shade: " << level << ": " << d.to_string() << "\n";
+}
+
+// The exit code and message of a failure, as main() reports it (`message` ends with a newline).
+int describe_error(std::exception_ptr e, std::string& message) {
+    try {
+        std::rethrow_exception(e);
+    } catch (const CLI::ValidationError& x) {
+        message = std::string("shade: error: ") + x.what() + "\n";
+        return kExitUsage;
+    } catch (const shade::InputError& x) {
+        message.clear();
+        for (const auto& d : x.diagnostics()) message += "shade: error: " + d.to_string() + "\n";
+        return kExitFailure;
+    } catch (const std::bad_alloc&) {
+        message = "shade: error: out of memory\n";
+        return kExitFailure;
+    } catch (const std::exception& x) {
+        message = std::string("shade: error: ") + x.what() + "\n";
+        return kExitFailure;
+    }
+}
+
+// A failure every rank of a job agreed on (docs/distributed.md): rank 0 prints the message of
+// the first rank that failed, every rank exits with the code.
+struct JobFailure {
+    int code;
+    std::string message;
+};
+
+// Collective under MPI: every rank reports whether it failed; when any did, every rank throws
+// the same JobFailure. A plain run throws its own failure as is.
+void agree(std::exception_ptr failure) {
+    std::string message;
+    int code = failure ? describe_error(failure, message) : kExitOk;
+    if (!shade::app::cluster_distributed()) {
+        if (failure) std::rethrow_exception(failure);
+        return;
+    }
+    int from = 0;
+    code = shade::app::cluster_agree(code, message, from);
+    const std::string prefix = "shade: error: ";
+    if (from != 0 && message.starts_with(prefix))
+        message.insert(prefix.size(),
+                       "rank " + std::to_string(from) + " of " + std::to_string(shade::app::cluster_size()) + ": ");
+    if (code != kExitOk) throw JobFailure{code, message};
+}
+
+// Runs `f` on every rank, then agree()s on whether it failed anywhere.
+template <class F> void on_every_rank(F&& f) {
+    std::exception_ptr failure;
+    try {
+        f();
+    } catch (const JobFailure&) {
+        throw; // already agreed by every rank inside `f`
+    } catch (...) {
+        failure = std::current_exception();
+    }
+    agree(failure);
 }
 
 // A progress bar with ETA on stderr, drawn only when stderr is a terminal, at most 20 times a
@@ -320,13 +379,88 @@ shade::Film render_progressive(const shade::Scene& scene, const shade::RenderOpt
     return tracer.film();
 }
 
+// The path tracer over the ranks of a job (docs/distributed.md): block k of kBlockSamples
+// samples goes to rank k mod R; in each round every rank renders one block, and rank 0 adds the
+// blocks of the round in block order (its own first, then one from each rank, received one at a
+// time so it holds at most two), which is exactly what a single process adds. Rank 0 decides
+// after each round whether to stop (all samples in, --time passed, Ctrl-C) and tells every rank,
+// so all stop after the same block. Only rank 0's film and summary are meaningful.
+shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress,
+                            std::string& work, shade::Film* variance) {
+    using Clock = std::chrono::steady_clock;
+    namespace app = shade::app;
+    constexpr int B = shade::PathTracer::kBlockSamples;
+    shade::PathTracer tracer(scene, o);
+    const auto start = Clock::now();
+    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    const int rank = app::cluster_rank(), ranks = app::cluster_size();
+    const int total = o.spp, blocks = (total + B - 1) / B;
+    const auto block_samples = [&](int k) { return std::min(B, total - k * B); };
+    bool interrupted = false, timed_out = false;
+    shade::BlockSums mine, theirs;
+    const auto fraction = [&] {
+        const double f = static_cast<double>(tracer.samples()) / total;
+        return static_cast<float>(o.time_limit > 0 ? std::max(f, elapsed() / o.time_limit) : f);
+    };
+    for (int round = 0;; ++round) {
+        const int k = round * ranks + rank;
+        on_every_rank([&] {
+            if (k < blocks) mine = tracer.render_block(k, block_samples(k));
+        });
+        if (rank == 0) {
+            tracer.add_block(mine);
+            for (int r = 1; r < ranks && round * ranks + r < blocks; ++r) {
+                const int kk = round * ranks + r;
+                theirs.first = kk * B;
+                theirs.count = block_samples(kk);
+                theirs.sum.resize(mine.sum.size());
+                theirs.sum_sq.resize(mine.sum_sq.size());
+                theirs.hits.resize(mine.hits.size());
+                app::cluster_recv(r, theirs.sum.data(), theirs.sum.size() * sizeof(double));
+                app::cluster_recv(r, theirs.sum_sq.data(), theirs.sum_sq.size() * sizeof(double));
+                app::cluster_recv(r, theirs.hits.data(), theirs.hits.size() * sizeof(double));
+                app::cluster_recv(r, &theirs.rays, sizeof theirs.rays);
+                tracer.add_block(theirs);
+            }
+            char buf[96];
+            std::snprintf(buf, sizeof buf, "%d/%d spp  %d ranks  %.3g rays/s", tracer.samples(), total, ranks,
+                          static_cast<double>(tracer.rays()) / std::max(elapsed(), 1e-9));
+            progress(fraction(), buf);
+        } else if (k < blocks) {
+            app::cluster_send(0, mine.sum.data(), mine.sum.size() * sizeof(double));
+            app::cluster_send(0, mine.sum_sq.data(), mine.sum_sq.size() * sizeof(double));
+            app::cluster_send(0, mine.hits.data(), mine.hits.size() * sizeof(double));
+            app::cluster_send(0, &mine.rays, sizeof mine.rays);
+        }
+        bool stop = (round + 1) * ranks >= blocks;
+        if (rank == 0 && !stop) {
+            if (g_interrupted.load())
+                interrupted = stop = true;
+            else if (o.time_limit > 0 && elapsed() >= o.time_limit)
+                timed_out = stop = true;
+        }
+        if (app::cluster_broadcast(stop)) break;
+    }
+    const double seconds = std::max(elapsed(), 1e-9);
+    char buf[220];
+    std::snprintf(buf, sizeof buf, "path tracer, depth %d, %s%d spp%s, %.3g rays (%.3g rays/s), %d ranks", o.max_depth,
+                  interrupted ? "interrupted after " : "", tracer.samples(), timed_out ? " (time limit reached)" : "",
+                  static_cast<double>(tracer.rays()), static_cast<double>(tracer.rays()) / seconds, ranks);
+    work = buf;
+    if (variance) *variance = tracer.variance();
+    return tracer.film();
+}
+
 // Render with the chosen renderer; `work` describes what was done and how many samples, for the
 // summary. `variance` (path tracer only) receives the variance of the mean per pixel.
+// With `job`, the path tracer splits its samples over the ranks of an MPI job.
 shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress, std::string& work,
-                        shade::Film* variance = nullptr) {
+                        shade::Film* variance = nullptr, bool job = false) {
     const auto t0 = std::chrono::steady_clock::now();
     const shade::ProgressFn report = [&](float f) { progress(f); };
-    if (o.renderer == shade::Renderer::path) return render_progressive(scene, o, progress, work, variance);
+    if (o.renderer == shade::Renderer::path)
+        return job && shade::app::cluster_distributed() ? render_path_job(scene, o, progress, work, variance)
+                                                        : render_progressive(scene, o, progress, work, variance);
     if (o.renderer == shade::Renderer::trace) {
         shade::TraceStats stats;
         shade::Film f = shade::render_trace(scene, o, report, &stats);
@@ -521,29 +655,55 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
     for (const Axis& a : axes) count *= a.values.size();
     if (count > 400) throw CLI::ValidationError("--vary", std::to_string(count) + " combinations; at most 400");
     const shade::app::Font font(shade::app::default_font_path());
-    std::vector<shade::app::SheetCell> cells;
+    // Under MPI, cell i is rendered by rank i mod R and sent to rank 0, which lays out the sheet.
+    namespace app = shade::app;
+    const int rank = app::cluster_rank(), ranks = app::cluster_size();
+    std::vector<shade::app::SheetCell> cells(count);
+    std::vector<char> dither(count, 0);
     const auto t0 = std::chrono::steady_clock::now();
-    shade::SensorSettings sensor;
-    for (std::size_t i = 0; i < count; ++i) {
-        std::vector<shade::SceneOverride> overrides;
-        std::string label;
-        std::size_t rest = i;
-        for (const Axis& a : axes) { // the first axis varies fastest: it runs along the columns
-            const std::string& v = a.values[rest % a.values.size()];
-            rest /= a.values.size();
-            overrides.push_back({a.path, v});
-            label += (label.empty() ? "" : "  ") + a.label + "=" + v;
+    on_every_rank([&] {
+        for (std::size_t i = 0; i < count; ++i) {
+            std::vector<shade::SceneOverride> overrides;
+            std::string label;
+            std::size_t rest = i;
+            for (const Axis& a : axes) { // the first axis varies fastest: it runs along the columns
+                const std::string& v = a.values[rest % a.values.size()];
+                rest /= a.values.size();
+                overrides.push_back({a.path, v});
+                label += (label.empty() ? "" : "  ") + a.label + "=" + v;
+            }
+            cells[i].label = label;
+            if (static_cast<int>(i % static_cast<std::size_t>(ranks)) != rank) continue;
+            shade::RenderOptions o;
+            const shade::Scene scene = flags.load(scene_path, o, nullptr, overrides);
+            std::string work;
+            Progress silent(false);
+            shade::Film film = render_film(scene, o, silent, work);
+            film.alpha.clear();
+            cells[i].image = shade::develop(film, o.sensor);
+            dither[i] = o.sensor.dither ? 1 : 0;
+            if (!quiet) std::fprintf(stderr, "\r%zu/%zu", i + 1, count);
         }
-        shade::RenderOptions o;
-        const shade::Scene scene = flags.load(scene_path, o, nullptr, overrides);
-        std::string work;
-        Progress silent(false);
-        shade::Film film = render_film(scene, o, silent, work);
-        film.alpha.clear();
-        cells.push_back({shade::develop(film, o.sensor), label});
-        sensor = o.sensor;
-        if (!quiet) std::fprintf(stderr, "\r%zu/%zu", i + 1, count);
+    });
+    for (std::size_t i = 0; i < count; ++i) { // the cells of the other ranks, in order
+        const int owner = static_cast<int>(i % static_cast<std::size_t>(ranks));
+        if (owner == 0) continue;
+        shade::DisplayImage& d = cells[i].image;
+        if (rank == owner) {
+            const int head[4] = {d.width, d.height, d.has_alpha ? 1 : 0, dither[i]};
+            app::cluster_send(0, head, sizeof head);
+            app::cluster_send(0, d.values.data(), d.values.size() * sizeof(float));
+        } else if (rank == 0) {
+            int head[4];
+            app::cluster_recv(owner, head, sizeof head);
+            d.width = head[0], d.height = head[1], d.has_alpha = head[2] != 0, dither[i] = static_cast<char>(head[3]);
+            d.values.resize(static_cast<std::size_t>(d.width) * d.height * d.channels());
+            app::cluster_recv(owner, d.values.data(), d.values.size() * sizeof(float));
+        }
     }
+    if (rank != 0) return kExitOk;
+    shade::SensorSettings sensor;
+    sensor.dither = count > 0 && dither[count - 1] != 0; // as the last cell's options say
     if (!quiet) std::fprintf(stderr, "\r%*s\r", 20, "");
     std::string title = std::filesystem::path(scene_path).filename().string() + ":";
     for (const Axis& a : axes) title += " " + a.path;
@@ -679,6 +839,15 @@ int main(int argc, char** argv) {
         return kExitUsage;
     }
 
+    // Under mpirun or srun with more than one rank, `render` and `grid` split their work over
+    // the ranks (docs/distributed.md); rank 0 prints and writes, the others print only errors.
+    struct LeaveJob {
+        ~LeaveJob() { shade::app::cluster_finalize(); }
+    } leave_job;
+    if (*render || *grid) shade::app::cluster_init(argc, argv);
+    const int rank = shade::app::cluster_rank();
+    if (rank != 0) quiet = true;
+
     try {
         if (*info) return run_info(info_path, RenderFlags::parse_assignments(info_sets, "--set"));
         if (*compare) {
@@ -689,7 +858,8 @@ int main(int argc, char** argv) {
         if (*grid) {
             const std::string ext = std::filesystem::path(grid_out).extension().string();
             if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
-                std::cerr << "shade: error: " << grid_out << ": a contact sheet is written as .png or .jpg\n";
+                if (rank == 0)
+                    std::cerr << "shade: error: " << grid_out << ": a contact sheet is written as .png or .jpg\n";
                 return kExitUsage;
             }
             return run_grid(grid_scene, vary, grid_flags, grid_out, quiet);
@@ -707,13 +877,15 @@ int main(int argc, char** argv) {
 
         shade::RenderOptions options;
         shade::Warnings warnings;
-        const shade::Scene scene = render_flags.load(scene_path, options, &warnings);
-        print_diagnostics(warnings, "warning");
+        shade::Scene scene;
+        on_every_rank([&] { scene = render_flags.load(scene_path, options, &warnings); });
+        if (rank == 0) print_diagnostics(warnings, "warning");
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         if (!known_output(out_path)) {
-            std::cerr << "shade: error: " << out_path << ": unknown output format '"
-                      << std::filesystem::path(out_path).extension().string()
-                      << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
+            if (rank == 0)
+                std::cerr << "shade: error: " << out_path << ": unknown output format '"
+                          << std::filesystem::path(out_path).extension().string()
+                          << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
             return kExitUsage;
         }
         if (options.renderer == shade::Renderer::path) {
@@ -721,12 +893,25 @@ int main(int argc, char** argv) {
                 for (const std::string& note : shade::path_notes(scene)) std::cerr << "shade: note: " << note << "\n";
             std::signal(SIGINT, on_sigint); // Ctrl-C: stop after the passes done, write the picture
         }
-        if (!aov.empty()) return write_aovs(scene, options, aov, out_path, output_flags.options(), quiet);
+        // Debug views, the rasterizer and the Whitted tracer take no part in a job: rank 0
+        // renders the whole picture while the others wait (docs/distributed.md).
+        const bool split = options.renderer == shade::Renderer::path && aov.empty();
+        if (!aov.empty()) {
+            int code = kExitOk;
+            on_every_rank([&] {
+                if (rank == 0) code = write_aovs(scene, options, aov, out_path, output_flags.options(), quiet);
+            });
+            return code;
+        }
 
         Progress progress(!quiet && ::isatty(2));
         const auto t0 = std::chrono::steady_clock::now();
         std::string work;
-        const shade::Film film = render_film(scene, options, progress, work);
+        shade::Film film;
+        on_every_rank([&] {
+            if (split || rank == 0) film = render_film(scene, options, progress, work, nullptr, split);
+        });
+        if (rank != 0) return kExitOk;
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();
         shade::write_image(film, out_path, options.sensor, output_flags.options());
@@ -735,6 +920,9 @@ int main(int argc, char** argv) {
                         options.height, scene.triangle_count(), scene.lights.size(), work.c_str(), seconds,
                         out_path.c_str());
         return kExitOk;
+    } catch (const JobFailure& e) { // every rank failed together: rank 0 speaks for the job
+        if (rank == 0) std::cerr << e.message;
+        return e.code;
     } catch (const CLI::ValidationError& e) {
         std::cerr << "shade: error: " << e.what() << "\n";
         return kExitUsage;

@@ -8,6 +8,7 @@ packages=(
   libtbb-dev libembree-dev libstb-dev libcli11-dev libopenexr-dev libpng-dev fonts-dejavu-core
   libassimp-dev libtinygltf-dev libdraco-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
+  libopenmpi-dev openmpi-bin
 )
 
 missing=()

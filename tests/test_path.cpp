@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <stdexcept>
 
 #include "shade/path.h"
 #include "shade/raster.h"
@@ -317,6 +318,41 @@ TEST(PathDeterminism, SameFilmForAnyThreadCountAndAnySplitIntoPasses) {
         const Film va = one.variance(), vb = pt.variance();
         ASSERT_EQ(std::memcmp(va.pixels.data(), vb.pixels.data(), va.pixels.size() * sizeof(Rgb)), 0) << threads;
     }
+}
+
+TEST(PathDeterminism, BlocksAddedInOrderGiveTheFilmOfAnySplitIntoPasses) {
+    // 2.5 blocks (B = 16 samples): passes that cross block boundaries anywhere, and blocks
+    // rendered standalone (as other MPI ranks do) and added in order, give the same bits.
+    constexpr int B = PathTracer::kBlockSamples;
+    const int spp = 2 * B + B / 2;
+    const Scene s = little_box();
+    RenderOptions o = opts(20, 16, spp);
+    o.threads = 2;
+    PathTracer one(s, o);
+    one.render_pass(spp);
+    PathTracer split(s, o);
+    for (int k : {5, B, 1, B - 3, 5}) split.render_pass(k); // 40 samples, across blocks
+    ASSERT_EQ(split.samples(), spp);
+    PathTracer worker(s, o), blocks(s, o);
+    std::vector<BlockSums> parts;
+    for (int k = 2; k >= 0; --k) parts.push_back(worker.render_block(k, k == 2 ? spp - 2 * B : B)); // any order
+    EXPECT_EQ(worker.samples(), 0);
+    EXPECT_THROW(blocks.add_block(parts[1]), std::invalid_argument); // block 1 before block 0
+    for (int k = 0; k < 3; ++k) blocks.add_block(parts[2 - k]);
+    EXPECT_THROW(blocks.add_block(parts[0]), std::invalid_argument); // nothing follows a partial block
+    ASSERT_EQ(blocks.samples(), spp);
+    EXPECT_EQ(blocks.rays(), one.rays());
+    const auto same = [](const Film& a, const Film& b) {
+        return std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Rgb)) == 0 && a.alpha == b.alpha;
+    };
+    EXPECT_TRUE(same(one.film(), split.film()));
+    EXPECT_TRUE(same(one.film(), blocks.film()));
+    EXPECT_TRUE(same(one.variance(), blocks.variance()));
+    // Passes may continue after blocks: block 2's open sums carry on as render_pass's do.
+    PathTracer mixed(s, o);
+    mixed.add_block(parts[2]);
+    mixed.render_pass(spp - B);
+    EXPECT_TRUE(same(one.film(), mixed.film()));
 }
 
 TEST(PathProgressive, CancelledPassLeavesTheFilmAsItWas) {

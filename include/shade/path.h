@@ -5,7 +5,9 @@
 // surfaces and the environment as lights, Russian roulette, a scrambled Sobol sequence per pixel.
 // It renders in passes that a caller can stop, inspect and continue: the film after any pass is
 // the mean of the samples so far, and it does not depend on the thread count or on how the
-// samples were split into passes.
+// samples were split into passes. The sums are kept in fixed blocks of kBlockSamples samples
+// (docs/distributed.md), so blocks rendered elsewhere (other MPI ranks) and added in block order
+// give the very same film, bit for bit.
 #pragma once
 
 #include <atomic>
@@ -19,6 +21,14 @@
 #include "shade/scene.h"
 
 namespace shade {
+
+/// The per-pixel sums of one block of samples [first, first + count), each started from zero:
+/// radiance and its square (3 channels per pixel, row-major) and the camera rays that hit.
+struct BlockSums {
+    int first = 0, count = 0;
+    std::vector<double> sum, sum_sq, hits;
+    std::uint64_t rays = 0; ///< rays cast for this block
+};
 
 /// A progressive path tracer over one scene. The scene must outlive it and must not change.
 class PathTracer {
@@ -35,6 +45,20 @@ class PathTracer {
     /// When `cancel` becomes true the pass is abandoned and the film stays as it was before it.
     /// Returns whether the pass completed.
     bool render_pass(int count, const ProgressFn& progress = {}, const std::atomic<bool>* cancel = nullptr);
+
+    /// Samples per block. Every pixel sums the samples of block k = [k B, (k + 1) B) from zero
+    /// and adds that sum to its running total in block order; a block not yet complete is kept
+    /// apart and added to the total only in film() and variance(). Hence any split into passes,
+    /// and any split of the blocks over processes, adds the same numbers in the same order.
+    static constexpr int kBlockSamples = 16;
+
+    /// The sums of samples [k B, k B + count) (0 < count <= B), computed from scratch without
+    /// changing this tracer. Thread-safe with other render_block calls.
+    BlockSums render_block(int k, int count = kBlockSamples) const;
+    /// Adds a block computed by render_block (here or in another process with the same scene and
+    /// options). Its first sample must be samples(), and samples() a multiple of B (a partial
+    /// block can only be the last one added); throws std::invalid_argument otherwise.
+    void add_block(const BlockSums& block);
 
     /// Samples per pixel accumulated so far.
     int samples() const;

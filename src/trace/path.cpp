@@ -3,14 +3,17 @@
 // light chosen by its unshadowed contribution, plus one emitter or the environment chosen by
 // power and weighted against BSDF sampling by the power heuristic (Veach 1997, ch. 9); Russian
 // roulette after three bounces. Pixels own
-// their accumulators, and each adds its samples in sample order, so the film is the same for
-// any thread count and any split into passes.
+// their accumulators, and each adds its samples in sample order, in blocks of kBlockSamples
+// summed from zero and then added to the total in block order, so the film is the same for any
+// thread count, any split into passes and any split of the blocks over processes.
 #include "shade/path.h"
 
 #include <chrono>
 #include <cstring>
 #include <mutex>
 #include <optional>
+#include <stdexcept>
+#include <string>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -37,13 +40,17 @@ float power_heuristic(float a, float b) {
 struct PathTracer::Impl {
     const Scene& scene;
     RenderOptions opt;
-    tbb::task_arena arena;
+    mutable tbb::task_arena arena; // execute() is not const; the tracer shares it across calls
     std::unique_ptr<TraceScene> accel;
     std::unique_ptr<detail::LightSet> lights;
     CameraMatrices cam;
     detail::Footprint footprint;
-    // Per pixel: the sums of the samples and of their squares (3 channels each) and the hits.
-    std::vector<double> sum, sum_sq, hits;
+    // Per pixel: the sums of the samples and of their squares (3 channels each) and the hits,
+    // over the completed blocks (closed) and over the samples of the block under way (open).
+    struct Sums {
+        std::vector<double> sum, sum_sq, hits;
+    };
+    Sums closed, open;
     int samples = 0;
     std::atomic<std::uint64_t> rays{0};
     double build_seconds = 0;
@@ -59,9 +66,52 @@ struct PathTracer::Impl {
         });
         build_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         const std::size_t n = static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height);
-        sum.assign(3 * n, 0.0);
-        sum_sq.assign(3 * n, 0.0);
-        hits.assign(n, 0.0);
+        for (Sums* a : {&closed, &open}) {
+            a->sum.assign(3 * n, 0.0);
+            a->sum_sq.assign(3 * n, 0.0);
+            a->hits.assign(n, 0.0);
+        }
+    }
+
+    // Sample k of pixel (x, y), added to the sums at s, q (3 each) and h.
+    void add_sample(int x, int y, int k, double* s, double* q, double* h, std::uint64_t& n_rays) const {
+        const int width = opt.width, height = opt.height;
+        const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+        detail::SobolSampler sampler(pixel, static_cast<std::uint32_t>(k), opt.seed);
+        const Vec2 u = sampler.next2();
+        const Vec2 lens = scene.camera.aperture > 0 ? sampler.next2() : Vec2{0.5f, 0.5f};
+        const Ray ray = camera_ray(scene.camera, cam, static_cast<float>(x) + u.x, static_cast<float>(y) + u.y, width,
+                                   height, lens);
+        bool covered = false;
+        Rgb c = radiance(ray, sampler, n_rays, covered);
+        if (!is_finite(c)) c = {0, 0, 0}; // a NaN or inf sample would poison the mean
+        for (int ch = 0; ch < 3; ++ch) {
+            s[ch] += c[ch];
+            q[ch] += static_cast<double>(c[ch]) * c[ch];
+        }
+        *h += covered ? 1.0 : 0.0;
+    }
+
+    // Runs `f(x0, y0, x1, y1)` over the image's tiles in parallel, with the progress and cancel
+    // protocol of render_pass; returns false when cancelled.
+    template <class F> bool for_tiles(F&& f, const ProgressFn& progress, const std::atomic<bool>* cancel) const {
+        const int width = opt.width, height = opt.height;
+        const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+        std::atomic<int> done{0};
+        std::mutex progress_mutex;
+        arena.execute([&] {
+            tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+                if (cancel && cancel->load(std::memory_order_relaxed)) return;
+                const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+                f(x0, y0, std::min(width, x0 + kTile), std::min(height, y0 + kTile));
+                const int d = ++done;
+                if (progress) {
+                    std::unique_lock lock(progress_mutex, std::try_to_lock);
+                    if (lock.owns_lock()) progress(static_cast<float>(d) / static_cast<float>(tiles_x * tiles_y));
+                }
+            });
+        });
+        return !(cancel && cancel->load());
     }
 
     // The MIS weight of emission found by a BSDF sample of density `bsdf_pdf` that a light sample
@@ -203,58 +253,93 @@ PathTracer::~PathTracer() = default;
 bool PathTracer::render_pass(int count, const ProgressFn& progress, const std::atomic<bool>* cancel) {
     Impl& im = *m_impl;
     if (count <= 0) return true;
-    const int width = im.opt.width, height = im.opt.height;
+    constexpr int B = kBlockSamples;
     // With a way to cancel, keep the accumulators as they were before the pass to restore them.
-    std::vector<double> keep_sum, keep_sq, keep_hits;
-    if (cancel) keep_sum = im.sum, keep_sq = im.sum_sq, keep_hits = im.hits;
+    Impl::Sums keep_closed, keep_open;
+    if (cancel) keep_closed = im.closed, keep_open = im.open;
     const std::uint64_t keep_rays = im.rays;
-    const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-    const int first = im.samples;
-    std::atomic<int> done{0};
-    std::mutex progress_mutex;
-    im.arena.execute([&] {
-        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
-            if (cancel && cancel->load(std::memory_order_relaxed)) return;
+    const int first = im.samples, width = im.opt.width;
+    const bool completed = im.for_tiles(
+        [&](int x0, int y0, int x1, int y1) {
             std::uint64_t n_rays = 0;
-            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-            for (int y = y0; y < std::min(height, y0 + kTile); ++y)
-                for (int x = x0; x < std::min(width, x0 + kTile); ++x) {
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
                     const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
-                    double* s = &im.sum[3 * pixel];
-                    double* q = &im.sum_sq[3 * pixel];
+                    double* s = &im.open.sum[3 * pixel];
+                    double* q = &im.open.sum_sq[3 * pixel];
+                    double* h = &im.open.hits[pixel];
                     for (int k = first; k < first + count; ++k) {
-                        detail::SobolSampler sampler(pixel, static_cast<std::uint32_t>(k), im.opt.seed);
-                        const Vec2 u = sampler.next2();
-                        const Vec2 lens = im.scene.camera.aperture > 0 ? sampler.next2() : Vec2{0.5f, 0.5f};
-                        const Ray ray = camera_ray(im.scene.camera, im.cam, static_cast<float>(x) + u.x,
-                                                   static_cast<float>(y) + u.y, width, height, lens);
-                        bool covered = false;
-                        Rgb c = im.radiance(ray, sampler, n_rays, covered);
-                        if (!is_finite(c)) c = {0, 0, 0}; // a NaN or inf sample would poison the mean
-                        for (int ch = 0; ch < 3; ++ch) {
-                            s[ch] += c[ch];
-                            q[ch] += static_cast<double>(c[ch]) * c[ch];
-                        }
-                        im.hits[pixel] += covered ? 1.0 : 0.0;
+                        im.add_sample(x, y, k, s, q, h, n_rays);
+                        if ((k + 1) % B != 0) continue;
+                        // The block is complete: into the total, in block order; the next starts at zero.
+                        double* cs = &im.closed.sum[3 * pixel];
+                        double* cq = &im.closed.sum_sq[3 * pixel];
+                        for (int ch = 0; ch < 3; ++ch) cs[ch] += s[ch], cq[ch] += q[ch], s[ch] = 0, q[ch] = 0;
+                        im.closed.hits[pixel] += *h;
+                        *h = 0;
                     }
                 }
             im.rays += n_rays;
-            const int d = ++done;
-            if (progress) {
-                std::unique_lock lock(progress_mutex, std::try_to_lock);
-                if (lock.owns_lock()) progress(static_cast<float>(d) / static_cast<float>(tiles_x * tiles_y));
-            }
-        });
-    });
-    if (cancel && cancel->load()) {
-        im.sum = std::move(keep_sum);
-        im.sum_sq = std::move(keep_sq);
-        im.hits = std::move(keep_hits);
+        },
+        progress, cancel);
+    if (!completed) {
+        im.closed = std::move(keep_closed);
+        im.open = std::move(keep_open);
         im.rays = keep_rays;
         return false;
     }
     im.samples += count;
     return true;
+}
+
+BlockSums PathTracer::render_block(int k, int count) const {
+    const Impl& im = *m_impl;
+    if (k < 0 || count <= 0 || count > kBlockSamples)
+        throw std::invalid_argument("render_block: block " + std::to_string(k) + " of " + std::to_string(count) +
+                                    " samples");
+    const int width = im.opt.width;
+    const std::size_t n = static_cast<std::size_t>(width) * static_cast<std::size_t>(im.opt.height);
+    BlockSums b;
+    b.first = k * kBlockSamples;
+    b.count = count;
+    b.sum.assign(3 * n, 0.0);
+    b.sum_sq.assign(3 * n, 0.0);
+    b.hits.assign(n, 0.0);
+    std::atomic<std::uint64_t> rays{0};
+    im.for_tiles(
+        [&](int x0, int y0, int x1, int y1) {
+            std::uint64_t n_rays = 0;
+            for (int y = y0; y < y1; ++y)
+                for (int x = x0; x < x1; ++x) {
+                    const std::size_t pixel = static_cast<std::size_t>(y) * width + x;
+                    for (int s = b.first; s < b.first + count; ++s)
+                        im.add_sample(x, y, s, &b.sum[3 * pixel], &b.sum_sq[3 * pixel], &b.hits[pixel], n_rays);
+                }
+            rays += n_rays;
+        },
+        {}, nullptr);
+    b.rays = rays;
+    return b;
+}
+
+void PathTracer::add_block(const BlockSums& b) {
+    Impl& im = *m_impl;
+    const std::size_t n = im.closed.hits.size();
+    if (b.first != im.samples || im.samples % kBlockSamples != 0 || b.count <= 0 || b.count > kBlockSamples ||
+        b.sum.size() != 3 * n || b.sum_sq.size() != 3 * n || b.hits.size() != n)
+        throw std::invalid_argument("add_block: block of samples [" + std::to_string(b.first) + ", " +
+                                    std::to_string(b.first + b.count) + ") does not follow " +
+                                    std::to_string(im.samples) + " samples or does not fit the film");
+    if (b.count < kBlockSamples) { // the partial last block: kept apart, as render_pass keeps it
+        im.open.sum = b.sum;
+        im.open.sum_sq = b.sum_sq;
+        im.open.hits = b.hits;
+    } else {
+        for (std::size_t i = 0; i < 3 * n; ++i) im.closed.sum[i] += b.sum[i], im.closed.sum_sq[i] += b.sum_sq[i];
+        for (std::size_t i = 0; i < n; ++i) im.closed.hits[i] += b.hits[i];
+    }
+    im.samples += b.count;
+    im.rays += b.rays;
 }
 
 int PathTracer::samples() const { return m_impl->samples; }
@@ -267,10 +352,11 @@ Film PathTracer::film() const {
     f.alpha.assign(f.pixels.size(), 0.0f);
     if (im.samples == 0) return f;
     const double inv = 1.0 / im.samples;
+    const auto sum = [&](std::size_t i) { return im.closed.sum[i] + im.open.sum[i]; };
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
-        f.pixels[i] = {static_cast<float>(im.sum[3 * i] * inv), static_cast<float>(im.sum[3 * i + 1] * inv),
-                       static_cast<float>(im.sum[3 * i + 2] * inv)};
-        f.alpha[i] = static_cast<float>(im.hits[i] * inv);
+        f.pixels[i] = {static_cast<float>(sum(3 * i) * inv), static_cast<float>(sum(3 * i + 1) * inv),
+                       static_cast<float>(sum(3 * i + 2) * inv)};
+        f.alpha[i] = static_cast<float>((im.closed.hits[i] + im.open.hits[i]) * inv);
     }
     return f;
 }
@@ -282,8 +368,10 @@ Film PathTracer::variance() const {
     if (n < 2) return f;
     for (std::size_t i = 0; i < f.pixels.size(); ++i)
         for (int ch = 0; ch < 3; ++ch) {
-            const double mean = im.sum[3 * i + ch] / n;
-            const double sample_var = std::max(0.0, (im.sum_sq[3 * i + ch] - n * mean * mean) / (n - 1));
+            const std::size_t j = 3 * i + ch;
+            const double mean = (im.closed.sum[j] + im.open.sum[j]) / n;
+            const double sq = im.closed.sum_sq[j] + im.open.sum_sq[j];
+            const double sample_var = std::max(0.0, (sq - n * mean * mean) / (n - 1));
             f.pixels[i][ch] = static_cast<float>(sample_var / n);
         }
     return f;

@@ -74,6 +74,13 @@ shade_cli_test(path_model 0 "render ${D}/../quad.obj -o path_quad.png --renderer
 # needs a background process and a signal).
 add_test(NAME cli.path_sigint COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/sigint.sh $<TARGET_FILE:shade_cli> ${SHADE_CLI_WORK} ${D}/tiny.json)
 set_tests_properties(cli.path_sigint PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 120)
+# Under MPI (docs/distributed.md): 1, 2 and 3 ranks give the single process's bytes; failures.
+if(SHADE_MPI)
+  add_test(NAME mpi.identical_and_failures COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi.sh ${MPIEXEC_EXECUTABLE}
+           $<TARGET_FILE:shade_cli> ${SHADE_CLI_WORK} ${D}/tiny.json ${D}/bad_syntax.json)
+  set_tests_properties(mpi.identical_and_failures PROPERTIES LABELS mpi TIMEOUT 600
+                       ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+endif()
 shade_cli_test(render_set 0 "render ${D}/tiny.json -o set.png --set materials.m.shininess=64 --set image.width=25 -q" FILE set.png)
 shade_cli_test(render_set_bad 1 "render ${D}/tiny.json --set lights.9.intensity=2" REGEX "lights.9.intensity=2: '9' is not an index")
 shade_cli_test(render_formats_jpg 0 "render ${D}/tiny.json -o tiny.jpg --tonemap agx --dither off" FILE tiny.jpg)
