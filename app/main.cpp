@@ -7,6 +7,7 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iostream>
 #include <variant>
@@ -476,6 +477,40 @@ shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o
     return shade::render_raster(scene, o, report);
 }
 
+// Rank 0 takes the other ranks' tiles of a frame rendered in parts (RenderOptions::tile_stride):
+// a value whose bits are not all zero (+0.0, what a rank holds where it did not render) comes
+// from the rank that rendered it, copied bit for bit (-0.0 included), so the picture is the
+// single process's.
+void gather_tiles(shade::Film& film) {
+    static_assert(sizeof(shade::Rgb) == 3 * sizeof(float));
+    const int rank = shade::app::cluster_rank(), ranks = shade::app::cluster_size();
+    const std::size_t n = film.pixels.size();
+    float* pixels = reinterpret_cast<float*>(film.pixels.data());
+    if (rank != 0) {
+        shade::app::cluster_send(0, pixels, 3 * n * sizeof(float));
+        if (!film.alpha.empty()) shade::app::cluster_send(0, film.alpha.data(), n * sizeof(float));
+        return;
+    }
+    auto take = [](float* dst, const std::vector<float>& src) {
+        for (std::size_t i = 0; i < src.size(); ++i) {
+            std::uint32_t bits;
+            std::memcpy(&bits, &src[i], sizeof bits);
+            if (bits != 0) dst[i] = src[i];
+        }
+    };
+    std::vector<float> buf;
+    for (int r = 1; r < ranks; ++r) {
+        buf.resize(3 * n);
+        shade::app::cluster_recv(r, buf.data(), buf.size() * sizeof(float));
+        take(pixels, buf);
+        if (!film.alpha.empty()) {
+            buf.resize(n);
+            shade::app::cluster_recv(r, buf.data(), buf.size() * sizeof(float));
+            take(film.alpha.data(), buf);
+        }
+    }
+}
+
 // An AOV film made displayable: radiance views go through the sensor; value views are stored
 // as their values (normals as (n + 1) / 2, depth from near = black to far = white).
 shade::Film displayable_aov(const shade::AovImage& a) {
@@ -893,9 +928,9 @@ int main(int argc, char** argv) {
                 for (const std::string& note : shade::path_notes(scene)) std::cerr << "shade: note: " << note << "\n";
             std::signal(SIGINT, on_sigint); // Ctrl-C: stop after the passes done, write the picture
         }
-        // Debug views, the rasterizer and the Whitted tracer take no part in a job: rank 0
-        // renders the whole picture while the others wait (docs/distributed.md).
-        const bool split = options.renderer == shade::Renderer::path && aov.empty();
+        // Debug views take no part in a job: rank 0 renders them while the others wait. The path
+        // tracer deals sample blocks; the rasterizer and the Whitted tracer deal image tiles
+        // (docs/distributed.md).
         if (!aov.empty()) {
             int code = kExitOk;
             on_every_rank([&] {
@@ -908,9 +943,13 @@ int main(int argc, char** argv) {
         const auto t0 = std::chrono::steady_clock::now();
         std::string work;
         shade::Film film;
+        const bool tiles = shade::app::cluster_distributed() && options.renderer != shade::Renderer::path;
         on_every_rank([&] {
-            if (split || rank == 0) film = render_film(scene, options, progress, work, nullptr, split);
+            shade::RenderOptions part = options;
+            if (tiles) part.tile_stride = shade::app::cluster_size(), part.tile_offset = rank;
+            film = render_film(scene, part, progress, work, nullptr, true);
         });
+        if (tiles) gather_tiles(film);
         if (rank != 0) return kExitOk;
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         progress.finish();

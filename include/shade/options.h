@@ -71,6 +71,13 @@ struct RenderOptions {
     double time_limit = 0;
     PathSampling path_sampling = PathSampling::mis; ///< path tracer: estimators for emitters
     bool russian_roulette = true;                   ///< path tracer: unbiased Russian roulette after 3 bounces
+    /// Part of a frame (distributed rendering, docs/distributed.md): the rasterizer and the
+    /// Whitted tracer render only their image tiles t with t % tile_stride == tile_offset and
+    /// leave the other pixels 0 (alpha 0). Every pixel is computed the same way whichever part it
+    /// is in, so the parts for offsets 0..stride-1 add up to the whole frame bit for bit.
+    /// tile_stride >= 1, 0 <= tile_offset < tile_stride; the path tracer ignores them.
+    int tile_stride = 1;
+    int tile_offset = 0;
     /// Loading: model files may refer to files outside their folder (`--allow-outside-paths`;
     /// not settable from a scene file).
     bool allow_outside_paths = false;

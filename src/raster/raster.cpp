@@ -496,6 +496,7 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
         std::atomic<int> tiles_done{0};
         std::mutex progress_mutex;
         tbb::parallel_for(0, ntiles, [&](int tile) {
+            if (tile % opt.tile_stride != opt.tile_offset) return; // another process's part of the frame
             const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
             const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
             const int tw = x1 - x0;

@@ -125,6 +125,7 @@ Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn
         std::atomic<int> done{0};
         std::mutex progress_mutex;
         tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+            if (tile % opt.tile_stride != opt.tile_offset) return; // another process's part of the frame
             std::uint64_t rays = 0;
             const int x0 = (tile % tiles_x) * detail::kTile, y0 = (tile / tiles_x) * detail::kTile;
             for (int y = y0; y < std::min(height, y0 + detail::kTile); ++y)

@@ -16,8 +16,8 @@ run() { timeout 300 "$mpiexec" --oversubscribe -np "$@"; }
 for renderer in path trace raster; do
     case $renderer in
         path) flags="--renderer path --spp 40" ;; # 2.5 blocks of 16: a partial block too
-        trace) flags="--renderer trace --spp 4 --max-depth 3" ;;
-        raster) flags="--spp 4" ;;
+        trace) flags="--renderer trace --spp 4 --max-depth 3 --width 200 --height 150" ;; # 13 x 10 tiles of 16
+        raster) flags="--spp 4 --width 200 --height 150" ;; # 4 x 3 tiles of 64: parts on every rank
     esac
     "$shade" render "$scene" $flags --threads 2 -q -o "$renderer.exr" || fail "plain $renderer render"
     for n in 1 2 3; do
