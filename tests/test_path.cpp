@@ -11,29 +11,12 @@
 #include "shade/path.h"
 #include "shade/raster.h"
 #include "shade/trace.h"
+#include "test_util.h"
 
 using namespace shade;
+using namespace shade::test;
 
 namespace {
-std::uint32_t add_material(Scene& s, Material m) {
-    s.materials.push_back(m);
-    return static_cast<std::uint32_t>(s.materials.size() - 1);
-}
-void add_object(Scene& s, Mesh m, std::uint32_t material, Mat4 t = {}, float sphere_radius = 0) {
-    s.meshes.push_back(std::move(m));
-    s.objects.push_back({"o", static_cast<std::uint32_t>(s.meshes.size() - 1), material, t, sphere_radius});
-}
-Material black() {
-    Material m;
-    m.model = ReflectionModel::lambert;
-    m.diffuse = m.ambient = m.specular = {0, 0, 0};
-    return m;
-}
-Material lambert(float kd) {
-    Material m = black();
-    m.diffuse = m.ambient = {kd, kd, kd};
-    return m;
-}
 RenderOptions opts(int w, int h, int spp) {
     RenderOptions o;
     o.width = w;
