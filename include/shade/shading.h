@@ -342,6 +342,12 @@ inline float specular_normalization(ReflectionModel model, float alpha) {
     return 0.0f;
 }
 
+/// The pbr model's dielectric normal-incidence reflectance ((ior - 1) / (ior + 1))^2 x
+/// specular_weight, at most 1 (0.04 for ior 1.5; theory.md#pbr).
+inline float pbr_dielectric_f0(const Material& m) { return std::min(schlick_f0(m.ior) * m.specular_weight, 1.0f); }
+/// The pbr model's F0: the dielectric one blended towards base_color by metallic (theory.md#pbr).
+inline Rgb pbr_f0(const Material& m) { return lerp(Rgb{1, 1, 1} * pbr_dielectric_f0(m), m.base_color, m.metallic); }
+
 /// The specular lobe of `model` (0 for lambert and pbr, which add_light_direct evaluates whole).
 inline float specular_lobe(ReflectionModel model, Vec3 n, Vec3 l, Vec3 v, float alpha) {
     switch (model) {
@@ -373,6 +379,10 @@ LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point);
 
 /// The light's ambient/diffuse/specular intensities.
 const LightColor& light_color(const Light& light);
+/// The radius of a spherical point or spot light (0: a point; directional lights have none).
+float light_radius(const Light& light);
+/// The position of a point or spot light (the origin for a directional light).
+Vec3 light_position(const Light& light);
 
 /// The four terms of the basic shading model (lecture, "Basic Shading Model"), kept apart so
 /// they can be inspected; `total()` is the surface colour.

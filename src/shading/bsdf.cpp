@@ -40,10 +40,9 @@ Bsdf::Bsdf(const Material& m, Vec3 n, Vec3 ng, Vec3 wo, bool front)
     float w_diffuse = 0, w_glossy = 0;
     if (m.model == ReflectionModel::pbr) {
         m_alpha = std::max(m.roughness * m.roughness, 1e-3f);
-        const float dielectric_f0 = std::min(schlick_f0(m.ior) * m.specular_weight, 1.0f);
-        m_ks = lerp(Rgb{1, 1, 1} * dielectric_f0, m.base_color, m.metallic); // F0
+        m_ks = pbr_f0(m);
         m_kd = m.base_color * (1 - m.metallic);
-        m_diffuse_weight = 1 - fresnel_schlick(cos_o, dielectric_f0);
+        m_diffuse_weight = 1 - fresnel_schlick(cos_o, pbr_dielectric_f0(m));
         w_diffuse = luminance(m_kd) * m_diffuse_weight * m_scale;
         w_glossy = luminance(schlick(cos_o, m_ks)) * m_scale;
     } else {

@@ -6,9 +6,6 @@
 namespace shade {
 
 namespace {
-template <class... F> struct Overload : F... { using F::operator()...; };
-template <class... F> Overload(F...) -> Overload<F...>;
-
 // Area density -> solid-angle density at p for a point at distance d whose normal makes
 // cos_l with the direction back to p.
 float to_solid_angle(float pdf_area, float d, float cos_l) {
@@ -38,17 +35,14 @@ LightSample sample_light(const Light& light, Vec3 p, Vec2 u) {
     LightSample s;
     s.delta = true;
     s.pdf = 1;
-    const float radius = std::visit(
-        Overload{[](const DirectionalLight&) { return 0.0f; }, [](const auto& l) { return l.radius; }}, light);
+    const float radius = light_radius(light);
     LightIncidence inc;
     if (radius > 0) {
-        const Vec3 centre = std::visit(
-            Overload{[](const DirectionalLight&) { return Vec3{}; }, [](const auto& l) { return l.position; }}, light);
-        s.point = sample_sphere_light_point(centre, radius, p, u);
+        s.point = sample_sphere_light_point(light_position(light), radius, p, u);
         inc = light_incidence(light, p, s.point);
     } else {
         inc = light_incidence(light, p);
-        s.point = p + inc.l * inc.distance;
+        if (std::isfinite(inc.distance)) s.point = p + inc.l * inc.distance; // none for a directional light
     }
     s.wi = inc.l;
     s.distance = inc.distance;

@@ -118,6 +118,16 @@ const LightColor& light_color(const Light& light) {
     return std::visit([](const auto& l) -> const LightColor& { return l.color; }, light);
 }
 
+float light_radius(const Light& light) {
+    return std::visit(Overload{[](const DirectionalLight&) { return 0.0f; }, [](const auto& l) { return l.radius; }},
+                      light);
+}
+
+Vec3 light_position(const Light& light) {
+    return std::visit(
+        Overload{[](const DirectionalLight&) { return Vec3{}; }, [](const auto& l) { return l.position; }}, light);
+}
+
 void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
                        LightingEquation eq) {
     // Lecture: the per-light ambient k_a L_a,k is outside attenuation and spot;
@@ -139,8 +149,8 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
         const float n_dot_v = std::max(dot(n, v), 1e-4f), n_dot_h = std::max(dot(n, h), 0.0f);
         const float v_dot_h = std::max(dot(v, h), 0.0f);
         const float alpha = std::max(m.roughness * m.roughness, 1e-3f);
-        const float dielectric_f0 = std::min(schlick_f0(m.ior) * m.specular_weight, 1.0f); // 0.04 for ior 1.5
-        const Rgb f0 = lerp(Rgb{1, 1, 1} * dielectric_f0, m.base_color, m.metallic);
+        const float dielectric_f0 = pbr_dielectric_f0(m);
+        const Rgb f0 = pbr_f0(m);
         const Rgb F{fresnel_schlick(v_dot_h, f0.x), fresnel_schlick(v_dot_h, f0.y), fresnel_schlick(v_dot_h, f0.z)};
         const float f_d = fresnel_schlick(v_dot_h, dielectric_f0);
         t.diffuse += m.base_color * c.diffuse * ((1 - m.metallic) * (1 - f_d) * scale * n_dot_l);

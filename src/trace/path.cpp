@@ -51,6 +51,7 @@ struct PathTracer::Impl {
         std::vector<double> sum, sum_sq, hits;
     };
     Sums closed, open;
+    Sums backup_closed, backup_open; // the state before a cancellable pass (kept: no allocation per pass)
     int samples = 0;
     std::atomic<std::uint64_t> rays{0};
     double build_seconds = 0;
@@ -254,9 +255,9 @@ bool PathTracer::render_pass(int count, const ProgressFn& progress, const std::a
     Impl& im = *m_impl;
     if (count <= 0) return true;
     constexpr int B = kBlockSamples;
-    // With a way to cancel, keep the accumulators as they were before the pass to restore them.
-    Impl::Sums keep_closed, keep_open;
-    if (cancel) keep_closed = im.closed, keep_open = im.open;
+    // With a way to cancel, keep the accumulators as they were before the pass to restore them
+    // (copied into buffers that live across passes).
+    if (cancel) im.backup_closed = im.closed, im.backup_open = im.open;
     const std::uint64_t keep_rays = im.rays;
     const int first = im.samples, width = im.opt.width;
     const bool completed = im.for_tiles(
@@ -283,8 +284,8 @@ bool PathTracer::render_pass(int count, const ProgressFn& progress, const std::a
         },
         progress, cancel);
     if (!completed) {
-        im.closed = std::move(keep_closed);
-        im.open = std::move(keep_open);
+        std::swap(im.closed, im.backup_closed);
+        std::swap(im.open, im.backup_open);
         im.rays = keep_rays;
         return false;
     }

@@ -21,16 +21,6 @@ namespace {
 constexpr float kMinPathWeight = 1e-4f;
 constexpr int kTile = 16;
 
-float light_radius(const Light& light) {
-    return std::visit(
-        [](const auto& l) {
-            if constexpr (requires { l.radius; })
-                return l.radius;
-            else
-                return 0.0f;
-        },
-        light);
-}
 } // namespace
 
 Rgb WhittedIntegrator::radiance(const Ray& ray, int depth, Rgb weight, Rng& rng, std::uint64_t& rays,
