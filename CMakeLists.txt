@@ -51,6 +51,7 @@ set(SHADE_SOURCES
   src/io/files.cpp
   src/io/json.cpp
   src/io/obj.cpp
+  src/io/obj_fast.cpp
   src/io/scene_json.cpp
   src/io/image_io.cpp
   src/io/model.cpp

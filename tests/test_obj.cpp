@@ -3,6 +3,7 @@
 
 #include <filesystem>
 
+#include "io/obj_data.h"
 #include "shade/io.h"
 
 using namespace shade;
@@ -217,4 +218,118 @@ TEST(Obj, SmoothingGroups) {
     const Mesh off = parse_obj(base + "s off\nf 1 2 3\nf 1 4 2\n", "m.obj");
     EXPECT_EQ(off.positions.size(), 6u);
     EXPECT_NE(first_error(base + "s x\nf 1 2 3\n").message.find("smoothing group"), std::string::npos);
+}
+
+// ---- the fast reader against the reference reader (two independent code paths) ------------
+
+namespace {
+// A varied, valid OBJ text: every face form, negative indices, polygons, comments, CRLF, vertex
+// colours, 1-3 texture coordinates, materials reused, smoothing groups, names with spaces,
+// attributes defined between faces (so "defined so far" moves), missing normals.
+std::string varied_obj(int pieces, bool smoothing) {
+    std::string s = "# generated\nmtllib a lib.mtl\r\n";
+    int nv = 0;
+    for (int p = 0; p < pieces; ++p) {
+        const float x = static_cast<float>(p);
+        s += "v " + std::to_string(x) + " 0 0\nv " + std::to_string(x + 1) + " 0 0.5 1 0.5 0\n";
+        s += "v " + std::to_string(x) + " 1 +0.25\t\nv " + std::to_string(x + 1) + " 1.5 0 1\n";
+        s += "vt 0.5\nvt 0.25 0.75\nvt 1 1 0\nvt 0 1\nvn 0 0 1\nvn 0 0.6 0.8\n";
+        nv += 4;
+        s += p % 3 == 0 ? "usemtl red\n" : p % 3 == 1 ? "usemtl blue glass\n" : "usemtl red\n";
+        if (smoothing) s += p % 2 ? "s off\n" : "s " + std::to_string(p % 4 + 1) + "\n";
+        s += "o piece" + std::to_string(p) + "\ng g" + std::to_string(p) + "\n";
+        s += "f -4/-4/-2 -3/-3/-1 -2/-2/-2 -1/-1/-1 # quad\n";
+        s += "f " + std::to_string(nv - 3) + "//" + std::to_string(2 * p + 1) + " " + std::to_string(nv - 2) + "//" +
+             std::to_string(2 * p + 2) + " " + std::to_string(nv) + "//" + std::to_string(2 * p + 1) + "\r\n";
+        s += "f " + std::to_string(nv - 3) + "/1 -3/2 " + std::to_string(nv - 1) + "/\n\n   \n";
+        s += "f -4 -3 -1\nl 1 2\np 1\n";
+        s += "f " + std::to_string(nv - 3) + "/1/ " + std::to_string(nv - 2) + "/2/ -1/3/1\n";
+    }
+    return s;
+}
+} // namespace
+
+TEST(ObjFast, EqualsTheReferenceReaderForAnyChunking) {
+    for (bool smoothing : {false, true}) {
+        const std::string text = varied_obj(40, smoothing);
+        const obj::Data ref = obj::read_reference(text, "m.obj", nullptr);
+        ASSERT_EQ(ref.smoothing_groups, smoothing);
+        ASSERT_EQ(ref.groups.size(), 2u);
+        for (std::size_t chunks : {1, 2, 3, 7, 64, 100000}) {
+            const auto fast = obj::read_fast(text, chunks);
+            ASSERT_TRUE(fast.has_value()) << chunks;
+            EXPECT_TRUE(*fast == ref) << chunks << " chunks";
+        }
+    }
+}
+
+TEST(ObjFast, GivesUpOnAnythingTheReferenceReportsOrWarnsAbout) {
+    const std::string ok = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
+    for (std::string bad : {"f 1 2 4\n", "f 1 2 -4\n", "f 0 1 2\n", "f 1 2\n", "f 1/9 2 3\n", "f 1//1 2 3\n",
+                            "f 1 2 3/1/1/1\n", "f 1 2 x\n", "f 99999999999999999999 1 2\n", "v 1 2\n",
+                            "v 1 2 3 4 5 6 7 8\n", "vn 1 2\n", "v 1 nan 0\n", "v 1 1e99 0\n", "vt\n", "s\n",
+                            "s 1 2\n", "s -1\n", "vp 0.5\nf 1 2 3\n", "curv 0 1\n", "f 1 2 3\ncstype bezier\n"}) {
+        const std::string text = ok + bad;
+        for (std::size_t chunks : {1, 3})
+            EXPECT_FALSE(obj::read_fast(text, chunks).has_value()) << bad;
+    }
+    EXPECT_FALSE(obj::read_fast("v 0 0 0\n# no faces\n", 1).has_value()); // the reference says "no faces"
+    // What the reference accepts, the fast reader accepts: the same file with a clean tail.
+    EXPECT_TRUE(obj::read_fast(ok + "f 1 2 3\n", 3).has_value());
+}
+
+TEST(ObjFast, IndexedMeshEqualsTheValueBuiltMesh) {
+    // Positions shared by corners with several normals and uvs, a zero-length normal (face normal
+    // instead), -0 against +0, and a degenerate triangle: build_mesh by index and by value agree.
+    const std::vector<Vec3> p{{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {2, 2, 0}};
+    const std::vector<Vec3> n{{0, 0, 2}, {0, 0, 1}, {1, 0, 0}, {0, 0, 0}, {-0.0f, 0, 1}};
+    const std::vector<Vec2> uv{{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+    std::vector<IndexedCorner> ic;
+    for (int t = 0; t < 60; ++t) {
+        const std::uint32_t a = t % 4, b = (t + 1) % 4, c = (t % 5 == 4) ? 4 : (t + 2) % 4;
+        ic.push_back({a, t % 3 == 0 ? -1 : t % 4, t % 5});
+        ic.push_back({b, t % 4, (t + 1) % 5});
+        ic.push_back({c, (t + 2) % 4, (t * 7) % 5});
+    }
+    ic.push_back({0, 0, 0}), ic.push_back({1, 0, 0}), ic.push_back({4, 0, 0}); // collinear-ish, kept if area > 0
+    ic.push_back({0, 0, 0}), ic.push_back({0, 0, 0}), ic.push_back({1, 0, 0}); // degenerate
+    std::vector<MeshCorner> mc;
+    for (const IndexedCorner& c : ic)
+        mc.push_back({c.position, n[static_cast<std::size_t>(c.normal)],
+                      c.uv >= 0 ? std::optional(uv[static_cast<std::size_t>(c.uv)]) : std::nullopt});
+    const Mesh by_value = build_mesh(p, mc, kDefaultCreaseAngle);
+    const Mesh by_index = build_mesh(p, n, uv, ic, kDefaultCreaseAngle);
+    EXPECT_EQ(by_index.indices, by_value.indices);
+    EXPECT_EQ(by_index.positions, by_value.positions);
+    EXPECT_EQ(by_index.normals, by_value.normals);
+    EXPECT_EQ(by_index.uvs, by_value.uvs);
+    ASSERT_EQ(by_index.tangents.size(), by_value.tangents.size());
+    for (std::size_t i = 0; i < by_index.tangents.size(); ++i) {
+        const Vec4 a = by_index.tangents[i], b = by_value.tangents[i];
+        EXPECT_TRUE(a.x == b.x && a.y == b.y && a.z == b.z && a.w == b.w) << i;
+    }
+    EXPECT_LT(by_index.positions.size(), ic.size()); // vertices were shared
+}
+
+TEST(ObjAssets, FastReaderEqualsTheReferenceOnEverySharedObj) {
+    const std::filesystem::path dir = std::filesystem::path(SHADE_ASSETS);
+    if (!std::filesystem::exists(dir)) GTEST_SKIP() << "shared assets not found at " << dir << " (optional)";
+    int compared = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+        if (e.path().extension() != ".obj" || e.file_size() > (64u << 20)) continue;
+        SCOPED_TRACE(e.path().string());
+        const std::string text = read_text_file(e.path());
+        std::optional<obj::Data> ref;
+        try {
+            ref = obj::read_reference(text, e.path().string(), nullptr);
+        } catch (const InputError&) {
+            EXPECT_FALSE(obj::read_fast(text, 4).has_value()); // rejected files go to the reference
+            continue;
+        }
+        if (const auto fast = obj::read_fast(text, 4)) {
+            EXPECT_TRUE(*fast == *ref);
+            ++compared;
+        }
+    }
+    EXPECT_GE(compared, 3);
 }

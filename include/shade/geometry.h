@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "shade/math.h"
@@ -42,6 +43,22 @@ struct MeshCorner {
 /// against the normal, and the sign that turns cross(n, t) into texture "up" (Lengyel 2001).
 /// Degenerate (zero-area) triangles are dropped. Precondition: indices are in range.
 Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle);
+
+/// A triangle corner by index into separate attribute arrays, as OBJ stores them: `uv` and
+/// `normal` are -1 where the source gave none.
+struct IndexedCorner {
+    std::uint32_t position;
+    std::int32_t uv = -1, normal = -1;
+    bool operator==(const IndexedCorner&) const = default;
+};
+
+/// The same mesh as `build_mesh` of the corners with these values (bit for bit, vertex order
+/// included), built without hashing where a position has one normal and uv: corners are
+/// matched against the first vertex made at their position, and only the others go through a
+/// hash table. Corners without a normal take the value-based path. Precondition: indices are
+/// in range.
+Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
+                std::span<const IndexedCorner> corners, float crease_angle);
 
 /// Default crease angle for generated normals: 60 degrees (docs/scene-format.md).
 inline constexpr float kDefaultCreaseAngle = radians(60.0f);

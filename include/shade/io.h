@@ -150,4 +150,20 @@ void require_file(const std::filesystem::path& path);
 /// Read a whole file; throws InputError naming it when it cannot be read.
 std::string read_text_file(const std::filesystem::path& path);
 
+/// A regular file's bytes, memory-mapped read-only (read into memory where mapping fails), for
+/// the large inputs the loaders parse in place. Errors as read_text_file.
+class MappedFile {
+public:
+    explicit MappedFile(const std::filesystem::path& path);
+    ~MappedFile();
+    MappedFile(const MappedFile&) = delete;
+    MappedFile& operator=(const MappedFile&) = delete;
+    std::string_view view() const;
+
+private:
+    void* map_ = nullptr;
+    std::size_t size_ = 0;
+    std::string fallback_;
+};
+
 } // namespace shade

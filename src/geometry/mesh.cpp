@@ -1,6 +1,8 @@
 // Mesh assembly and normal generation (angle-weighted with a crease angle), and the simple
 // built-in shapes. Vertices are shared only where position and normal agree, so flat faces and
 // creases come from the data, not from a shading flag.
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
@@ -142,6 +144,66 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
                 if (has_uvs) mesh.uvs.push_back(uv);
             }
             mesh.indices.push_back(it->second);
+        }
+    }
+    if (has_uvs) generate_tangents(mesh);
+    return mesh;
+}
+
+Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
+                std::span<const IndexedCorner> corners, float crease_angle) {
+    const bool has_uvs = std::any_of(corners.begin(), corners.end(), [](const IndexedCorner& c) { return c.uv >= 0; });
+    if (!std::all_of(corners.begin(), corners.end(), [](const IndexedCorner& c) { return c.normal >= 0; })) {
+        std::vector<MeshCorner> values(corners.size());
+        for (std::size_t i = 0; i < corners.size(); ++i) {
+            const IndexedCorner& c = corners[i];
+            values[i] = {c.position, c.normal >= 0 ? std::optional(normals[c.normal]) : std::nullopt,
+                         c.uv >= 0 ? std::optional(uvs[c.uv]) : std::nullopt};
+        }
+        return build_mesh(positions, values, crease_angle);
+    }
+    std::vector<Vec3> unit(normals.size());
+    for (std::size_t i = 0; i < normals.size(); ++i) unit[i] = normalize(normals[i]);
+    constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+    std::vector<std::uint32_t> first(positions.size(), kNone); // the first vertex made at each position
+    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> others;
+    Mesh mesh;
+    mesh.indices.reserve(corners.size());
+    const std::size_t expect = std::min(positions.size(), corners.size()); // one vertex a position, usually
+    mesh.positions.reserve(expect);
+    mesh.normals.reserve(expect);
+    if (has_uvs) mesh.uvs.reserve(expect);
+    const auto key_of = [](Vec3 n, Vec2 uv) {
+        return std::array<std::uint32_t, 5>{bits(n.x), bits(n.y), bits(n.z), bits(uv.x), bits(uv.y)};
+    };
+    for (std::size_t t = 0; t < corners.size() / 3; ++t) {
+        const IndexedCorner* c = &corners[3 * t];
+        const Vec3 a = positions[c[0].position], b = positions[c[1].position], e = positions[c[2].position];
+        const Vec3 ng = cross(b - a, e - a);
+        if (!(dot(ng, ng) > 0)) continue;
+        for (int k = 0; k < 3; ++k) {
+            Vec3 n = unit[c[k].normal];
+            if (dot(n, n) == 0) n = normalize(ng);
+            const Vec2 uv = c[k].uv >= 0 ? uvs[c[k].uv] : Vec2{0, 0};
+            const auto key = key_of(n, uv);
+            const auto next = static_cast<std::uint32_t>(mesh.positions.size());
+            std::uint32_t& at = first[c[k].position];
+            std::uint32_t id = next;
+            if (at == kNone) {
+                at = next;
+            } else if (key_of(mesh.normals[at], has_uvs ? mesh.uvs[at] : Vec2{0, 0}) == key) {
+                id = at;
+            } else {
+                VertexKey full{c[k].position, {}};
+                std::copy(key.begin(), key.end(), full.n);
+                id = others.try_emplace(full, next).first->second;
+            }
+            if (id == next) {
+                mesh.positions.push_back(positions[c[k].position]);
+                mesh.normals.push_back(n);
+                if (has_uvs) mesh.uvs.push_back(uv);
+            }
+            mesh.indices.push_back(id);
         }
     }
     if (has_uvs) generate_tangents(mesh);

@@ -10,9 +10,15 @@
 #include <optional>
 #include <set>
 
+#include <tbb/parallel_for.h>
+
+#include "io/obj_data.h"
 #include "shade/io.h"
 
 namespace shade {
+
+using obj::parse_float;
+using obj::parse_int;
 
 namespace {
 
@@ -31,22 +37,6 @@ std::vector<Token> split(std::string_view line) {
         if (i > start) out.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
     }
     return out;
-}
-
-std::optional<float> parse_float(std::string_view s) {
-    float v = 0;
-    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
-    return v;
-}
-
-std::optional<long> parse_int(std::string_view s) {
-    long v = 0;
-    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
-    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
-    if (res.ec != std::errc() || res.ptr != s.data() + s.size()) return std::nullopt;
-    return v;
 }
 
 // Calls fn(line_number, line, tokens) for every line that holds a statement (comments after '#'
@@ -101,32 +91,22 @@ std::string rest_of_line(std::string_view line, const Token& keyword) {
     return std::string(r);
 }
 
-// What an OBJ file holds: positions, and the faces grouped by the material they use, in order
-// of first use; and the material libraries it names.
-struct ObjGroup {
-    std::string material; // "" before any usemtl
-    std::vector<MeshCorner> corners;
-    std::vector<long> smoothing; // per triangle: its smoothing group, 0 = off (flat)
-};
-struct ObjData {
-    std::vector<Vec3> positions;
-    std::vector<ObjGroup> groups;
-    std::vector<std::string> mtllibs;
-    bool smoothing_groups = false; // the file has `s` statements: they, not the crease angle, decide
-};
-
 // Smoothing groups (`s N`, `s off`): corners without a `vn` get the angle-weighted mean of the
 // normals of the faces around their position in the same group; faces in group 0 stay flat.
-void apply_smoothing_groups(const std::vector<Vec3>& positions, ObjGroup& g, const std::vector<ObjGroup>& all) {
+// Returns the corners of `g` by value, for build_mesh.
+std::vector<MeshCorner> smoothed_corners(const obj::Data& d, const obj::Group& g) {
+    const std::vector<Vec3>& positions = d.positions;
     // Sums over every group of the file, so smoothing crosses material boundaries.
     std::map<std::pair<std::uint32_t, long>, Vec3> sums;
-    const auto face_normal = [&](const MeshCorner* c, int k, Vec3& n, float& angle) {
-        const Vec3 p = positions[c[k].position], a = positions[c[(k + 1) % 3].position], b = positions[c[(k + 2) % 3].position];
-        n = normalize(cross(positions[c[1].position] - positions[c[0].position], positions[c[2].position] - positions[c[0].position]));
+    const auto face_normal = [&](const IndexedCorner* c, int k, Vec3& n, float& angle) {
+        const Vec3 p = positions[c[k].position], a = positions[c[(k + 1) % 3].position],
+                   b = positions[c[(k + 2) % 3].position];
+        n = normalize(cross(positions[c[1].position] - positions[c[0].position],
+                            positions[c[2].position] - positions[c[0].position]));
         const Vec3 e1 = normalize(a - p), e2 = normalize(b - p);
         angle = std::acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
     };
-    for (const ObjGroup& o : all)
+    for (const obj::Group& o : d.groups)
         for (std::size_t t = 0; t < o.smoothing.size(); ++t) {
             if (o.smoothing[t] == 0) continue;
             for (int k = 0; k < 3; ++k) {
@@ -136,23 +116,45 @@ void apply_smoothing_groups(const std::vector<Vec3>& positions, ObjGroup& g, con
                 sums[{o.corners[3 * t + k].position, o.smoothing[t]}] += n * angle;
             }
         }
+    std::vector<MeshCorner> out(g.corners.size());
     for (std::size_t t = 0; t < g.smoothing.size(); ++t)
         for (int k = 0; k < 3; ++k) {
-            MeshCorner& c = g.corners[3 * t + k];
-            if (c.normal) continue;
+            const IndexedCorner& c = g.corners[3 * t + k];
+            MeshCorner& m = out[3 * t + k];
+            m.position = c.position;
+            if (c.uv >= 0) m.uv = d.uvs[c.uv];
+            if (c.normal >= 0) {
+                m.normal = d.normals[c.normal];
+                continue;
+            }
             Vec3 n;
             float angle;
             face_normal(&g.corners[3 * t], k, n, angle);
             if (g.smoothing[t] != 0) n = normalize(sums[{c.position, g.smoothing[t]}]);
-            if (dot(n, n) > 0) c.normal = n;
+            if (dot(n, n) > 0) m.normal = n;
         }
+    return out;
 }
 
-ObjData read_obj(std::string_view text, const std::string& name, Warnings* warnings) {
+// The mesh of one group: smoothing groups decide the missing normals when the file has them,
+// the crease angle otherwise.
+Mesh group_mesh(const obj::Data& d, const obj::Group& g, float crease_angle) {
+    const bool all_normals =
+        std::all_of(g.corners.begin(), g.corners.end(), [](const IndexedCorner& c) { return c.normal >= 0; });
+    if (d.smoothing_groups && !all_normals) return build_mesh(d.positions, smoothed_corners(d, g), crease_angle);
+    return build_mesh(d.positions, d.normals, d.uvs, g.corners, crease_angle);
+}
+
+} // namespace
+
+namespace obj {
+
+Data read_reference(std::string_view text, const std::string& name, Warnings* warnings) {
     std::vector<Diagnostic> errors;
-    std::vector<Vec3> positions, normals;
-    std::vector<Vec2> uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
-    ObjData data;
+    Data data;
+    std::vector<Vec3>& positions = data.positions;
+    std::vector<Vec3>& normals = data.normals;
+    std::vector<Vec2>& uvs = data.uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
     data.groups.push_back({"", {}, {}});
     std::size_t current = 0;
     long smoothing = 0;
@@ -185,7 +187,7 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
                 error(tok[0].column, "a face needs at least 3 vertices, found " + std::to_string(tok.size() - 1));
                 return true;
             }
-            std::vector<MeshCorner> poly;
+            std::vector<IndexedCorner> poly;
             bool ok = true;
             for (std::size_t k = 1; k < tok.size() && ok; ++k) {
                 // v, v/vt, v//vn or v/vt/vn; negative indices count back from the last element.
@@ -226,18 +228,18 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
                     ok = false;
                     break;
                 }
-                MeshCorner c{*p, std::nullopt, std::nullopt};
+                IndexedCorner c{*p};
                 if (nparts >= 2 && !parts[1].empty()) {
                     const auto t = resolve(parts[1], uvs.size(), "texture");
                     if (!t) ok = false;
-                    else c.uv = uvs[*t];
+                    else c.uv = static_cast<std::int32_t>(*t);
                 }
                 if (nparts == 3 && !parts[2].empty()) {
                     const auto n = resolve(parts[2], normals.size(), "normal");
                     if (!n)
                         ok = false;
                     else
-                        c.normal = normals[*n];
+                        c.normal = static_cast<std::int32_t>(*n);
                 }
                 poly.push_back(c);
             }
@@ -280,29 +282,30 @@ ObjData read_obj(std::string_view text, const std::string& name, Warnings* warni
     if (errors.size() >= kMaxErrors)
         errors.push_back({name, 0, 0, "too many errors; stopped reading after line " + std::to_string(line_no)});
     if (!errors.empty()) throw InputError(std::move(errors));
-    std::erase_if(data.groups, [](const ObjGroup& g) { return g.corners.empty(); });
+    std::erase_if(data.groups, [](const Group& g) { return g.corners.empty(); });
     if (data.groups.empty()) throw InputError(Diagnostic{name, 0, 0, "no faces: expected at least one 'f' statement"});
     if (warnings)
         for (const auto& kw : ignored) warnings->push_back({name, 0, 0, "ignored unsupported statement '" + kw + "'"});
-    data.positions = std::move(positions);
-    if (data.smoothing_groups) {
-        const std::vector<ObjGroup> all = data.groups;
-        for (ObjGroup& g : data.groups) apply_smoothing_groups(data.positions, g, all);
-    }
+    if (!data.smoothing_groups)
+        for (Group& g : data.groups) g.smoothing.clear();
     return data;
 }
 
-} // namespace
+} // namespace obj
 
 Mesh parse_obj(std::string_view text, const std::string& name, float crease_angle, Warnings* warnings) {
-    const ObjData data = read_obj(text, name, warnings);
-    std::vector<MeshCorner> all;
-    for (const ObjGroup& g : data.groups) all.insert(all.end(), g.corners.begin(), g.corners.end());
-    return build_mesh(data.positions, all, crease_angle);
+    const obj::Data data = obj::read(text, name, warnings);
+    obj::Group all;
+    for (const obj::Group& g : data.groups) {
+        all.corners.insert(all.corners.end(), g.corners.begin(), g.corners.end());
+        all.smoothing.insert(all.smoothing.end(), g.smoothing.begin(), g.smoothing.end());
+    }
+    return group_mesh(data, all, crease_angle);
 }
 
 Mesh load_obj(const std::filesystem::path& path, float crease_angle, Warnings* warnings) {
-    return parse_obj(read_text_file(path), path.string(), crease_angle, warnings);
+    const MappedFile file(path);
+    return parse_obj(file.view(), path.string(), crease_angle, warnings);
 }
 
 namespace {
@@ -500,7 +503,7 @@ Material material_from_mtl(const MtlRecord& r) {
 
 Model parse_obj_model(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
                       float crease_angle, Warnings* warnings, bool allow_outside_paths) {
-    const ObjData data = read_obj(text, name, warnings);
+    const obj::Data data = obj::read(text, name, warnings);
     std::vector<MtlRecord> records;
     for (std::string lib : data.mtllibs) {
         std::replace(lib.begin(), lib.end(), '\\', '/'); // Windows-style paths
@@ -533,8 +536,12 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
         return ref;
     };
     Model model;
-    for (const ObjGroup& g : data.groups) {
-        Mesh mesh = build_mesh(data.positions, g.corners, crease_angle);
+    std::vector<Mesh> meshes(data.groups.size());
+    tbb::parallel_for(std::size_t{0}, meshes.size(),
+                      [&](std::size_t i) { meshes[i] = group_mesh(data, data.groups[i], crease_angle); });
+    for (std::size_t gi = 0; gi < data.groups.size(); ++gi) {
+        const obj::Group& g = data.groups[gi];
+        Mesh& mesh = meshes[gi];
         if (mesh.indices.empty()) continue;
         auto r = std::find_if(records.begin(), records.end(), [&](const MtlRecord& m) { return m.name == g.material; });
         Material mat;
@@ -576,7 +583,8 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
 
 Model load_obj_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings,
                      bool allow_outside_paths) {
-    return parse_obj_model(read_text_file(path), path.string(), path.parent_path(), crease_angle, warnings,
+    const MappedFile file(path);
+    return parse_obj_model(file.view(), path.string(), path.parent_path(), crease_angle, warnings,
                            allow_outside_paths);
 }
 
