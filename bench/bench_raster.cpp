@@ -25,7 +25,7 @@ Scene teapot_scene(int subdivisions) {
     return s;
 }
 
-void run(benchmark::State& state, int subdivisions, ShadingFrequency shading, int spp) {
+void run(benchmark::State& state, int subdivisions, ShadingFrequency shading, int spp, bool warm = true) {
     const Scene scene = teapot_scene(subdivisions);
     RenderOptions o;
     o.width = 1920;
@@ -34,8 +34,10 @@ void run(benchmark::State& state, int subdivisions, ShadingFrequency shading, in
     o.spp = spp;
     o.threads = static_cast<int>(state.range(0));
     RasterStats stats;
+    Rasterizer raster; // warm frames: its buffers are kept from one to the next
     for (auto _ : state) {
-        Film f = render_raster(scene, o, {}, &stats);
+        if (!warm) raster = Rasterizer{}; // every buffer allocated (and page-faulted) again, as one CLI frame
+        const Film& f = raster.render(scene, o, {}, &stats);
         benchmark::DoNotOptimize(f.pixels.data());
     }
     const double frames = static_cast<double>(state.iterations());
@@ -47,6 +49,7 @@ void run(benchmark::State& state, int subdivisions, ShadingFrequency shading, in
 
 // 32 patches x 125^2 quads x 2 = 1,000,000 triangles.
 void BM_Teapot1M_1080p_Phong(benchmark::State& s) { run(s, 125, ShadingFrequency::phong, 1); }
+void BM_Teapot1M_1080p_Phong_Cold(benchmark::State& s) { run(s, 125, ShadingFrequency::phong, 1, false); }
 void BM_Teapot1M_1080p_Gouraud(benchmark::State& s) { run(s, 125, ShadingFrequency::gouraud, 1); }
 void BM_Teapot1M_1080p_Flat(benchmark::State& s) { run(s, 125, ShadingFrequency::flat, 1); }
 void BM_Teapot4k_1080p_Phong_16spp(benchmark::State& s) { run(s, 8, ShadingFrequency::phong, 16); }
@@ -55,6 +58,7 @@ void BM_Teapot4k_1080p_Phong_16spp(benchmark::State& s) { run(s, 8, ShadingFrequ
 
 // Argument: thread count (0 = all hardware threads).
 BENCHMARK(BM_Teapot1M_1080p_Phong)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Teapot1M_1080p_Phong_Cold)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Teapot1M_1080p_Gouraud)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Teapot1M_1080p_Flat)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Teapot4k_1080p_Phong_16spp)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime();

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <functional>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -20,6 +21,30 @@ namespace shade {
 struct RasterStats {
     std::size_t triangles = 0;        ///< triangles submitted
     std::size_t raster_triangles = 0; ///< after culling and clipping, covering some sample
+};
+
+/// The rasterizer, as an object that keeps its buffers (vertices, set-up triangles, tile bins,
+/// each thread's tile buffers and the film) from frame to frame: a frame like the previous one
+/// allocates nothing. Its stages (docs/rasterizer.md): vertex, triangle setup and binning, and
+/// per tile visibility, shading and resolve. One render at a time per object.
+class Rasterizer {
+public:
+    Rasterizer();
+    ~Rasterizer();
+    Rasterizer(Rasterizer&&) noexcept;
+    Rasterizer& operator=(Rasterizer&&) noexcept;
+
+    /// Render `scene` into the object's film (valid until the next render) and return it; as
+    /// render_raster.
+    const Film& render(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
+                       RasterStats* stats = nullptr);
+    /// Move the film out (the next render allocates a new one).
+    Film release_film();
+
+    struct State;
+
+private:
+    std::unique_ptr<State> state_;
 };
 
 /// Render `scene` into a linear film of options.width x options.height. The scene must be valid

@@ -1,19 +1,21 @@
-// The rasterizer pipeline (docs/rasterizer.md):
+// The rasterizer pipeline (docs/rasterizer.md), as the stages of a Rasterizer's frame:
 //   1. vertex stage: world position, normal and clip position of every vertex (and the vertex
 //      colours for Gouraud shading), in parallel;
-//   2. triangle setup, in parallel over fixed chunks of triangles: facing and culling,
-//      homogeneous clipping (near, far and a guard band), snapping to 1/256-pixel fixed point,
-//      rejection of triangles that cover no sample, binning into 64x64 tiles;
-//   3. per tile, in parallel: visibility (edge functions with the top-left rule and a depth
-//      test, in submission order), then deferred shading of every covered sample, then the
-//      box-filter resolve of the pixel's samples.
+//   2. triangle setup and binning, in parallel over fixed chunks of triangles: facing and
+//      culling, homogeneous clipping (near, far and a guard band), snapping to 1/256-pixel fixed
+//      point, rejection of triangles that cover no sample, binning into 64x64 tiles;
+//   then per tile, in parallel:
+//   3. visibility: edge functions with the top-left rule and a depth test, in submission order;
+//   4. shading: every visible sample once (deferred), the environment behind uncovered ones;
+//   5. resolve: the box filter over each pixel's samples.
 // Every per-pixel value depends only on the scene and the sample, so the film is identical for
-// any thread count.
+// any thread count. The Rasterizer keeps every buffer from frame to frame.
 #include <atomic>
 #include <cstdint>
 #include <mutex>
 
 #include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
@@ -297,307 +299,412 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
     return counts;
 }
 
-Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress, RasterStats* stats) {
-    const int width = opt.width, height = opt.height;
-    Film film(width, height);
-    film.alpha.assign(film.pixels.size(), 0.0f);
-    const SampleOffsets so(opt.spp);
-    const int spp = so.count();
-    const bool perspective = scene.camera.type == Camera::Type::perspective;
-    const CameraMatrices cam =
-        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
-    const Vec3 eye = scene.camera.position;
-    const LightingEnvironment env{scene.ambient, scene.lights, opt.lighting};
-    const bool need_vertex_colors = opt.shading == ShadingFrequency::gouraud ||
-                                    (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl);
-    const auto view_dir = [&](Vec3 p) { return perspective ? normalize(eye - p) : -cam.forward; };
-    // The local model plus the environment-map reflection, at one point of a surface seen from its
-    // front (the side its geometric normal faces) or its back: emission leaves the front only,
-    // unless the material emits from both sides (Material::two_sided_emission).
-    const auto shade_point = [&](const Material& m, Vec3 p, Vec3 n, bool front) {
-        const Vec3 v = view_dir(p);
-        ShadingTerms t = shade_terms(m, p, n, v, env);
-        if (!front && !m.two_sided_emission) t.emission = {0, 0, 0};
-        return t.total() + environment_reflection(m, scene.environment, n, v);
+// Buffers a Rasterizer keeps from frame to frame: vectors are cleared or resized, never freed,
+// so a frame like the previous one allocates nothing.
+struct Rasterizer::State {
+    VertexData vd;
+    std::vector<std::uint32_t> vbase, pbase; // first vertex and triangle of each object
+    std::vector<Chunk> chunks;
+    std::size_t nchunks = 0; // chunks in use this frame (the vector keeps the others' buffers)
+    std::vector<Rgb> flat_color;
+    std::vector<std::uint32_t> offset, tile_begin, bins;
+    struct Tile { // one thread's tile buffers: nearest depth, visible triangle and radiance per sample
+        std::vector<float> depth;
+        std::vector<std::uint32_t> visible;
+        std::vector<Rgb> radiance;
+        std::vector<std::uint8_t> covered;
     };
+    tbb::enumerable_thread_specific<Tile> tiles;
+    Film film;
+};
+
+namespace {
+
+// One frame: the scene, the options and what follows from them, and the stages of the pipeline
+// as functions over the Rasterizer's buffers.
+class Frame {
+  public:
+    Frame(const Scene& scene, const RenderOptions& opt, Rasterizer::State& st)
+        : scene_(scene), opt_(opt), st_(st), vd_(st.vd), width_(opt.width), height_(opt.height), so_(opt.spp),
+          spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
+          cam_(camera_matrices(scene.camera, static_cast<float>(width_) / static_cast<float>(height_), scene.bounds())),
+          env_{scene.ambient, scene.lights, opt.lighting},
+          need_vertex_colors_(opt.shading == ShadingFrequency::gouraud ||
+                              (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl)),
+          background_(has_environment(scene.environment)), gx_(kGuardPixels / (0.5f * static_cast<float>(width_))),
+          gy_(kGuardPixels / (0.5f * static_cast<float>(height_))), tiles_x_((width_ + kTile - 1) / kTile),
+          tiles_y_((height_ + kTile - 1) / kTile), ntiles_(tiles_x_ * tiles_y_) {}
+
+    void vertex_stage();
+    RasterStats setup_and_bin();
+    // Per tile: visibility, shading of the visible samples, resolve into the film.
+    void tile(int tile) {
+        Rasterizer::State::Tile& buf = st_.tiles.local();
+        const Rect r = rect(tile);
+        visibility(tile, r, buf);
+        shade_samples(r, buf);
+        resolve(r, buf);
+    }
+    int tiles() const { return ntiles_; }
+
+  private:
+    struct Rect {
+        int x0, y0, x1, y1;
+        int width() const { return x1 - x0; }
+    };
+    Rect rect(int tile) const {
+        const int x0 = (tile % tiles_x_) * kTile, y0 = (tile / tiles_x_) * kTile;
+        return {x0, y0, std::min(width_, x0 + kTile), std::min(height_, y0 + kTile)};
+    }
+    std::size_t sample_index(const Rect& r, int px, int py, int s) const {
+        return (static_cast<std::size_t>(py - r.y0) * r.width() + (px - r.x0)) * spp_ + s;
+    }
+    void visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) const;
+    void shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const;
+    void resolve(const Rect& r, const Rasterizer::State::Tile& buf) const;
+    Rgb shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const;
+
+    Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
+    // The local model plus the environment-map reflection, at one point of a surface seen from
+    // its front (the side its geometric normal faces) or its back: emission leaves the front
+    // only, unless the material emits from both sides (Material::two_sided_emission).
+    Rgb shade_point(const Material& m, Vec3 p, Vec3 n, bool front) const {
+        const Vec3 v = view_dir(p);
+        ShadingTerms t = shade_terms(m, p, n, v, env_);
+        if (!front && !m.two_sided_emission) t.emission = {0, 0, 0};
+        return t.total() + environment_reflection(m, scene_.environment, n, v);
+    }
     // The same with the material's textures at uv (mip level lod) and its normal map in frame f.
-    const auto shade_textured = [&](const Material& m, Vec3 p, Vec3 n, bool front, Vec2 uv, float lod,
-                                    const TangentFrame& f) {
+    Rgb shade_textured(const Material& m, Vec3 p, Vec3 n, bool front, Vec2 uv, float lod, const TangentFrame& f) const {
         if (!has_textures(m)) return shade_point(m, p, n, front);
         return shade_point(textured(m, uv, lod), p, perturb_normal(m, uv, lod, n, f), front);
-    };
+    }
     // The same with the textures at uv, mip level 0, without the normal map (per vertex, per face).
-    const auto shade_at_uv = [&](const Material& m, Vec3 p, Vec3 n, bool front, Vec2 uv) {
+    Rgb shade_at_uv(const Material& m, Vec3 p, Vec3 n, bool front, Vec2 uv) const {
         return has_textures(m) ? shade_point(textured(m, uv, 0), p, n, front) : shade_point(m, p, n, front);
-    };
-    const bool background = has_environment(scene.environment);
+    }
+    Vec2 uv_at(std::uint32_t v) const { return vd_.uv.empty() ? Vec2{0, 0} : vd_.uv[v]; }
+    Vec4 tangent_at(std::uint32_t v) const { return vd_.tangent.empty() ? Vec4{} : vd_.tangent[v]; }
+    const Material& material_of(const Chunk& c) const { return scene_.materials[scene_.objects[c.object].material]; }
 
+    const Scene& scene_;
+    const RenderOptions& opt_;
+    Rasterizer::State& st_;
+    VertexData& vd_;
+    const int width_, height_;
+    const SampleOffsets so_;
+    const int spp_;
+    const bool perspective_;
+    const CameraMatrices cam_;
+    const LightingEnvironment env_;
+    const bool need_vertex_colors_, background_;
+    const float gx_, gy_; // guard band in clip units
+    const int tiles_x_, tiles_y_, ntiles_;
+};
+
+// ---- 1. vertex stage: world position, normal, clip position, outcode (and vertex colours) --
+void Frame::vertex_stage() {
+    const auto nobjects = scene_.objects.size();
+    st_.vbase.assign(nobjects + 1, 0);
+    st_.pbase.assign(nobjects + 1, 0);
+    st_.nchunks = 0;
+    for (std::uint32_t o = 0; o < nobjects; ++o) {
+        const Mesh& m = scene_.meshes[scene_.objects[o].mesh];
+        const auto tris = static_cast<std::uint32_t>(m.triangle_count());
+        st_.vbase[o + 1] = st_.vbase[o] + static_cast<std::uint32_t>(m.positions.size());
+        st_.pbase[o + 1] = st_.pbase[o] + tris;
+        for (std::uint32_t first = 0; first < tris; first += kChunk) {
+            if (st_.nchunks == st_.chunks.size()) st_.chunks.emplace_back();
+            Chunk& c = st_.chunks[st_.nchunks++];
+            c.object = o, c.first = first, c.end = std::min(first + kChunk, tris);
+        }
+    }
+    const std::uint32_t nverts = st_.vbase.back();
+    vd_.clip.resize(nverts);
+    vd_.outcode.resize(nverts);
+    vd_.position.resize(nverts);
+    vd_.normal.resize(nverts);
+    // Texture coordinates and tangents only when some mesh has them (kept off the common path).
+    bool any_uvs = false;
+    for (const Object& obj : scene_.objects) any_uvs |= !scene_.meshes[obj.mesh].uvs.empty();
+    vd_.uv.assign(any_uvs ? nverts : 0, Vec2{0, 0});
+    vd_.tangent.assign(any_uvs ? nverts : 0, Vec4{});
+    vd_.color_front.resize(need_vertex_colors_ ? nverts : 0);
+    vd_.color_back.resize(need_vertex_colors_ ? nverts : 0);
+    for (std::size_t o = 0; o < nobjects; ++o) {
+        const Object& obj = scene_.objects[o];
+        const Mesh& m = scene_.meshes[obj.mesh];
+        const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
+        const Material& mat = scene_.materials[obj.material];
+        const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
+        const std::uint32_t base = st_.vbase[o];
+        tbb::parallel_for(
+            tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
+            [&](const auto& r) {
+                for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
+                    const std::uint32_t g = base + i;
+                    const Vec3 p = transform_point(obj.world_from_object, m.positions[i]);
+                    const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
+                    vd_.position[g] = p;
+                    vd_.normal[g] = n;
+                    if (!m.uvs.empty()) vd_.uv[g] = m.uvs[i];
+                    if (!m.tangents.empty()) {
+                        const Vec4 t = m.tangents[i];
+                        const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
+                        vd_.tangent[g] = {tw.x, tw.y, tw.z, t.w * handedness}; // a mirroring transform flips it
+                    }
+                    vd_.clip[g] = transform_homogeneous(cam_.clip_from_world, p);
+                    vd_.outcode[g] = static_cast<std::uint8_t>(outcode(vd_.clip[g], gx_, gy_));
+                    if (need_vertex_colors_) {
+                        vd_.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
+                        // Seen from behind: lit with the flipped normal when two-sided, no emission.
+                        vd_.color_back[g] = shade_at_uv(mat, p, opt_.two_sided ? -n : n, false, uv_at(g));
+                    }
+                }
+            });
+    }
+}
+
+// ---- 2. triangle setup and binning: cull, clip, snap, bound, then bins per tile -------------
+RasterStats Frame::setup_and_bin() {
+    const auto nchunks = static_cast<std::uint32_t>(st_.nchunks);
+    const std::uint32_t nprims = st_.pbase.back();
+    st_.flat_color.resize(opt_.shading == ShadingFrequency::flat ? nprims : 0);
+    tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
+        Chunk& chunk = st_.chunks[c];
+        chunk.tile_counts.assign(ntiles_, 0);
+        chunk.tris.clear();
+        chunk.clip_bary.clear();
+        chunk.tris.reserve(chunk.end - chunk.first);
+        const Object& obj = scene_.objects[chunk.object];
+        const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
+        const std::uint32_t vb = st_.vbase[chunk.object];
+        const Vec3 eye = scene_.camera.position;
+        for (std::uint32_t local = chunk.first; local < chunk.end; ++local) {
+            const std::uint32_t prim = st_.pbase[chunk.object] + local;
+            const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
+                                         vb + indices[3 * local + 2]};
+            const int oc0 = vd_.outcode[vi[0]], oc1 = vd_.outcode[vi[1]], oc2 = vd_.outcode[vi[2]];
+            if (oc0 & oc1 & oc2) continue; // entirely outside one plane
+            const Vec3 p0 = vd_.position[vi[0]], p1 = vd_.position[vi[1]], p2 = vd_.position[vi[2]];
+            const Vec3 ng = cross(p1 - p0, p2 - p0);
+            if (!(dot(ng, ng) > 0)) continue;
+            const bool back = dot(ng, perspective_ ? eye - p0 : -cam_.forward) < 0;
+            if (back && opt_.cull == CullMode::back) continue;
+            const std::size_t first = chunk.tris.size();
+            const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
+            const float uv_area =
+                0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
+            ClipVert poly[9] = {
+                {vd_.clip[vi[0]], {1, 0, 0}}, {vd_.clip[vi[1]], {0, 1, 0}}, {vd_.clip[vi[2]], {0, 0, 1}}};
+            const int mask = oc0 | oc1 | oc2;
+            if (mask == 0) {
+                emit(chunk, poly, prim, vi, false, back, uv_area, width_, height_, so_);
+            } else {
+                const int n = clip_polygon(poly, 3, mask, gx_, gy_);
+                for (int k = 1; k + 1 < n; ++k) {
+                    const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
+                    emit(chunk, fan, prim, vi, true, back, uv_area, width_, height_, so_);
+                }
+            }
+            if (chunk.tris.size() == first) continue;
+            if (!st_.flat_color.empty()) {
+                if (opt_.lighting == LightingEquation::opengl) {
+                    // OpenGL flat shading: the provoking (last) vertex's colour.
+                    st_.flat_color[prim] = (back ? vd_.color_back : vd_.color_front)[vi[2]];
+                } else {
+                    // Once per triangle: the face normal at the centroid.
+                    const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
+                    const Vec3 n = normalize(back && opt_.two_sided ? -ng : ng);
+                    st_.flat_color[prim] =
+                        shade_at_uv(scene_.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
+                }
+            }
+            for (std::size_t i = first; i < chunk.tris.size(); ++i) {
+                const RasterTri& t = chunk.tris[i];
+                for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
+                    for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) ++chunk.tile_counts[ty * tiles_x_ + tx];
+            }
+        }
+    });
+    // Bins in tile-major, then chunk, then submission order (compressed rows).
+    st_.offset.resize(static_cast<std::size_t>(nchunks) * ntiles_);
+    st_.tile_begin.resize(ntiles_ + 1);
+    std::uint32_t running = 0;
+    RasterStats stats{nprims, 0};
+    for (int tile = 0; tile < ntiles_; ++tile) {
+        st_.tile_begin[tile] = running;
+        for (std::uint32_t c = 0; c < nchunks; ++c) {
+            st_.offset[static_cast<std::size_t>(c) * ntiles_ + tile] = running;
+            running += st_.chunks[c].tile_counts[tile];
+        }
+    }
+    st_.tile_begin[ntiles_] = running;
+    for (std::uint32_t c = 0; c < nchunks; ++c) stats.raster_triangles += st_.chunks[c].tris.size();
+    st_.bins.resize(running);
+    tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
+        std::uint32_t* off = &st_.offset[static_cast<std::size_t>(c) * ntiles_];
+        const auto& tris = st_.chunks[c].tris;
+        for (std::uint32_t i = 0; i < tris.size(); ++i) {
+            const RasterTri& t = tris[i];
+            for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
+                for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx)
+                    st_.bins[off[ty * tiles_x_ + tx]++] = (c << 16) | i;
+        }
+    });
+    return stats;
+}
+
+// ---- 3. per-tile visibility: the nearest triangle at every sample, in submission order -------
+void Frame::visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) const {
+    const std::size_t nsamples = static_cast<std::size_t>(r.width()) * (r.y1 - r.y0) * spp_;
+    buf.depth.assign(nsamples, INFINITY);
+    buf.visible.assign(nsamples, kNone);
+    for (std::uint32_t b = st_.tile_begin[tile]; b < st_.tile_begin[tile + 1]; ++b) {
+        const std::uint32_t id = st_.bins[b];
+        const Chunk& chunk = st_.chunks[id >> 16];
+        const RasterTri& t = chunk.tris[id & 0xFFFF];
+        const Material& mat = material_of(chunk);
+        const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
+        raster_triangle(t, r.x0, r.y0, r.x1, r.y1, so_, [&](int px, int py, int s, std::int64_t w1, std::int64_t w2) {
+            const float l1 = static_cast<float>(w1) * t.inv_area, l2 = static_cast<float>(w2) * t.inv_area;
+            const float z = t.depth[0] + dz1 * l1 + dz2 * l2;
+            const std::size_t i = sample_index(r, px, py, s);
+            if (z < buf.depth[i] && mat.alpha_mask) {
+                // Alpha mask: a hole where the material's alpha is below its cut-off.
+                const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
+                const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
+                if (material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp_))) <
+                    mat.alpha_cutoff)
+                    return;
+            }
+            if (z < buf.depth[i]) {
+                buf.depth[i] = z;
+                buf.visible[i] = id;
+            }
+        });
+    }
+}
+
+// The radiance of the visible triangle `t` at the sample (sx, sy) (fixed point).
+Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const {
+    if (!st_.flat_color.empty() && opt_.shading == ShadingFrequency::flat) return st_.flat_color[t.prim];
+    // Screen-space barycentrics at the sample, then perspective-correct ones.
+    const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
+    const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
+    const float l1 = static_cast<float>(e1.a * sx + e1.b * sy + e1.c) * t.inv_area;
+    const float l2 = static_cast<float>(e2.a * sx + e2.b * sy + e2.c) * t.inv_area;
+    const Vec3 b = source_barycentrics(chunk, t, l1, l2);
+    const std::uint32_t* vi = t.v;
+    if (opt_.shading == ShadingFrequency::gouraud) {
+        const auto& col = t.back ? vd_.color_back : vd_.color_front;
+        return col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
+    }
+    const Vec3 p = vd_.position[vi[0]] * b.x + vd_.position[vi[1]] * b.y + vd_.position[vi[2]] * b.z;
+    Vec3 n = normalize(vd_.normal[vi[0]] * b.x + vd_.normal[vi[1]] * b.y + vd_.normal[vi[2]] * b.z);
+    if (t.back && opt_.two_sided) n = -n;
+    const Material& m = material_of(chunk);
+    if (!has_textures(m)) return shade_point(m, p, n, !t.back);
+    const Vec2 uv = uv_at(vi[0]) * b.x + uv_at(vi[1]) * b.y + uv_at(vi[2]) * b.z;
+    const Vec4 t0 = tangent_at(vi[0]), t1 = tangent_at(vi[1]), t2 = tangent_at(vi[2]);
+    TangentFrame f{
+        normalize(Vec3{t0.x, t0.y, t0.z} * b.x + Vec3{t1.x, t1.y, t1.z} * b.y + Vec3{t2.x, t2.y, t2.z} * b.z),
+        t0.w < 0 ? -1.0f : 1.0f};
+    if (dot(f.tangent, f.tangent) == 0) // a mesh built without tangents
+        f = triangle_tangent(vd_.position[vi[0]], vd_.position[vi[1]], vd_.position[vi[2]], uv_at(vi[0]), uv_at(vi[1]),
+                             uv_at(vi[2]));
+    const float lod = texture_lod(m, t.uv_per_pixel / static_cast<float>(spp_));
+    return shade_textured(m, p, n, !t.back, uv, lod, f);
+}
+
+// ---- 4. shading: every sample once (deferred), the environment behind uncovered ones ---------
+void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
+    buf.radiance.resize(buf.visible.size());
+    buf.covered.resize(buf.visible.size());
+    for (int py = r.y0; py < r.y1; ++py)
+        for (int px = r.x0; px < r.x1; ++px)
+            for (int s = 0; s < spp_; ++s) {
+                const std::size_t i = sample_index(r, px, py, s);
+                const std::uint32_t id = buf.visible[i];
+                buf.covered[i] = id != kNone;
+                if (id == kNone) {
+                    // Uncovered: the environment seen through this sample (black without one).
+                    buf.radiance[i] = {0, 0, 0};
+                    if (background_) {
+                        const Ray ray =
+                            camera_ray(scene_.camera, cam_, static_cast<float>(px) + so_.x[s] * (1.0f / kSub),
+                                       static_cast<float>(py) + so_.y[s] * (1.0f / kSub), width_, height_);
+                        buf.radiance[i] = environment_radiance(scene_.environment, ray.direction);
+                    }
+                    continue;
+                }
+                const Chunk& chunk = st_.chunks[id >> 16];
+                buf.radiance[i] =
+                    shade_sample(chunk, chunk.tris[id & 0xFFFF], static_cast<std::int64_t>(px) * kSub + so_.x[s],
+                                 static_cast<std::int64_t>(py) * kSub + so_.y[s]);
+            }
+}
+
+// ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------
+void Frame::resolve(const Rect& r, const Rasterizer::State::Tile& buf) const {
+    Film& film = st_.film;
+    for (int py = r.y0; py < r.y1; ++py)
+        for (int px = r.x0; px < r.x1; ++px) {
+            Rgb sum{0, 0, 0};
+            int covered = 0;
+            for (int s = 0; s < spp_; ++s) {
+                const std::size_t i = sample_index(r, px, py, s);
+                sum += buf.radiance[i];
+                covered += buf.covered[i];
+            }
+            film.at(px, py) = sum / static_cast<float>(spp_);
+            film.alpha[static_cast<std::size_t>(py) * width_ + px] =
+                static_cast<float>(covered) / static_cast<float>(spp_);
+        }
+}
+
+} // namespace
+
+Rasterizer::Rasterizer() : state_(std::make_unique<State>()) {}
+Rasterizer::~Rasterizer() = default;
+Rasterizer::Rasterizer(Rasterizer&&) noexcept = default;
+Rasterizer& Rasterizer::operator=(Rasterizer&&) noexcept = default;
+
+const Film& Rasterizer::render(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
+                               RasterStats* stats) {
+    State& st = *state_;
+    Film& film = st.film;
+    film.width = opt.width, film.height = opt.height;
+    // Every pixel of this process's tiles is written; the others are black (another process's part).
+    film.pixels.assign(static_cast<std::size_t>(opt.width) * opt.height, Rgb{0, 0, 0});
+    film.alpha.assign(film.pixels.size(), 0.0f);
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
-        // ---- 1. vertex stage -------------------------------------------------------------
-        const float gx = kGuardPixels / (0.5f * static_cast<float>(width));
-        const float gy = kGuardPixels / (0.5f * static_cast<float>(height));
-        std::vector<std::uint32_t> vbase(scene.objects.size() + 1, 0), pbase(scene.objects.size() + 1, 0);
-        std::vector<Chunk> chunks;
-        for (std::uint32_t o = 0; o < scene.objects.size(); ++o) {
-            const Mesh& m = scene.meshes[scene.objects[o].mesh];
-            vbase[o + 1] = vbase[o] + static_cast<std::uint32_t>(m.positions.size());
-            pbase[o + 1] = pbase[o] + static_cast<std::uint32_t>(m.triangle_count());
-            for (std::uint32_t first = 0; first < m.triangle_count(); first += kChunk)
-                chunks.push_back(
-                    {o,
-                     first,
-                     std::min<std::uint32_t>(first + kChunk, static_cast<std::uint32_t>(m.triangle_count())),
-                     {},
-                     {},
-                     {}});
-        }
-        const std::uint32_t nverts = vbase.back(), nprims = pbase.back();
-        VertexData vd;
-        vd.clip.resize(nverts);
-        vd.outcode.resize(nverts);
-        vd.position.resize(nverts);
-        vd.normal.resize(nverts);
-        // Texture coordinates and tangents only when some mesh has them (kept off the common path).
-        bool any_uvs = false;
-        for (const Object& obj : scene.objects) any_uvs |= !scene.meshes[obj.mesh].uvs.empty();
-        if (any_uvs) {
-            vd.uv.assign(nverts, Vec2{0, 0});
-            vd.tangent.assign(nverts, Vec4{});
-        }
-        const auto uv_at = [&](std::uint32_t v) { return vd.uv.empty() ? Vec2{0, 0} : vd.uv[v]; };
-        const auto tangent_at = [&](std::uint32_t v) { return vd.tangent.empty() ? Vec4{} : vd.tangent[v]; };
-        if (need_vertex_colors) {
-            vd.color_front.resize(nverts);
-            vd.color_back.resize(nverts);
-        }
-        for (std::size_t o = 0; o < scene.objects.size(); ++o) {
-            const Object& obj = scene.objects[o];
-            const Mesh& m = scene.meshes[obj.mesh];
-            const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
-            const Material& mat = scene.materials[obj.material];
-            const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
-            tbb::parallel_for(
-                tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
-                [&](const auto& r) {
-                    for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
-                        const std::uint32_t g = vbase[o] + i;
-                        const Vec3 p = transform_point(obj.world_from_object, m.positions[i]);
-                        const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
-                        vd.position[g] = p;
-                        vd.normal[g] = n;
-                        if (!m.uvs.empty()) vd.uv[g] = m.uvs[i];
-                        if (!m.tangents.empty()) {
-                            const Vec4 t = m.tangents[i];
-                            const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
-                            vd.tangent[g] = {tw.x, tw.y, tw.z, t.w * handedness}; // a mirroring transform flips it
-                        }
-                        vd.clip[g] = transform_homogeneous(cam.clip_from_world, p);
-                        vd.outcode[g] = static_cast<std::uint8_t>(outcode(vd.clip[g], gx, gy));
-                        if (need_vertex_colors) {
-                            vd.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
-                            // Seen from behind: lit with the flipped normal when two-sided, no emission.
-                            vd.color_back[g] = shade_at_uv(mat, p, opt.two_sided ? -n : n, false, uv_at(g));
-                        }
-                    }
-                });
-        }
-
-        // ---- 2. triangle setup and binning -------------------------------------------------
-        const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
-        const int ntiles = tiles_x * tiles_y;
-        const auto nchunks = static_cast<std::uint32_t>(chunks.size());
-        std::vector<Rgb> flat_color(opt.shading == ShadingFrequency::flat ? nprims : 0);
-        tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
-            Chunk& chunk = chunks[c];
-            chunk.tile_counts.assign(ntiles, 0);
-            chunk.tris.reserve(chunk.end - chunk.first);
-            const Object& obj = scene.objects[chunk.object];
-            const std::uint32_t* indices = scene.meshes[obj.mesh].indices.data();
-            const std::uint32_t vb = vbase[chunk.object];
-            for (std::uint32_t local = chunk.first; local < chunk.end; ++local) {
-                const std::uint32_t prim = pbase[chunk.object] + local;
-                const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
-                                             vb + indices[3 * local + 2]};
-                const int oc0 = vd.outcode[vi[0]], oc1 = vd.outcode[vi[1]], oc2 = vd.outcode[vi[2]];
-                if (oc0 & oc1 & oc2) continue; // entirely outside one plane
-                const Vec3 p0 = vd.position[vi[0]], p1 = vd.position[vi[1]], p2 = vd.position[vi[2]];
-                const Vec3 ng = cross(p1 - p0, p2 - p0);
-                if (!(dot(ng, ng) > 0)) continue;
-                const bool back = dot(ng, perspective ? eye - p0 : -cam.forward) < 0;
-                if (back && opt.cull == CullMode::back) continue;
-                const std::size_t first = chunk.tris.size();
-                const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
-                const float uv_area =
-                    0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
-                ClipVert poly[9] = {
-                    {vd.clip[vi[0]], {1, 0, 0}}, {vd.clip[vi[1]], {0, 1, 0}}, {vd.clip[vi[2]], {0, 0, 1}}};
-                const int mask = oc0 | oc1 | oc2;
-                if (mask == 0) {
-                    emit(chunk, poly, prim, vi, false, back, uv_area, width, height, so);
-                } else {
-                    const int n = clip_polygon(poly, 3, mask, gx, gy);
-                    for (int k = 1; k + 1 < n; ++k) {
-                        const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
-                        emit(chunk, fan, prim, vi, true, back, uv_area, width, height, so);
-                    }
-                }
-                if (chunk.tris.size() == first) continue;
-                if (!flat_color.empty()) {
-                    if (opt.lighting == LightingEquation::opengl) {
-                        // OpenGL flat shading: the provoking (last) vertex's colour.
-                        flat_color[prim] = (back ? vd.color_back : vd.color_front)[vi[2]];
-                    } else {
-                        // Once per triangle: the face normal at the centroid.
-                        const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
-                        const Vec3 n = normalize(back && opt.two_sided ? -ng : ng);
-                        flat_color[prim] =
-                            shade_at_uv(scene.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
-                    }
-                }
-                for (std::size_t i = first; i < chunk.tris.size(); ++i) {
-                    const RasterTri& t = chunk.tris[i];
-                    for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
-                        for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) ++chunk.tile_counts[ty * tiles_x + tx];
-                }
-            }
-        });
-        // Bins in tile-major, then chunk, then submission order (compressed rows).
-        std::vector<std::uint32_t> offset(static_cast<std::size_t>(nchunks) * ntiles);
-        std::vector<std::uint32_t> tile_begin(ntiles + 1, 0);
-        std::uint32_t running = 0;
-        std::size_t raster_tris = 0;
-        for (int tile = 0; tile < ntiles; ++tile) {
-            tile_begin[tile] = running;
-            for (std::uint32_t c = 0; c < nchunks; ++c) {
-                offset[static_cast<std::size_t>(c) * ntiles + tile] = running;
-                running += chunks[c].tile_counts[tile];
-            }
-        }
-        tile_begin[ntiles] = running;
-        for (const Chunk& c : chunks) raster_tris += c.tris.size();
-        std::vector<std::uint32_t> bins(running);
-        tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
-            std::uint32_t* off = &offset[static_cast<std::size_t>(c) * ntiles];
-            const auto& tris = chunks[c].tris;
-            for (std::uint32_t i = 0; i < tris.size(); ++i) {
-                const RasterTri& t = tris[i];
-                for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
-                    for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx)
-                        bins[off[ty * tiles_x + tx]++] = (c << 16) | i;
-            }
-        });
-        if (stats) {
-            stats->triangles = nprims;
-            stats->raster_triangles = raster_tris;
-        }
-
-        // ---- 3. tiles: visibility, deferred shading, resolve -------------------------------
+        Frame frame(scene, opt, st);
+        frame.vertex_stage();
+        const RasterStats s = frame.setup_and_bin();
+        if (stats) *stats = s;
         std::atomic<int> tiles_done{0};
         std::mutex progress_mutex;
-        tbb::parallel_for(0, ntiles, [&](int tile) {
+        tbb::parallel_for(0, frame.tiles(), [&](int tile) {
             if (tile % opt.tile_stride != opt.tile_offset) return; // another process's part of the frame
-            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
-            const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
-            const int tw = x1 - x0;
-            const std::size_t nsamples = static_cast<std::size_t>(tw) * (y1 - y0) * spp;
-            std::vector<float> depth(nsamples, INFINITY);
-            std::vector<std::uint32_t> visible(nsamples, kNone);
-            for (std::uint32_t b = tile_begin[tile]; b < tile_begin[tile + 1]; ++b) {
-                const std::uint32_t id = bins[b];
-                const Chunk& chunk = chunks[id >> 16];
-                const RasterTri& t = chunk.tris[id & 0xFFFF];
-                const Material& mat = scene.materials[scene.objects[chunk.object].material];
-                const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
-                raster_triangle(t, x0, y0, x1, y1, so, [&](int px, int py, int s, std::int64_t w1, std::int64_t w2) {
-                    const float l1 = static_cast<float>(w1) * t.inv_area, l2 = static_cast<float>(w2) * t.inv_area;
-                    const float z = t.depth[0] + dz1 * l1 + dz2 * l2;
-                    const std::size_t i = (static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s;
-                    if (z < depth[i] && mat.alpha_mask) {
-                        // Alpha mask: a hole where the material's alpha is below its cut-off.
-                        const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
-                        const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
-                        if (material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp))) <
-                            mat.alpha_cutoff)
-                            return;
-                    }
-                    if (z < depth[i]) {
-                        depth[i] = z;
-                        visible[i] = id;
-                    }
-                });
-            }
-            for (int py = y0; py < y1; ++py)
-                for (int px = x0; px < x1; ++px) {
-                    Rgb sum{0, 0, 0};
-                    int covered = 0;
-                    for (int s = 0; s < spp; ++s) {
-                        const std::uint32_t id =
-                            visible[(static_cast<std::size_t>(py - y0) * tw + (px - x0)) * spp + s];
-                        if (id == kNone) {
-                            // Uncovered: the environment seen through this sample (black without one).
-                            if (background) {
-                                const Ray r =
-                                    camera_ray(scene.camera, cam, static_cast<float>(px) + so.x[s] * (1.0f / kSub),
-                                               static_cast<float>(py) + so.y[s] * (1.0f / kSub), width, height);
-                                sum += environment_radiance(scene.environment, r.direction);
-                            }
-                            continue;
-                        }
-                        ++covered;
-                        const Chunk& chunk = chunks[id >> 16];
-                        const RasterTri& t = chunk.tris[id & 0xFFFF];
-                        if (!flat_color.empty() && opt.shading == ShadingFrequency::flat) {
-                            sum += flat_color[t.prim];
-                            continue;
-                        }
-                        // Screen-space barycentrics at the sample, then perspective-correct ones.
-                        const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so.x[s];
-                        const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so.y[s];
-                        const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
-                        const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
-                        const float l1 = static_cast<float>(e1.a * sx + e1.b * sy + e1.c) * t.inv_area;
-                        const float l2 = static_cast<float>(e2.a * sx + e2.b * sy + e2.c) * t.inv_area;
-                        const Vec3 b = source_barycentrics(chunk, t, l1, l2);
-                        const std::uint32_t* vi = t.v;
-                        if (opt.shading == ShadingFrequency::gouraud) {
-                            const auto& col = t.back ? vd.color_back : vd.color_front;
-                            sum += col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
-                        } else {
-                            const Vec3 p =
-                                vd.position[vi[0]] * b.x + vd.position[vi[1]] * b.y + vd.position[vi[2]] * b.z;
-                            Vec3 n =
-                                normalize(vd.normal[vi[0]] * b.x + vd.normal[vi[1]] * b.y + vd.normal[vi[2]] * b.z);
-                            if (t.back && opt.two_sided) n = -n;
-                            const Material& m = scene.materials[scene.objects[chunk.object].material];
-                            if (!has_textures(m)) {
-                                sum += shade_point(m, p, n, !t.back);
-                            } else {
-                                const Vec2 uv = uv_at(vi[0]) * b.x + uv_at(vi[1]) * b.y + uv_at(vi[2]) * b.z;
-                                const Vec4 t0 = tangent_at(vi[0]), t1 = tangent_at(vi[1]), t2 = tangent_at(vi[2]);
-                                TangentFrame f{normalize(Vec3{t0.x, t0.y, t0.z} * b.x + Vec3{t1.x, t1.y, t1.z} * b.y +
-                                                         Vec3{t2.x, t2.y, t2.z} * b.z),
-                                               t0.w < 0 ? -1.0f : 1.0f};
-                                if (dot(f.tangent, f.tangent) == 0) // a mesh built without tangents
-                                    f = triangle_tangent(vd.position[vi[0]], vd.position[vi[1]], vd.position[vi[2]],
-                                                         uv_at(vi[0]), uv_at(vi[1]), uv_at(vi[2]));
-                                const float lod = texture_lod(m, t.uv_per_pixel / static_cast<float>(spp));
-                                sum += shade_textured(m, p, n, !t.back, uv, lod, f);
-                            }
-                        }
-                    }
-                    film.at(px, py) = sum / static_cast<float>(spp);
-                    film.alpha[static_cast<std::size_t>(py) * width + px] =
-                        static_cast<float>(covered) / static_cast<float>(spp);
-                }
+            frame.tile(tile);
             const int done = ++tiles_done;
             if (progress) {
                 std::unique_lock lock(progress_mutex, std::try_to_lock);
-                if (lock.owns_lock()) progress(static_cast<float>(done) / static_cast<float>(ntiles));
+                if (lock.owns_lock()) progress(static_cast<float>(done) / static_cast<float>(frame.tiles()));
             }
         });
     });
     return film;
+}
+
+Film Rasterizer::release_film() { return std::move(state_->film); }
+
+Film render_raster(const Scene& scene, const RenderOptions& options, const ProgressFn& progress, RasterStats* stats) {
+    Rasterizer r;
+    r.render(scene, options, progress, stats);
+    return r.release_film();
 }
 
 } // namespace shade
