@@ -58,6 +58,10 @@ add_test(NAME metals.table_matches_spectral_data
   COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/check_metals_table.sh ${PROJECT_SOURCE_DIR} ${SHADE_ASSETS_DIR})
 set_tests_properties(metals.table_matches_spectral_data PROPERTIES LABELS unit SKIP_RETURN_CODE 77)
 
+# Every relative link of README.md and docs/ points at an existing file and heading.
+add_test(NAME docs.links COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_doc_links.py ${PROJECT_SOURCE_DIR})
+set_tests_properties(docs.links PROPERTIES LABELS unit)
+
 # Fuzzing (tests/fuzz): the committed corpus of every loader is replayed under ASan+UBSan on each
 # run; with -DSHADE_FUZZ=ON and clang (preset "fuzz") the libFuzzer binaries are built too.
 set(SHADE_FUZZ_TARGETS scene obj gltf ply stl dae)
