@@ -73,6 +73,10 @@ Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w);
 /// options.seed). With spp = 1 the camera ray goes through the pixel centre.
 Film render_trace(const Scene& scene, const RenderOptions& options, const ProgressFn& progress = {},
                   TraceStats* stats = nullptr);
+/// The same with an acceleration structure built before (over this `scene`), for frames that
+/// reuse it (shade bench, the viewer): the frame time is then the tracing alone.
+Film render_trace(const TraceScene& accel, const Scene& scene, const RenderOptions& options,
+                  const ProgressFn& progress = {}, TraceStats* stats = nullptr);
 
 /// Debug views of the local model ("arbitrary output variables", docs/cli.md#debug-views): the
 /// terms at the first surface each camera ray hits.

@@ -100,6 +100,15 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
 } // namespace detail
 
 Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress, TraceStats* stats) {
+    tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
+    return arena.execute([&] {
+        const TraceScene accel(scene); // built in the arena: Embree's build uses its threads
+        return render_trace(accel, scene, opt, progress, stats);
+    });
+}
+
+Film render_trace(const TraceScene& accel, const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
+                  TraceStats* stats) {
     const int width = opt.width, height = opt.height;
     Film film(width, height);
     film.alpha.assign(film.pixels.size(), 0.0f);
@@ -108,7 +117,6 @@ Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn
     std::atomic<std::uint64_t> total_rays{0};
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
-        const TraceScene accel(scene);
         const detail::WhittedIntegrator integrator(scene, accel, opt);
         const int tiles_x = (width + detail::kTile - 1) / detail::kTile,
                   tiles_y = (height + detail::kTile - 1) / detail::kTile;
