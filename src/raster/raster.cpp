@@ -217,31 +217,41 @@ Vec3 source_barycentrics(const Chunk& chunk, const RasterTri& t, float l1, float
     return b;
 }
 
-// Screen-space setup of one (clipped) triangle into `chunk`; true when it was kept.
-bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, const std::uint32_t (&vi)[3], bool clipped, bool back,
-          float uv_area, int width, int height, const SampleOffsets& so) {
+// A vertex in screen space: position snapped to fixed point, NDC depth mapped to [0, 1], 1/w.
+struct ScreenVert {
+    std::int32_t x, y;
+    float depth, inv_w;
+};
+ScreenVert to_screen(const Vec4& p, int width, int height) {
+    const float iw = 1.0f / p.w;
+    const float sx = (p.x * iw * 0.5f + 0.5f) * static_cast<float>(width);
+    const float sy = (0.5f - p.y * iw * 0.5f) * static_cast<float>(height);
+    return {snap(sx), snap(sy), p.z * iw * 0.5f + 0.5f, iw};
+}
+
+// Screen-space setup of one triangle into `chunk`; true when it was kept. `clipped` gives a
+// piece of a clipped triangle with its vertices' barycentrics in the source triangle.
+bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
+          const std::uint32_t (&vi)[3], bool back, float uv_area, int width, int height, const SampleOffsets& so) {
     RasterTri t{};
     std::copy(vi, vi + 3, t.v);
     for (int k = 0; k < 3; ++k) {
-        const float iw = 1.0f / v[k].p.w;
-        const float sx = (v[k].p.x * iw * 0.5f + 0.5f) * static_cast<float>(width);
-        const float sy = (0.5f - v[k].p.y * iw * 0.5f) * static_cast<float>(height);
-        t.x[k] = snap(sx);
-        t.y[k] = snap(sy);
-        t.depth[k] = v[k].p.z * iw * 0.5f + 0.5f;
-        t.inv_w[k] = iw;
+        t.x[k] = sv[k].x;
+        t.y[k] = sv[k].y;
+        t.depth[k] = sv[k].depth;
+        t.inv_w[k] = sv[k].inv_w;
     }
     t.prim = prim;
     t.back = back;
     t.clip = kNone;
     if (!finish_setup(t, width, height, so)) return false;
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
+    const ClipVert* v = clipped;
     const float piece =
-        clipped
-            ? std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) - (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z))
-            : 1.0f;
+        v ? std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) - (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z))
+          : 1.0f;
     t.uv_per_pixel = uv_area * piece * t.inv_area * (2.0f * kSub * kSub);
-    if (clipped) {
+    if (v) {
         t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
         std::array<Vec3, 3> b{v[0].b, v[1].b, v[2].b};
         if (t.swapped) std::swap(b[1], b[2]);
@@ -255,6 +265,7 @@ bool emit(Chunk& chunk, const ClipVert* v, std::uint32_t prim, const std::uint32
 struct VertexData {
     std::vector<Vec4> clip;
     std::vector<std::uint8_t> outcode;
+    std::vector<ScreenVert> screen; // for vertices inside every clip plane (outcode 0), once per vertex
     std::vector<Vec3> position, normal;
     std::vector<Vec2> uv;                     // (0, 0) for meshes without texture coordinates
     std::vector<Vec4> tangent;                // world tangent and bitangent sign (zero without texture coordinates)
@@ -422,6 +433,7 @@ void Frame::vertex_stage() {
     const std::uint32_t nverts = st_.vbase.back();
     vd_.clip.resize(nverts);
     vd_.outcode.resize(nverts);
+    vd_.screen.resize(nverts);
     vd_.position.resize(nverts);
     vd_.normal.resize(nverts);
     // Texture coordinates and tangents only when some mesh has them (kept off the common path).
@@ -455,6 +467,7 @@ void Frame::vertex_stage() {
                     }
                     vd_.clip[g] = transform_homogeneous(cam_.clip_from_world, p);
                     vd_.outcode[g] = static_cast<std::uint8_t>(outcode(vd_.clip[g], gx_, gy_));
+                    if (vd_.outcode[g] == 0) vd_.screen[g] = to_screen(vd_.clip[g], width_, height_);
                     if (need_vertex_colors_) {
                         vd_.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
                         // Seen from behind: lit with the flipped normal when two-sided, no emission.
@@ -495,16 +508,20 @@ RasterStats Frame::setup_and_bin() {
             const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
             const float uv_area =
                 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
-            ClipVert poly[9] = {
-                {vd_.clip[vi[0]], {1, 0, 0}}, {vd_.clip[vi[1]], {0, 1, 0}}, {vd_.clip[vi[2]], {0, 0, 1}}};
             const int mask = oc0 | oc1 | oc2;
             if (mask == 0) {
-                emit(chunk, poly, prim, vi, false, back, uv_area, width_, height_, so_);
+                const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
+                emit(chunk, sv, nullptr, prim, vi, back, uv_area, width_, height_, so_);
             } else {
+                ClipVert poly[9] = {
+                    {vd_.clip[vi[0]], {1, 0, 0}}, {vd_.clip[vi[1]], {0, 1, 0}}, {vd_.clip[vi[2]], {0, 0, 1}}};
                 const int n = clip_polygon(poly, 3, mask, gx_, gy_);
                 for (int k = 1; k + 1 < n; ++k) {
                     const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
-                    emit(chunk, fan, prim, vi, true, back, uv_area, width_, height_, so_);
+                    const ScreenVert sv[3] = {to_screen(fan[0].p, width_, height_),
+                                              to_screen(fan[1].p, width_, height_),
+                                              to_screen(fan[2].p, width_, height_)};
+                    emit(chunk, sv, fan, prim, vi, back, uv_area, width_, height_, so_);
                 }
             }
             if (chunk.tris.size() == first) continue;
