@@ -1,7 +1,8 @@
 // The processes of one job (docs/distributed.md): under mpirun or srun with more than one rank,
 // the MPI world; otherwise one process. Built from distributed_mpi.cpp with SHADE_MPI, else from
 // distributed_single.cpp (one rank, nothing to send), so the CLI has no #if. Everything here is
-// a thin wrapper over MPI; what is split and how is decided in app/main.cpp.
+// a thin wrapper over MPI; what is split and how is decided in app/cmd_render.cpp,
+// app/cmd_grid.cpp and app/render_film.cpp.
 #pragma once
 
 #include <cstddef>

@@ -1,0 +1,219 @@
+// The shared pieces of the command line declared in cli.h: error reporting, the progress bar,
+// the SIGINT flag and the flags bound to RenderOptions.
+#include "cli.h"
+
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+
+#include "distributed.h"
+#include "shade/path.h"
+
+namespace shade::app {
+
+// A number that is finite and >= 0 (CLI::Range lets NaN through).
+const CLI::Validator kFiniteNonNegative(
+    [](std::string& s) {
+        double d = 0;
+        if (!CLI::detail::lexical_cast(s, d) || !std::isfinite(d) || d < 0)
+            return "expected a finite number >= 0, found '" + s + "'";
+        return std::string();
+    },
+    "NUMBER >= 0");
+
+void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* level) {
+    for (const auto& d : ds) std::cerr << "shade: " << level << ": " << d.to_string() << "\n";
+}
+
+// The exit code and message of a failure, as main() reports it (`message` ends with a newline).
+int describe_error(std::exception_ptr e, std::string& message) {
+    try {
+        std::rethrow_exception(e);
+    } catch (const CLI::ValidationError& x) {
+        message = std::string("shade: error: ") + x.what() + "\n";
+        return kExitUsage;
+    } catch (const shade::InputError& x) {
+        message.clear();
+        for (const auto& d : x.diagnostics()) message += "shade: error: " + d.to_string() + "\n";
+        return kExitFailure;
+    } catch (const std::bad_alloc&) {
+        message = "shade: error: out of memory\n";
+        return kExitFailure;
+    } catch (const std::exception& x) {
+        message = std::string("shade: error: ") + x.what() + "\n";
+        return kExitFailure;
+    }
+}
+
+// Collective under MPI: every rank reports whether it failed; when any did, every rank throws
+// the same JobFailure. A plain run throws its own failure as is.
+void agree(std::exception_ptr failure) {
+    std::string message;
+    int code = failure ? describe_error(failure, message) : kExitOk;
+    if (!shade::app::cluster_distributed()) {
+        if (failure) std::rethrow_exception(failure);
+        return;
+    }
+    int from = 0;
+    code = shade::app::cluster_agree(code, message, from);
+    const std::string prefix = "shade: error: ";
+    if (from != 0 && message.starts_with(prefix))
+        message.insert(prefix.size(),
+                       "rank " + std::to_string(from) + " of " + std::to_string(shade::app::cluster_size()) + ": ");
+    if (code != kExitOk) throw JobFailure{code, message};
+}
+
+void Progress::operator()(float f, const std::string& detail) {
+    if (!m_enabled) return;
+    const auto now = std::chrono::steady_clock::now();
+    if (f < 1 && now - m_drawn < std::chrono::milliseconds(50)) return;
+    m_drawn = now;
+    f = std::clamp(f, 0.0f, 1.0f);
+    const double t = std::chrono::duration<double>(now - m_start).count();
+    const int width = 30, filled = static_cast<int>(f * width);
+    const double eta = f > 0 ? t * (1 - f) / f : 0;
+    const int n = std::fprintf(stderr, "\r[%-*s] %3d%%  %sETA %5.1f s", width, std::string(filled, '#').c_str(),
+                               static_cast<int>(f * 100), detail.empty() ? "" : (detail + "  ").c_str(), eta);
+    m_columns = std::max(m_columns, n);
+    std::fflush(stderr);
+}
+
+void Progress::finish() {
+    if (m_enabled) std::fprintf(stderr, "\r%*s\r", m_columns, "");
+}
+
+std::atomic<bool> g_interrupted{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
+extern "C" void on_sigint(int) {
+    g_interrupted.store(true);
+    std::signal(SIGINT, SIG_DFL);
+}
+
+void RenderFlags::bind(CLI::App* app) {
+    o_width = app->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
+    o_height = app->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
+    o_shading =
+        app->add_option("--shading", shading, "shading frequency")->check(CLI::IsMember(names(shade::kShadingNames)));
+    o_spp = app->add_option("--spp", spp, "samples per pixel: 1..256, path 1..1048576 (1 = pixel centre)")
+                ->check(CLI::Range(1, shade::max_spp(shade::Renderer::path)));
+    o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
+    o_exposure =
+        app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
+    o_tonemap = app->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
+    o_white = app->add_option("--white", white, "Reinhard white point (exposed radiance shown as white)")
+                  ->check(CLI::Range(1e-6, 1e30));
+    o_lighting = app->add_option("--lighting", lighting, "lighting equation")
+                     ->check(CLI::IsMember(names(shade::kLightingNames)));
+    o_cull = app->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
+    o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
+                      ->check(CLI::IsMember({"on", "off"}));
+    o_renderer = app->add_option("--renderer", renderer, "rasterizer, Whitted ray tracer or path tracer")
+                     ->check(CLI::IsMember(names(shade::kRendererNames)));
+    o_depth = app->add_option("--max-depth", max_depth, "ray tracers: bounces after the primary hit (5, path 16)")
+                  ->check(CLI::Range(0, 1024));
+    o_time = app->add_option("--time", time_limit, "path: stop after the pass that passes SECONDS of sampling")
+                 ->check(kFiniteNonNegative);
+    o_path_sampling = app->add_option("--path-sampling", path_sampling, "path: estimators for emitters")
+                          ->check(CLI::IsMember(names(shade::kPathSamplingNames)));
+    o_no_rr = app->add_flag("--no-russian-roulette", no_russian_roulette, "path: trace every path to --max-depth");
+    o_aperture = app->add_option("--aperture", aperture, "camera lens diameter (0 = pinhole; ray tracers)")
+                     ->check(kFiniteNonNegative);
+    o_focus = app->add_option("--focus-distance", focus_distance, "camera focus distance (0 = to look_at)")
+                  ->check(kFiniteNonNegative);
+    o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")
+                          ->check(CLI::Range(1, 4096));
+    o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
+    o_dither =
+        app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(CLI::IsMember({"on", "off"}));
+    o_model =
+        app->add_option("--model", model, "give every material this reflection model (mapped, docs/theory.md#pbr)")
+            ->check(CLI::IsMember(names(shade::kReflectionModelNames)));
+    app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
+    app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
+}
+
+std::vector<shade::SceneOverride> RenderFlags::parse_assignments(const std::vector<std::string>& list,
+                                                                 const char* flag) {
+    std::vector<shade::SceneOverride> out;
+    for (const std::string& s : list) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw CLI::ValidationError(flag, "expected PATH=VALUE, found '" + s + "'");
+        out.push_back({s.substr(0, eq), s.substr(eq + 1)});
+    }
+    return out;
+}
+
+void RenderFlags::apply(shade::RenderOptions& o) const {
+    if (*o_width) o.width = width;
+    if (*o_height) o.height = height;
+    if (*o_shading) o.shading = enum_of<shade::ShadingFrequency>(shading, shade::kShadingNames);
+    if (*o_spp) o.spp = spp;
+    if (*o_threads) o.threads = threads;
+    if (*o_exposure) o.sensor.exposure = exposure;
+    if (*o_tonemap) shade::parse_tonemap(tonemap, o.sensor.tonemap);
+    if (*o_white) o.sensor.white = white;
+    if (*o_lighting) o.lighting = enum_of<shade::LightingEquation>(lighting, shade::kLightingNames);
+    if (*o_cull) o.cull = enum_of<shade::CullMode>(cull, shade::kCullNames);
+    if (*o_two_sided) o.two_sided = two_sided == "on";
+    if (*o_renderer) o.renderer = enum_of<shade::Renderer>(renderer, shade::kRendererNames);
+    if (*o_depth) o.max_depth = max_depth;
+    if (*o_light_samples) o.light_samples = light_samples;
+    if (*o_seed) o.seed = seed;
+    if (*o_dither) o.sensor.dither = dither == "on";
+    if (*o_time) o.time_limit = time_limit;
+    if (*o_path_sampling) o.path_sampling = enum_of<shade::PathSampling>(path_sampling, shade::kPathSamplingNames);
+    if (*o_no_rr) o.russian_roulette = false;
+}
+
+void RenderFlags::apply(shade::Scene& s) const {
+    if ((*o_aperture || *o_focus) && s.camera.type != shade::Camera::Type::perspective)
+        throw CLI::ValidationError(*o_aperture ? "--aperture" : "--focus-distance",
+                                   "only a perspective camera has a lens");
+    if (*o_aperture) s.camera.aperture = aperture;
+    if (*o_focus) s.camera.focus_distance = focus_distance;
+    if (!*o_model) return;
+    const auto to = enum_of<shade::ReflectionModel>(model, shade::kReflectionModelNames);
+    for (shade::Material& m : s.materials) m = shade::convert_model(m, to);
+}
+
+shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o, shade::Warnings* warnings,
+                               const std::vector<shade::SceneOverride>& extra) const {
+    o.allow_outside_paths = allow_outside_paths;
+    o.spp = o.max_depth = kUnset;
+    std::vector<shade::SceneOverride> all = overrides();
+    all.insert(all.end(), extra.begin(), extra.end());
+    shade::Scene scene = shade::load_scene(path, o, warnings, all);
+    apply(o);
+    apply(scene);
+    if (o.max_depth == kUnset) o.max_depth = shade::default_max_depth(o.renderer);
+    // A time limit without a sample count: as many samples as the time allows.
+    const bool timed = o.renderer == shade::Renderer::path && o.time_limit > 0;
+    if (o.spp == kUnset) o.spp = timed ? shade::max_spp(o.renderer) : 1;
+    if (o.spp > shade::max_spp(o.renderer)) {
+        const std::string name(shade::kRendererNames[static_cast<int>(o.renderer)]);
+        const std::string msg = std::to_string(o.spp) + " samples per pixel is more than the " + name +
+                                " renderer takes: at most " + std::to_string(shade::max_spp(o.renderer)) +
+                                " (the path renderer takes up to " +
+                                std::to_string(shade::max_spp(shade::Renderer::path)) + ")";
+        if (*o_spp) throw CLI::ValidationError("--spp", msg);
+        throw shade::InputError(shade::Diagnostic{path, 0, 0, "render.spp: " + msg});
+    }
+    return scene;
+}
+
+void OutputFlags::bind(CLI::App* app) {
+    app->add_option("--bit-depth", bits, "PNG bits per channel")->check(CLI::IsMember({8, 16}));
+    app->add_flag("--exr-half", exr_half, "EXR as 16-bit half floats");
+    app->add_flag("--alpha", alpha, "write the coverage as alpha (PNG, EXR)");
+    app->add_option("--jpeg-quality", jpeg_quality, "JPEG quality")->check(CLI::Range(1, 100));
+}
+
+bool known_output(const std::string& path) {
+    const std::string ext = shade::lower_extension(path);
+    return std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) !=
+           std::end(shade::kImageExtensions);
+}
+
+} // namespace shade::app

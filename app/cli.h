@@ -1,0 +1,160 @@
+// What the subcommands of the `shade` command line share: exit codes, the flags bound to
+// RenderOptions (RenderFlags, OutputFlags), error reporting (one line per diagnostic, agreed on by
+// every rank of an MPI job), the progress bar and the SIGINT flag. The subcommands themselves live
+// in one file each (app/cmd_*.cpp) behind the dispatcher of app/main.cpp.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <exception>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "shade/io.h"
+
+namespace shade::app {
+
+/// Exit codes (docs/cli.md).
+constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitDifferent = 3;
+
+/// The names of a name table, as CLI11's IsMember wants them.
+template <std::size_t N> std::vector<std::string> names(const std::string_view (&n)[N]) {
+    return {std::begin(n), std::end(n)};
+}
+/// The enumerator named `s` in the table `n` (a name CLI11 has already checked).
+template <class E, std::size_t N> E enum_of(const std::string& s, const std::string_view (&n)[N]) {
+    return static_cast<E>(shade::find_name(s, n));
+}
+
+/// A number that is finite and >= 0 (CLI::Range lets NaN through).
+extern const CLI::Validator kFiniteNonNegative;
+
+/// Marks "not chosen by the scene file" in the options handed to the loader, resolved once the
+/// flags have been applied and the renderer is known.
+constexpr int kUnset = -1;
+
+/// The `--aov` view that is the path tracer's own: the variance of its mean per pixel.
+constexpr std::string_view kVarianceAov = "variance";
+
+template <class... F> struct Overload : F... { using F::operator()...; };
+template <class... F> Overload(F...) -> Overload<F...>;
+
+/// One line on stderr per diagnostic: `shade: LEVEL: FILE:LINE:COL: message`.
+void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* level);
+
+/// The exit code and message of a failure, as main() reports it (`message` ends with a newline).
+int describe_error(std::exception_ptr e, std::string& message);
+
+/// A failure every rank of a job agreed on (docs/distributed.md): rank 0 prints the message of
+/// the first rank that failed, every rank exits with the code.
+struct JobFailure {
+    int code;
+    std::string message;
+};
+
+/// Collective under MPI: every rank reports whether it failed; when any did, every rank throws
+/// the same JobFailure. A plain run throws its own failure as is.
+void agree(std::exception_ptr failure);
+
+/// Runs `f` on every rank, then agree()s on whether it failed anywhere.
+template <class F> void on_every_rank(F&& f) {
+    std::exception_ptr failure;
+    try {
+        f();
+    } catch (const JobFailure&) {
+        throw; // already agreed by every rank inside `f`
+    } catch (...) {
+        failure = std::current_exception();
+    }
+    agree(failure);
+}
+
+/// A progress bar with ETA on stderr, drawn only when stderr is a terminal, at most 20 times a
+/// second. Called from one thread at a time.
+class Progress {
+  public:
+    explicit Progress(bool enabled) : m_enabled(enabled), m_start(std::chrono::steady_clock::now()) {}
+    bool enabled() const { return m_enabled; }
+    /// `f`: the fraction done, 0..1; `detail` follows the bar (e.g. samples and rays/s).
+    void operator()(float f, const std::string& detail = {});
+    void finish();
+
+  private:
+    bool m_enabled;
+    std::chrono::steady_clock::time_point m_start, m_drawn{};
+    int m_columns = 0;
+};
+
+/// SIGINT during a path-traced render (docs/cli.md#interrupting-a-path-traced-render): the first
+/// sets the flag (the render stops after the passes done so far and the picture is written) and
+/// gives SIGINT back its default action, so a second one ends the process at once.
+extern std::atomic<bool> g_interrupted;
+extern "C" void on_sigint(int);
+
+/// The flags every rendering command shares, bound to RenderOptions field by field: a flag given
+/// on the command line overrides the scene file's setting.
+struct RenderFlags {
+    int width = 0, height = 0, spp = 1, threads = 0, max_depth = 5, light_samples = 16;
+    float exposure = 0, white = 0, aperture = 0, focus_distance = 0;
+    double time_limit = 0;
+    std::uint32_t seed = 0;
+    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model, path_sampling;
+    std::vector<std::string> sets;
+    bool allow_outside_paths = false, no_russian_roulette = false;
+    CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
+        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model, *o_time,
+        *o_path_sampling, *o_no_rr, *o_aperture, *o_focus;
+
+    void bind(CLI::App* app);
+
+    std::vector<shade::SceneOverride> overrides() const { return parse_assignments(sets, "--set"); }
+
+    /// PATH=VALUE strings as overrides; a string without '=' is a CLI::ValidationError of `flag`.
+    static std::vector<shade::SceneOverride> parse_assignments(const std::vector<std::string>& list, const char* flag);
+
+    void apply(shade::RenderOptions& o) const;
+
+    /// --model: every material converted to one reflection model; --aperture, --focus-distance.
+    void apply(shade::Scene& s) const;
+
+    /// Loads a scene to render and settles its options: the file's settings, then the flags, then
+    /// what depends on the renderer the two chose together (the depth's default, the spp limit).
+    shade::Scene load(const std::string& path, shade::RenderOptions& o, shade::Warnings* warnings,
+                      const std::vector<shade::SceneOverride>& extra = {}) const;
+};
+
+/// Output flags of `render`.
+struct OutputFlags {
+    int bits = 8, jpeg_quality = 95;
+    bool exr_half = false, alpha = false;
+    void bind(CLI::App* app);
+    shade::OutputOptions options() const { return {bits, exr_half, alpha, jpeg_quality}; }
+};
+
+/// Whether `path` has an extension an image writer knows.
+bool known_output(const std::string& path);
+
+/// A subcommand: its flags bound to its own fields, then run after a successful parse.
+class Command {
+  public:
+    virtual ~Command() = default;
+    /// Adds the subcommand and its flags to `parent`; returns the subcommand.
+    virtual CLI::App* bind(CLI::App& parent) = 0;
+    /// Runs the parsed subcommand; returns the exit code. Throws what main() reports.
+    virtual int run() = 0;
+    /// Whether it splits its work over the ranks of an MPI job (docs/distributed.md).
+    virtual bool distributed() const { return false; }
+};
+
+std::unique_ptr<Command> make_render_command();
+std::unique_ptr<Command> make_info_command();
+std::unique_ptr<Command> make_compare_command();
+std::unique_ptr<Command> make_grid_command();
+std::unique_ptr<Command> make_plot_command();
+
+} // namespace shade::app

@@ -1,0 +1,176 @@
+// `shade render`: a scene or a model file to an image, or to debug views (--aov).
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include <unistd.h>
+
+#include "cli.h"
+#include "distributed.h"
+#include "render_film.h"
+#include "shade/path.h"
+#include "shade/trace.h"
+
+namespace shade::app {
+
+namespace {
+
+// An AOV film made displayable: radiance views go through the sensor; value views are stored
+// as their values (normals as (n + 1) / 2, depth from near = black to far = white).
+shade::Film displayable_aov(const shade::AovImage& a) {
+    shade::Film f = a.film;
+    if (a.radiance) return f;
+    const auto alpha = [&](std::size_t i) { return f.alpha.empty() ? 1.0f : f.alpha[i]; }; // empty: opaque
+    float lo = INFINITY, hi = -INFINITY;
+    if (a.name == "depth")
+        for (std::size_t i = 0; i < f.pixels.size(); ++i)
+            if (alpha(i) > 0) lo = std::min(lo, f.pixels[i].x / alpha(i)), hi = std::max(hi, f.pixels[i].x / alpha(i));
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) {
+        shade::Rgb v = alpha(i) > 0 ? f.pixels[i] / alpha(i) : shade::Rgb{0, 0, 0};
+        if (a.name == "normal") v = (v + shade::Rgb{1, 1, 1}) * 0.5f;
+        if (a.name == "depth") v = shade::Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
+        if (alpha(i) == 0) v = {0, 0, 0};
+        f.pixels[i] = {shade::srgb_decode(v.x), shade::srgb_decode(v.y), shade::srgb_decode(v.z)}; // stored as is
+    }
+    f.alpha.clear();
+    return f;
+}
+
+// The debug views of the first hit (render_aovs), and with the path tracer the variance of its
+// mean per pixel ("variance", from a full render: samples, time limit and Ctrl-C as for the picture).
+int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const std::vector<std::string>& list,
+               const std::string& out_path, const shade::OutputOptions& output, bool quiet) {
+    const bool path = o.renderer == shade::Renderer::path;
+    std::vector<shade::Aov> aovs;
+    bool with_variance = false;
+    for (const std::string& n : list) {
+        if (n == "all") {
+            for (std::size_t i = 0; i < std::size(shade::kAovNames); ++i) aovs.push_back(static_cast<shade::Aov>(i));
+            with_variance |= path;
+        } else if (n == kVarianceAov) {
+            if (!path) throw CLI::ValidationError("--aov", "'variance' is the path tracer's: add --renderer path");
+            with_variance = true;
+        } else {
+            aovs.push_back(static_cast<shade::Aov>(shade::find_name(n, shade::kAovNames)));
+        }
+    }
+    std::vector<shade::AovImage> images;
+    if (!aovs.empty()) images = shade::render_aovs(scene, o, aovs);
+    if (with_variance) {
+        Progress progress(!quiet && ::isatty(2));
+        std::string work;
+        shade::AovImage v{std::string(kVarianceAov), {}, false};
+        render_film(scene, o, progress, work, &v.film);
+        progress.finish();
+        v.film.alpha.clear(); // a value per pixel, covered or not
+        images.push_back(std::move(v));
+        if (!quiet) std::printf("variance of the mean: %s\n", work.c_str());
+    }
+    const std::filesystem::path out(out_path);
+    if (shade::is_hdr_extension(out) && out.extension() == ".exr") {
+        std::vector<std::pair<std::string, const shade::Film*>> layers;
+        for (const auto& a : images) layers.push_back({a.name, &a.film});
+        shade::write_exr_layers(layers, out);
+        if (!quiet) std::printf("%zu debug views -> %s (EXR layers)\n", images.size(), out_path.c_str());
+        return kExitOk;
+    }
+    for (const auto& a : images) {
+        const std::filesystem::path p =
+            out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
+        shade::SensorSettings sensor = o.sensor;
+        if (!a.radiance) sensor = {0, shade::ToneMap::clamp, INFINITY, false};
+        shade::write_image(shade::is_hdr_extension(out) ? a.film : displayable_aov(a), p, sensor, output);
+        if (!quiet) std::printf("%s -> %s\n", a.name.c_str(), p.string().c_str());
+    }
+    return kExitOk;
+}
+
+class RenderCommand final : public Command {
+  public:
+    CLI::App* bind(CLI::App& app) override {
+        auto* render = app.add_subcommand("render", "render a scene (.json) or a model (.obj) to an image");
+        render->add_option("scene", scene_path, "scene file")->required();
+        render->add_option("-o,--output", out_path, "output image: .png, .jpg (sRGB), .exr, .hdr, .pfm (linear)");
+        render_flags.bind(render);
+        output_flags.bind(render);
+        std::vector<std::string> aov_names = names(shade::kAovNames);
+        aov_names.push_back(std::string(kVarianceAov));
+        aov_names.push_back("all");
+        render->add_option("--aov", aov, "debug views instead of the picture: " + CLI::detail::join(aov_names, ","))
+            ->delimiter(',')
+            ->check(CLI::IsMember(aov_names));
+        render->add_flag("-q,--quiet", quiet, "no progress bar and no summary");
+        return render;
+    }
+
+    bool distributed() const override { return true; }
+
+    int run() override {
+        const int rank = shade::app::cluster_rank();
+        if (rank != 0) quiet = true;
+        shade::RenderOptions options;
+        shade::Warnings warnings;
+        shade::Scene scene;
+        on_every_rank([&] { scene = render_flags.load(scene_path, options, &warnings); });
+        if (rank == 0) print_diagnostics(warnings, "warning");
+        if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
+        if (!known_output(out_path)) {
+            if (rank == 0)
+                std::cerr << "shade: error: " << out_path << ": unknown output format '"
+                          << std::filesystem::path(out_path).extension().string()
+                          << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
+            return kExitUsage;
+        }
+        if (options.renderer == shade::Renderer::path) {
+            if (!quiet)
+                for (const std::string& note : shade::path_notes(scene)) std::cerr << "shade: note: " << note << "\n";
+            std::signal(SIGINT, on_sigint); // Ctrl-C: stop after the passes done, write the picture
+        }
+        // Debug views take no part in a job: rank 0 renders them while the others wait. The path
+        // tracer deals sample blocks; the rasterizer and the Whitted tracer deal image tiles
+        // (docs/distributed.md).
+        if (!aov.empty()) {
+            int code = kExitOk;
+            on_every_rank([&] {
+                if (rank == 0) code = write_aovs(scene, options, aov, out_path, output_flags.options(), quiet);
+            });
+            return code;
+        }
+
+        Progress progress(!quiet && ::isatty(2));
+        const auto t0 = std::chrono::steady_clock::now();
+        std::string work;
+        shade::Film film;
+        const bool tiles = shade::app::cluster_distributed() && options.renderer != shade::Renderer::path;
+        on_every_rank([&] {
+            shade::RenderOptions part = options;
+            if (tiles) part.tile_stride = shade::app::cluster_size(), part.tile_offset = rank;
+            film = render_film(scene, part, progress, work, nullptr, true);
+        });
+        if (tiles) gather_tiles(film);
+        if (rank != 0) return kExitOk;
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        progress.finish();
+        shade::write_image(film, out_path, options.sensor, output_flags.options());
+        if (!quiet)
+            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, %.3f s -> %s\n", scene_path.c_str(), options.width,
+                        options.height, scene.triangle_count(), scene.lights.size(), work.c_str(), seconds,
+                        out_path.c_str());
+        return kExitOk;
+    }
+
+  private:
+    std::string scene_path, out_path;
+    std::vector<std::string> aov;
+    bool quiet = false;
+    RenderFlags render_flags;
+    OutputFlags output_flags;
+};
+
+} // namespace
+
+std::unique_ptr<Command> make_render_command() { return std::make_unique<RenderCommand>(); }
+
+} // namespace shade::app
