@@ -79,7 +79,7 @@ add_library(shade::shade ALIAS shade)
 set_target_properties(shade PROPERTIES EXPORT_NAME shade)
 
 add_executable(shade_cli app/main.cpp app/cli.cpp app/render_film.cpp app/cmd_render.cpp app/cmd_info.cpp
-                         app/cmd_compare.cpp app/cmd_grid.cpp app/cmd_plot.cpp app/sheet.cpp app/plot.cpp)
+                         app/cmd_compare.cpp app/cmd_grid.cpp app/cmd_plot.cpp app/cmd_bench.cpp app/sheet.cpp app/plot.cpp)
 set_target_properties(shade_cli PROPERTIES OUTPUT_NAME shade)
 target_compile_options(shade_cli PRIVATE ${SHADE_WARNINGS})
 target_include_directories(shade_cli PRIVATE ${SHADE_STB_INCLUDE_DIR})

@@ -156,5 +156,6 @@ std::unique_ptr<Command> make_info_command();
 std::unique_ptr<Command> make_compare_command();
 std::unique_ptr<Command> make_grid_command();
 std::unique_ptr<Command> make_plot_command();
+std::unique_ptr<Command> make_bench_command();
 
 } // namespace shade::app

@@ -26,8 +26,8 @@ int main(int argc, char** argv) {
         CLI::App* sub;
     };
     std::vector<Entry> commands;
-    for (auto make :
-         {make_render_command, make_info_command, make_compare_command, make_grid_command, make_plot_command}) {
+    for (auto make : {make_render_command, make_info_command, make_compare_command, make_grid_command,
+                      make_plot_command, make_bench_command}) {
         std::unique_ptr<Command> c = make();
         CLI::App* sub = c->bind(app);
         commands.push_back({std::move(c), sub});

@@ -107,3 +107,12 @@ shade_cli_test(model_force 0 "info ${D}/../models/strip.gltf" REGEX "gold-ish +p
 shade_cli_test(model_force_render 0 "render ${D}/../models/strip.gltf -o forced.png --model blinn-phong -q" FILE forced.png)
 shade_cli_test(model_textured 0 "render ${D}/../models/textured/quad.obj -o textured.png --spp 4" REGEX "quad.obj: 800x600, 2 triangles" FILE textured.png FORBID "warning")
 shade_cli_test(model_textured_trace 0 "render ${D}/../models/textured/quad.obj -o textured_t.png --renderer trace -q" FILE textured_t.png)
+# shade bench (docs/performance.md#shade-bench): the JSON fields and the frames that ran.
+foreach(r raster trace path)
+  add_test(NAME cli.bench_json_${r} COMMAND ${CMAKE_COMMAND} -DSHADE=$<TARGET_FILE:shade_cli> -DWORKDIR=${SHADE_CLI_WORK}
+           -DSCENE=${D}/tiny.json -DFRAMES=5 -DRENDERER=${r} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.cmake)
+  set_tests_properties(cli.bench_json_${r} PROPERTIES LABELS cli)
+endforeach()
+shade_cli_test(bench_table 0 "bench ${D}/tiny.json --frames 3 --warmup 0 --threads 1"
+  REGEX "load +[0-9.]+ s.*frames +3 timed after 0 warm-up.*frame +median [0-9.]+ ms, min [0-9.]+ ms.*triangles/s.*peak RSS +[0-9.]+ MB")
+shade_cli_test(bench_bad_frames 2 "bench ${D}/tiny.json --frames 0" REGEX "frames")
