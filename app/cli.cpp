@@ -2,28 +2,121 @@
 // the SIGINT flag and the flags bound to RenderOptions.
 #include "cli.h"
 
+#include <charconv>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 #include "distributed.h"
 #include "shade/path.h"
 
 namespace shade::app {
 
-// A number that is finite and >= 0 (CLI::Range lets NaN through).
-const CLI::Validator kFiniteNonNegative(
-    [](std::string& s) {
-        double d = 0;
-        if (!CLI::detail::lexical_cast(s, d) || !std::isfinite(d) || d < 0)
-            return "expected a finite number >= 0, found '" + s + "'";
-        return std::string();
-    },
-    "NUMBER >= 0");
+namespace {
+
+std::string exact(double v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+
+} // namespace
+
+CLI::Validator number(double lo, double hi, bool integer) {
+    std::string range = exact(lo) + ".." + exact(hi);
+    return CLI::Validator(
+        [=](std::string& s) -> std::string {
+            const std::string q = "'" + shade::printable(s) + "'";
+            const char* b = s.data();
+            const char* e = b + s.size();
+            if (b != e && *b == '+') ++b; // from_chars takes no '+'
+            double d = 0;
+            const auto r = std::from_chars(b, e, d);
+            if (r.ptr != e || b == e) return q + " is not a number";
+            if (r.ec == std::errc::result_out_of_range) return q + " is out of range: expected " + range;
+            if (!std::isfinite(d)) return q + " is not a finite number";
+            if (integer && d != std::floor(d)) return q + " is not a whole number";
+            if (d < lo || d > hi) return q + " is out of range: expected " + range;
+            return {};
+        },
+        (integer ? "INT in " : "NUMBER in ") + range);
+}
+
+CLI::Validator one_of(std::vector<std::string> choices) {
+    const std::string list = CLI::detail::join(choices, ", ");
+    return CLI::Validator(
+        [=](std::string& s) -> std::string {
+            if (std::find(choices.begin(), choices.end(), s) != choices.end()) return {};
+            const std::vector<std::string_view> views(choices.begin(), choices.end());
+            return "'" + shade::printable(s) + "' is not one of " + list + shade::did_you_mean(s, views);
+        },
+        "{" + CLI::detail::join(choices, ",") + "}");
+}
+
+const CLI::Validator kFiniteNonNegative = number(0, std::numeric_limits<double>::max());
+
+void say(const char* level, const std::string& text) {
+    std::string line = "shade: ";
+    line += level;
+    line += ": ";
+    line += shade::printable(text);
+    line += "\n";
+    std::fputs(line.c_str(), stderr);
+}
+
+std::string usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+    // The subcommand is the first argument (no global flags but --help and --version).
+    const CLI::App* sub = nullptr;
+    std::vector<std::string> sub_names;
+    for (const CLI::App* s : app.get_subcommands([](const CLI::App*) { return true; })) {
+        sub_names.push_back(s->get_name());
+        if (argc > 1 && s->get_name() == argv[1]) sub = s;
+    }
+    const std::vector<std::string_view> sub_views(sub_names.begin(), sub_names.end());
+    if (!sub) {
+        if (argc > 1 && argv[1][0] != '-')
+            return "unknown subcommand '" + std::string(argv[1]) + "'" + shade::did_you_mean(argv[1], sub_views) +
+                   " (the subcommands: " + CLI::detail::join(sub_names, ", ") + ")";
+        if (argc > 1)
+            return "unknown flag '" + std::string(argv[1]) + "' (before the subcommand only --help and --version)";
+        return "a subcommand is required: " + CLI::detail::join(sub_names, ", ") + " (see shade --help)";
+    }
+    const std::string prefix = sub->get_name() + ": ";
+    std::vector<std::string> flags;
+    for (const CLI::Option* o : sub->get_options()) {
+        for (const std::string& n : o->get_lnames()) flags.push_back("--" + n);
+        for (const std::string& n : o->get_snames()) flags.push_back("-" + n);
+    }
+    const std::vector<std::string_view> flag_views(flags.begin(), flags.end());
+    if (dynamic_cast<const CLI::ExtrasError*>(&e)) {
+        for (int i = 2; i < argc; ++i) {
+            std::string a = argv[i];
+            if (a.size() < 2 || a[0] != '-' || a == "--") continue;
+            double ignored = 0;
+            if (std::from_chars(a.data(), a.data() + a.size(), ignored).ptr == a.data() + a.size()) continue; // -1
+            if (const auto eq = a.find('='); eq != std::string::npos) a.resize(eq);
+            if (std::find(flags.begin(), flags.end(), a) != flags.end()) continue;
+            return prefix + "unknown flag '" + a + "'" + shade::did_you_mean(a, flag_views) + " (see shade " +
+                   sub->get_name() + " --help)";
+        }
+        std::string extras;
+        for (const std::string& x : sub->remaining()) extras += (extras.empty() ? "'" : " '") + x + "'";
+        return prefix + "unexpected argument " + (extras.empty() ? std::string(e.what()) : extras);
+    }
+    if (dynamic_cast<const CLI::ConversionError*>(&e)) {
+        // "Could not convert: --seed = abc"
+        const std::string w = e.what();
+        const auto colon = w.find(": "), eq = w.find(" = ");
+        if (colon != std::string::npos && eq != std::string::npos && eq > colon)
+            return prefix + w.substr(colon + 2, eq - colon - 2) + ": '" + w.substr(eq + 3) + "' is not a number";
+    }
+    return prefix + e.what();
+}
 
 void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* level) {
-    for (const auto& d : ds) std::cerr << "shade: " << level << ": " << d.to_string() << "\n";
+    for (const auto& d : ds) say(level, d.to_string());
 }
 
 // The exit code and message of a failure, as main() reports it (`message` ends with a newline).
@@ -31,17 +124,17 @@ int describe_error(std::exception_ptr e, std::string& message) {
     try {
         std::rethrow_exception(e);
     } catch (const CLI::ValidationError& x) {
-        message = std::string("shade: error: ") + x.what() + "\n";
+        message = "shade: error: " + shade::printable(x.what()) + "\n";
         return kExitUsage;
     } catch (const shade::InputError& x) {
         message.clear();
-        for (const auto& d : x.diagnostics()) message += "shade: error: " + d.to_string() + "\n";
+        for (const auto& d : x.diagnostics()) message += "shade: error: " + shade::printable(d.to_string()) + "\n";
         return kExitFailure;
     } catch (const std::bad_alloc&) {
         message = "shade: error: out of memory\n";
         return kExitFailure;
     } catch (const std::exception& x) {
-        message = std::string("shade: error: ") + x.what() + "\n";
+        message = "shade: error: " + shade::printable(x.what()) + "\n";
         return kExitFailure;
     }
 }
@@ -91,45 +184,44 @@ extern "C" void on_sigint(int) {
 }
 
 void RenderFlags::bind(CLI::App* app) {
-    o_width = app->add_option("--width", width, "image width in pixels")->check(CLI::Range(1, 16384));
-    o_height = app->add_option("--height", height, "image height in pixels")->check(CLI::Range(1, 16384));
-    o_shading =
-        app->add_option("--shading", shading, "shading frequency")->check(CLI::IsMember(names(shade::kShadingNames)));
+    o_width = app->add_option("--width", width, "image width in pixels")->check(number(1, 16384, true));
+    o_height = app->add_option("--height", height, "image height in pixels")->check(number(1, 16384, true));
+    o_shading = app->add_option("--shading", shading, "shading frequency")->check(one_of(names(shade::kShadingNames)));
     o_spp = app->add_option("--spp", spp, "samples per pixel: 1..256, path 1..1048576 (1 = pixel centre)")
-                ->check(CLI::Range(1, shade::max_spp(shade::Renderer::path)));
-    o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(CLI::Range(0, 1024));
+                ->check(number(1, shade::max_spp(shade::Renderer::path), true));
+    o_threads = app->add_option("--threads", threads, "worker threads (0 = all)")->check(number(0, 1024, true));
     o_exposure =
-        app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(CLI::Range(-64.0, 64.0));
-    o_tonemap = app->add_option("--tonemap", tonemap, "tone curve")->check(CLI::IsMember(names(shade::kToneMapNames)));
+        app->add_option("--exposure", exposure, "exposure in EV (radiance x 2^EV)")->check(number(-64.0, 64.0));
+    o_tonemap = app->add_option("--tonemap", tonemap, "tone curve")->check(one_of(names(shade::kToneMapNames)));
     o_white = app->add_option("--white", white, "Reinhard white point (exposed radiance shown as white)")
-                  ->check(CLI::Range(1e-6, 1e30));
-    o_lighting = app->add_option("--lighting", lighting, "lighting equation")
-                     ->check(CLI::IsMember(names(shade::kLightingNames)));
-    o_cull = app->add_option("--cull", cull, "face culling")->check(CLI::IsMember(names(shade::kCullNames)));
+                  ->check(number(1e-6, 1e30));
+    o_lighting =
+        app->add_option("--lighting", lighting, "lighting equation")->check(one_of(names(shade::kLightingNames)));
+    o_cull = app->add_option("--cull", cull, "face culling")->check(one_of(names(shade::kCullNames)));
     o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
-                      ->check(CLI::IsMember({"on", "off"}));
+                      ->check(one_of({"on", "off"}));
     o_renderer = app->add_option("--renderer", renderer, "rasterizer, Whitted ray tracer or path tracer")
-                     ->check(CLI::IsMember(names(shade::kRendererNames)));
+                     ->check(one_of(names(shade::kRendererNames)));
     o_depth = app->add_option("--max-depth", max_depth, "ray tracers: bounces after the primary hit (5, path 16)")
-                  ->check(CLI::Range(0, 1024));
+                  ->check(number(0, 1024, true));
     o_time = app->add_option("--time", time_limit, "path: stop after the pass that passes SECONDS of sampling")
                  ->check(kFiniteNonNegative);
     o_path_sampling = app->add_option("--path-sampling", path_sampling, "path: estimators for emitters")
-                          ->check(CLI::IsMember(names(shade::kPathSamplingNames)));
+                          ->check(one_of(names(shade::kPathSamplingNames)));
     o_no_rr = app->add_flag("--no-russian-roulette", no_russian_roulette, "path: trace every path to --max-depth");
     o_aperture = app->add_option("--aperture", aperture, "camera lens diameter (0 = pinhole; ray tracers)")
                      ->check(kFiniteNonNegative);
     o_focus = app->add_option("--focus-distance", focus_distance, "camera focus distance (0 = to look_at)")
                   ->check(kFiniteNonNegative);
     o_light_samples = app->add_option("--light-samples", light_samples, "ray tracer: samples per spherical light")
-                          ->check(CLI::Range(1, 4096));
-    o_seed = app->add_option("--seed", seed, "ray tracer: random seed");
-    o_dither =
-        app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(CLI::IsMember({"on", "off"}));
+                          ->check(number(1, 4096, true));
+    o_seed = app->add_option("--seed", seed, "ray tracer: random seed")->check(number(0, 4294967295.0, true));
+    o_dither = app->add_option("--dither", dither, "dither when quantising to 8/16 bits")->check(one_of({"on", "off"}));
     o_model =
         app->add_option("--model", model, "give every material this reflection model (mapped, docs/theory.md#pbr)")
-            ->check(CLI::IsMember(names(shade::kReflectionModelNames)));
-    app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
+            ->check(one_of(names(shade::kReflectionModelNames)));
+    app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)")
+        ->allow_extra_args(false); // one value per --set, so it may come before the scene
     app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
 }
 
@@ -204,10 +296,10 @@ shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o,
 }
 
 void OutputFlags::bind(CLI::App* app) {
-    app->add_option("--bit-depth", bits, "PNG bits per channel")->check(CLI::IsMember({8, 16}));
+    app->add_option("--bit-depth", bits, "PNG bits per channel")->check(one_of({"8", "16"}));
     app->add_flag("--exr-half", exr_half, "EXR as 16-bit half floats");
     app->add_flag("--alpha", alpha, "write the coverage as alpha (PNG, EXR)");
-    app->add_option("--jpeg-quality", jpeg_quality, "JPEG quality")->check(CLI::Range(1, 100));
+    app->add_option("--jpeg-quality", jpeg_quality, "JPEG quality")->check(number(1, 100, true));
 }
 
 bool known_output(const std::string& path) {

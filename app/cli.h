@@ -31,8 +31,27 @@ template <class E, std::size_t N> E enum_of(const std::string& s, const std::str
     return static_cast<E>(shade::find_name(s, n));
 }
 
-/// A number that is finite and >= 0 (CLI::Range lets NaN through).
+/// A number in [lo, hi] (`integer`: a whole number). Its messages quote the value exactly as
+/// given: "'abc' is not a number", "'1e400' is out of range", "'nan' is not a finite number",
+/// "'300' is out of range: expected 1..256". NaN and infinities are always refused.
+CLI::Validator number(double lo, double hi, bool integer = false);
+
+/// One of `choices` (a name table's names, say): "'smooth' is not one of flat, gouraud, phong
+/// (did you mean ...?)".
+CLI::Validator one_of(std::vector<std::string> choices);
+
+/// A number that is finite and >= 0.
 extern const CLI::Validator kFiniteNonNegative;
+
+/// One line on stderr: `shade: LEVEL: TEXT`, TEXT made printable (shade::printable), so no
+/// control byte from a file or an argument reaches the terminal. Every message of the CLI goes
+/// through it.
+void say(const char* level, const std::string& text);
+
+/// The one-line message for a failed parse of the command line: an unknown subcommand or flag
+/// with the closest one ("did you mean"), a missing argument, a value CLI11 refused; prefixed
+/// with the subcommand's name.
+std::string usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv);
 
 /// Marks "not chosen by the scene file" in the options handed to the loader, resolved once the
 /// flags have been applied and the renderer is known.
@@ -44,7 +63,7 @@ constexpr std::string_view kVarianceAov = "variance";
 template <class... F> struct Overload : F... { using F::operator()...; };
 template <class... F> Overload(F...) -> Overload<F...>;
 
-/// One line on stderr per diagnostic: `shade: LEVEL: FILE:LINE:COL: message`.
+/// One line on stderr per diagnostic: `shade: LEVEL: FILE:LINE:COL: message` (through say()).
 void print_diagnostics(const std::vector<shade::Diagnostic>& ds, const char* level);
 
 /// The exit code and message of a failure, as main() reports it (`message` ends with a newline).

@@ -74,8 +74,8 @@ class BenchCommand final : public Command {
         auto* bench = app.add_subcommand("bench", "time a scene's frames: load time, median and minimum frame, "
                                                   "triangles/s or rays/s, peak memory");
         bench->add_option("scene", m_scene, "scene file or model")->required();
-        bench->add_option("--frames", m_frames, "timed frames (default 5)")->check(CLI::Range(1, 100000));
-        bench->add_option("--warmup", m_warmup, "uncounted frames first (default 1)")->check(CLI::Range(0, 100000));
+        bench->add_option("--frames", m_frames, "timed frames (default 5)")->check(number(1, 100000, true));
+        bench->add_option("--warmup", m_warmup, "uncounted frames first (default 1)")->check(number(0, 100000, true));
         m_flags.bind(bench);
         bench->add_flag("--json", m_json, "print one JSON object instead of the table");
         return bench;

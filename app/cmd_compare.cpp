@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 
 #include "cli.h"
 #include "shade/compare.h"
@@ -61,12 +62,14 @@ class CompareCommand final : public Command {
         compare->add_option("reference", cmp_a, "reference image")->required();
         compare->add_option("test", cmp_b, "image to compare")->required();
         compare->add_option("--diff", diff_path, "write a heat map of the difference");
-        o_threshold = compare->add_option("--threshold", threshold, "exit 3 when the metric is worse than this");
+        o_threshold = compare->add_option("--threshold", threshold, "exit 3 when the metric is worse than this")
+                          ->check(number(-std::numeric_limits<double>::max(), std::numeric_limits<double>::max()));
         compare->add_option("--metric", metric, "metric of --threshold")
-            ->check(CLI::IsMember({"rmse", "psnr", "ssim", "max"}));
-        compare->add_option("--exposure", cmp_exposure, "sensor for an HDR image compared with a display image");
+            ->check(one_of({"rmse", "psnr", "ssim", "max"}));
+        compare->add_option("--exposure", cmp_exposure, "sensor for an HDR image compared with a display image")
+            ->check(number(-64, 64));
         compare->add_option("--tonemap", cmp_tonemap, "tone curve for that")
-            ->check(CLI::IsMember(names(shade::kToneMapNames)));
+            ->check(one_of(names(shade::kToneMapNames)));
         return compare;
     }
 

@@ -117,7 +117,9 @@ class GridCommand final : public Command {
         auto* grid =
             app.add_subcommand("grid", "render every combination of varied scene fields as one labelled contact sheet");
         grid->add_option("scene", grid_scene, "scene file")->required();
-        grid->add_option("--vary", vary, "PATH=V1,V2,... (repeatable; the first runs along the columns)")->required();
+        grid->add_option("--vary", vary, "PATH=V1,V2,... (repeatable; the first runs along the columns)")
+            ->required()
+            ->allow_extra_args(false);
         grid->add_option("-o,--output", grid_out, "contact sheet (.png or .jpg)");
         grid_flags.bind(grid);
         grid->add_flag("-q,--quiet", quiet, "no progress and no summary");

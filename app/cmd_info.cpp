@@ -86,7 +86,8 @@ class InfoCommand final : public Command {
     CLI::App* bind(CLI::App& app) override {
         auto* info = app.add_subcommand("info", "describe a scene: triangles, lights, materials, bounds, problems");
         info->add_option("scene", info_path, "scene file")->required();
-        info->add_option("--set", info_sets, "change a scene field before loading: PATH=VALUE");
+        info->add_option("--set", info_sets, "change a scene field before loading: PATH=VALUE")
+            ->allow_extra_args(false);
         return info;
     }
     int run() override { return run_info(info_path, RenderFlags::parse_assignments(info_sets, "--set")); }

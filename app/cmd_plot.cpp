@@ -14,10 +14,10 @@ class PlotCommand final : public Command {
   public:
     CLI::App* bind(CLI::App& app) override {
         auto* plot = app.add_subcommand("plot", "draw a plot of the shading core as SVG");
-        plot->add_option("kind", plot_kind, "fresnel | spot")->required()->check(CLI::IsMember({"fresnel", "spot"}));
+        plot->add_option("kind", plot_kind, "fresnel | spot")->required()->check(one_of({"fresnel", "spot"}));
         plot->add_option("-o,--output", plot_out, "SVG file (default: <kind>.svg)");
-        plot->add_option("--cutoff", plot_cutoff, "spot: cut-off in degrees")->check(CLI::Range(0.0, 90.0));
-        plot->add_option("--exponents", plot_exponents, "spot: exponents")->delimiter(',')->check(CLI::Range(0.0, 1e6));
+        plot->add_option("--cutoff", plot_cutoff, "spot: cut-off in degrees")->check(number(0.0, 90.0));
+        plot->add_option("--exponents", plot_exponents, "spot: exponents")->delimiter(',')->check(number(0.0, 1e6));
         return plot;
     }
 

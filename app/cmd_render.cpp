@@ -100,7 +100,7 @@ class RenderCommand final : public Command {
         aov_names.push_back("all");
         render->add_option("--aov", aov, "debug views instead of the picture: " + CLI::detail::join(aov_names, ","))
             ->delimiter(',')
-            ->check(CLI::IsMember(aov_names));
+            ->check(one_of(aov_names));
         render->add_flag("-q,--quiet", quiet, "no progress bar and no summary");
         return render;
     }

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     } catch (const CLI::Success& e) {
         return app.exit(e) == 0 ? kExitOk : kExitUsage;
     } catch (const CLI::ParseError& e) {
-        app.exit(e);
+        say("error", usage_error(app, e, argc, argv));
         return kExitUsage;
     }
     Command* chosen = nullptr;
@@ -58,20 +58,10 @@ int main(int argc, char** argv) {
     } catch (const JobFailure& e) { // every rank failed together: rank 0 speaks for the job
         if (rank == 0) std::cerr << e.message;
         return e.code;
-    } catch (const CLI::ValidationError& e) {
-        std::cerr << "shade: error: " << e.what() << "\n";
-        return kExitUsage;
-    } catch (const shade::InputError& e) {
-        print_diagnostics(e.diagnostics(), "error");
-        return kExitFailure;
-    } catch (const shade::IoError& e) {
-        std::cerr << "shade: error: " << e.what() << "\n";
-        return kExitFailure;
-    } catch (const std::bad_alloc&) {
-        std::cerr << "shade: error: out of memory\n";
-        return kExitFailure;
-    } catch (const std::exception& e) {
-        std::cerr << "shade: error: " << e.what() << "\n";
-        return kExitFailure;
+    } catch (...) {
+        std::string message;
+        const int code = describe_error(std::current_exception(), message);
+        std::cerr << message;
+        return code;
     }
 }

@@ -48,4 +48,9 @@ std::string closest_match(std::string_view word, const std::vector<std::string_v
 /// " (did you mean 'x'?)" when a close candidate exists, else "".
 std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates);
 
+/// `text` safe to show on a terminal: control bytes (below 0x20, 0x7f, C1 controls, and bytes of
+/// invalid UTF-8) become `\xNN`, so a name read from a file cannot move the cursor, clear the
+/// screen or change the terminal's title. Valid UTF-8 beyond ASCII is kept.
+std::string printable(std::string_view text);
+
 } // namespace shade

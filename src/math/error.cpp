@@ -2,6 +2,7 @@
 #include "shade/error.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <numeric>
 
 namespace shade {
@@ -59,6 +60,50 @@ std::string closest_match(std::string_view word, const std::vector<std::string_v
 std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates) {
     const std::string m = closest_match(word, candidates);
     return m.empty() ? std::string() : " (did you mean '" + m + "'?)";
+}
+
+std::string printable(std::string_view text) {
+    std::string out;
+    out.reserve(text.size());
+    const auto escape = [&](unsigned char c) {
+        static constexpr char kHex[] = "0123456789abcdef";
+        out += "\\x";
+        out += kHex[c >> 4];
+        out += kHex[c & 15];
+    };
+    for (std::size_t i = 0; i < text.size();) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        if (c < 0x20 || c == 0x7f) {
+            escape(c);
+            ++i;
+            continue;
+        }
+        if (c < 0x80) {
+            out += static_cast<char>(c);
+            ++i;
+            continue;
+        }
+        // UTF-8: a lead byte and its continuation bytes, no overlong forms, no C1 controls
+        // (U+0080..U+009F, which terminals also obey), no surrogates, at most U+10FFFF.
+        const int n = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? (c <= 0xef ? 3 : 0) : c >= 0xc2 ? 2 : 0;
+        std::uint32_t cp = n == 4 ? c & 0x07u : n == 3 ? c & 0x0fu : c & 0x1fu;
+        bool ok = n > 0 && i + n <= text.size();
+        for (int k = 1; ok && k < n; ++k) {
+            const auto d = static_cast<unsigned char>(text[i + k]);
+            ok = (d & 0xc0) == 0x80;
+            cp = (cp << 6) | (d & 0x3fu);
+        }
+        ok = ok && !(cp >= 0x80 && cp <= 0x9f) && !(cp >= 0xd800 && cp <= 0xdfff) && cp <= 0x10ffff &&
+             !(n == 3 && cp < 0x800) && !(n == 4 && cp < 0x10000);
+        if (!ok) {
+            escape(c);
+            ++i;
+            continue;
+        }
+        out.append(text.substr(i, n));
+        i += n;
+    }
+    return out;
 }
 
 } // namespace shade

@@ -116,3 +116,31 @@ endforeach()
 shade_cli_test(bench_table 0 "bench ${D}/tiny.json --frames 3 --warmup 0 --threads 1"
   REGEX "load +[0-9.]+ s.*frames +3 timed after 0 warm-up.*frame +median [0-9.]+ ms, min [0-9.]+ ms.*triangles/s.*peak RSS +[0-9.]+ MB")
 shade_cli_test(bench_bad_frames 2 "bench ${D}/tiny.json --frames 0" REGEX "frames")
+# Usage errors (issue 12, group 2): one line `shade: error: ...` (CLI11's own messages included),
+# the closest flag or subcommand suggested, values quoted as given, NaN and infinities refused.
+shade_cli_test(usage_one_line 2 "render ${D}/tiny.json --bogus"
+  REGEX "^shade: error: render: unknown flag '--bogus' \\(see shade render --help\\)\n$" FORBID "Run with")
+shade_cli_test(usage_flag_suggestion 2 "render ${D}/tiny.json --sp 3" REGEX "unknown flag '--sp' \\(did you mean '--spp'\\?\\)")
+shade_cli_test(usage_subcommand_suggestion 2 "rendr ${D}/tiny.json"
+  REGEX "^shade: error: unknown subcommand 'rendr' \\(did you mean 'render'\\?\\)")
+shade_cli_test(usage_missing_scene 2 "render" REGEX "^shade: error: render: scene is required\n$")
+shade_cli_test(usage_not_a_number 2 "render ${D}/tiny.json --spp abc" REGEX "^shade: error: render: --spp: 'abc' is not a number\n$")
+shade_cli_test(usage_not_whole 2 "render ${D}/tiny.json --width 2.5" REGEX "--width: '2.5' is not a whole number")
+shade_cli_test(usage_exact_value 2 "render ${D}/tiny.json --exposure 64.0000001"
+  REGEX "--exposure: '64.0000001' is out of range: expected -64..64")
+shade_cli_test(usage_overflow 2 "render ${D}/tiny.json --exposure 1e400" REGEX "--exposure: '1e400' is out of range")
+shade_cli_test(usage_choice_suggestion 2 "render ${D}/tiny.json --renderer trac"
+  REGEX "--renderer: 'trac' is not one of raster, trace, path \\(did you mean 'trace'\\?\\)")
+foreach(flag exposure white aperture focus-distance time)
+  shade_cli_test(usage_nan_${flag} 2 "render ${D}/tiny.json -o nan_${flag}.png --${flag} nan"
+    REGEX "--${flag}: 'nan' is not a finite number" NOFILE nan_${flag}.png)
+  shade_cli_test(usage_inf_${flag} 2 "render ${D}/tiny.json -o inf_${flag}.png --${flag} inf"
+    REGEX "--${flag}: 'inf' is not a finite number" NOFILE inf_${flag}.png)
+endforeach()
+shade_cli_test(usage_nan_compare_exposure 2 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --exposure nan" REGEX "'nan' is not a finite number")
+shade_cli_test(usage_nan_threshold 2 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --threshold nan" REGEX "--threshold: 'nan' is not a finite number")
+shade_cli_test(usage_nan_cutoff 2 "plot spot --cutoff nan -o nan.svg" REGEX "--cutoff: 'nan' is not a finite number" NOFILE nan.svg)
+shade_cli_test(usage_nan_exponent 2 "plot spot --exponents 1,nan -o nan2.svg" REGEX "--exponents: 'nan' is not a finite number" NOFILE nan2.svg)
+# --set before the scene argument (one value per --set).
+shade_cli_test(set_before_scene 0 "render --set image.width=20 ${D}/tiny.json -o set_before.png" REGEX "20x30" FILE set_before.png)
+shade_cli_test(set_before_scene_info 0 "info --set lights.0.position=[1,1,1] ${D}/tiny.json" REGEX "point +position \\(1, 1, 1\\)")
