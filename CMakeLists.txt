@@ -53,6 +53,7 @@ set(SHADE_SOURCES
   src/io/obj.cpp
   src/io/scene_json.cpp
   src/io/image_io.cpp
+  src/io/output_file.cpp
   src/io/model.cpp
   src/io/model_gltf.cpp
   src/io/model_assimp.cpp)

@@ -6,8 +6,11 @@
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
+
+#include <unistd.h>
 
 #include "distributed.h"
 #include "shade/path.h"
@@ -126,6 +129,9 @@ int describe_error(std::exception_ptr e, std::string& message) {
     } catch (const CLI::ValidationError& x) {
         message = "shade: error: " + shade::printable(x.what()) + "\n";
         return kExitUsage;
+    } catch (const UsageError& x) {
+        message = "shade: error: " + shade::printable(x.what()) + "\n";
+        return kExitUsage;
     } catch (const shade::InputError& x) {
         message.clear();
         for (const auto& d : x.diagnostics()) message += "shade: error: " + shade::printable(d.to_string()) + "\n";
@@ -180,7 +186,7 @@ std::atomic<bool> g_interrupted{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "the SIGINT handler needs a lock-free flag");
 extern "C" void on_sigint(int) {
     g_interrupted.store(true);
-    std::signal(SIGINT, SIG_DFL);
+    std::signal(SIGINT, on_fatal_signal);
 }
 
 void RenderFlags::bind(CLI::App* app) {
@@ -238,6 +244,16 @@ std::vector<shade::SceneOverride> RenderFlags::parse_assignments(const std::vect
 }
 
 void RenderFlags::apply(shade::RenderOptions& o) const {
+    // One of --width and --height alone keeps the scene's aspect ratio.
+    const auto other_side = [](int given, int along, int across, const char* flag, const char* side) {
+        const double v = std::max(1.0, std::round(static_cast<double>(given) * across / along));
+        if (v > 16384)
+            throw CLI::ValidationError(flag, std::to_string(given) + " keeps the scene's aspect ratio only with a " +
+                                                 side + " of " + exact(v) + ", more than 16384; give both sizes");
+        return static_cast<int>(v);
+    };
+    if (*o_width && !*o_height) o.height = other_side(width, o.width, o.height, "--width", "height");
+    if (*o_height && !*o_width) o.width = other_side(height, o.height, o.width, "--height", "width");
     if (*o_width) o.width = width;
     if (*o_height) o.height = height;
     if (*o_shading) o.shading = enum_of<shade::ShadingFrequency>(shading, shade::kShadingNames);
@@ -296,16 +312,71 @@ shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o,
 }
 
 void OutputFlags::bind(CLI::App* app) {
-    app->add_option("--bit-depth", bits, "PNG bits per channel")->check(one_of({"8", "16"}));
-    app->add_flag("--exr-half", exr_half, "EXR as 16-bit half floats");
-    app->add_flag("--alpha", alpha, "write the coverage as alpha (PNG, EXR)");
-    app->add_option("--jpeg-quality", jpeg_quality, "JPEG quality")->check(number(1, 100, true));
+    o_bits = app->add_option("--bit-depth", bits, "PNG bits per channel")->check(one_of({"8", "16"}));
+    o_exr_half = app->add_flag("--exr-half", exr_half, "EXR as 16-bit half floats");
+    o_alpha = app->add_flag("--alpha", alpha, "write the coverage as alpha (PNG, EXR)");
+    o_jpeg_quality = app->add_option("--jpeg-quality", jpeg_quality, "JPEG quality")->check(number(1, 100, true));
 }
 
-bool known_output(const std::string& path) {
-    const std::string ext = shade::lower_extension(path);
-    return std::find(std::begin(shade::kImageExtensions), std::end(shade::kImageExtensions), ext) !=
-           std::end(shade::kImageExtensions);
+std::vector<std::string> OutputFlags::ignored(const std::string& out) const {
+    const std::string ext = shade::lower_extension(out);
+    const bool png = ext == ".png", jpeg = ext == ".jpg" || ext == ".jpeg", exr = ext == ".exr";
+    std::vector<std::string> w;
+    const std::string to = " is ignored for " + ext + " (";
+    if (*o_alpha && alpha && !png && !exr) w.push_back("--alpha" + to + "alpha is written to .png and .exr)");
+    if (*o_bits && bits == 16 && !png) w.push_back("--bit-depth 16" + to + "16 bits are written to .png)");
+    if (*o_exr_half && exr_half && !exr) w.push_back("--exr-half" + to + "half floats are written to .exr)");
+    if (*o_jpeg_quality && !jpeg) w.push_back("--jpeg-quality" + to + "it sets the quality of .jpg)");
+    return w;
+}
+
+void check_request_size(const shade::RenderOptions& o) {
+    const double pixels = static_cast<double>(o.width) * o.height, samples = pixels * o.spp;
+    // What a frame holds per pixel: the film (radiance and coverage), the display image and its
+    // quantised copy, and for the path tracer its running sums (sum, sum of squares, hits) and
+    // those of the block in progress.
+    double per_pixel = sizeof(shade::Rgb) + sizeof(float) + 4 * sizeof(float) + 4 * sizeof(std::uint16_t);
+    if (o.renderer == shade::Renderer::path) per_pixel += 2 * 7 * sizeof(double);
+    const double bytes = pixels * per_pixel;
+    const double memory = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+    const std::string what =
+        std::to_string(o.width) + "x" + std::to_string(o.height) + " at " + std::to_string(o.spp) + " spp";
+    char gb[64];
+    std::snprintf(gb, sizeof gb, "%.1f GB", bytes / 1e9);
+    if (memory > 0 && bytes > 0.8 * memory) {
+        char have[32];
+        std::snprintf(have, sizeof have, "%.1f GB", memory / 1e9);
+        throw shade::IoError(what + " needs about " + gb + " of memory for its buffers; this machine has " + have);
+    }
+    constexpr double kMaxSamples = 4294967296.0; // 2^32 samples per frame
+    if (o.renderer != shade::Renderer::path && samples > kMaxSamples)
+        throw shade::IoError(
+            what + " is " + exact(samples) + " samples in one frame (buffers: about " + gb +
+            "), more than the 4294967296 (2^32) a raster or trace frame takes; lower --spp or the size");
+}
+
+void check_output(const std::string& out, std::span<const std::string_view> extensions,
+                  const std::vector<std::string>& inputs) {
+    const std::string ext = shade::lower_extension(out);
+    if (std::find(extensions.begin(), extensions.end(), ext) == extensions.end())
+        throw UsageError(out + ": unknown output format '" + std::filesystem::path(out).extension().string() +
+                         "' (expected " + shade::choice_list(extensions) + ")");
+    shade::check_output_path(out);
+    for (const std::string& in : inputs) {
+        std::error_code ec;
+        if (std::filesystem::equivalent(in, out, ec))
+            throw shade::IoError(out + ": cannot write: it is the input file '" + in + "'; choose another output");
+    }
+}
+
+extern "C" void on_fatal_signal(int sig) {
+    shade::remove_partial_outputs();
+    std::signal(sig, SIG_DFL);
+    std::raise(sig);
+}
+
+void remove_partial_outputs_on_signals() {
+    for (int sig : {SIGTERM, SIGHUP, SIGINT}) std::signal(sig, on_fatal_signal);
 }
 
 } // namespace shade::app

@@ -9,6 +9,8 @@
 #include <cstdint>
 #include <exception>
 #include <memory>
+#include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -111,7 +113,8 @@ class Progress {
 
 /// SIGINT during a path-traced render (docs/cli.md#interrupting-a-path-traced-render): the first
 /// sets the flag (the render stops after the passes done so far and the picture is written) and
-/// gives SIGINT back its default action, so a second one ends the process at once.
+/// gives SIGINT to on_fatal_signal, so a second one ends the process at once (leaving no
+/// temporary file).
 extern std::atomic<bool> g_interrupted;
 extern "C" void on_sigint(int);
 
@@ -151,12 +154,35 @@ struct RenderFlags {
 struct OutputFlags {
     int bits = 8, jpeg_quality = 95;
     bool exr_half = false, alpha = false;
+    CLI::Option *o_bits = nullptr, *o_exr_half = nullptr, *o_alpha = nullptr, *o_jpeg_quality = nullptr;
     void bind(CLI::App* app);
     shade::OutputOptions options() const { return {bits, exr_half, alpha, jpeg_quality}; }
+    /// A warning for each flag given that the format of `out` ignores (--alpha with JPEG, HDR or
+    /// PFM; --bit-depth 16 with anything but PNG; --exr-half without EXR; --jpeg-quality without JPEG).
+    std::vector<std::string> ignored(const std::string& out) const;
 };
 
-/// Whether `path` has an extension an image writer knows.
-bool known_output(const std::string& path);
+/// A usage error not found by CLI11 (exit 2), e.g. an output format that is not known.
+struct UsageError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+/// Checks an output path before any work is done: its extension is one of `extensions` (else a
+/// UsageError listing them), shade::check_output_path holds (the folder exists and is writable,
+/// the path is not a folder, device or FIFO) and it is not the same file as any of `inputs`
+/// (IoError).
+void check_output(const std::string& out, std::span<const std::string_view> extensions,
+                  const std::vector<std::string>& inputs);
+
+/// Refuses, before anything is allocated, a frame whose buffers would not fit in this machine's
+/// memory, or a raster or trace frame of more than 2^32 samples (16384x16384 at 16 spp); the
+/// message gives the size it would need. Throws IoError.
+void check_request_size(const shade::RenderOptions& o);
+
+/// SIGTERM, SIGHUP and SIGINT remove the temporary files of writes in progress
+/// (shade::remove_partial_outputs) and then end the process as the signal would.
+void remove_partial_outputs_on_signals();
+extern "C" void on_fatal_signal(int);
 
 /// A subcommand: its flags bound to its own fields, then run after a successful parse.
 class Command {

@@ -49,7 +49,8 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     }
     if (!has_threshold) return kExitOk;
     const double value = metric == "psnr" ? d.psnr : metric == "ssim" ? d.ssim : metric == "max" ? d.max_error : d.rmse;
-    const bool fails = (metric == "psnr" || metric == "ssim") ? value < threshold : value > threshold;
+    // Written so that a NaN metric (an image with NaN pixels) fails: it is neither >= nor <=.
+    const bool fails = (metric == "psnr" || metric == "ssim") ? !(value >= threshold) : !(value <= threshold);
     std::printf("threshold  %s %s %g: %s\n", metric.c_str(),
                 (metric == "psnr" || metric == "ssim") ? ">=" : "<=", threshold, fails ? "FAILED" : "passed");
     return fails ? kExitDifferent : kExitOk;
@@ -74,6 +75,9 @@ class CompareCommand final : public Command {
     }
 
     int run() override {
+        if (!diff_path.empty()) {
+            check_output(diff_path, shade::kImageExtensions, {cmp_a, cmp_b}); // never over an input
+        }
         shade::SensorSettings sensor{cmp_exposure, shade::ToneMap::clamp, INFINITY, false};
         if (!cmp_tonemap.empty()) shade::parse_tonemap(cmp_tonemap, sensor.tonemap);
         return run_compare(cmp_a, cmp_b, diff_path, metric, threshold, o_threshold->count() > 0, sensor);

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "cli.h"
 #include "distributed.h"
 #include "render_film.h"
@@ -12,6 +14,9 @@
 namespace shade::app {
 
 namespace {
+
+// The largest contact sheet side written, in pixels.
+constexpr int kMaxSheetSide = 16384;
 
 // Splits "a,b,[1,2,3]" at the commas outside brackets.
 std::vector<std::string> split_values(const std::string& s) {
@@ -55,6 +60,7 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
     std::vector<shade::app::SheetCell> cells(count);
     std::vector<char> dither(count, 0);
     const auto t0 = std::chrono::steady_clock::now();
+    const bool progress = !quiet && ::isatty(2); // progress only to a terminal
     on_every_rank([&] {
         for (std::size_t i = 0; i < count; ++i) {
             std::vector<shade::SceneOverride> overrides;
@@ -70,13 +76,25 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
             if (static_cast<int>(i % static_cast<std::size_t>(ranks)) != rank) continue;
             shade::RenderOptions o;
             const shade::Scene scene = flags.load(scene_path, o, nullptr, overrides);
+            check_request_size(o);
+            if (i == 0) { // the sheet's size follows from the first cell's: refused before any work
+                const auto [w, h] = shade::app::sheet_size(
+                    count, static_cast<int>(axes.empty() ? 1 : axes[0].values.size()), o.width, o.height, true);
+                if (w > kMaxSheetSide || h > kMaxSheetSide)
+                    throw shade::IoError(std::to_string(count) + " cells of " + std::to_string(o.width) + "x" +
+                                         std::to_string(o.height) + " make a " + std::to_string(w) + "x" +
+                                         std::to_string(h) + " contact sheet, more than " +
+                                         std::to_string(kMaxSheetSide) + " pixels a side (about " +
+                                         std::to_string(static_cast<long long>(double(w) * h * 3 * 4 / 1e6)) +
+                                         " MB); lower --width/--height");
+            }
             std::string work;
             Progress silent(false);
             shade::Film film = render_film(scene, o, silent, work);
             film.alpha.clear();
             cells[i].image = shade::develop(film, o.sensor);
             dither[i] = o.sensor.dither ? 1 : 0;
-            if (!quiet) std::fprintf(stderr, "\r%zu/%zu", i + 1, count);
+            if (progress) std::fprintf(stderr, "\r%zu/%zu", i + 1, count);
         }
     });
     for (std::size_t i = 0; i < count; ++i) { // the cells of the other ranks, in order
@@ -98,7 +116,7 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
     if (rank != 0) return kExitOk;
     shade::SensorSettings sensor;
     sensor.dither = count > 0 && dither[count - 1] != 0; // as the last cell's options say
-    if (!quiet) std::fprintf(stderr, "\r%*s\r", 20, "");
+    if (progress) std::fprintf(stderr, "\r%*s\r", 20, "");
     std::string title = std::filesystem::path(scene_path).filename().string() + ":";
     for (const Axis& a : axes) title += " " + a.path;
     const shade::DisplayImage sheet =
@@ -131,12 +149,8 @@ class GridCommand final : public Command {
     int run() override {
         const int rank = shade::app::cluster_rank();
         if (rank != 0) quiet = true;
-        const std::string ext = std::filesystem::path(grid_out).extension().string();
-        if (ext != ".png" && ext != ".jpg" && ext != ".jpeg") {
-            if (rank == 0)
-                std::cerr << "shade: error: " << grid_out << ": a contact sheet is written as .png or .jpg\n";
-            return kExitUsage;
-        }
+        static constexpr std::string_view kSheetExtensions[] = {".png", ".jpg", ".jpeg"};
+        on_every_rank([&] { check_output(grid_out, kSheetExtensions, {grid_scene}); });
         return run_grid(grid_scene, vary, grid_flags, grid_out, quiet);
     }
 

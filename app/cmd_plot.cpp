@@ -1,7 +1,5 @@
 // `shade plot`: SVG plots of the shading core (app/plot.cpp draws them).
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 
 #include "cli.h"
 #include "plot.h"
@@ -23,11 +21,11 @@ class PlotCommand final : public Command {
 
     int run() override {
         if (plot_out.empty()) plot_out = plot_kind + ".svg";
+        static constexpr std::string_view kPlotExtensions[] = {".svg"};
+        check_output(plot_out, kPlotExtensions, {});
         const std::string svg = plot_kind == "fresnel" ? shade::app::fresnel_plot_svg()
                                                        : shade::app::spot_plot_svg(plot_cutoff, plot_exponents);
-        const std::string tmp = plot_out + ".tmp";
-        std::ofstream(tmp) << svg;
-        std::filesystem::rename(tmp, plot_out);
+        shade::write_file_atomic(plot_out, svg);
         std::printf("%s plot -> %s\n", plot_kind.c_str(), plot_out.c_str());
         return kExitOk;
     }

@@ -76,14 +76,20 @@ int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const s
         if (!quiet) std::printf("%zu debug views -> %s (EXR layers)\n", images.size(), out_path.c_str());
         return kExitOk;
     }
+    // One file per view, all or nothing: every view is encoded before the first file appears.
+    std::vector<std::pair<std::filesystem::path, std::string>> files;
     for (const auto& a : images) {
         const std::filesystem::path p =
             out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
         shade::SensorSettings sensor = o.sensor;
         if (!a.radiance) sensor = {0, shade::ToneMap::clamp, INFINITY, false};
-        shade::write_image(shade::is_hdr_extension(out) ? a.film : displayable_aov(a), p, sensor, output);
-        if (!quiet) std::printf("%s -> %s\n", a.name.c_str(), p.string().c_str());
+        files.push_back(
+            {p, shade::encode_image(shade::is_hdr_extension(out) ? a.film : displayable_aov(a), p, sensor, output)});
     }
+    shade::write_files_atomic(files);
+    if (!quiet)
+        for (std::size_t i = 0; i < images.size(); ++i)
+            std::printf("%s -> %s\n", images[i].name.c_str(), files[i].first.string().c_str());
     return kExitOk;
 }
 
@@ -108,24 +114,28 @@ class RenderCommand final : public Command {
     bool distributed() const override { return true; }
 
     int run() override {
+        using Clock = std::chrono::steady_clock;
+        const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
         const int rank = shade::app::cluster_rank();
         if (rank != 0) quiet = true;
+        if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
+        on_every_rank([&] { check_output(out_path, shade::kImageExtensions, {scene_path}); });
         shade::RenderOptions options;
         shade::Warnings warnings;
         shade::Scene scene;
-        on_every_rank([&] { scene = render_flags.load(scene_path, options, &warnings); });
-        if (rank == 0) print_diagnostics(warnings, "warning");
-        if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
-        if (!known_output(out_path)) {
-            if (rank == 0)
-                std::cerr << "shade: error: " << out_path << ": unknown output format '"
-                          << std::filesystem::path(out_path).extension().string()
-                          << "' (expected .png, .jpg, .exr, .hdr or .pfm)\n";
-            return kExitUsage;
+        const auto t_load = Clock::now();
+        on_every_rank([&] {
+            scene = render_flags.load(scene_path, options, &warnings);
+            check_request_size(options);
+        });
+        const double load_seconds = since(t_load);
+        if (rank == 0) {
+            print_diagnostics(warnings, "warning");
+            for (const std::string& w : output_flags.ignored(out_path)) say("warning", w);
         }
         if (options.renderer == shade::Renderer::path) {
             if (!quiet)
-                for (const std::string& note : shade::path_notes(scene)) std::cerr << "shade: note: " << note << "\n";
+                for (const std::string& note : shade::path_notes(scene)) say("note", note);
             std::signal(SIGINT, on_sigint); // Ctrl-C: stop after the passes done, write the picture
         }
         // Debug views take no part in a job: rank 0 renders them while the others wait. The path
@@ -140,7 +150,7 @@ class RenderCommand final : public Command {
         }
 
         Progress progress(!quiet && ::isatty(2));
-        const auto t0 = std::chrono::steady_clock::now();
+        const auto t0 = Clock::now();
         std::string work;
         shade::Film film;
         const bool tiles = shade::app::cluster_distributed() && options.renderer != shade::Renderer::path;
@@ -151,13 +161,16 @@ class RenderCommand final : public Command {
         });
         if (tiles) gather_tiles(film);
         if (rank != 0) return kExitOk;
-        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double seconds = since(t0);
         progress.finish();
+        const auto t_write = Clock::now();
         shade::write_image(film, out_path, options.sensor, output_flags.options());
+        const double write_seconds = since(t_write);
         if (!quiet)
-            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, %.3f s -> %s\n", scene_path.c_str(), options.width,
-                        options.height, scene.triangle_count(), scene.lights.size(), work.c_str(), seconds,
-                        out_path.c_str());
+            std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, load %.3f s, render %.3f s, write %.3f s -> %s\n",
+                        shade::printable(scene_path).c_str(), options.width, options.height, scene.triangle_count(),
+                        scene.lights.size(), work.c_str(), load_seconds, seconds, write_seconds,
+                        shade::printable(out_path).c_str());
         return kExitOk;
     }
 

@@ -52,6 +52,7 @@ int main(int argc, char** argv) {
     } leave_job;
     if (chosen->distributed()) cluster_init(argc, argv);
     const int rank = cluster_rank();
+    remove_partial_outputs_on_signals(); // a killed write leaves no temporary file
 
     try {
         return chosen->run();

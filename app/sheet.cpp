@@ -69,16 +69,29 @@ std::string default_font_path() {
     return "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf";
 }
 
+namespace {
+constexpr int kPad = 8;
+float label_size(int cell_width) { return std::clamp(static_cast<float>(cell_width) / 16.0f, 12.0f, 22.0f); }
+} // namespace
+
+std::pair<int, int> sheet_size(std::size_t count, int columns, int cw, int ch, bool title) {
+    const long long rows = (static_cast<long long>(count) + columns - 1) / columns;
+    const float ls = label_size(cw);
+    const long long label_h = static_cast<int>(ls * 1.6f), title_h = title ? static_cast<int>(ls * 2.2f) : 0;
+    const long long w = kPad + static_cast<long long>(columns) * (cw + kPad),
+                    h = kPad + title_h + rows * (ch + label_h + kPad);
+    constexpr long long kMax = 1 << 30;
+    return {static_cast<int>(std::min(w, kMax)), static_cast<int>(std::min(h, kMax))};
+}
+
 DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title,
                            const Font& font) {
     const int cw = cells.empty() ? 0 : cells[0].image.width, ch = cells.empty() ? 0 : cells[0].image.height;
-    const int rows = (static_cast<int>(cells.size()) + columns - 1) / columns;
-    const float label_size = std::clamp(static_cast<float>(cw) / 16.0f, 12.0f, 22.0f);
-    const int pad = 8, label_h = static_cast<int>(label_size * 1.6f),
-              title_h = title.empty() ? 0 : static_cast<int>(label_size * 2.2f);
+    const float label_size = shade::app::label_size(cw);
+    const int pad = kPad, label_h = static_cast<int>(label_size * 1.6f);
+    const int title_h = title.empty() ? 0 : static_cast<int>(label_size * 2.2f);
     DisplayImage sheet;
-    sheet.width = pad + columns * (cw + pad);
-    sheet.height = pad + title_h + rows * (ch + label_h + pad);
+    std::tie(sheet.width, sheet.height) = sheet_size(cells.size(), columns, cw, ch, !title.empty());
     sheet.values.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 0.12f);
     if (!title.empty())
         font.draw(sheet, pad, pad + static_cast<int>(label_size * 1.3f), title, label_size * 1.2f,

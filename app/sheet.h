@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "shade/image.h"
@@ -34,6 +35,10 @@ struct SheetCell {
     DisplayImage image; ///< RGB, all cells the same size
     std::string label;
 };
+
+/// The size in pixels (width, height) of a sheet of `count` cells of `cell_width` x
+/// `cell_height` in `columns` columns, with a title line when `title`.
+std::pair<int, int> sheet_size(std::size_t count, int columns, int cell_width, int cell_height, bool title);
 
 /// Lay out `cells` in `columns` columns with each label under its image and `title` on top.
 DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title,

@@ -12,7 +12,7 @@ struct ImageDifference {
     double rmse = 0;      ///< sqrt(mean over pixels and channels of (a - b)^2)
     double psnr = 0;      ///< 20 log10(peak / rmse) in dB; infinite for identical images
     double ssim = 1;      ///< mean SSIM of the Rec.709 luminance (Wang et al. 2004), 11x11 Gaussian, sigma 1.5
-    double max_error = 0; ///< largest |a - b| over pixels and channels
+    double max_error = 0; ///< largest |a - b| over pixels and channels; NaN when any difference is NaN
 };
 
 /// Compare two films of the same size. `peak` is the signal range L of PSNR and SSIM (1 for

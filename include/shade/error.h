@@ -4,6 +4,7 @@
 // prints or exits; the CLI prints one line per diagnostic (docs/cli.md, exit codes).
 #pragma once
 
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -47,6 +48,9 @@ std::string closest_match(std::string_view word, const std::vector<std::string_v
 
 /// " (did you mean 'x'?)" when a close candidate exists, else "".
 std::string did_you_mean(std::string_view word, const std::vector<std::string_view>& candidates);
+
+/// A table's names as a message lists them: "a, b or c" (`last` joins the last two).
+std::string choice_list(std::span<const std::string_view> names, std::string_view last = "or");
 
 /// `text` safe to show on a terminal: control bytes (below 0x20, 0x7f, C1 controls, and bytes of
 /// invalid UTF-8) become `\xNN`, so a name read from a file cannot move the cursor, clear the

@@ -93,11 +93,38 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
                       float crease_angle = kDefaultCreaseAngle, Warnings* warnings = nullptr,
                       bool allow_outside_paths = false);
 
+/// Whether `path` can be written as an output, checked before the work that makes it: its folder
+/// exists and is writable, and `path` is absent, a regular file or a symbolic link (never a
+/// folder, device, FIFO or socket). Throws IoError saying which.
+void check_output_path(const std::filesystem::path& path);
+
+/// The one writer of every output file (docs/cli.md#output-files): `bytes` go to a temporary file
+/// created exclusively (O_EXCL, O_NOFOLLOW) under an unpredictable name in `path`'s folder, which
+/// is then renamed over `path` (check_output_path holds before and after). On failure nothing is
+/// left behind and the old file, if any, is untouched. Throws IoError.
+void write_file_atomic(const std::filesystem::path& path, std::string_view bytes);
+
+/// Several files all or nothing: every temporary file is written completely before the first is
+/// renamed; a failure while writing leaves none of them (and no temporary file) behind.
+void write_files_atomic(const std::vector<std::pair<std::filesystem::path, std::string>>& files);
+
+/// Removes the temporary files of writes in progress. Async-signal-safe: for a SIGTERM, SIGINT
+/// or SIGHUP handler, which then ends the process.
+void remove_partial_outputs() noexcept;
+
+/// The bytes `write_image` would write to `path` (the format by its extension).
+std::string encode_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
+                         const OutputOptions& output = {});
+
+/// The bytes `write_display_image` would write to `path` (.png or .jpg).
+std::string encode_display_image(const DisplayImage& image, const std::filesystem::path& path,
+                                 const OutputOptions& output = {}, bool dither = true);
+
 /// Write `film` to `path`, the format chosen by extension: `.png` (8 or 16-bit sRGB through the
 /// sensor, optional alpha), `.jpg`/`.jpeg` (8-bit sRGB through the sensor), and the linear HDR
 /// formats `.exr` (float or half, optional premultiplied alpha), `.hdr` (Radiance RGBE) and
 /// `.pfm` (float), which take the radiance untouched: no exposure, tone mapping or clamping.
-/// The file appears atomically (written to a temporary file in the same folder, then renamed).
+/// The file appears atomically (write_file_atomic).
 void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
                  const OutputOptions& output = {});
 

@@ -39,12 +39,15 @@ ImageDifference compare_images(const Film& ref, const Film& test, float peak) {
                                     std::to_string(test.height));
     ImageDifference d;
     double se = 0;
+    bool nan = false;
     for (std::size_t i = 0; i < ref.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) {
             const double e = static_cast<double>(ref.pixels[i][c]) - test.pixels[i][c];
             se += e * e;
             d.max_error = std::max(d.max_error, std::abs(e));
+            if (std::isnan(e)) nan = true;
         }
+    if (nan) d.max_error = std::numeric_limits<double>::quiet_NaN(); // std::max would drop it
     d.rmse = ref.pixels.empty() ? 0 : std::sqrt(se / (3.0 * static_cast<double>(ref.pixels.size())));
     d.psnr = d.rmse == 0 ? std::numeric_limits<double>::infinity() : 20 * std::log10(peak / d.rmse);
 

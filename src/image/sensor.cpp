@@ -2,6 +2,9 @@
 // stay linear; this is the only place where radiance becomes a display value.
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "shade/image.h"
 
 namespace shade {
@@ -72,12 +75,15 @@ float tpdf(std::uint64_t index) {
 
 template <class T> std::vector<T> quantize(const DisplayImage& img, float max, bool dither) {
     std::vector<T> out(img.values.size());
-    for (std::size_t i = 0; i < img.values.size(); ++i) {
-        const float v = std::clamp(img.values[i], 0.0f, 1.0f);
-        float q = v * max + 0.5f;
-        if (dither && v > 0 && v < 1) q += tpdf(i);
-        out[i] = static_cast<T>(std::clamp(std::floor(q), 0.0f, max));
-    }
+    // Each value depends only on its index (the dither too): any split over threads gives the same bytes.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, img.values.size(), 1 << 16), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            const float v = std::clamp(img.values[i], 0.0f, 1.0f);
+            float q = v * max + 0.5f;
+            if (dither && v > 0 && v < 1) q += tpdf(i);
+            out[i] = static_cast<T>(std::clamp(std::floor(q), 0.0f, max));
+        }
+    });
     return out;
 }
 
@@ -114,16 +120,19 @@ DisplayImage develop(const Film& film, const SensorSettings& s) {
     const int ch = img.channels();
     img.values.resize(film.pixels.size() * ch);
     const float scale = std::exp2(s.exposure);
-    for (std::size_t i = 0; i < film.pixels.size(); ++i) {
-        Rgb c = film.pixels[i];
-        if (img.has_alpha) {
-            const float a = std::clamp(film.alpha[i], 0.0f, 1.0f);
-            c = a > 0 ? c / a : Rgb{0, 0, 0}; // straight alpha
-            img.values[ch * i + 3] = a;
+    // Per pixel and independent: split over threads (large pictures, docs/performance.md#writing-png).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, film.pixels.size(), 1 << 14), [&](const auto& r) {
+        for (std::size_t i = r.begin(); i < r.end(); ++i) {
+            Rgb c = film.pixels[i];
+            if (img.has_alpha) {
+                const float a = std::clamp(film.alpha[i], 0.0f, 1.0f);
+                c = a > 0 ? c / a : Rgb{0, 0, 0}; // straight alpha
+                img.values[ch * i + 3] = a;
+            }
+            const Rgb t = tonemap(s, c * scale);
+            for (int k = 0; k < 3; ++k) img.values[ch * i + k] = srgb_encode(t[k]);
         }
-        const Rgb t = tonemap(s, c * scale);
-        for (int k = 0; k < 3; ++k) img.values[ch * i + k] = srgb_encode(t[k]);
-    }
+    });
     return img;
 }
 

@@ -15,6 +15,7 @@
 #include <ImfRgbaFile.h>
 #include <ImfStdIO.h>
 #include <png.h>
+#include <zlib.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 #include <unistd.h>
@@ -24,33 +25,6 @@
 namespace shade {
 
 namespace {
-
-// Write `bytes` to `path` through a temporary file in the same folder and a rename.
-void write_file_atomic(const std::filesystem::path& path, const std::string& bytes) {
-    static std::atomic<unsigned> counter{0};
-    const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-    std::error_code ec;
-    if (!std::filesystem::is_directory(dir, ec))
-        throw IoError(path.string() + ": cannot write: folder '" + dir.string() + "' does not exist");
-    const std::filesystem::path tmp =
-        dir / ("." + path.filename().string() + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++));
-    {
-        std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-        if (!out) throw IoError(path.string() + ": cannot write: cannot create a file in '" + dir.string() + "'");
-        out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-        out.flush();
-        if (!out) {
-            out.close();
-            std::filesystem::remove(tmp, ec);
-            throw IoError(path.string() + ": write failed (disk full?)");
-        }
-    }
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) {
-        std::filesystem::remove(tmp, ec);
-        throw IoError(path.string() + ": cannot replace the file: " + ec.message());
-    }
-}
 
 void sink_to_string(void* ctx, void* data, int size) {
     static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size);
@@ -92,6 +66,12 @@ std::string encode_png(const DisplayImage& img, int bits, bool dither) {
     png_set_IHDR(png, info, img.width, img.height, bits, img.has_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
+    // Speed over the last percent of size (docs/performance.md#writing-png): zlib level 1 with
+    // run-length matching on the SUB filter's residuals is about 4x faster than libpng's default
+    // (level 6, adaptive filters) and, on renders, about as small.
+    png_set_compression_level(png, 1);
+    png_set_filter(png, 0, PNG_FILTER_SUB);
+    png_set_compression_strategy(png, Z_RLE);
     png_set_rows(png, info, rows.data());
     png_write_png(png, info, PNG_TRANSFORM_IDENTITY, nullptr);
     png_destroy_write_struct(&png, &info);
@@ -175,20 +155,19 @@ std::string encode_exr(const Film& film, bool half, bool alpha) {
     return stream.str();
 }
 
-
 } // namespace
+
+std::string encode_display_image(const DisplayImage& image, const std::filesystem::path& path,
+                                 const OutputOptions& output, bool dither) {
+    const std::string ext = lower_extension(path);
+    if (ext == ".png") return encode_png(image, output.png_bits == 16 ? 16 : 8, dither);
+    if (ext == ".jpg" || ext == ".jpeg") return encode_jpeg(image, dither, std::clamp(output.jpeg_quality, 1, 100));
+    throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
+}
 
 void write_display_image(const DisplayImage& image, const std::filesystem::path& path, const OutputOptions& output,
                          bool dither) {
-    const std::string ext = lower_extension(path);
-    std::string bytes;
-    if (ext == ".png")
-        bytes = encode_png(image, output.png_bits == 16 ? 16 : 8, dither);
-    else if (ext == ".jpg" || ext == ".jpeg")
-        bytes = encode_jpeg(image, dither, std::clamp(output.jpeg_quality, 1, 100));
-    else
-        throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
-    write_file_atomic(path, bytes);
+    write_file_atomic(path, encode_display_image(image, path, output, dither));
 }
 
 void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers,
@@ -226,14 +205,14 @@ bool is_hdr_extension(const std::filesystem::path& path) {
     return ext == ".exr" || ext == ".hdr" || ext == ".pfm";
 }
 
-void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
-                 const OutputOptions& output) {
+std::string encode_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
+                         const OutputOptions& output) {
     const std::string ext = lower_extension(path);
     if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") { // display formats: through the sensor
-        if (output.alpha) return write_display_image(develop(film, sensor), path, output, sensor.dither);
+        if (output.alpha) return encode_display_image(develop(film, sensor), path, output, sensor.dither);
         Film opaque = film;
         opaque.alpha.clear();
-        return write_display_image(develop(opaque, sensor), path, output, sensor.dither);
+        return encode_display_image(develop(opaque, sensor), path, output, sensor.dither);
     }
     std::string bytes;
     try {
@@ -244,14 +223,19 @@ void write_image(const Film& film, const std::filesystem::path& path, const Sens
         else if (ext == ".exr")
             bytes = encode_exr(film, output.exr_half, output.alpha);
         else
-            throw IoError(path.string() + ": unknown output format '" + ext +
-                          "' (expected .png, .jpg, .exr, .hdr or .pfm)");
+            throw IoError(path.string() + ": unknown output format '" + ext + "' (expected " +
+                          choice_list(kImageExtensions) + ")");
     } catch (const IoError&) {
         throw;
     } catch (const std::exception& e) {
         throw IoError(path.string() + ": encoding failed: " + e.what());
     }
-    write_file_atomic(path, bytes);
+    return bytes;
+}
+
+void write_image(const Film& film, const std::filesystem::path& path, const SensorSettings& sensor,
+                 const OutputOptions& output) {
+    write_file_atomic(path, encode_image(film, path, sensor, output));
 }
 
 Film read_pfm(const std::filesystem::path& path) {
@@ -401,9 +385,11 @@ std::shared_ptr<const Texture> fallback_texture() {
 std::shared_ptr<const Texture> texture_from_rgba(const unsigned char* px, int w, int h, bool srgb, Wrap wu, Wrap wv) {
     std::vector<Vec4f> texels(static_cast<std::size_t>(w) * h);
     float lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(static_cast<float>(i) / 255.0f) : static_cast<float>(i) / 255.0f;
+    for (int i = 0; i < 256; ++i)
+        lut[i] = srgb ? srgb_decode(static_cast<float>(i) / 255.0f) : static_cast<float>(i) / 255.0f;
     for (std::size_t i = 0; i < texels.size(); ++i)
-        texels[i] = {lut[px[4 * i]], lut[px[4 * i + 1]], lut[px[4 * i + 2]], static_cast<float>(px[4 * i + 3]) / 255.0f};
+        texels[i] = {lut[px[4 * i]], lut[px[4 * i + 1]], lut[px[4 * i + 2]],
+                     static_cast<float>(px[4 * i + 3]) / 255.0f};
     return make_texture(w, h, std::move(texels), wu, wv);
 }
 } // namespace
@@ -417,8 +403,10 @@ std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::si
     };
     if (size > (1u << 31)) return warn("too large");
     const int len = static_cast<int>(size);
-    if (!stbi_info_from_memory(data, len, &w, &h, &n)) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
-    if (w <= 0 || h <= 0 || w > 16384 || h > 16384) return warn(std::to_string(w) + " x " + std::to_string(h) + " is too large");
+    if (!stbi_info_from_memory(data, len, &w, &h, &n))
+        return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
+    if (w <= 0 || h <= 0 || w > 16384 || h > 16384)
+        return warn(std::to_string(w) + " x " + std::to_string(h) + " is too large");
     unsigned char* px = stbi_load_from_memory(data, len, &w, &h, &n, 4);
     if (!px) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
     auto t = texture_from_rgba(px, w, h, srgb, wrap_u, wrap_v);
@@ -430,12 +418,13 @@ std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, b
                                             Warnings* warnings) {
     std::ifstream in(path, std::ios::binary);
     if (!in) {
-        if (warnings) warnings->push_back({path.string(), 0, 0, "texture not found; using a checkerboard in its place"});
+        if (warnings)
+            warnings->push_back({path.string(), 0, 0, "texture not found; using a checkerboard in its place"});
         return fallback_texture();
     }
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    return decode_texture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path.string(), srgb, wrap_u,
-                          wrap_v, warnings);
+    return decode_texture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path.string(), srgb,
+                          wrap_u, wrap_v, warnings);
 }
 
 } // namespace shade

@@ -62,6 +62,15 @@ std::string did_you_mean(std::string_view word, const std::vector<std::string_vi
     return m.empty() ? std::string() : " (did you mean '" + m + "'?)";
 }
 
+std::string choice_list(std::span<const std::string_view> names, std::string_view last) {
+    std::string out;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+        if (i > 0) out += i + 1 == names.size() ? " " + std::string(last) + " " : ", ";
+        out += names[i];
+    }
+    return out;
+}
+
 std::string printable(std::string_view text) {
     std::string out;
     out.reserve(text.size());

@@ -36,12 +36,13 @@ shade_cli_test(unknown_field 1 "render ${D}/unknown_field.json"
   REGEX "unknown_field.json:1:13: camera: unknown field 'postion' \\(did you mean 'position'\\?\\)")
 shade_cli_test(bad_obj 1 "render ${D}/bad_obj_scene.json" REGEX "bad_nan.obj:2:3: expected a finite number, found 'nan'")
 shade_cli_test(render_png 0 "render ${D}/tiny.json -o tiny.png --spp 4 --threads 2"
-  REGEX "40x30, [0-9]+ triangles, 1 lights, phong shading, 4 spp, [0-9.]+ s -> tiny.png" FILE tiny.png)
+  REGEX "40x30, [0-9]+ triangles, 1 lights, phong shading, 4 spp, load [0-9.]+ s, render [0-9.]+ s, write [0-9.]+ s -> tiny.png" FILE tiny.png)
 shade_cli_test(render_pfm 0 "render ${D}/tiny.json -o tiny.pfm --shading gouraud --lighting opengl -q" FILE tiny.pfm FORBID ".")
 shade_cli_test(render_exr 0 "render ${D}/tiny.json -o tiny.exr --shading flat --width 20 --height 10" FILE tiny.exr)
 shade_cli_test(render_flags 0 "render ${D}/tiny.json -o flags.png --exposure 1.5 --tonemap aces --cull back --two-sided off" FILE flags.png)
 shade_cli_test(render_model 0 "render ${D}/../quad.obj -o quad.png" FILE quad.png)
-shade_cli_test(bad_extension 2 "render ${D}/tiny.json -o tiny.bmp" REGEX "unknown output format '.bmp'" NOFILE tiny.bmp)
+shade_cli_test(bad_extension 2 "render ${D}/tiny.json -o tiny.bmp"
+  REGEX "unknown output format '.bmp' \\(expected .png, .jpg, .jpeg, .exr, .hdr or .pfm\\)" NOFILE tiny.bmp)
 shade_cli_test(missing_out_dir 1 "render ${D}/tiny.json -o nodir/x.png" REGEX "folder 'nodir' does not exist")
 shade_cli_test(info 0 "info ${D}/tiny.json" REGEX "objects +1 \\(1 meshes\\), [0-9]+ triangles.*point +position \\(2, 3, 2\\)")
 shade_cli_test(info_bad 1 "info ${D}/unknown_field.json" REGEX "did you mean 'position'")
@@ -92,7 +93,8 @@ shade_cli_test(render_aov_exr 0 "render ${D}/tiny.json -o aov.exr --aov all --re
 shade_cli_test(render_aov_bad 2 "render ${D}/tiny.json --aov bogus" REGEX "bogus")
 shade_cli_test(grid 0 "grid ${D}/tiny.json --vary materials.m.shininess=4,64 --vary render.shading=flat,phong -o sheet.png --width 40 --height 30 -q" FILE sheet.png)
 shade_cli_test(grid_bad_path 1 "grid ${D}/tiny.json --vary materials.m.shininess.x=4,64 -o sheet2.png -q" REGEX "not an object" NOFILE sheet2.png)
-shade_cli_test(grid_bad_format 2 "grid ${D}/tiny.json --vary render.spp=1,4 -o sheet.exr" REGEX "contact sheet")
+shade_cli_test(grid_bad_format 2 "grid ${D}/tiny.json --vary render.spp=1,4 -o sheet.exr"
+  REGEX "sheet.exr: unknown output format '.exr' \\(expected .png, .jpg or .jpeg\\)")
 shade_cli_test(plot_fresnel 0 "plot fresnel -o fresnel.svg" FILE fresnel.svg)
 shade_cli_test(plot_spot 0 "plot spot --cutoff 25 --exponents 1,10 -o spot.svg" FILE spot.svg)
 shade_cli_test(compare_same 0 "compare ${D}/ref_a.pfm ${D}/ref_a.pfm --threshold 0" REGEX "RMSE +0\n.*SSIM +1")
@@ -144,3 +146,25 @@ shade_cli_test(usage_nan_exponent 2 "plot spot --exponents 1,nan -o nan2.svg" RE
 # --set before the scene argument (one value per --set).
 shade_cli_test(set_before_scene 0 "render --set image.width=20 ${D}/tiny.json -o set_before.png" REGEX "20x30" FILE set_before.png)
 shade_cli_test(set_before_scene_info 0 "info --set lights.0.position=[1,1,1] ${D}/tiny.json" REGEX "point +position \\(1, 1, 1\\)")
+# Outputs (issue 12, groups 2 and 3): checked before rendering, one atomic writer (outputs.sh:
+# FIFO and folder outputs, debug views all or nothing, SIGTERM, NaN never passes compare).
+add_test(NAME cli.outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh $<TARGET_FILE:shade_cli> ${SHADE_CLI_WORK} ${D}/tiny.json)
+set_tests_properties(cli.outputs PROPERTIES LABELS cli TIMEOUT 120)
+shade_cli_test(output_checked_first 1 "render ${D}/bad_syntax.json -o nodir/x.png" REGEX "folder 'nodir' does not exist" FORBID "trailing comma")
+shade_cli_test(compare_diff_over_input 1 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --diff ${D}/ref_b.pfm"
+  REGEX "ref_b.pfm: cannot write: it is the input file")
+shade_cli_test(plot_bad_extension 2 "plot fresnel -o fresnel.png" REGEX "unknown output format '.png' \\(expected .svg\\)" NOFILE fresnel.png)
+# --width or --height alone keeps the scene's aspect ratio (tiny.json: 40x30).
+shade_cli_test(width_alone 0 "render ${D}/tiny.json -o wide.png --width 80" REGEX "80x60," FILE wide.png)
+shade_cli_test(height_alone 0 "render ${D}/tiny.json -o tall.png --height 15" REGEX "20x15," FILE tall.png)
+shade_cli_test(width_alone_too_tall 2 "render ${D}/tiny.json -o too_tall.png --set image.height=300 --width 16384"
+  REGEX "--width: 16384 keeps the scene's aspect ratio only with a height of 122880, more than 16384" NOFILE too_tall.png)
+# Flags the output format ignores say so.
+shade_cli_test(ignored_alpha 0 "render ${D}/tiny.json -o ign.jpg --alpha" REGEX "warning: --alpha is ignored for .jpg" FILE ign.jpg)
+shade_cli_test(ignored_bits 0 "render ${D}/tiny.json -o ign.hdr --bit-depth 16" REGEX "warning: --bit-depth 16 is ignored for .hdr" FILE ign.hdr)
+shade_cli_test(ignored_none 0 "render ${D}/tiny.json -o ign.png --alpha --bit-depth 16" FORBID "warning" FILE ign.png)
+# Huge requests refused before allocation, with the size they would need.
+shade_cli_test(huge_frame 1 "render ${D}/tiny.json -o huge.png --width 16384 --height 16384 --spp 256"
+  REGEX "16384x16384 at 256 spp is 68719476736 samples in one frame \\(buffers: about [0-9.]+ GB\\)" NOFILE huge.png)
+shade_cli_test(huge_sheet 1 "grid ${D}/tiny.json --vary render.spp=1,2 -o huge_sheet.png --width 16384 --height 100 -q"
+  REGEX "2 cells of 16384x100 make a 32792x[0-9]+ contact sheet, more than 16384" NOFILE huge_sheet.png)
