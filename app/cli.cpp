@@ -292,7 +292,18 @@ shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o,
     o.spp = o.max_depth = kUnset;
     std::vector<shade::SceneOverride> all = overrides();
     all.insert(all.end(), extra.begin(), extra.end());
-    shade::Scene scene = shade::load_scene(path, o, warnings, all);
+    shade::Scene scene;
+    try {
+        scene = shade::load_scene(path, o, warnings, all);
+    } catch (const shade::InputError& e) { // a problem with a --set value is pointed at the argument
+        std::vector<shade::Diagnostic> ds = e.diagnostics();
+        for (shade::Diagnostic& d : ds)
+            for (const shade::SceneOverride& x : all)
+                if (d.message.starts_with(x.path) && d.message.size() > x.path.size() &&
+                    std::string_view(":.[ ").find(d.message[x.path.size()]) != std::string_view::npos)
+                    d = {"--set " + x.path + "=" + x.value, 0, 0, d.message};
+        throw shade::InputError(std::move(ds));
+    }
     apply(o);
     apply(scene);
     if (o.max_depth == kUnset) o.max_depth = shade::default_max_depth(o.renderer);

@@ -1,4 +1,7 @@
-// `shade info`: what a scene holds (triangles, lights, materials, bounds) and its problems.
+// `shade info`: what a scene holds (triangles, lights with their colours, materials with emission
+// and textures, bounds) and its problems. Numbers print in their shortest exact form; names from
+// files go through shade::printable, so no control byte of a file reaches the terminal.
+#include <charconv>
 #include <cstdio>
 #include <variant>
 
@@ -8,76 +11,99 @@ namespace shade::app {
 
 namespace {
 
-std::string describe(const shade::Light& l) {
-    char buf[256];
-    std::visit(
-        Overload{
-            [&](const shade::DirectionalLight& d) {
-                std::snprintf(buf, sizeof buf, "directional  direction (%g, %g, %g)", d.direction.x, d.direction.y,
-                              d.direction.z);
-            },
-            [&](const shade::PointLight& p) {
-                std::snprintf(buf, sizeof buf,
-                              "point        position (%g, %g, %g), attenuation [%g, %g, %g], radius %g", p.position.x,
-                              p.position.y, p.position.z, p.attenuation.constant, p.attenuation.linear,
-                              p.attenuation.quadratic, p.radius);
-            },
-            [&](const shade::SpotLight& s) {
-                std::snprintf(
-                    buf, sizeof buf,
-                    "spot         position (%g, %g, %g), direction (%g, %g, %g), cutoff %g deg, exponent %g, radius %g",
-                    s.position.x, s.position.y, s.position.z, s.direction.x, s.direction.y, s.direction.z,
-                    shade::degrees(s.cutoff), s.exponent, s.radius);
-            },
-        },
-        l);
-    return buf;
+/// The shortest text that reads back as `v` (no %g rounding).
+std::string num(float v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
+std::string vec(Vec3 v) { return "(" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + ")"; }
+
+std::string colour(const shade::LightColor& c) {
+    return "colour diffuse " + vec(c.diffuse) + ", specular " + vec(c.specular) + ", ambient " + vec(c.ambient);
 }
 
-int run_info(const std::string& path, const std::vector<shade::SceneOverride>& overrides) {
+std::string describe(const shade::Light& l) {
+    return std::visit(Overload{
+                          [&](const shade::DirectionalLight& d) {
+                              return "directional  direction " + vec(d.direction) + ", " + colour(d.color);
+                          },
+                          [&](const shade::PointLight& p) {
+                              return "point        position " + vec(p.position) + ", attenuation [" +
+                                     num(p.attenuation.constant) + ", " + num(p.attenuation.linear) + ", " +
+                                     num(p.attenuation.quadratic) + "], radius " + num(p.radius) + ", " +
+                                     colour(p.color);
+                          },
+                          [&](const shade::SpotLight& s) {
+                              return "spot         position " + vec(s.position) + ", direction " + vec(s.direction) +
+                                     ", cutoff " + num(shade::degrees(s.cutoff)) + " deg, exponent " + num(s.exponent) +
+                                     ", radius " + num(s.radius) + ", " + colour(s.color);
+                          },
+                      },
+                      l);
+}
+
+// The textures of a material, "colour 512x512, normal 256x256", or "" when it has none.
+std::string textures(const shade::Material& m) {
+    const std::pair<const char*, const shade::TextureRef*> maps[] = {{"colour", &m.color_map},
+                                                                     {"specular", &m.specular_map},
+                                                                     {"shininess", &m.shininess_map},
+                                                                     {"emission", &m.emission_map},
+                                                                     {"metallic-roughness", &m.metallic_roughness_map},
+                                                                     {"opacity", &m.opacity_map},
+                                                                     {"normal", &m.normal_map}};
+    std::string out;
+    for (const auto& [name, ref] : maps)
+        if (*ref)
+            out += std::string(out.empty() ? "" : ", ") + name + " " + std::to_string(ref->texture->width()) + "x" +
+                   std::to_string(ref->texture->height());
+    return out;
+}
+
+int run_info(const std::string& path, const std::vector<shade::SceneOverride>& overrides, bool allow_outside_paths) {
     shade::RenderOptions options;
+    options.allow_outside_paths = allow_outside_paths;
     shade::Warnings warnings;
     const shade::Scene scene = shade::load_scene(path, options, &warnings, overrides);
     const shade::Bounds3 b = scene.bounds();
-    std::printf("scene      %s\n", path.c_str());
+    std::printf("scene      %s\n", shade::printable(path).c_str());
     std::printf("image      %d x %d, renderer %s, shading %s, lighting %s, %d spp\n", options.width, options.height,
                 std::string(shade::kRendererNames[static_cast<int>(options.renderer)]).c_str(),
                 std::string(shade::kShadingNames[static_cast<int>(options.shading)]).c_str(),
                 std::string(shade::kLightingNames[static_cast<int>(options.lighting)]).c_str(), options.spp);
-    std::printf("camera     %s at (%g, %g, %g) looking at (%g, %g, %g)\n",
+    std::printf("camera     %s at %s looking at %s\n",
                 scene.camera.type == shade::Camera::Type::perspective ? "perspective" : "orthographic",
-                scene.camera.position.x, scene.camera.position.y, scene.camera.position.z, scene.camera.look_at.x,
-                scene.camera.look_at.y, scene.camera.look_at.z);
+                vec(scene.camera.position).c_str(), vec(scene.camera.look_at).c_str());
     std::printf("objects    %zu (%zu meshes), %zu triangles\n", scene.objects.size(), scene.meshes.size(),
                 scene.triangle_count());
-    if (!b.empty())
-        std::printf("bounds     (%g, %g, %g) - (%g, %g, %g)\n", b.lo.x, b.lo.y, b.lo.z, b.hi.x, b.hi.y, b.hi.z);
-    std::printf("ambient    (%g, %g, %g)\n", scene.ambient.x, scene.ambient.y, scene.ambient.z);
+    if (!b.empty()) std::printf("bounds     %s - %s\n", vec(b.lo).c_str(), vec(b.hi).c_str());
+    std::printf("ambient    %s\n", vec(scene.ambient).c_str());
     if (scene.environment.image)
-        std::printf("environment %d x %d image, intensity %g\n", scene.environment.image->width,
-                    scene.environment.image->height, scene.environment.intensity);
+        std::printf("environment %d x %d image, intensity %s\n", scene.environment.image->width,
+                    scene.environment.image->height, num(scene.environment.intensity).c_str());
     else if (shade::has_environment(scene.environment))
-        std::printf("environment uniform (%g, %g, %g)\n", scene.environment.color.x, scene.environment.color.y,
-                    scene.environment.color.z);
+        std::printf("environment uniform %s\n", vec(scene.environment.color).c_str());
     std::printf("lights     %zu\n", scene.lights.size());
     for (const auto& l : scene.lights) std::printf("  %s\n", describe(l).c_str());
     std::printf("materials  %zu\n", scene.materials.size());
     static constexpr const char* kFresnel[] = {"none", "schlick", "dielectric", "conductor", "conductor-approx"};
     for (const auto& m : scene.materials) {
+        std::string line;
         if (m.model == shade::ReflectionModel::pbr)
-            std::printf("  %-12s pbr, base (%g, %g, %g), metallic %g, roughness %g, emission (%g, %g, %g)\n",
-                        m.name.c_str(), m.base_color.x, m.base_color.y, m.base_color.z, m.metallic, m.roughness,
-                        m.emission.x, m.emission.y, m.emission.z);
+            line =
+                "pbr, base " + vec(m.base_color) + ", metallic " + num(m.metallic) + ", roughness " + num(m.roughness);
         else
-            std::printf("  %-12s %s, diffuse (%g, %g, %g), specular (%g, %g, %g), shininess %g, fresnel %s\n",
-                        m.name.c_str(), std::string(shade::kReflectionModelNames[static_cast<int>(m.model)]).c_str(),
-                        m.diffuse.x, m.diffuse.y, m.diffuse.z, m.specular.x, m.specular.y, m.specular.z, m.shininess,
-                        kFresnel[static_cast<int>(m.fresnel)]);
+            line = std::string(shade::kReflectionModelNames[static_cast<int>(m.model)]) + ", diffuse " +
+                   vec(m.diffuse) + ", specular " + vec(m.specular) + ", shininess " + num(m.shininess) + ", fresnel " +
+                   kFresnel[static_cast<int>(m.fresnel)];
+        line += ", emission " + vec(m.emission);
+        if (const std::string t = textures(m); !t.empty()) line += ", textures: " + t;
+        std::printf("  %-12s %s\n", shade::printable(m.name).c_str(), line.c_str());
     }
     if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0} && !shade::has_environment(scene.environment))
         warnings.push_back({path, 0, 0, "no lights, no ambient and no environment: only emission will show"});
     std::printf("problems   %zu\n", warnings.size());
-    for (const auto& w : warnings) std::printf("  %s\n", w.to_string().c_str());
+    for (const auto& w : warnings) std::printf("  %s\n", shade::printable(w.to_string()).c_str());
     return kExitOk;
 }
 
@@ -88,13 +114,18 @@ class InfoCommand final : public Command {
         info->add_option("scene", info_path, "scene file")->required();
         info->add_option("--set", info_sets, "change a scene field before loading: PATH=VALUE")
             ->allow_extra_args(false);
+        info->add_flag("--allow-outside-paths", allow_outside_paths,
+                       "let model files refer to files outside their folder");
         return info;
     }
-    int run() override { return run_info(info_path, RenderFlags::parse_assignments(info_sets, "--set")); }
+    int run() override {
+        return run_info(info_path, RenderFlags::parse_assignments(info_sets, "--set"), allow_outside_paths);
+    }
 
   private:
     std::string info_path;
     std::vector<std::string> info_sets;
+    bool allow_outside_paths = false;
 };
 
 } // namespace

@@ -772,8 +772,12 @@ void apply_override(Value& root, const SceneOverride& o, const std::string& file
     Value replacement;
     try {
         replacement = json::parse(o.value, "--set");
-    } catch (const InputError&) {
-        replacement.type = Value::Type::string; // a bare word
+    } catch (const InputError& e) {
+        // A bare word is a string; what starts like a number, array, object or string is JSON
+        // that failed (1e400: "number out of range").
+        if (!o.value.empty() && std::string_view("-+.0123456789[{\"").find(o.value[0]) != std::string_view::npos)
+            fail(e.diagnostics().front().message);
+        replacement.type = Value::Type::string;
         replacement.string = o.value;
     }
     Value* at = &root;
@@ -795,6 +799,12 @@ void apply_override(Value& root, const SceneOverride& o, const std::string& file
             if (!at->is_object()) fail("'" + key + "' is inside " + json::type_name(at->type) + ", not an object");
             for (auto& [k, v] : at->members)
                 if (k == key) next = &v;
+            // A field of a material that does not exist is a typo, not a new material.
+            if (!next && at == root.find("materials") && dot != std::string::npos) {
+                std::vector<std::string_view> names;
+                for (const auto& m : at->members) names.push_back(m.first);
+                fail("the scene has no material '" + key + "'" + did_you_mean(key, names));
+            }
             if (!next) {
                 at->members.push_back({key, Value{}});
                 at->key_pos.push_back({});

@@ -168,3 +168,22 @@ shade_cli_test(huge_frame 1 "render ${D}/tiny.json -o huge.png --width 16384 --h
   REGEX "16384x16384 at 256 spp is 68719476736 samples in one frame \\(buffers: about [0-9.]+ GB\\)" NOFILE huge.png)
 shade_cli_test(huge_sheet 1 "grid ${D}/tiny.json --vary render.spp=1,2 -o huge_sheet.png --width 16384 --height 100 -q"
   REGEX "2 cells of 16384x100 make a 32792x[0-9]+ contact sheet, more than 16384" NOFILE huge_sheet.png)
+# shade info: light colours, emission and textures; names from files printed without their
+# control bytes (the escape sequences in control_name.json would retitle and clear a terminal).
+string(ASCII 27 SHADE_ESC)
+string(ASCII 7 SHADE_BEL)
+shade_cli_test(info_control_bytes 0 "info ${D}/control_name.json"
+  REGEX "evil\\\\x1b\\]0;pwned\\\\x07\\\\x1b\\[2J blinn-phong.*emission \\(0.1, 0, 0\\)" FORBID "${SHADE_ESC}|${SHADE_BEL}")
+shade_cli_test(info_light_colour 0 "info ${D}/control_name.json" REGEX "point .*colour diffuse \\(0.5, 0.25, 1\\)")
+shade_cli_test(info_textures 0 "info ${D}/../models/textured/quad.obj" REGEX "textures: colour [0-9]+x[0-9]+")
+shade_cli_test(info_outside_paths 0 "info ${D}/../models/escape/escape.obj --allow-outside-paths" REGEX "triangles")
+shade_cli_test(info_outside_refused 1 "info ${D}/../models/escape/escape.obj" REGEX "pass --allow-outside-paths")
+# --set: a field of a material that does not exist, a number out of range, a bad value: each
+# error names the argument.
+shade_cli_test(set_no_material 1 "render ${D}/tiny.json -o set_nm.png --set materials.n.shininess=3"
+  REGEX "--set materials.n.shininess=3: the scene has no material 'n' \\(did you mean 'm'\\?\\)" NOFILE set_nm.png)
+shade_cli_test(set_out_of_range 1 "render ${D}/tiny.json -o set_oor.png --set materials.m.shininess=1e400"
+  REGEX "--set materials.m.shininess=1e400: .*out of range" NOFILE set_oor.png)
+shade_cli_test(set_bad_value 1 "render ${D}/tiny.json -o set_bv.png --set materials.m.shininess=shiny"
+  REGEX "^shade: error: --set materials.m.shininess=shiny: materials.m.shininess: expected a number" NOFILE set_bv.png)
+shade_cli_test(set_new_material 0 "info ${D}/tiny.json --set materials.n={}" REGEX "materials +2")
