@@ -1,12 +1,13 @@
 # The two quick-start commands (README): `make demo` and `make test`. Both install missing
-# Debian packages, configure with the CMake preset "release" and build.
+# Debian packages and configure with the CMake preset "release"; `make demo` then builds only
+# the `shade` CLI (the first picture waits for one target), `make test` everything.
 PRESET ?= release
 BUILD  := build/$(PRESET)
 SCENE  ?= scenes/teapot.json
 OUT    ?= out/teapot.png
 JOBS   ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build demo test bench gallery clean
+.PHONY: all deps configure build cli demo test bench gallery clean
 
 all: build
 
@@ -19,7 +20,10 @@ configure: deps
 build: configure
 	@cmake --build --preset $(PRESET) -j $(JOBS)
 
-demo: build
+cli: configure
+	@cmake --build --preset $(PRESET) -j $(JOBS) --target shade_cli
+
+demo: cli
 	@mkdir -p $(dir $(OUT))
 	@$(BUILD)/shade render $(SCENE) -o $(OUT)
 	@echo "$(abspath $(OUT))"
@@ -27,7 +31,7 @@ demo: build
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)
 
-gallery: build
+gallery: cli
 	@scripts/gallery.sh $(BUILD)/shade
 
 bench: build

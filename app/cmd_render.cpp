@@ -98,7 +98,9 @@ class RenderCommand final : public Command {
     CLI::App* bind(CLI::App& app) override {
         auto* render = app.add_subcommand("render", "render a scene (.json) or a model (.obj) to an image");
         render->add_option("scene", scene_path, "scene file")->required();
-        render->add_option("-o,--output", out_path, "output image: .png, .jpg (sRGB), .exr, .hdr, .pfm (linear)");
+        render->add_option("-o,--output", out_path,
+                           "output image: " + shade::choice_list(shade::kImageExtensions) +
+                               " (.png, .jpg sRGB; .exr, .hdr, .pfm linear)");
         render_flags.bind(render);
         output_flags.bind(render);
         std::vector<std::string> aov_names = names(shade::kAovNames);

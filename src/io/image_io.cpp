@@ -275,8 +275,8 @@ Film read_image(const std::filesystem::path& path) {
     if (ext == ".pfm") return read_pfm(path);
     if (ext == ".exr") return read_exr(path);
     const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
-    if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".hdr")
-        fail("unknown image format '" + ext + "' (expected .png, .jpg, .exr, .hdr or .pfm)");
+    if (std::find(std::begin(kImageExtensions), std::end(kImageExtensions), ext) == std::end(kImageExtensions))
+        fail("unknown image format '" + ext + "' (expected " + choice_list(kImageExtensions) + ")");
     require_file(path);
     int w = 0, h = 0, n = 0;
     if (!stbi_info(path.c_str(), &w, &h, &n)) fail(std::string("not a readable image: ") + stbi_failure_reason());

@@ -29,7 +29,7 @@ Model load_model(const std::filesystem::path& path, float crease_angle, Warnings
         return detail::load_assimp(path, crease_angle, warnings, allow_outside_paths);
     }
     throw InputError(Diagnostic{path.string(), 0, 0,
-                                "unknown model format '" + ext + "' (expected .obj, .gltf, .glb, .dae, .ply or .stl)"});
+                                "unknown model format '" + ext + "' (expected " + choice_list(kModelExtensions) + ")"});
 }
 
 } // namespace shade

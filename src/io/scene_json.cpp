@@ -660,7 +660,7 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                     std::end(kModelExtensions)) {
                     r.error(*mesh,
                             what + ".mesh: '" + *file +
-                                "' is not a supported model format (expected .obj, .gltf, .glb, .dae, .ply or .stl)");
+                                "' is not a supported model format (expected " + choice_list(kModelExtensions) + ")");
                     continue;
                 }
                 try {
@@ -907,7 +907,7 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     if (ext != ".json")
         throw InputError(Diagnostic{path.string(), 0, 0,
                                     "unknown scene format '" + ext +
-                                        "' (expected .json, or a model: .obj, .gltf, .glb, .dae, .ply, .stl)"});
+                                        "' (expected .json, or a model: " + choice_list(kModelExtensions) + ")"});
     return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings, overrides);
 }
 

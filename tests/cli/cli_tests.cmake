@@ -187,3 +187,7 @@ shade_cli_test(set_out_of_range 1 "render ${D}/tiny.json -o set_oor.png --set ma
 shade_cli_test(set_bad_value 1 "render ${D}/tiny.json -o set_bv.png --set materials.m.shininess=shiny"
   REGEX "^shade: error: --set materials.m.shininess=shiny: materials.m.shininess: expected a number" NOFILE set_bv.png)
 shade_cli_test(set_new_material 0 "info ${D}/tiny.json --set materials.n={}" REGEX "materials +2")
+# `make demo` builds the shade CLI only (issue 12, group 4); `make test` builds everything.
+add_test(NAME cli.make_demo_one_target
+         COMMAND sh -c "make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -q -- '--target shade_cli' && ! make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -E 'cmake --build [^|]*$' | grep -v -q -- '--target' && make -n -C '${PROJECT_SOURCE_DIR}' test | grep -E 'cmake --build' | grep -v -q -- '--target'")
+set_tests_properties(cli.make_demo_one_target PROPERTIES LABELS cli)
