@@ -75,7 +75,8 @@ float tpdf(std::uint64_t index) {
 
 template <class T> std::vector<T> quantize(const DisplayImage& img, float max, bool dither) {
     std::vector<T> out(img.values.size());
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, img.values.size(), 65536), [&](const auto& r) {
+    // Each value depends only on its index (the dither too): any split over threads gives the same bytes.
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, img.values.size(), 1 << 16), [&](const auto& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
             const float v = std::clamp(img.values[i], 0.0f, 1.0f);
             float q = v * max + 0.5f;
@@ -119,8 +120,8 @@ DisplayImage develop(const Film& film, const SensorSettings& s) {
     const int ch = img.channels();
     img.values.resize(film.pixels.size() * ch);
     const float scale = std::exp2(s.exposure);
-    // Pixel by pixel, in parallel (each pixel's value depends on it alone).
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, film.pixels.size(), 16384), [&](const auto& r) {
+    // Per pixel and independent: split over threads (large pictures, docs/performance.md#writing-png).
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, film.pixels.size(), 1 << 14), [&](const auto& r) {
         for (std::size_t i = r.begin(); i < r.end(); ++i) {
             Rgb c = film.pixels[i];
             if (img.has_alpha) {

@@ -36,12 +36,13 @@ shade_cli_test(unknown_field 1 "render ${D}/unknown_field.json"
   REGEX "unknown_field.json:1:13: camera: unknown field 'postion' \\(did you mean 'position'\\?\\)")
 shade_cli_test(bad_obj 1 "render ${D}/bad_obj_scene.json" REGEX "bad_nan.obj:2:3: expected a finite number, found 'nan'")
 shade_cli_test(render_png 0 "render ${D}/tiny.json -o tiny.png --spp 4 --threads 2"
-  REGEX "40x30, [0-9]+ triangles, 1 lights, phong shading, 4 spp, [0-9.]+ s -> tiny.png" FILE tiny.png)
+  REGEX "40x30, [0-9]+ triangles, 1 lights, phong shading, 4 spp, load [0-9.]+ s, render [0-9.]+ s, write [0-9.]+ s -> tiny.png" FILE tiny.png)
 shade_cli_test(render_pfm 0 "render ${D}/tiny.json -o tiny.pfm --shading gouraud --lighting opengl -q" FILE tiny.pfm FORBID ".")
 shade_cli_test(render_exr 0 "render ${D}/tiny.json -o tiny.exr --shading flat --width 20 --height 10" FILE tiny.exr)
 shade_cli_test(render_flags 0 "render ${D}/tiny.json -o flags.png --exposure 1.5 --tonemap aces --cull back --two-sided off" FILE flags.png)
 shade_cli_test(render_model 0 "render ${D}/../quad.obj -o quad.png" FILE quad.png)
-shade_cli_test(bad_extension 2 "render ${D}/tiny.json -o tiny.bmp" REGEX "unknown output format '.bmp'" NOFILE tiny.bmp)
+shade_cli_test(bad_extension 2 "render ${D}/tiny.json -o tiny.bmp"
+  REGEX "unknown output format '.bmp' \\(expected .png, .jpg, .jpeg, .exr, .hdr or .pfm\\)" NOFILE tiny.bmp)
 shade_cli_test(missing_out_dir 1 "render ${D}/tiny.json -o nodir/x.png" REGEX "folder 'nodir' does not exist")
 shade_cli_test(info 0 "info ${D}/tiny.json" REGEX "objects +1 \\(1 meshes\\), [0-9]+ triangles.*point +position \\(2, 3, 2\\)")
 shade_cli_test(info_bad 1 "info ${D}/unknown_field.json" REGEX "did you mean 'position'")
@@ -92,7 +93,8 @@ shade_cli_test(render_aov_exr 0 "render ${D}/tiny.json -o aov.exr --aov all --re
 shade_cli_test(render_aov_bad 2 "render ${D}/tiny.json --aov bogus" REGEX "bogus")
 shade_cli_test(grid 0 "grid ${D}/tiny.json --vary materials.m.shininess=4,64 --vary render.shading=flat,phong -o sheet.png --width 40 --height 30 -q" FILE sheet.png)
 shade_cli_test(grid_bad_path 1 "grid ${D}/tiny.json --vary materials.m.shininess.x=4,64 -o sheet2.png -q" REGEX "not an object" NOFILE sheet2.png)
-shade_cli_test(grid_bad_format 2 "grid ${D}/tiny.json --vary render.spp=1,4 -o sheet.exr" REGEX "contact sheet")
+shade_cli_test(grid_bad_format 2 "grid ${D}/tiny.json --vary render.spp=1,4 -o sheet.exr"
+  REGEX "sheet.exr: unknown output format '.exr' \\(expected .png, .jpg or .jpeg\\)")
 shade_cli_test(plot_fresnel 0 "plot fresnel -o fresnel.svg" FILE fresnel.svg)
 shade_cli_test(plot_spot 0 "plot spot --cutoff 25 --exponents 1,10 -o spot.svg" FILE spot.svg)
 shade_cli_test(compare_same 0 "compare ${D}/ref_a.pfm ${D}/ref_a.pfm --threshold 0" REGEX "RMSE +0\n.*SSIM +1")
@@ -107,3 +109,85 @@ shade_cli_test(model_force 0 "info ${D}/../models/strip.gltf" REGEX "gold-ish +p
 shade_cli_test(model_force_render 0 "render ${D}/../models/strip.gltf -o forced.png --model blinn-phong -q" FILE forced.png)
 shade_cli_test(model_textured 0 "render ${D}/../models/textured/quad.obj -o textured.png --spp 4" REGEX "quad.obj: 800x600, 2 triangles" FILE textured.png FORBID "warning")
 shade_cli_test(model_textured_trace 0 "render ${D}/../models/textured/quad.obj -o textured_t.png --renderer trace -q" FILE textured_t.png)
+# shade bench (docs/performance.md#shade-bench): the JSON fields and the frames that ran.
+foreach(r raster trace path)
+  add_test(NAME cli.bench_json_${r} COMMAND ${CMAKE_COMMAND} -DSHADE=$<TARGET_FILE:shade_cli> -DWORKDIR=${SHADE_CLI_WORK}
+           -DSCENE=${D}/tiny.json -DFRAMES=5 -DRENDERER=${r} -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench.cmake)
+  set_tests_properties(cli.bench_json_${r} PROPERTIES LABELS cli)
+endforeach()
+shade_cli_test(bench_table 0 "bench ${D}/tiny.json --frames 3 --warmup 0 --threads 1"
+  REGEX "load +[0-9.]+ s.*frames +3 timed after 0 warm-up.*frame +median [0-9.]+ ms, min [0-9.]+ ms.*triangles/s.*peak RSS +[0-9.]+ MB")
+shade_cli_test(bench_bad_frames 2 "bench ${D}/tiny.json --frames 0" REGEX "frames")
+# Usage errors (issue 12, group 2): one line `shade: error: ...` (CLI11's own messages included),
+# the closest flag or subcommand suggested, values quoted as given, NaN and infinities refused.
+shade_cli_test(usage_one_line 2 "render ${D}/tiny.json --bogus"
+  REGEX "^shade: error: render: unknown flag '--bogus' \\(see shade render --help\\)\n$" FORBID "Run with")
+shade_cli_test(usage_flag_suggestion 2 "render ${D}/tiny.json --sp 3" REGEX "unknown flag '--sp' \\(did you mean '--spp'\\?\\)")
+shade_cli_test(usage_subcommand_suggestion 2 "rendr ${D}/tiny.json"
+  REGEX "^shade: error: unknown subcommand 'rendr' \\(did you mean 'render'\\?\\)")
+shade_cli_test(usage_missing_scene 2 "render" REGEX "^shade: error: render: scene is required\n$")
+shade_cli_test(usage_not_a_number 2 "render ${D}/tiny.json --spp abc" REGEX "^shade: error: render: --spp: 'abc' is not a number\n$")
+shade_cli_test(usage_not_whole 2 "render ${D}/tiny.json --width 2.5" REGEX "--width: '2.5' is not a whole number")
+shade_cli_test(usage_exact_value 2 "render ${D}/tiny.json --exposure 64.0000001"
+  REGEX "--exposure: '64.0000001' is out of range: expected -64..64")
+shade_cli_test(usage_overflow 2 "render ${D}/tiny.json --exposure 1e400" REGEX "--exposure: '1e400' is out of range")
+shade_cli_test(usage_choice_suggestion 2 "render ${D}/tiny.json --renderer trac"
+  REGEX "--renderer: 'trac' is not one of raster, trace, path \\(did you mean 'trace'\\?\\)")
+foreach(flag exposure white aperture focus-distance time)
+  shade_cli_test(usage_nan_${flag} 2 "render ${D}/tiny.json -o nan_${flag}.png --${flag} nan"
+    REGEX "--${flag}: 'nan' is not a finite number" NOFILE nan_${flag}.png)
+  shade_cli_test(usage_inf_${flag} 2 "render ${D}/tiny.json -o inf_${flag}.png --${flag} inf"
+    REGEX "--${flag}: 'inf' is not a finite number" NOFILE inf_${flag}.png)
+endforeach()
+shade_cli_test(usage_nan_compare_exposure 2 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --exposure nan" REGEX "'nan' is not a finite number")
+shade_cli_test(usage_nan_threshold 2 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --threshold nan" REGEX "--threshold: 'nan' is not a finite number")
+shade_cli_test(usage_nan_cutoff 2 "plot spot --cutoff nan -o nan.svg" REGEX "--cutoff: 'nan' is not a finite number" NOFILE nan.svg)
+shade_cli_test(usage_nan_exponent 2 "plot spot --exponents 1,nan -o nan2.svg" REGEX "--exponents: 'nan' is not a finite number" NOFILE nan2.svg)
+# --set before the scene argument (one value per --set).
+shade_cli_test(set_before_scene 0 "render --set image.width=20 ${D}/tiny.json -o set_before.png" REGEX "20x30" FILE set_before.png)
+shade_cli_test(set_before_scene_info 0 "info --set lights.0.position=[1,1,1] ${D}/tiny.json" REGEX "point +position \\(1, 1, 1\\)")
+# Outputs (issue 12, groups 2 and 3): checked before rendering, one atomic writer (outputs.sh:
+# FIFO and folder outputs, debug views all or nothing, SIGTERM, NaN never passes compare).
+add_test(NAME cli.outputs COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh $<TARGET_FILE:shade_cli> ${SHADE_CLI_WORK} ${D}/tiny.json)
+set_tests_properties(cli.outputs PROPERTIES LABELS cli TIMEOUT 120)
+shade_cli_test(output_checked_first 1 "render ${D}/bad_syntax.json -o nodir/x.png" REGEX "folder 'nodir' does not exist" FORBID "trailing comma")
+shade_cli_test(compare_diff_over_input 1 "compare ${D}/ref_a.pfm ${D}/ref_b.pfm --diff ${D}/ref_b.pfm"
+  REGEX "ref_b.pfm: cannot write: it is the input file")
+shade_cli_test(plot_bad_extension 2 "plot fresnel -o fresnel.png" REGEX "unknown output format '.png' \\(expected .svg\\)" NOFILE fresnel.png)
+# --width or --height alone keeps the scene's aspect ratio (tiny.json: 40x30).
+shade_cli_test(width_alone 0 "render ${D}/tiny.json -o wide.png --width 80" REGEX "80x60," FILE wide.png)
+shade_cli_test(height_alone 0 "render ${D}/tiny.json -o tall.png --height 15" REGEX "20x15," FILE tall.png)
+shade_cli_test(width_alone_too_tall 2 "render ${D}/tiny.json -o too_tall.png --set image.height=300 --width 16384"
+  REGEX "--width: 16384 keeps the scene's aspect ratio only with a height of 122880, more than 16384" NOFILE too_tall.png)
+# Flags the output format ignores say so.
+shade_cli_test(ignored_alpha 0 "render ${D}/tiny.json -o ign.jpg --alpha" REGEX "warning: --alpha is ignored for .jpg" FILE ign.jpg)
+shade_cli_test(ignored_bits 0 "render ${D}/tiny.json -o ign.hdr --bit-depth 16" REGEX "warning: --bit-depth 16 is ignored for .hdr" FILE ign.hdr)
+shade_cli_test(ignored_none 0 "render ${D}/tiny.json -o ign.png --alpha --bit-depth 16" FORBID "warning" FILE ign.png)
+# Huge requests refused before allocation, with the size they would need.
+shade_cli_test(huge_frame 1 "render ${D}/tiny.json -o huge.png --width 16384 --height 16384 --spp 256"
+  REGEX "16384x16384 at 256 spp is 68719476736 samples in one frame \\(buffers: about [0-9.]+ GB\\)" NOFILE huge.png)
+shade_cli_test(huge_sheet 1 "grid ${D}/tiny.json --vary render.spp=1,2 -o huge_sheet.png --width 16384 --height 100 -q"
+  REGEX "2 cells of 16384x100 make a 32792x[0-9]+ contact sheet, more than 16384" NOFILE huge_sheet.png)
+# shade info: light colours, emission and textures; names from files printed without their
+# control bytes (the escape sequences in control_name.json would retitle and clear a terminal).
+string(ASCII 27 SHADE_ESC)
+string(ASCII 7 SHADE_BEL)
+shade_cli_test(info_control_bytes 0 "info ${D}/control_name.json"
+  REGEX "evil\\\\x1b\\]0;pwned\\\\x07\\\\x1b\\[2J blinn-phong.*emission \\(0.1, 0, 0\\)" FORBID "${SHADE_ESC}|${SHADE_BEL}")
+shade_cli_test(info_light_colour 0 "info ${D}/control_name.json" REGEX "point .*colour diffuse \\(0.5, 0.25, 1\\)")
+shade_cli_test(info_textures 0 "info ${D}/../models/textured/quad.obj" REGEX "textures: colour [0-9]+x[0-9]+")
+shade_cli_test(info_outside_paths 0 "info ${D}/../models/escape/escape.obj --allow-outside-paths" REGEX "triangles")
+shade_cli_test(info_outside_refused 1 "info ${D}/../models/escape/escape.obj" REGEX "pass --allow-outside-paths")
+# --set: a field of a material that does not exist, a number out of range, a bad value: each
+# error names the argument.
+shade_cli_test(set_no_material 1 "render ${D}/tiny.json -o set_nm.png --set materials.n.shininess=3"
+  REGEX "--set materials.n.shininess=3: the scene has no material 'n' \\(did you mean 'm'\\?\\)" NOFILE set_nm.png)
+shade_cli_test(set_out_of_range 1 "render ${D}/tiny.json -o set_oor.png --set materials.m.shininess=1e400"
+  REGEX "--set materials.m.shininess=1e400: .*out of range" NOFILE set_oor.png)
+shade_cli_test(set_bad_value 1 "render ${D}/tiny.json -o set_bv.png --set materials.m.shininess=shiny"
+  REGEX "^shade: error: --set materials.m.shininess=shiny: materials.m.shininess: expected a number" NOFILE set_bv.png)
+shade_cli_test(set_new_material 0 "info ${D}/tiny.json --set materials.n={}" REGEX "materials +2")
+# `make demo` builds the shade CLI only (issue 12, group 4); `make test` builds everything.
+add_test(NAME cli.make_demo_one_target
+         COMMAND sh -c "make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -q -- '--target shade_cli' && ! make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -E 'cmake --build [^|]*$' | grep -v -q -- '--target' && make -n -C '${PROJECT_SOURCE_DIR}' test | grep -E 'cmake --build' | grep -v -q -- '--target'")
+set_tests_properties(cli.make_demo_one_target PROPERTIES LABELS cli)
