@@ -21,7 +21,7 @@ shade_test(test_loaders unit
   test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_draco.cpp test_fuzz.cpp)
 target_link_libraries(test_loaders PRIVATE draco::draco)
 shade_test(test_image image
-  test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp)
+  test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp test_environment.cpp)
 target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
 # The path tracer: samplers against their pdfs (chi-square) and renders against closed forms.
 shade_test(test_sampling stat test_sampling.cpp)

@@ -63,8 +63,10 @@ TEST(Gltf, CameraLightsAndMaterials) {
     EXPECT_NEAR(point.color.diffuse.z, 0.25f, 1e-6f);
     const auto& spot = std::get<SpotLight>(m.lights[1]);
     EXPECT_NEAR(spot.cutoff, 0.6f, 1e-6f);
-    EXPECT_NEAR(spot.direction.y, -1.0f, 1e-5f);                       // rotated -90 degrees about x: -z becomes -y
-    EXPECT_NEAR(std::pow(std::cos(0.4f), spot.exponent), 0.5f, 1e-4f); // half at the middle angle
+    EXPECT_NEAR(spot.direction.y, -1.0f, 1e-5f); // rotated -90 degrees about x: -z becomes -y
+    ASSERT_TRUE(spot.inner_cutoff);              // glTF's smooth fade, exactly
+    EXPECT_NEAR(*spot.inner_cutoff, 0.2f, 1e-6f);
+    EXPECT_EQ(spot.exponent, 0.0f);
     EXPECT_NEAR(std::get<DirectionalLight>(m.lights[2]).direction.z, -1.0f, 1e-6f);
     const Material& gold = m.materials[0];
     EXPECT_EQ(gold.name, "gold-ish");

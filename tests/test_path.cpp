@@ -239,10 +239,15 @@ TEST(PathUnits, DepthZeroEqualsTheRasterizerAndTheWhittedTracer) {
     sp.cutoff = radians(35);
     sp.exponent = 8;
     sp.color.diffuse = {0.8f, 0.8f, 1};
+    SpotLight soft = sp; // glTF's smooth inner/outer fade, through the same shading core
+    soft.position = {-1.5f, 3, 0};
+    soft.direction = normalize(Vec3{0.2f, -1, -0.2f});
+    soft.exponent = 0;
+    soft.inner_cutoff = radians(15);
     DirectionalLight d;
     d.direction = normalize(Vec3{0.3f, -1, -0.6f});
     d.color.diffuse = {0.3f, 0.3f, 0.3f};
-    s.lights = {p, sp, d};
+    s.lights = {p, sp, soft, d};
     RenderOptions o = opts(64, 48, 64);
     o.max_depth = 0;
     const Film path = render_path(s, o);
@@ -465,4 +470,40 @@ TEST(ThinLens, EveryLensRayOfAPixelMeetsAtTheFocusDistance) {
         const float t = dot(focal - r.origin, r.direction);
         EXPECT_LT(length(r.origin + r.direction * t - focal), 1e-4f);
     }
+}
+
+TEST(SceneWarnings, NothingLightsOrEmissionUnusedAreSaidOnce) {
+    Scene s;
+    add_object(s, make_sphere(1, 8), add_material(s, lambert(0.5f)));
+    RenderOptions raster, path;
+    path.renderer = Renderer::path;
+    const auto says = [](const std::vector<std::string>& w, const char* what) {
+        return w.size() == 1 && w[0].find(what) != std::string::npos;
+    };
+    EXPECT_TRUE(says(scene_warnings(s, raster), "nothing lights the scene"));
+    EXPECT_TRUE(says(scene_warnings(s, path), "nothing lights the scene"));
+    // Ambient light lights the lecture's renderers, not the path tracer.
+    s.ambient = {0.1f, 0.1f, 0.1f};
+    EXPECT_TRUE(scene_warnings(s, raster).empty());
+    EXPECT_TRUE(says(scene_warnings(s, path), "nothing lights the scene"));
+    s.ambient = {0, 0, 0};
+    // A reflection-only environment lights nothing in the rasterizer; the path tracer uses it.
+    s.environment.color = {1, 1, 1};
+    s.environment.illuminate = false;
+    EXPECT_TRUE(says(scene_warnings(s, raster), "nothing lights the scene"));
+    EXPECT_TRUE(scene_warnings(s, path).empty());
+    s.environment.illuminate = true;
+    EXPECT_TRUE(scene_warnings(s, raster).empty());
+    // Emission: a light in the path tracer, only a glow elsewhere.
+    s.environment = {};
+    Material glow = black();
+    glow.name = "lamp";
+    glow.emission = {1, 1, 1};
+    add_object(s, make_sphere(0.2f, 8), add_material(s, glow), translate({0, 2, 0}));
+    EXPECT_TRUE(says(scene_warnings(s, raster), "emissive material 'lamp' glows but lights nothing else"));
+    EXPECT_TRUE(scene_warnings(s, path).empty());
+    RenderOptions trace;
+    trace.renderer = Renderer::trace;
+    s.lights.push_back(PointLight{});
+    EXPECT_TRUE(says(scene_warnings(s, trace), "in the Whitted tracer; --renderer path"));
 }

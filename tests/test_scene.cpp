@@ -54,7 +54,7 @@ TEST(SceneFormat, FullScene) {
       "lights": [
         {"type": "directional", "direction": [0, -2, 0], "color": [1, 0.5, 0.25], "intensity": 2},
         {"type": "point", "position": [1, 2, 3], "attenuation": [1, 0.1, 0.01], "diffuse": [0.5, 0.5, 0.5], "ambient": 0.2},
-        {"type": "spot", "position": [0, 4, 0], "direction": [0, -1, 0], "cutoff": 25, "exponent": 12}
+        {"type": "spot", "position": [0, 4, 0], "direction": [0, -1, 0], "cutoff": 25, "exponent": 12, "inner_cutoff": 10}
       ],
       "materials": {"red": {"model": "phong", "diffuse": [0.8, 0.1, 0.1], "specular": 0.5, "shininess": 40, "emission": [0, 0, 0.1]}},
       "objects": [
@@ -93,6 +93,8 @@ TEST(SceneFormat, FullScene) {
     const auto& sp = std::get<SpotLight>(s.lights[2]);
     EXPECT_NEAR(sp.cutoff, radians(25), 1e-6f);
     EXPECT_EQ(sp.exponent, 12);
+    ASSERT_TRUE(sp.inner_cutoff);
+    EXPECT_NEAR(*sp.inner_cutoff, radians(10), 1e-6f);
     EXPECT_EQ(sp.attenuation.quadratic, 1.0f); // default inverse square
     ASSERT_EQ(s.objects.size(), 4u);
     const Material& red = s.materials[s.objects[0].material];
@@ -145,6 +147,9 @@ TEST(SceneDiagnostics, TypesRangesAndGeometry) {
     EXPECT_TRUE(has(errors(R"({"ambient": [1, 2]})"), "expected an array of 3 numbers, found 2 items"));
     EXPECT_TRUE(has(errors(R"({"ambient": [1, -2, 0]})"), "ambient[1]"));
     EXPECT_TRUE(has(errors(R"({"lights": [{"type": "spot", "cutoff": 120}]})"), "cutoff"));
+    EXPECT_TRUE(has(errors(R"({"lights": [{"type": "spot", "cutoff": 20, "inner_cutoff": 30}]})"),
+                    "inner_cutoff: 30 is larger than the cutoff (20)"));
+    EXPECT_TRUE(has(errors(R"({"environment": {"color": 1, "illuminate": 1}})"), "environment.illuminate"));
     EXPECT_TRUE(
         has(errors(R"({"lights": [{"type": "point", "attenuation": [0, 0, 0]}]})"), "kc + kl + kq must be > 0"));
     EXPECT_TRUE(has(errors(R"({"lights": [{"type": "directional", "direction": [0, 0, 0]}]})"), "zero vector"));

@@ -84,6 +84,35 @@ TEST(Lights, PointIncidence) {
     expect_near(inc.l, {0, 0.6f, 0.8f});
 }
 
+TEST(Lights, SpotConeFadeIsKhrLightsPunctualsReferenceFormula) {
+    // KHR_lights_punctual: lightAngleScale = 1 / max(0.001, cos(inner) - cos(outer)),
+    // lightAngleOffset = -cos(outer) * lightAngleScale, a = saturate(cd * scale + offset), a^2.
+    SpotLight s;
+    s.position = {0, 10, 0};
+    s.direction = {0, -1, 0};
+    s.cutoff = radians(40);
+    s.inner_cutoff = radians(15);
+    const Light l = s;
+    const double scale = 1 / std::max(0.001, std::cos(15.0 * kPi / 180) - std::cos(40.0 * kPi / 180));
+    const double offset = -std::cos(40.0 * kPi / 180) * scale;
+    for (double deg = 0; deg <= 60; deg += 2.5) {
+        const double cd = std::cos(deg * kPi / 180);
+        const double a = std::clamp(cd * scale + offset, 0.0, 1.0);
+        const float x = 10 * static_cast<float>(std::tan(deg * kPi / 180));
+        EXPECT_NEAR(light_incidence(l, {x, 0, 0}).spot, a * a, 1e-5) << deg << " degrees";
+    }
+    EXPECT_EQ(light_incidence(l, {0, 0, 0}).spot, 1.0f);                             // inside the inner cone
+    EXPECT_EQ(light_incidence(l, {10 * std::tan(radians(41.0f)), 0, 0}).spot, 0.0f); // outside the outer
+    // Inner = outer: a hard edge (the 0.001 guard in cos), 1 two degrees inside.
+    EXPECT_NEAR(spot_cone_fade(std::cos(radians(28.0f)), std::cos(radians(30.0f)), std::cos(radians(30.0f))), 1.0f,
+                1e-6f);
+    // The exponent still multiplies (a scene file may give both).
+    s.exponent = 3;
+    const float x = 10 * std::tan(radians(25.0f));
+    const float fade = spot_cone_fade(std::cos(radians(25.0f)), std::cos(radians(15.0f)), std::cos(radians(40.0f)));
+    EXPECT_NEAR(light_incidence(Light{s}, {x, 0, 0}).spot, fade * std::pow(std::cos(radians(25.0f)), 3.0f), 1e-5f);
+}
+
 TEST(Lights, SpotIncidenceUsesAngleToAxis) {
     SpotLight s;
     s.position = {0, 10, 0};

@@ -89,4 +89,10 @@ Film render_path(const Scene& scene, const RenderOptions& options, const Progres
 /// receive, and so on. One line each, without a prefix.
 std::vector<std::string> path_notes(const Scene& scene);
 
+/// What makes a picture dark for a reason the user should hear, for any renderer: nothing lights
+/// the scene (no lights, ambient light, lighting environment or, for the path tracer, emission),
+/// or emissive materials in a renderer that does not use emission as light (the rasterizer, the
+/// Whitted tracer). One line each, without a prefix, saying what to do; empty when all is well.
+std::vector<std::string> scene_warnings(const Scene& scene, const RenderOptions& options);
+
 } // namespace shade

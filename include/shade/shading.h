@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <span>
 #include <string>
@@ -141,10 +142,35 @@ const MeasuredMetal* find_metal(std::string_view name);
 // Lights
 // ---------------------------------------------------------------------------------------------
 
+struct EnvironmentImage;
+namespace detail {
+struct PrefilteredMaps;
+/// The prefiltered lighting of one environment image, made on first use and kept with the
+/// image (EnvironmentLighting). A copy of the image starts without it: its texels may change.
+class PrefilterCache {
+  public:
+    PrefilterCache() = default;
+    PrefilterCache(const PrefilterCache&) {}
+    PrefilterCache& operator=(const PrefilterCache&) {
+        std::lock_guard lock(m_mutex);
+        m_maps.reset();
+        return *this;
+    }
+    /// The maps of `image` (the image that holds this cache), computed once.
+    std::shared_ptr<const PrefilteredMaps> get(const EnvironmentImage& image) const;
+
+  private:
+    mutable std::mutex m_mutex;
+    mutable std::shared_ptr<const PrefilteredMaps> m_maps;
+};
+} // namespace detail
+
 /// An equirectangular (latitude-longitude) image of linear radiance; row 0 is the zenith (+y).
+/// Its texels must not change once it has lit a surface (the prefiltered maps are kept).
 struct EnvironmentImage {
     int width = 0, height = 0;
-    std::vector<Rgb> texels; ///< row-major, width x height
+    std::vector<Rgb> texels;            ///< row-major, width x height
+    detail::PrefilterCache prefiltered; ///< irradiance and glossy maps, made on first use
 };
 
 /// Light from infinitely far away in every direction (lecture, "Environment light map"): what
@@ -154,11 +180,25 @@ struct Environment {
     std::shared_ptr<const EnvironmentImage> image; ///< equirectangular radiance, or null
     float intensity = 1;                           ///< scales the radiance, >= 0
     float rotation = 0;                            ///< radians about +y, counter-clockwise from above
+    /// The environment lights surfaces: the rasterizer with prefiltered maps, the Whitted tracer
+    /// with shadow rays towards it (theory.md#environment-lighting). false keeps the lecture's use:
+    /// background and mirror reflection only. The path tracer always lights with it.
+    bool illuminate = true;
 };
 
 /// Radiance of the environment seen in unit direction `d` (pointing away from the scene).
 /// Image lookup: u = 0.5 + atan2(d.x, -d.z) / 2pi, v = acos(d.y) / pi, bilinear, u wraps.
 Rgb environment_radiance(const Environment& env, Vec3 d);
+
+/// The equirectangular coordinates (u, v) in [0, 1]^2 of unit direction `r` in the image's frame
+/// (before the environment's rotation), as environment_radiance maps them.
+Vec2 environment_uv(Vec3 r);
+/// The unit direction (image frame) at equirectangular coordinates `uv`; inverse of environment_uv.
+Vec3 environment_direction(Vec2 uv);
+/// `d` in the image's frame: the environment's rotation about +y undone.
+Vec3 environment_to_image(const Environment& env, Vec3 d);
+/// `r` from the image's frame back to the world: the environment's rotation applied.
+Vec3 environment_from_image(const Environment& env, Vec3 r);
 
 /// Mean radiance over the sphere of directions (solid-angle weighted).
 Rgb environment_mean(const Environment& env);
@@ -172,6 +212,24 @@ inline bool has_environment(const Environment& env) {
 /// up in the mirror direction of v, weighted by reflection x F(n.v). Used by the rasterizer, which
 /// has no secondary rays; the ray tracer traces the mirror ray instead.
 Rgb environment_reflection(const Material& m, const Environment& env, Vec3 n, Vec3 v);
+
+/// The environment as a light for a renderer without secondary rays (theory.md#environment-lighting):
+/// irradiance and prefiltered radiance, integrated numerically once per image (and kept with it)
+/// and looked up per point. Cheap to construct after the first time for the same image.
+class EnvironmentLighting {
+  public:
+    explicit EnvironmentLighting(const Environment& env);
+    /// E(n) / pi for unit normal `n`: the radiance-weighted mean of max(n.w, 0) over the sphere, so
+    /// that a Lambert surface of albedo kd reflects kd E(n) / pi (kd L in a uniform environment L).
+    Rgb irradiance(Vec3 n) const;
+    /// The radiance averaged over the normalised Phong lobe (e + 1) / (2 pi) max(r.w, 0)^e about
+    /// unit direction `r` (the whole lobe, ignoring the surface's horizon), e >= 0.
+    Rgb radiance(Vec3 r, float e) const;
+
+  private:
+    const Environment* m_env;
+    std::shared_ptr<const detail::PrefilteredMaps> m_maps; // null: a uniform colour
+};
 
 /// The lecture's 9 coefficients of a light: its ambient, diffuse and specular intensities
 /// (La, Ld, Ls). Unitless by default (docs/conventions.md#units).
@@ -202,12 +260,16 @@ struct PointLight {
     float radius = 0; ///< > 0: a spherical light with soft shadows (ray tracer)
 };
 
-/// A point source restricted to a cone: cut-off angle and cos^exponent falloff.
+/// A point source restricted to a cone: cut-off angle and cos^exponent falloff, and optionally
+/// glTF's smooth fade from an inner cone to the cut-off.
 struct SpotLight {
     Vec3 position{0, 0, 0};
     Vec3 direction{0, -1, 0};   ///< unit axis of the cone
     float cutoff = radians(45); ///< half-angle of the cone, radians, in [0, pi/2]
     float exponent = 0;         ///< falloff exponent alpha >= 0
+    /// Half-angle where KHR_lights_punctual's fade begins, radians, in [0, cutoff]: the spot factor
+    /// is multiplied by spot_cone_fade (theory.md#spot-cone-fade). None: a hard edge at the cut-off.
+    std::optional<float> inner_cutoff;
     Attenuation attenuation;
     LightColor color;
     float radius = 0; ///< > 0: a spherical light with soft shadows (ray tracer)
@@ -288,6 +350,15 @@ inline float distance_attenuation(const Attenuation& a, float d) {
 inline float spot_factor(float cos_theta_s, float cos_cutoff, float exponent) {
     if (cos_theta_s < cos_cutoff) return 0.0f;
     return std::pow(std::max(cos_theta_s, 0.0f), exponent);
+}
+
+/// KHR_lights_punctual's angular attenuation between the inner and the outer cone, as the
+/// extension's reference implementation defines it: t = clamp((cos theta_s - cos_outer) /
+/// max(0.001, cos_inner - cos_outer), 0, 1), fade = t^2 (1 inside the inner cone, 0 outside the
+/// outer one; theory.md#spot-cone-fade).
+inline float spot_cone_fade(float cos_theta_s, float cos_inner, float cos_outer) {
+    const float t = std::clamp((cos_theta_s - cos_outer) / std::max(0.001f, cos_inner - cos_outer), 0.0f, 1.0f);
+    return t * t;
 }
 
 /// Lambert's cosine law: max(n.l, 0) (lecture, "Lambertian Diffuse Model"). Unit vectors.
@@ -416,5 +487,11 @@ ShadingTerms shade_terms(const Material& m, Vec3 p, Vec3 n, Vec3 v, const Lighti
 inline Rgb surface_color(const Material& m, Vec3 p, Vec3 n, Vec3 v, const LightingEnvironment& env) {
     return shade_terms(m, p, n, v, env).total();
 }
+
+/// Adds the environment's light to the diffuse and specular terms at a point (unit `n` and `v`)
+/// with the approximations of theory.md#environment-lighting: the prefiltered irradiance for the
+/// diffuse term, prefiltered radiance about the mirror direction times the lobe's integral for
+/// Phong and Blinn-Phong, and the split sum with a numerically integrated table for pbr.
+void add_environment_light(ShadingTerms& t, const Material& m, const EnvironmentLighting& env, Vec3 n, Vec3 v);
 
 } // namespace shade

@@ -220,9 +220,9 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
             s.position = pos;
             s.direction = dot(dir, dir) > 0 ? dir : Vec3{0, -1, 0};
             s.cutoff = std::clamp(al.mAngleOuterCone, 0.0f, kPi / 2);
-            // Like glTF's cones: the cos^exponent falloff that is one half at the middle angle.
-            const float mid = 0.5f * (std::clamp(al.mAngleInnerCone, 0.0f, s.cutoff) + s.cutoff);
-            s.exponent = mid > 0 && std::cos(mid) < 1 ? std::log(0.5f) / std::log(std::cos(mid)) : 0.0f;
+            // The file's inner cone with glTF's smooth fade (spot_cone_fade); Assimp sets the inner
+            // cone equal to the outer one when the file gives none (a hard edge).
+            s.inner_cutoff = std::clamp(al.mAngleInnerCone, 0.0f, s.cutoff);
             s.attenuation = att_ok ? att : Attenuation{};
             s.color = c;
             model.lights.push_back(s);

@@ -440,10 +440,8 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
                     s.position = pos;
                     s.direction = dir;
                     s.cutoff = std::clamp(static_cast<float>(l.spot.outerConeAngle), 0.0f, kPi / 2);
-                    // glTF fades from the inner to the outer cone; the lecture's cos^exponent that
-                    // falls to half at the middle angle stands in for it.
-                    const float mid = 0.5f * static_cast<float>(l.spot.innerConeAngle + l.spot.outerConeAngle);
-                    s.exponent = mid > 0 && std::cos(mid) < 1 ? std::log(0.5f) / std::log(std::cos(mid)) : 0.0f;
+                    // glTF's smooth fade from the inner to the outer cone, exactly (spot_cone_fade).
+                    s.inner_cutoff = std::clamp(static_cast<float>(l.spot.innerConeAngle), 0.0f, s.cutoff);
                     s.color = lc;
                     model.lights.push_back(s);
                 }

@@ -299,7 +299,7 @@ const LightType kLightTypes[] = {
          return l;
      }},
     {"spot",
-     {"position", "direction", "cutoff", "exponent", "attenuation", "radius"},
+     {"position", "direction", "cutoff", "inner_cutoff", "exponent", "attenuation", "radius"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          SpotLight l;
          l.color = c;
@@ -307,6 +307,15 @@ const LightType kLightTypes[] = {
          read_if(v, "direction", l.direction, [&](const Value& x) { return r.direction(x, what + ".direction"); });
          if (const Value* x = v.find("cutoff"))
              if (auto d = r.number(*x, what + ".cutoff", 0, 90)) l.cutoff = radians(static_cast<float>(*d));
+         if (const Value* x = v.find("inner_cutoff"))
+             if (auto d = r.number(*x, what + ".inner_cutoff", 0, 90)) {
+                 if (radians(static_cast<float>(*d)) > l.cutoff) {
+                     std::ostringstream m;
+                     m << what << ".inner_cutoff: " << *d << " is larger than the cutoff (" << degrees(l.cutoff) << ")";
+                     r.error(*x, m.str());
+                 } else
+                     l.inner_cutoff = radians(static_cast<float>(*d));
+             }
          read_if(v, "exponent", l.exponent, [&](const Value& x) { return r.number(x, what + ".exponent", 0, 1e6); });
          read_if(v, "attenuation", l.attenuation,
                  [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
@@ -454,7 +463,9 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
 // ---- environment ------------------------------------------------------------------------------
 
 void read_environment(Reader& r, const Value& v, Scene& s) {
-    if (!r.object(v, "environment", {"color", "file", "intensity", "rotation", "ambient_from_environment"})) return;
+    if (!r.object(v, "environment",
+                  {"color", "file", "intensity", "rotation", "illuminate", "ambient_from_environment"}))
+        return;
     Environment& e = s.environment;
     read_if(v, "color", e.color, [&](const Value& x) { return r.color(x, "environment.color"); });
     read_if(v, "intensity", e.intensity, [&](const Value& x) { return r.number(x, "environment.intensity", 0, 1e30); });
@@ -471,6 +482,7 @@ void read_environment(Reader& r, const Value& v, Scene& s) {
             }
         }
     }
+    read_if(v, "illuminate", e.illuminate, [&](const Value& x) { return r.boolean(x, "environment.illuminate"); });
     bool derive = false;
     read_if(v, "ambient_from_environment", derive,
             [&](const Value& x) { return r.boolean(x, "environment.ambient_from_environment"); });

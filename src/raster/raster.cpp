@@ -311,12 +311,17 @@ Film render_raster(const Scene& scene, const RenderOptions& opt, const ProgressF
     const bool need_vertex_colors = opt.shading == ShadingFrequency::gouraud ||
                                     (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl);
     const auto view_dir = [&](Vec3 p) { return perspective ? normalize(eye - p) : -cam.forward; };
-    // The local model plus the environment-map reflection, at one point of a surface seen from its
-    // front (the side its geometric normal faces) or its back: emission leaves the front only,
-    // unless the material emits from both sides (Material::two_sided_emission).
+    // The environment as a light: its prefiltered maps, made once per image (theory.md#environment-lighting).
+    const bool env_light = scene.environment.illuminate && has_environment(scene.environment);
+    const std::optional<EnvironmentLighting> env_lighting =
+        env_light ? std::optional<EnvironmentLighting>(scene.environment) : std::nullopt;
+    // The local model plus the environment's light and its mirror reflection, at one point of a
+    // surface seen from its front (the side its geometric normal faces) or its back: emission
+    // leaves the front only, unless the material emits from both sides (Material::two_sided_emission).
     const auto shade_point = [&](const Material& m, Vec3 p, Vec3 n, bool front) {
         const Vec3 v = view_dir(p);
         ShadingTerms t = shade_terms(m, p, n, v, env);
+        if (env_lighting) add_environment_light(t, m, *env_lighting, n, v);
         if (!front && !m.two_sided_emission) t.emission = {0, 0, 0};
         return t.total() + environment_reflection(m, scene.environment, n, v);
     };

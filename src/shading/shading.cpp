@@ -107,7 +107,10 @@ LightIncidence light_incidence(const Light& light, Vec3 p) {
                           [&](const PointLight& pt) { return local_incidence(pt.position, pt.attenuation, p); },
                           [&](const SpotLight& s) {
                               LightIncidence inc = local_incidence(s.position, s.attenuation, p);
-                              inc.spot = spot_factor(dot(-inc.l, s.direction), std::cos(s.cutoff), s.exponent);
+                              const float cos_s = dot(-inc.l, s.direction), cos_outer = std::cos(s.cutoff);
+                              inc.spot = spot_factor(cos_s, cos_outer, s.exponent);
+                              if (s.inner_cutoff)
+                                  inc.spot *= spot_cone_fade(cos_s, std::cos(*s.inner_cutoff), cos_outer);
                               return inc;
                           },
                       },

@@ -6,20 +6,7 @@
 
 namespace shade::detail {
 
-namespace {
-// Direction <-> equirectangular (u, v), as environment_radiance maps them (before rotation).
-Vec2 direction_to_uv(Vec3 r) {
-    return {0.5f + std::atan2(r.x, -r.z) / (2 * kPi), std::acos(std::clamp(r.y, -1.0f, 1.0f)) / kPi};
-}
-Vec3 uv_to_direction(Vec2 uv) {
-    const float theta = uv.y * kPi, phi = (uv.x - 0.5f) * 2 * kPi;
-    return {std::sin(theta) * std::sin(phi), std::cos(theta), -std::sin(theta) * std::cos(phi)};
-}
-} // namespace
-
 EnvironmentLight::EnvironmentLight(const Environment& env) : m_env(&env) {
-    m_cos = std::cos(env.rotation);
-    m_sin = std::sin(env.rotation);
     if (!env.image) return;
     const EnvironmentImage& img = *env.image;
     // Weight each texel by the largest luminance in its 3x3 neighbourhood (so every direction the
@@ -48,11 +35,9 @@ Vec3 EnvironmentLight::sample(Vec2 u, float& pdf) const {
     }
     float pdf_uv;
     const Vec2 uv = m_distribution.sample(u, pdf_uv);
-    const Vec3 r = uv_to_direction(uv);
     const float sin_t = std::sin(uv.y * kPi);
     (void)pdf_uv;
-    // Undo the rotation environment_radiance applies: r = R d.
-    const Vec3 d{m_cos * r.x + m_sin * r.z, r.y, -m_sin * r.x + m_cos * r.z};
+    const Vec3 d = environment_from_image(*m_env, environment_direction(uv));
     // The density of the direction as `pdf` computes it, so that a sample on a texel border
     // that rounds into the neighbour reports the same density a BSDF ray would find.
     pdf = sin_t > 0 ? this->pdf(d) : 0.0f;
@@ -61,8 +46,7 @@ Vec3 EnvironmentLight::sample(Vec2 u, float& pdf) const {
 
 float EnvironmentLight::pdf(Vec3 d) const {
     if (m_distribution.empty()) return kUniformSpherePdf;
-    const Vec3 r{m_cos * d.x - m_sin * d.z, d.y, m_sin * d.x + m_cos * d.z};
-    const Vec2 uv = direction_to_uv(r);
+    const Vec2 uv = environment_uv(environment_to_image(*m_env, d));
     const float sin_t = std::sin(uv.y * kPi);
     return sin_t > 0 ? m_distribution.pdf(uv) / (2 * kPi * kPi * sin_t) : 0.0f;
 }

@@ -31,7 +31,6 @@ class EnvironmentLight {
   private:
     const Environment* m_env = nullptr;
     Distribution2D m_distribution; // empty for a uniform colour
-    float m_cos = 1, m_sin = 0;    // the environment's rotation
 };
 
 /// Every light of a scene, for next-event estimation.

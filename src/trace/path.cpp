@@ -405,11 +405,9 @@ std::vector<std::string> path_notes(const Scene& scene) {
     std::vector<bool> used(scene.materials.size(), false);
     for (const Object& o : scene.objects) used[o.material] = true;
     std::string plain;
-    bool emits = has_environment(scene.environment) || !scene.lights.empty();
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
         const Material& m = scene.materials[i];
-        emits |= max_component(m.emission) > 0;
         const float s = Bsdf::energy_scale(m);
         if (s < 1) {
             char buf[64];
@@ -426,10 +424,36 @@ std::vector<std::string> path_notes(const Scene& scene) {
     if (!plain.empty())
         notes.push_back("the path tracer uses the energy-normalised specular lobe for " + plain +
                         " (\"normalized\": true makes the rasterizer and the Whitted tracer use it too)");
-    if (!emits)
-        notes.push_back("nothing in the scene emits light (no lights, emissive materials or environment): the "
-                        "picture is black");
     return notes;
+}
+
+std::vector<std::string> scene_warnings(const Scene& scene, const RenderOptions& options) {
+    std::vector<std::string> out;
+    const bool path = options.renderer == Renderer::path;
+    bool ambient = max_component(scene.ambient) > 0;
+    for (const Light& l : scene.lights) ambient |= max_component(light_color(l).ambient) > 0;
+    // The path tracer always lights with the environment; the others unless it only reflects.
+    const bool env = has_environment(scene.environment) && (path || scene.environment.illuminate);
+    std::vector<bool> used(scene.materials.size(), false);
+    for (const Object& o : scene.objects) used[o.material] = true;
+    std::string emissive;
+    for (std::size_t i = 0; i < scene.materials.size(); ++i)
+        if (used[i] && max_component(scene.materials[i].emission) > 0)
+            emissive += (emissive.empty() ? "'" : ", '") + scene.materials[i].name + "'";
+    if (scene.lights.empty() && !env && (!ambient || path) && emissive.empty()) {
+        out.push_back(path ? "nothing lights the scene (no lights, emissive materials or environment): the picture is "
+                             "black; add a light or an \"environment\""
+                           : "nothing lights the scene (no lights, ambient or environment): the picture is black; add "
+                             "a light, an \"ambient\" colour or an \"environment\"");
+    } else if (!path && !emissive.empty()) {
+        const bool many = emissive.find(',') != std::string::npos;
+        out.push_back(std::string(many ? "emissive materials " : "emissive material ") + emissive +
+                      (many ? " glow but light" : " glows but lights") + " nothing else in the " +
+                      (options.renderer == Renderer::raster ? "rasterizer" : "Whitted tracer") +
+                      (scene.lights.empty() && !env && !ambient ? ", and nothing else lights the scene" : "") +
+                      "; --renderer path lights with emission");
+    }
+    return out;
 }
 
 } // namespace shade

@@ -94,6 +94,26 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
                 add_light_direct(t, m, c, li, sp.n, sp.v, 1.0f / static_cast<float>(count));
         }
     }
+    if (m_env_light) {
+        // The environment as a light (theory.md#environment-lighting): directions importance-sampled
+        // by its radiance, stratified; each unblocked one adds f L cos / pdf, which in the lecture's
+        // units is add_light_direct with colour L and weight 1 / (pi pdf count).
+        const int count = m_opt.light_samples;
+        for (int s = 0; s < count; ++s) {
+            const Vec2 u = stratified(s, count, rng.uniform(), rng.uniform());
+            float pdf = 0;
+            const Vec3 wi = m_env.sample(u, pdf);
+            if (!(pdf > 0) || lambert(sp.n, wi) <= 0) continue;
+            const Rgb l = m_env.radiance(wi);
+            if (max_component(l) <= 0) continue;
+            ++rays;
+            if (m_accel.occluded({shadow_origin(h, sp.ng, wi, sp.front), wi}, INFINITY)) continue;
+            LightIncidence inc;
+            inc.l = wi;
+            add_light_direct(t, m, LightColor{{0, 0, 0}, l, l}, inc, sp.n, sp.v,
+                             1 / (kPi * pdf * static_cast<float>(count)));
+        }
+    }
     return t;
 }
 

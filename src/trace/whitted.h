@@ -5,6 +5,7 @@
 // render_trace and the shadowed debug views use it.
 #pragma once
 
+#include "lights.h"
 #include "sampling.h"
 #include "surface.h"
 
@@ -13,7 +14,10 @@ namespace shade::detail {
 class WhittedIntegrator {
   public:
     WhittedIntegrator(const Scene& scene, const TraceScene& accel, const RenderOptions& opt)
-        : m_scene(scene), m_accel(accel), m_opt(opt), m_footprint(scene.camera, opt.height, opt.spp) {}
+        : m_scene(scene), m_accel(accel), m_opt(opt), m_footprint(scene.camera, opt.height, opt.spp),
+          m_env_light(scene.environment.illuminate && has_environment(scene.environment)) {
+        if (m_env_light) m_env = EnvironmentLight(scene.environment);
+    }
 
     /// Radiance arriving along `ray` (towards its origin), `depth` bounces after the primary
     /// hit. `hit_geometry`, when given, tells whether the ray hit anything (the film's coverage).
@@ -22,7 +26,8 @@ class WhittedIntegrator {
                  float travelled = 0) const;
 
     /// The local model at a hit, with shadow rays: emission (front side), ambient, diffuse,
-    /// specular.
+    /// specular; the environment's light (Environment::illuminate) by `light_samples` shadow rays
+    /// importance-sampled towards it.
     ShadingTerms local(const SurfaceHit& h, const SurfacePoint& sp, Rng& rng, std::uint64_t& rays) const;
 
     float footprint(float distance) const { return m_footprint.side(distance); }
@@ -32,6 +37,8 @@ class WhittedIntegrator {
     const TraceScene& m_accel;
     const RenderOptions& m_opt;
     Footprint m_footprint;
+    bool m_env_light;
+    EnvironmentLight m_env; // the path tracer's environment sampling, when m_env_light
 };
 
 } // namespace shade::detail

@@ -107,3 +107,10 @@ shade_cli_test(model_force 0 "info ${D}/../models/strip.gltf" REGEX "gold-ish +p
 shade_cli_test(model_force_render 0 "render ${D}/../models/strip.gltf -o forced.png --model blinn-phong -q" FILE forced.png)
 shade_cli_test(model_textured 0 "render ${D}/../models/textured/quad.obj -o textured.png --spp 4" REGEX "quad.obj: 800x600, 2 triangles" FILE textured.png FORBID "warning")
 shade_cli_test(model_textured_trace 0 "render ${D}/../models/textured/quad.obj -o textured_t.png --renderer trace -q" FILE textured_t.png)
+# A picture that is black for a reason says so (docs/cli.md#warnings): nothing lights the scene, or
+# emission in a renderer that does not light with it; the picture is still written.
+shade_cli_test(warn_unlit 0 "render ${D}/unlit.json -o unlit.png -q" REGEX "shade: warning: nothing lights the scene \\(no lights, ambient or environment\\).*add a light" FILE unlit.png)
+shade_cli_test(warn_unlit_path 0 "render ${D}/unlit.json -o unlit_path.png -q --renderer path --spp 1" REGEX "warning: nothing lights the scene \\(no lights, emissive materials or environment\\)")
+shade_cli_test(warn_glow_raster 0 "render ${D}/glow.json -o glow.png -q" REGEX "warning: emissive material 'lamp' glows but lights nothing else in the rasterizer, and nothing else lights the scene; --renderer path lights with emission")
+shade_cli_test(warn_glow_path 0 "render ${D}/glow.json -o glow_path.png -q --renderer path --spp 1" FORBID "warning")
+shade_cli_test(warn_lit 0 "render ${D}/tiny.json -o lit.png -q" FORBID "warning")
