@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "shade/io.h"
 
@@ -187,4 +188,94 @@ TEST(ModelSafety, ReferencesMayNotEscapeTheModelsFolder) {
     EXPECT_EQ(load_model(kData / "escape" / "escape.gltf", kDefaultCreaseAngle, nullptr, true).meshes.size(), 2u);
     const Model obj = load_model(kData / "escape" / "escape.obj", kDefaultCreaseAngle, nullptr, true);
     EXPECT_EQ(obj.materials[0].shininess, 50); // glossy, from the library outside
+}
+
+namespace {
+// A copy of the valid strip glTF (data URI) with `from` replaced by `to`, written to a temp file.
+fs::path gltf_variant(const std::string& name, const std::string& from, const std::string& to) {
+    std::ifstream in(kData / "bad_accessor.gltf");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text.replace(text.find("\"count\": 400"), 12, "\"count\": 4"); // the valid file
+    if (!from.empty()) {
+        const auto at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        text.replace(at, from.size(), to);
+    }
+    const fs::path dir = fs::temp_directory_path() / "shade_value_checks";
+    fs::create_directories(dir);
+    std::ofstream(dir / name) << text;
+    return dir / name;
+}
+} // namespace
+
+TEST(Gltf, ValuesOutsideTheSceneReadersRangesAreErrors) {
+    // The valid file loads; each variant breaks one value that would make NaN or inf pixels.
+    EXPECT_EQ(load_model(gltf_variant("ok.gltf", "", "")).materials.size(), 3u);
+    EXPECT_NE(first_error(gltf_variant("huge.gltf", "\"baseColorFactor\": [1, 0.5", "\"baseColorFactor\": [1, 1e308"))
+                  .find("material 'gold-ish'.baseColorFactor[1]: 1e+308 is out of range, expected a number in [0, "
+                        "1e+30]"),
+              std::string::npos);
+    EXPECT_NE(first_error(gltf_variant("neg.gltf", "\"emissiveFactor\": [0.1", "\"emissiveFactor\": [-0.1"))
+                  .find("emissiveFactor[0]: -0.1 is out of range"),
+              std::string::npos);
+    EXPECT_NE(first_error(gltf_variant("light.gltf", "\"intensity\": 683}", "\"intensity\": -683}"))
+                  .find(".intensity: -683 is out of range"),
+              std::string::npos);
+    EXPECT_NE(first_error(gltf_variant("overflow.gltf",
+                                       "\"translation\": [1, 0, 0], \"children\": [1, 2]}, {\"name\": \"strip\", "
+                                       "\"mesh\": 0, \"scale\": [2, 2, 2]",
+                                       "\"scale\": [1e20, 1e20, 1e20], \"children\": [1, 2]}, {\"name\": \"strip\", "
+                                       "\"mesh\": 0, \"scale\": [1e20, 1e20, 1e20]"))
+                  .find("transform (with its parents') overflows"),
+              std::string::npos);
+    // A scale of 1e20 alone is fine: only the product overflows.
+    EXPECT_NO_THROW(load_model(gltf_variant("parent.gltf", "\"translation\": [1, 0, 0]",
+                                            "\"translation\": [1, 0, 0], \"scale\": [1e20, 1e20, 1e20]")));
+    // An inner cone wider than the outer one: a warning, and a hard edge.
+    Warnings w;
+    const Model m = load_model(gltf_variant("cone.gltf", "\"innerConeAngle\": 0.2, \"outerConeAngle\": 0.6",
+                                            "\"innerConeAngle\": 0.9, \"outerConeAngle\": 0.6"),
+                               kDefaultCreaseAngle, &w);
+    const auto& spot = std::get<SpotLight>(m.lights[1]);
+    EXPECT_NEAR(*spot.inner_cutoff, spot.cutoff, 1e-6f);
+    bool warned = false;
+    for (const auto& d : w) warned |= d.message.find("innerConeAngle 0.9") != std::string::npos;
+    EXPECT_TRUE(warned);
+}
+
+TEST(Assimp, NegativeColladaColoursAreErrors) {
+    // A minimal COLLADA triangle whose Phong diffuse colour is written by the test: a negative
+    // component is an error naming the material, as the scene reader's colour range says.
+    const auto write = [](const std::string& name, const std::string& color) {
+        const fs::path dir = fs::temp_directory_path() / "shade_value_checks";
+        fs::create_directories(dir);
+        std::string text = R"DAE(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><up_axis>Y_UP</up_axis></asset>
+  <library_effects>
+    <effect id="fx"><profile_COMMON><technique sid="t"><phong>
+      <diffuse><color>0.5 -0.5 0.5 1</color></diffuse>
+    </phong></technique></profile_COMMON></effect>
+  </library_effects>
+  <library_materials><material id="mat" name="mat"><instance_effect url="#fx"/></material></library_materials>
+  <library_geometries>
+    <geometry id="g"><mesh>
+      <source id="p"><float_array id="pa" count="9">0 0 0 1 0 0 0 1 0</float_array>
+        <technique_common><accessor source="#pa" count="3" stride="3"><param name="X" type="float"/><param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common></source>
+      <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+      <triangles material="m" count="1"><input semantic="VERTEX" source="#v" offset="0"/><p>0 1 2</p></triangles>
+    </mesh></geometry>
+  </library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#g"><bind_material><technique_common><instance_material symbol="m" target="#mat"/></technique_common></bind_material></instance_geometry></node></visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)DAE";
+        text.replace(text.find("0.5 -0.5 0.5"), 12, color);
+        std::ofstream(dir / name) << text;
+        return dir / name;
+    };
+    EXPECT_NEAR(load_model(write("ok.dae", "0.5 0.25 0.5")).materials[0].diffuse.y, 0.25f, 1e-6f);
+    EXPECT_NE(first_error(write("neg.dae", "0.5 -0.5 0.5"))
+                  .find("material 'mat' diffuse[1]: -0.5 is out of range, expected a number in [0, 1e+30]"),
+              std::string::npos);
 }

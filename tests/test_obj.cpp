@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "shade/io.h"
 
@@ -217,4 +218,52 @@ TEST(Obj, SmoothingGroups) {
     const Mesh off = parse_obj(base + "s off\nf 1 2 3\nf 1 4 2\n", "m.obj");
     EXPECT_EQ(off.positions.size(), 6u);
     EXPECT_NE(first_error(base + "s x\nf 1 2 3\n").message.find("smoothing group"), std::string::npos);
+}
+
+namespace {
+// A one-triangle OBJ using material "m" of an MTL with `mtl` as its body, in a temp folder.
+std::filesystem::path obj_with_mtl(const std::string& name, const std::string& mtl) {
+    const auto dir = std::filesystem::temp_directory_path() / "shade_mtl_checks";
+    std::filesystem::create_directories(dir);
+    std::ofstream(dir / (name + ".mtl")) << "newmtl m\n" << mtl;
+    std::ofstream(dir / (name + ".obj")) << "mtllib " << name << ".mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl m\nf 1 2 3\n";
+    return dir / (name + ".obj");
+}
+std::string mtl_error(const std::filesystem::path& p) {
+    try {
+        load_obj_model(p);
+    } catch (const InputError& e) {
+        return e.diagnostics()[0].to_string();
+    }
+    ADD_FAILURE() << "loaded " << p;
+    return {};
+}
+} // namespace
+
+TEST(Mtl, NsZeroMeansNoHighlightAsInBlender) {
+    // 3ds Max writes Ns 0 with Ks 0.9: Blender's importer makes that roughness 1 (no visible
+    // highlight); the exponent 0 would add Ks wherever the light reaches.
+    const Model m = load_obj_model(obj_with_mtl("ns0", "Kd 0.5 0.5 0.5\nKs 0.9 0.9 0.9\nNs 0\nillum 2\n"));
+    EXPECT_EQ(m.materials[0].specular, (Rgb{0, 0, 0}));
+    EXPECT_EQ(m.materials[0].diffuse, (Rgb{0.5f, 0.5f, 0.5f}));
+    // A surface lit head-on shows its diffuse term only: kd n.l, no white blob.
+    PointLight p;
+    p.position = {0, 0, 2};
+    const Light l = p;
+    const Rgb c = surface_color(m.materials[0], {0, 0, 0}, {0, 0, 1}, {0, 0, 1}, {{0, 0, 0}, std::span(&l, 1)});
+    EXPECT_NEAR(c.x, 0.5f / 4, 1e-6f); // kd x 1/d^2
+    // Ns 1 keeps its (broad) highlight; the mirror weight of illum 3 still comes from Ks.
+    EXPECT_EQ(load_obj_model(obj_with_mtl("ns1", "Ks 0.9 0.9 0.9\nNs 1\n")).materials[0].specular,
+              (Rgb{0.9f, 0.9f, 0.9f}));
+    EXPECT_EQ(load_obj_model(obj_with_mtl("ns0r", "Ks 0.9 0.9 0.9\nNs 0\nillum 3\n")).materials[0].reflection,
+              (Rgb{0.9f, 0.9f, 0.9f}));
+}
+
+TEST(Mtl, NegativeColoursAndNsAreErrorsAtTheirPosition) {
+    EXPECT_NE(mtl_error(obj_with_mtl("negkd", "Kd 0.5 -0.5 0.5\n"))
+                  .find("negkd.mtl:2:8: Kd: -0.5 is out of range, expected a number in [0, 1e+30]"),
+              std::string::npos);
+    EXPECT_NE(mtl_error(obj_with_mtl("negns", "Ns -3\n")).find("negns.mtl:2:4: Ns: -3 is out of range"),
+              std::string::npos);
+    EXPECT_NE(mtl_error(obj_with_mtl("bigke", "Ke 1e31\n")).find("Ke: 1e+31 is out of range"), std::string::npos);
 }

@@ -14,6 +14,7 @@
 #include <assimp/scene.h>
 
 #include "model_loaders.h"
+#include "value_ranges.h"
 
 namespace shade::detail {
 
@@ -25,6 +26,16 @@ Mat4 to_mat4(const aiMatrix4x4& a) {
     return m;
 }
 Rgb to_rgb(const aiColor3D& c) { return {c.r, c.g, c.b}; }
+// A colour checked against the scene reader's colour range (value_ranges.h): a negative or
+// overflowing colour in the file is an error, not light that makes NaN pixels.
+Rgb checked_rgb(const aiColor3D& c, const std::filesystem::path& path, const std::string& what) {
+    const float v[3] = {c.r, c.g, c.b};
+    for (int i = 0; i < 3; ++i)
+        if (!kColorRange.contains(v[i]))
+            throw InputError(
+                Diagnostic{path.string(), 0, 0, out_of_range(what + "[" + std::to_string(i) + "]", v[i], kColorRange)});
+    return to_rgb(c);
+}
 Vec3 to_vec(const aiVector3D& v) { return {v.x, v.y, v.z}; }
 
 Material to_material(const aiMaterial& src, const std::filesystem::path& path, bool allow_outside, Warnings* warnings) {
@@ -32,14 +43,20 @@ Material to_material(const aiMaterial& src, const std::filesystem::path& path, b
     aiString name;
     if (src.Get(AI_MATKEY_NAME, name) == AI_SUCCESS && name.length > 0) m.name = name.C_Str();
     aiColor3D c;
-    if (src.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) m.diffuse = to_rgb(c);
+    const std::string what = "material '" + m.name + "'";
+    if (src.Get(AI_MATKEY_COLOR_DIFFUSE, c) == AI_SUCCESS) m.diffuse = checked_rgb(c, path, what + " diffuse");
     m.ambient = m.diffuse;
-    if (src.Get(AI_MATKEY_COLOR_AMBIENT, c) == AI_SUCCESS && (c.r > 0 || c.g > 0 || c.b > 0)) m.ambient = to_rgb(c);
+    if (src.Get(AI_MATKEY_COLOR_AMBIENT, c) == AI_SUCCESS && (c.r > 0 || c.g > 0 || c.b > 0))
+        m.ambient = checked_rgb(c, path, what + " ambient");
     m.specular = {0, 0, 0};
-    if (src.Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS) m.specular = to_rgb(c);
-    if (src.Get(AI_MATKEY_COLOR_EMISSIVE, c) == AI_SUCCESS) m.emission = to_rgb(c);
+    if (src.Get(AI_MATKEY_COLOR_SPECULAR, c) == AI_SUCCESS) m.specular = checked_rgb(c, path, what + " specular");
+    if (src.Get(AI_MATKEY_COLOR_EMISSIVE, c) == AI_SUCCESS) m.emission = checked_rgb(c, path, what + " emission");
     float f = 0;
-    if (src.Get(AI_MATKEY_SHININESS, f) == AI_SUCCESS && f >= 0) m.shininess = f;
+    if (src.Get(AI_MATKEY_SHININESS, f) == AI_SUCCESS) {
+        if (!kShininessRange.contains(f))
+            throw InputError(Diagnostic{path.string(), 0, 0, out_of_range(what + " shininess", f, kShininessRange)});
+        m.shininess = f;
+    }
     if (src.Get(AI_MATKEY_REFRACTI, f) == AI_SUCCESS && f > 0) m.ior = f;
     int mode = aiShadingMode_Phong;
     src.Get(AI_MATKEY_SHADING_MODEL, mode);
@@ -190,6 +207,13 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
     std::map<std::string, Mat4> node_world;
     const auto walk = [&](auto&& self, const aiNode& node, const Mat4& parent) -> void {
         const Mat4 world = parent * to_mat4(node.mTransformation);
+        for (const auto& row : world.m)
+            for (float e : row)
+                if (!kCoordinateRange.contains(e))
+                    throw InputError(Diagnostic{path.string(), 0, 0,
+                                                "node '" + std::string(node.mName.C_Str()) +
+                                                    "': its transform (with its parents') overflows: " +
+                                                    out_of_range("an entry", e, kCoordinateRange)});
         node_world[node.mName.C_Str()] = world;
         for (unsigned k = 0; k < node.mNumMeshes; ++k) {
             const int mi = mesh_index[node.mMeshes[k]];
@@ -206,7 +230,10 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
         const aiLight& al = *sc->mLights[i];
         const auto it = node_world.find(al.mName.C_Str());
         const Mat4 w = it != node_world.end() ? it->second : Mat4{};
-        LightColor c{to_rgb(al.mColorAmbient), to_rgb(al.mColorDiffuse), to_rgb(al.mColorSpecular)};
+        const std::string what = "light '" + std::string(al.mName.C_Str()) + "'";
+        LightColor c{checked_rgb(al.mColorAmbient, path, what + " ambient"),
+                     checked_rgb(al.mColorDiffuse, path, what + " diffuse"),
+                     checked_rgb(al.mColorSpecular, path, what + " specular")};
         const Attenuation att{al.mAttenuationConstant, al.mAttenuationLinear, al.mAttenuationQuadratic};
         const bool att_ok = att.constant + att.linear + att.quadratic > 0;
         const Vec3 pos = transform_point(w, to_vec(al.mPosition));

@@ -14,6 +14,7 @@
 #include <tuple>
 
 #include "model_loaders.h"
+#include "value_ranges.h"
 
 namespace shade::detail {
 
@@ -215,6 +216,27 @@ class TextureTable {
     }
 };
 
+// The value checks of docs/models.md#checked-values: each factor against the scene reader's range
+// for the same quantity (value_ranges.h), so that 1e308 or a negative colour is an error here.
+void check_value(const std::filesystem::path& path, const std::string& what, double v, ValueRange r) {
+    if (!r.contains(v)) fail(path, out_of_range(what, v, r));
+}
+void check_values(const std::filesystem::path& path, const std::string& what, const std::vector<double>& v,
+                  ValueRange r) {
+    for (std::size_t i = 0; i < v.size(); ++i) check_value(path, what + "[" + std::to_string(i) + "]", v[i], r);
+}
+void check_material_values(const tinygltf::Material& g, const std::filesystem::path& path) {
+    const std::string what = "material '" + g.name + "'";
+    check_values(path, what + ".baseColorFactor", g.pbrMetallicRoughness.baseColorFactor, kColorRange);
+    check_value(path, what + ".metallicFactor", g.pbrMetallicRoughness.metallicFactor, kUnitRange);
+    check_value(path, what + ".roughnessFactor", g.pbrMetallicRoughness.roughnessFactor, kUnitRange);
+    check_values(path, what + ".emissiveFactor", g.emissiveFactor, kColorRange);
+    if (auto it = g.extensions.find("KHR_materials_emissive_strength"); it != g.extensions.end())
+        check_value(path, what + ".emissiveStrength", number(it->second, "emissiveStrength", 1), kIntensityRange);
+    if (auto it = g.extensions.find("KHR_materials_ior"); it != g.extensions.end())
+        check_value(path, what + ".ior", number(it->second, "ior", 1.5), kIorRange);
+}
+
 // glTF metallic-roughness factors and textures as shade's pbr material (docs/models.md#gltf).
 Material to_material(const tinygltf::Material& g, TextureTable& tex) {
     Material m;
@@ -310,7 +332,21 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
 
     Model model;
     TextureTable textures(g, path, warnings);
-    for (const tinygltf::Material& mat : g.materials) model.materials.push_back(to_material(mat, textures));
+    for (const tinygltf::Material& mat : g.materials) {
+        check_material_values(mat, path);
+        model.materials.push_back(to_material(mat, textures));
+    }
+    for (const tinygltf::Light& l : g.lights) {
+        const std::string what = "light '" + l.name + "'";
+        check_values(path, what + ".color", l.color, kColorRange);
+        check_value(path, what + ".intensity", l.intensity, kIntensityRange);
+        if (l.type == "spot" && l.spot.innerConeAngle > l.spot.outerConeAngle && warnings) {
+            std::ostringstream m;
+            m << what << ": innerConeAngle " << l.spot.innerConeAngle << " is larger than outerConeAngle "
+              << l.spot.outerConeAngle << "; the inner cone is taken equal to the outer one (a hard edge)";
+            warnings->push_back({path.string(), 0, 0, m.str()});
+        }
+    }
     const auto default_material = static_cast<std::uint32_t>(model.materials.size());
     model.materials.push_back(Material{});
     for (const tinygltf::Material& mat : g.materials)
@@ -401,6 +437,11 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
         depth_guard[ni] = 1;
         const tinygltf::Node& n = g.nodes[ni];
         const Mat4 world = parent * node_matrix(n);
+        for (int r = 0; r < 4; ++r)
+            for (int c = 0; c < 4; ++c)
+                if (!kCoordinateRange.contains(world.m[r][c]))
+                    fail(path, "node " + std::to_string(ni) + ": its transform (with its parents') overflows: " +
+                                   out_of_range("an entry", world.m[r][c], kCoordinateRange));
         if (n.mesh >= 0 && n.mesh < static_cast<int>(mesh_parts.size()))
             for (auto [mesh, material] : mesh_parts[n.mesh])
                 model.objects.push_back(

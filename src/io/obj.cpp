@@ -11,6 +11,7 @@
 #include <set>
 
 #include "shade/io.h"
+#include "value_ranges.h"
 
 namespace shade {
 
@@ -384,6 +385,12 @@ std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, 
             }
             const auto v = numbers(1, 3);
             if (!v) return std::nullopt;
+            // The scene reader's colour range (value_ranges.h): a negative colour makes negative light.
+            for (std::size_t i = 0; i < v->size(); ++i)
+                if (!detail::kColorRange.contains((*v)[i])) {
+                    error(tok[i + 1].column, detail::out_of_range(std::string(kw), (*v)[i], detail::kColorRange));
+                    return std::nullopt;
+                }
             return v->size() == 1 ? Rgb{(*v)[0], (*v)[0], (*v)[0]}
                                   : Rgb{(*v)[0], v->size() > 1 ? (*v)[1] : 0, v->size() > 2 ? (*v)[2] : 0};
         };
@@ -412,8 +419,13 @@ std::vector<MtlRecord> read_mtl(std::string_view text, const std::string& name, 
             m.ke = color();
         else if (kw == "Tf")
             m.tf = color();
-        else if (kw == "Ns")
+        else if (kw == "Ns") {
             m.ns = scalar();
+            if (m.ns && !detail::kShininessRange.contains(*m.ns)) {
+                error(tok[1].column, detail::out_of_range("Ns", *m.ns, detail::kShininessRange));
+                m.ns.reset();
+            }
+        }
         else if (kw == "Ni")
             m.ni = scalar();
         else if (kw == "d")
@@ -493,6 +505,11 @@ Material material_from_mtl(const MtlRecord& r) {
     case 10:
         break; // casts shadows onto invisible surfaces: shaded as illum 2
     }
+    // Ns 0 with a non-zero Ks (3ds Max exports): Blender's importer takes roughness
+    // 1 - sqrt(Ns / 1000) = 1, a highlight spread so wide it cannot be seen; the exponent 0 would
+    // instead add Ks wherever the light reaches (a white blob). So: no highlight; the mirror
+    // weights above keep Ks (docs/models.md#mtl).
+    if (r.ns && *r.ns == 0) m.specular = {0, 0, 0};
     return m;
 }
 

@@ -11,6 +11,7 @@
 
 #include "json.h"
 #include "shade/io.h"
+#include "value_ranges.h"
 
 namespace shade {
 
@@ -56,13 +57,14 @@ class Reader {
             error(v, what + ": expected a number, found " + json::type_name(v.type));
             return std::nullopt;
         }
-        if (v.number < lo || v.number > hi) {
-            std::ostringstream s;
-            s << what << ": " << v.number << " is out of range, expected a number in [" << lo << ", " << hi << "]";
-            error(v, s.str());
+        if (!detail::ValueRange{lo, hi}.contains(v.number)) {
+            error(v, detail::out_of_range(what, v.number, {lo, hi}));
             return std::nullopt;
         }
         return v.number;
+    }
+    std::optional<double> number(const Value& v, const std::string& what, detail::ValueRange range) {
+        return number(v, what, range.lo, range.hi);
     }
 
     std::optional<int> integer(const Value& v, const std::string& what, int lo, int hi) {
@@ -143,12 +145,12 @@ class Reader {
     /// An RGB colour: [r, g, b] (each >= 0) or a single number (grey).
     std::optional<Rgb> color(const Value& v, const std::string& what) {
         if (v.is_number()) {
-            const auto d = number(v, what, 0, 1e30);
+            const auto d = number(v, what, detail::kColorRange);
             if (!d) return std::nullopt;
             const auto f = static_cast<float>(*d);
             return Rgb{f, f, f};
         }
-        const auto n = numbers(v, what, 3, 0, 1e30);
+        const auto n = numbers(v, what, 3, detail::kColorRange.lo, detail::kColorRange.hi);
         if (!n) return std::nullopt;
         return Rgb{(*n)[0], (*n)[1], (*n)[2]};
     }
@@ -260,7 +262,8 @@ LightColor read_light_color(Reader& r, const Value& v, const std::string& what) 
     Rgb color{1, 1, 1};
     float intensity = 1;
     read_if(v, "color", color, [&](const Value& x) { return r.color(x, what + ".color"); });
-    read_if(v, "intensity", intensity, [&](const Value& x) { return r.number(x, what + ".intensity", 0, 1e30); });
+    read_if(v, "intensity", intensity,
+            [&](const Value& x) { return r.number(x, what + ".intensity", detail::kIntensityRange); });
     LightColor c{{0, 0, 0}, color, color};
     read_if(v, "ambient", c.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
     read_if(v, "diffuse", c.diffuse, [&](const Value& x) { return r.color(x, what + ".diffuse"); });
@@ -306,9 +309,10 @@ const LightType kLightTypes[] = {
          read_if(v, "position", l.position, [&](const Value& x) { return r.vec3(x, what + ".position"); });
          read_if(v, "direction", l.direction, [&](const Value& x) { return r.direction(x, what + ".direction"); });
          if (const Value* x = v.find("cutoff"))
-             if (auto d = r.number(*x, what + ".cutoff", 0, 90)) l.cutoff = radians(static_cast<float>(*d));
+             if (auto d = r.number(*x, what + ".cutoff", detail::kConeDegrees))
+                 l.cutoff = radians(static_cast<float>(*d));
          if (const Value* x = v.find("inner_cutoff"))
-             if (auto d = r.number(*x, what + ".inner_cutoff", 0, 90)) {
+             if (auto d = r.number(*x, what + ".inner_cutoff", detail::kConeDegrees)) {
                  if (radians(static_cast<float>(*d)) > l.cutoff) {
                      std::ostringstream m;
                      m << what << ".inner_cutoff: " << *d << " is larger than the cutoff (" << degrees(l.cutoff) << ")";
@@ -426,19 +430,21 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         read_if(m, "ambient", mat.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
         read_if(m, "specular", mat.specular, [&](const Value& x) { return r.color(x, what + ".specular"); });
         read_if(m, "shininess", mat.shininess,
-                [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
+                [&](const Value& x) { return r.number(x, what + ".shininess", detail::kShininessRange); });
         read_if(m, "reflection", mat.reflection, [&](const Value& x) { return r.color(x, what + ".reflection"); });
         read_if(m, "transmission", mat.transmission,
                 [&](const Value& x) { return r.color(x, what + ".transmission"); });
-        read_if(m, "ior", mat.ior, [&](const Value& x) { return r.number(x, what + ".ior", 1e-3, 100); });
+        read_if(m, "ior", mat.ior, [&](const Value& x) { return r.number(x, what + ".ior", detail::kIorRange); });
         read_if(m, "absorption", mat.absorption, [&](const Value& x) { return r.color(x, what + ".absorption"); });
         read_if(m, "fresnel", mat.fresnel, [&](const Value& x) { return r.name(x, what + ".fresnel", kFresnel); });
         if (const Value* x = m.find("f0")) mat.f0 = r.color(*x, what + ".f0");
         read_if(m, "eta", mat.eta, [&](const Value& x) { return r.color(x, what + ".eta"); });
         read_if(m, "k", mat.k, [&](const Value& x) { return r.color(x, what + ".k"); });
         read_if(m, "base_color", mat.base_color, [&](const Value& x) { return r.color(x, what + ".base_color"); });
-        read_if(m, "metallic", mat.metallic, [&](const Value& x) { return r.number(x, what + ".metallic", 0, 1); });
-        read_if(m, "roughness", mat.roughness, [&](const Value& x) { return r.number(x, what + ".roughness", 0, 1); });
+        read_if(m, "metallic", mat.metallic,
+                [&](const Value& x) { return r.number(x, what + ".metallic", detail::kUnitRange); });
+        read_if(m, "roughness", mat.roughness,
+                [&](const Value& x) { return r.number(x, what + ".roughness", detail::kUnitRange); });
         read_if(m, "specular_weight", mat.specular_weight,
                 [&](const Value& x) { return r.number(x, what + ".specular_weight", 0, 1e3); });
         if (mat.model == ReflectionModel::pbr && !m.find("ambient")) mat.ambient = mat.base_color * (1 - mat.metallic);
@@ -468,7 +474,8 @@ void read_environment(Reader& r, const Value& v, Scene& s) {
         return;
     Environment& e = s.environment;
     read_if(v, "color", e.color, [&](const Value& x) { return r.color(x, "environment.color"); });
-    read_if(v, "intensity", e.intensity, [&](const Value& x) { return r.number(x, "environment.intensity", 0, 1e30); });
+    read_if(v, "intensity", e.intensity,
+            [&](const Value& x) { return r.number(x, "environment.intensity", detail::kIntensityRange); });
     if (const Value* x = v.find("rotation"))
         if (auto d = r.number(*x, "environment.rotation", -36000, 36000)) e.rotation = radians(static_cast<float>(*d));
     if (const Value* x = v.find("file")) {
