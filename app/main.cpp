@@ -168,7 +168,7 @@ struct RenderFlags {
     std::uint32_t seed = 0;
     std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model, path_sampling;
     std::vector<std::string> sets;
-    bool allow_outside_paths = false, no_russian_roulette = false;
+    bool allow_outside_paths = false, no_russian_roulette = false, ground = false;
     CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
         *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model, *o_time,
         *o_path_sampling, *o_no_rr, *o_aperture, *o_focus;
@@ -217,6 +217,7 @@ struct RenderFlags {
                         "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)");
         app->add_flag("--allow-outside-paths", allow_outside_paths,
                       "let model files refer to files outside their folder");
+        app->add_flag("--ground", ground, "a model file rendered directly stands on a ground plane");
     }
 
     std::vector<shade::SceneOverride> overrides() const { return parse_assignments(sets, "--set"); }
@@ -271,6 +272,7 @@ struct RenderFlags {
     shade::Scene load(const std::string& path, shade::RenderOptions& o, shade::Warnings* warnings,
                       const std::vector<shade::SceneOverride>& extra = {}) const {
         o.allow_outside_paths = allow_outside_paths;
+        o.ground = ground;
         o.spp = o.max_depth = kUnset;
         std::vector<shade::SceneOverride> all = overrides();
         all.insert(all.end(), extra.begin(), extra.end());

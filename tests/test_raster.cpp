@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 
+#include "shade/io.h"
 #include "shade/raster.h"
 
 using namespace shade;
@@ -511,4 +512,51 @@ TEST(RasterImage, ProgressReachesOne) {
     render_raster(s, options(300, 200), [&](float f) { last = std::max(last, f); });
     EXPECT_GT(last, 0.5f);
     EXPECT_LE(last, 1.0f);
+}
+
+namespace {
+// The bounding box of the covered pixels as fractions of the frame's width and height.
+std::pair<float, float> coverage_extent(const Film& f) {
+    int x0 = f.width, x1 = -1, y0 = f.height, y1 = -1;
+    for (int y = 0; y < f.height; ++y)
+        for (int x = 0; x < f.width; ++x)
+            if (f.alpha[static_cast<std::size_t>(y) * f.width + x] > 0)
+                x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+    return {float(x1 - x0 + 1) / f.width, float(y1 - y0 + 1) / f.height};
+}
+} // namespace
+
+TEST(ZeroConfig, ModelFillsAbout80PercentOfTheFrameAndTheKeyLightIsOffTheCameraAxis) {
+    const std::filesystem::path teapot = std::filesystem::path(SHADE_ASSETS) / "meshes/teapot/teapot_npm_tri.obj";
+    std::vector<std::filesystem::path> models{std::filesystem::path(SHADE_TEST_DATA) / "quad.obj",
+                                              std::filesystem::path(SHADE_TEST_DATA) / "models/tri.stl"};
+    if (std::filesystem::exists(teapot)) models.push_back(teapot);
+    for (const auto& path : models) {
+        RenderOptions o;
+        o.width = 160;
+        o.height = 120;
+        const Scene s = load_scene(path, o);
+        const Film f = render_raster(s, o);
+        const auto [w, h] = coverage_extent(f);
+        // The larger extent (relative to its side) is the one the framing fits: 80% within 3%.
+        EXPECT_NEAR(std::max(w, h), 0.8f, 0.03f) << path;
+        EXPECT_LE(std::min(w, h), 0.83f) << path;
+        // Three directional lights; the key (the brightest) at least 30 degrees off the view axis,
+        // and one from behind (the rim).
+        ASSERT_EQ(s.lights.size(), 3u) << path;
+        const Vec3 to_camera = normalize(s.camera.position - s.camera.look_at);
+        const auto& key = std::get<DirectionalLight>(s.lights[0]);
+        EXPECT_GE(key.color.diffuse.x, std::get<DirectionalLight>(s.lights[1]).color.diffuse.x);
+        EXPECT_LT(dot(-key.direction, to_camera), std::cos(radians(30.0f))) << path;
+        EXPECT_GT(dot(-key.direction, to_camera), 0.0f) << path; // from the camera's side
+        EXPECT_LT(dot(-std::get<DirectionalLight>(s.lights[2]).direction, to_camera), 0.0f) << path;
+    }
+    // --ground: a plane below the model, under its centre, that the Whitted tracer shadows.
+    RenderOptions o;
+    o.width = 80;
+    o.height = 60;
+    o.ground = true;
+    const Scene g = load_scene(std::filesystem::path(SHADE_TEST_DATA) / "models/tri.stl", o);
+    ASSERT_EQ(g.objects.back().name, "ground");
+    EXPECT_LE(transform_point(g.objects.back().world_from_object, {0, 0, 0}).y, g.objects[0].world_from_object.m[1][3]);
 }

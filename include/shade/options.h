@@ -81,6 +81,9 @@ struct RenderOptions {
     /// Loading: model files may refer to files outside their folder (`--allow-outside-paths`;
     /// not settable from a scene file).
     bool allow_outside_paths = false;
+    /// Loading: a model file rendered directly gets a Lambert ground plane just below it that
+    /// catches its shadows (`--ground`; docs/cli.md#rendering-a-model-file). Scene files ignore it.
+    bool ground = false;
 };
 
 /// Called by a renderer with the fraction done (0..1), from any thread, one call at a time.

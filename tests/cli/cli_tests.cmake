@@ -114,3 +114,4 @@ shade_cli_test(warn_unlit_path 0 "render ${D}/unlit.json -o unlit_path.png -q --
 shade_cli_test(warn_glow_raster 0 "render ${D}/glow.json -o glow.png -q" REGEX "warning: emissive material 'lamp' glows but lights nothing else in the rasterizer, and nothing else lights the scene; --renderer path lights with emission")
 shade_cli_test(warn_glow_path 0 "render ${D}/glow.json -o glow_path.png -q --renderer path --spp 1" FORBID "warning")
 shade_cli_test(warn_lit 0 "render ${D}/tiny.json -o lit.png -q" FORBID "warning")
+shade_cli_test(model_ground 0 "render ${D}/../models/tri.stl -o ground.png --ground --renderer trace -q --width 40 --height 30" FILE ground.png FORBID ".")
