@@ -918,7 +918,8 @@ int main(int argc, char** argv) {
         on_every_rank([&] { scene = render_flags.load(scene_path, options, &warnings); });
         if (rank == 0) print_diagnostics(warnings, "warning");
         if (rank == 0)
-            for (const std::string& w : shade::scene_warnings(scene, options)) std::cerr << "shade: warning: " << w << "\n";
+            for (const std::string& w : shade::scene_warnings(scene, options))
+                std::cerr << "shade: warning: " << w << "\n";
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
         if (!known_output(out_path)) {
             if (rank == 0)
