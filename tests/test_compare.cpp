@@ -95,6 +95,7 @@ TEST(DebugViews, TermsSumToThePictureAndNormalsAreExact) {
     Scene s;
     s.camera.position = {0.5f, 1, 4};
     s.ambient = {0.1f, 0.1f, 0.1f};
+    s.environment.color = {0.2f, 0.3f, 0.4f}; // it lights the surface: its terms are in the views too
     s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -1, -1}), {}});
     PointLight p;
     p.position = {2, 2, 2};

@@ -33,6 +33,10 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
     arena.execute([&] {
         const TraceScene accel(scene);
         const detail::WhittedIntegrator integrator(scene, accel, opt);
+        const std::optional<EnvironmentLighting> env_lighting =
+            scene.environment.illuminate && has_environment(scene.environment)
+                ? std::optional<EnvironmentLighting>(scene.environment)
+                : std::nullopt;
         tbb::parallel_for(0, height, [&](int y) {
             std::uint64_t rays = 0;
             for (int x = 0; x < width; ++x) {
@@ -61,9 +65,13 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                         };
                         if ((a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission) &&
                             !have_terms) {
-                            terms = shadowed
-                                        ? integrator.local(*hit, sp, rng, rays)
-                                        : shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting});
+                            if (shadowed) {
+                                terms = integrator.local(*hit, sp, rng, rays);
+                            } else {
+                                // The rasterizer's terms: its prefiltered environment light included.
+                                terms = shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting});
+                                if (env_lighting) add_environment_light(terms, m, *env_lighting, n, v);
+                            }
                             if (!detail::emission_visible(sp)) terms.emission = {0, 0, 0};
                             have_terms = true;
                         }
