@@ -229,6 +229,7 @@ void RenderFlags::bind(CLI::App* app) {
     app->add_option("--set", sets, "change a scene field before loading: PATH=VALUE (e.g. materials.red.shininess=64)")
         ->allow_extra_args(false); // one value per --set, so it may come before the scene
     app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
+    app->add_flag("--ground", ground, "a model file rendered directly stands on a ground plane");
 }
 
 std::vector<shade::SceneOverride> RenderFlags::parse_assignments(const std::vector<std::string>& list,
@@ -289,6 +290,7 @@ void RenderFlags::apply(shade::Scene& s) const {
 shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o, shade::Warnings* warnings,
                                const std::vector<shade::SceneOverride>& extra) const {
     o.allow_outside_paths = allow_outside_paths;
+    o.ground = ground;
     o.spp = o.max_depth = kUnset;
     std::vector<shade::SceneOverride> all = overrides();
     all.insert(all.end(), extra.begin(), extra.end());

@@ -134,6 +134,7 @@ class RenderCommand final : public Command {
         if (rank == 0) {
             print_diagnostics(warnings, "warning");
             for (const std::string& w : output_flags.ignored(out_path)) say("warning", w);
+            for (const std::string& w : shade::scene_warnings(scene, options)) say("warning", w);
         }
         if (options.renderer == shade::Renderer::path) {
             if (!quiet)

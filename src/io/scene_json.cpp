@@ -11,6 +11,7 @@
 
 #include "json.h"
 #include "shade/io.h"
+#include "value_ranges.h"
 
 namespace shade {
 
@@ -56,13 +57,14 @@ class Reader {
             error(v, what + ": expected a number, found " + json::type_name(v.type));
             return std::nullopt;
         }
-        if (v.number < lo || v.number > hi) {
-            std::ostringstream s;
-            s << what << ": " << v.number << " is out of range, expected a number in [" << lo << ", " << hi << "]";
-            error(v, s.str());
+        if (!detail::ValueRange{lo, hi}.contains(v.number)) {
+            error(v, detail::out_of_range(what, v.number, {lo, hi}));
             return std::nullopt;
         }
         return v.number;
+    }
+    std::optional<double> number(const Value& v, const std::string& what, detail::ValueRange range) {
+        return number(v, what, range.lo, range.hi);
     }
 
     std::optional<int> integer(const Value& v, const std::string& what, int lo, int hi) {
@@ -143,12 +145,12 @@ class Reader {
     /// An RGB colour: [r, g, b] (each >= 0) or a single number (grey).
     std::optional<Rgb> color(const Value& v, const std::string& what) {
         if (v.is_number()) {
-            const auto d = number(v, what, 0, 1e30);
+            const auto d = number(v, what, detail::kColorRange);
             if (!d) return std::nullopt;
             const auto f = static_cast<float>(*d);
             return Rgb{f, f, f};
         }
-        const auto n = numbers(v, what, 3, 0, 1e30);
+        const auto n = numbers(v, what, 3, detail::kColorRange.lo, detail::kColorRange.hi);
         if (!n) return std::nullopt;
         return Rgb{(*n)[0], (*n)[1], (*n)[2]};
     }
@@ -260,7 +262,8 @@ LightColor read_light_color(Reader& r, const Value& v, const std::string& what) 
     Rgb color{1, 1, 1};
     float intensity = 1;
     read_if(v, "color", color, [&](const Value& x) { return r.color(x, what + ".color"); });
-    read_if(v, "intensity", intensity, [&](const Value& x) { return r.number(x, what + ".intensity", 0, 1e30); });
+    read_if(v, "intensity", intensity,
+            [&](const Value& x) { return r.number(x, what + ".intensity", detail::kIntensityRange); });
     LightColor c{{0, 0, 0}, color, color};
     read_if(v, "ambient", c.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
     read_if(v, "diffuse", c.diffuse, [&](const Value& x) { return r.color(x, what + ".diffuse"); });
@@ -299,14 +302,24 @@ const LightType kLightTypes[] = {
          return l;
      }},
     {"spot",
-     {"position", "direction", "cutoff", "exponent", "attenuation", "radius"},
+     {"position", "direction", "cutoff", "inner_cutoff", "exponent", "attenuation", "radius"},
      [](Reader& r, const Value& v, const std::string& what, LightColor c) -> Light {
          SpotLight l;
          l.color = c;
          read_if(v, "position", l.position, [&](const Value& x) { return r.vec3(x, what + ".position"); });
          read_if(v, "direction", l.direction, [&](const Value& x) { return r.direction(x, what + ".direction"); });
          if (const Value* x = v.find("cutoff"))
-             if (auto d = r.number(*x, what + ".cutoff", 0, 90)) l.cutoff = radians(static_cast<float>(*d));
+             if (auto d = r.number(*x, what + ".cutoff", detail::kConeDegrees))
+                 l.cutoff = radians(static_cast<float>(*d));
+         if (const Value* x = v.find("inner_cutoff"))
+             if (auto d = r.number(*x, what + ".inner_cutoff", detail::kConeDegrees)) {
+                 if (radians(static_cast<float>(*d)) > l.cutoff) {
+                     std::ostringstream m;
+                     m << what << ".inner_cutoff: " << *d << " is larger than the cutoff (" << degrees(l.cutoff) << ")";
+                     r.error(*x, m.str());
+                 } else
+                     l.inner_cutoff = radians(static_cast<float>(*d));
+             }
          read_if(v, "exponent", l.exponent, [&](const Value& x) { return r.number(x, what + ".exponent", 0, 1e6); });
          read_if(v, "attenuation", l.attenuation,
                  [&](const Value& x) { return read_attenuation(r, x, what + ".attenuation"); });
@@ -417,19 +430,21 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
         read_if(m, "ambient", mat.ambient, [&](const Value& x) { return r.color(x, what + ".ambient"); });
         read_if(m, "specular", mat.specular, [&](const Value& x) { return r.color(x, what + ".specular"); });
         read_if(m, "shininess", mat.shininess,
-                [&](const Value& x) { return r.number(x, what + ".shininess", 0, 1e6); });
+                [&](const Value& x) { return r.number(x, what + ".shininess", detail::kShininessRange); });
         read_if(m, "reflection", mat.reflection, [&](const Value& x) { return r.color(x, what + ".reflection"); });
         read_if(m, "transmission", mat.transmission,
                 [&](const Value& x) { return r.color(x, what + ".transmission"); });
-        read_if(m, "ior", mat.ior, [&](const Value& x) { return r.number(x, what + ".ior", 1e-3, 100); });
+        read_if(m, "ior", mat.ior, [&](const Value& x) { return r.number(x, what + ".ior", detail::kIorRange); });
         read_if(m, "absorption", mat.absorption, [&](const Value& x) { return r.color(x, what + ".absorption"); });
         read_if(m, "fresnel", mat.fresnel, [&](const Value& x) { return r.name(x, what + ".fresnel", kFresnel); });
         if (const Value* x = m.find("f0")) mat.f0 = r.color(*x, what + ".f0");
         read_if(m, "eta", mat.eta, [&](const Value& x) { return r.color(x, what + ".eta"); });
         read_if(m, "k", mat.k, [&](const Value& x) { return r.color(x, what + ".k"); });
         read_if(m, "base_color", mat.base_color, [&](const Value& x) { return r.color(x, what + ".base_color"); });
-        read_if(m, "metallic", mat.metallic, [&](const Value& x) { return r.number(x, what + ".metallic", 0, 1); });
-        read_if(m, "roughness", mat.roughness, [&](const Value& x) { return r.number(x, what + ".roughness", 0, 1); });
+        read_if(m, "metallic", mat.metallic,
+                [&](const Value& x) { return r.number(x, what + ".metallic", detail::kUnitRange); });
+        read_if(m, "roughness", mat.roughness,
+                [&](const Value& x) { return r.number(x, what + ".roughness", detail::kUnitRange); });
         read_if(m, "specular_weight", mat.specular_weight,
                 [&](const Value& x) { return r.number(x, what + ".specular_weight", 0, 1e3); });
         if (mat.model == ReflectionModel::pbr && !m.find("ambient")) mat.ambient = mat.base_color * (1 - mat.metallic);
@@ -454,10 +469,13 @@ void read_materials(Reader& r, const Value& v, Scene& s) {
 // ---- environment ------------------------------------------------------------------------------
 
 void read_environment(Reader& r, const Value& v, Scene& s) {
-    if (!r.object(v, "environment", {"color", "file", "intensity", "rotation", "ambient_from_environment"})) return;
+    if (!r.object(v, "environment",
+                  {"color", "file", "intensity", "rotation", "illuminate", "ambient_from_environment"}))
+        return;
     Environment& e = s.environment;
     read_if(v, "color", e.color, [&](const Value& x) { return r.color(x, "environment.color"); });
-    read_if(v, "intensity", e.intensity, [&](const Value& x) { return r.number(x, "environment.intensity", 0, 1e30); });
+    read_if(v, "intensity", e.intensity,
+            [&](const Value& x) { return r.number(x, "environment.intensity", detail::kIntensityRange); });
     if (const Value* x = v.find("rotation"))
         if (auto d = r.number(*x, "environment.rotation", -36000, 36000)) e.rotation = radians(static_cast<float>(*d));
     if (const Value* x = v.find("file")) {
@@ -471,6 +489,7 @@ void read_environment(Reader& r, const Value& v, Scene& s) {
             }
         }
     }
+    read_if(v, "illuminate", e.illuminate, [&](const Value& x) { return r.boolean(x, "environment.illuminate"); });
     bool derive = false;
     read_if(v, "ambient_from_environment", derive,
             [&](const Value& x) { return r.boolean(x, "environment.ambient_from_environment"); });
@@ -855,24 +874,73 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
 }
 
 namespace {
-// A model given directly: frame its bounds from the front-right, above, with a key light,
-// a fill light and a little ambient unless the model brings lights or emissive surfaces of its
-// own (docs/cli.md#rendering-a-model-file).
-Scene scene_for_model(Model model, RenderOptions&) {
+// A model given directly (docs/cli.md#rendering-a-model-file): the file's camera, or one from the
+// front-right and above at the distance where the model's projected extent fills kFill of the
+// frame; the file's lights, or a three-point rig around the camera's view (none when the model
+// has emissive surfaces: they are its lights); and, with RenderOptions::ground, a floor under it.
+constexpr float kFill = 0.8f;
+
+// The camera looking along unit `dir` at a centre from the distance where every vertex of the
+// scene projects inside kFill of a perspective frame (vertical field of view fov, aspect width /
+// height): the distance for a centre, then the centre moved to the middle of the projected
+// extent, a few times, so that the model's extent, not its bounding box's centre, is framed.
+void frame_model(const Scene& s, Vec3 c, Vec3 dir, float aspect, Camera& cam) {
+    const Vec3 right = normalize(cross(dir, Vec3{0, 1, 0})), up = cross(right, dir);
+    const float ty = std::tan(cam.fov / 2), tx = ty * aspect;
+    std::vector<Vec3> points;
+    for (const Object& o : s.objects)
+        for (const Vec3& q : s.meshes[o.mesh].positions) points.push_back(transform_point(o.world_from_object, q));
+    float d = 0;
+    for (int pass = 0; pass < 4; ++pass) {
+        d = 0;
+        for (const Vec3& q : points) {
+            const Vec3 p = q - c;
+            const float z = dot(p, dir); // a point at depth z is d + z from the camera
+            d = std::max({d, std::abs(dot(p, right)) / (kFill * tx) - z, std::abs(dot(p, up)) / (kFill * ty) - z});
+        }
+        float x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        for (const Vec3& q : points) {
+            const Vec3 p = q - c;
+            const float depth = std::max(d + dot(p, dir), 1e-6f);
+            x0 = std::min(x0, dot(p, right) / depth), x1 = std::max(x1, dot(p, right) / depth);
+            y0 = std::min(y0, dot(p, up) / depth), y1 = std::max(y1, dot(p, up) / depth);
+        }
+        if (points.empty()) break;
+        c += right * (0.5f * (x0 + x1) * d) + up * (0.5f * (y0 + y1) * d);
+    }
+    cam.look_at = c;
+    cam.position = c - dir * d;
+}
+
+Scene scene_for_model(Model model, RenderOptions& options) {
     Scene s;
     s.meshes = std::move(model.meshes);
     s.materials = std::move(model.materials);
     s.objects = std::move(model.objects);
+    const Bounds3 b = s.bounds();
+    const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
     if (model.camera) {
         s.camera = *model.camera; // the file's own camera
     } else {
-        const Bounds3 b = s.bounds();
         const Vec3 c = b.center();
-        const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
+        const Vec3 dir = -normalize(Vec3{0.6f, 0.45f, 1.0f}); // the view direction
         s.camera.fov = radians(40);
-        const float distance = radius / std::sin(s.camera.fov / 2) * 1.05f;
-        s.camera.look_at = c;
-        s.camera.position = c + normalize(Vec3{0.6f, 0.45f, 1.0f}) * distance;
+        frame_model(s, c, dir, static_cast<float>(options.width) / static_cast<float>(options.height), s.camera);
+        if (length(s.camera.position - s.camera.look_at) < radius * 0.1f)
+            s.camera.position = s.camera.look_at - dir * radius; // a flat model seen edge-on
+    }
+    if (options.ground && !b.empty()) {
+        // A Lambert floor just below the model, wide enough to catch its shadows.
+        Material floor;
+        floor.name = "ground";
+        floor.model = ReflectionModel::lambert;
+        floor.diffuse = floor.ambient = {0.6f, 0.6f, 0.6f};
+        floor.specular = {0, 0, 0};
+        s.materials.push_back(floor);
+        s.meshes.push_back(make_plane(radius * 12));
+        s.objects.push_back({"ground", static_cast<std::uint32_t>(s.meshes.size() - 1),
+                             static_cast<std::uint32_t>(s.materials.size() - 1),
+                             translate({b.center().x, b.lo.y - radius * 1e-3f, b.center().z}), 0});
     }
     if (!model.lights.empty()) {
         s.lights = std::move(model.lights); // the file's own lights, and nothing added
@@ -883,11 +951,20 @@ Scene scene_for_model(Model model, RenderOptions&) {
         return o.material < s.materials.size() && max_component(s.materials[o.material].emission) > 0;
     });
     if (emissive) return s;
-    s.ambient = {0.1f, 0.1f, 0.1f};
-    s.lights.push_back(
-        DirectionalLight{normalize(Vec3{-0.5f, -1.0f, -0.6f}), {{0, 0, 0}, {0.9f, 0.9f, 0.9f}, {0.9f, 0.9f, 0.9f}}});
-    s.lights.push_back(
-        DirectionalLight{normalize(Vec3{0.8f, -0.2f, 0.3f}), {{0, 0, 0}, {0.3f, 0.3f, 0.35f}, {0, 0, 0}}});
+    // The three-point rig in the camera's frame (f forward, r right, u up): a key light above and
+    // to the left of the camera (about 50 degrees off its axis, so the model shows form, not a flat
+    // front), a dimmer fill from the right near the eye's height, and a rim light from behind
+    // and above that outlines the silhouette.
+    const Vec3 f = normalize(s.camera.look_at - s.camera.position);
+    const Vec3 r = normalize(cross(f, s.camera.up)), u = cross(r, f);
+    const auto light = [&](Vec3 towards_light, float diffuse, float specular) {
+        return DirectionalLight{-normalize(towards_light),
+                                {{0, 0, 0}, Rgb{1, 1, 1} * diffuse, Rgb{1, 1, 1} * specular}};
+    };
+    s.ambient = {0.05f, 0.05f, 0.05f};
+    s.lights.push_back(light(-0.7f * r + 0.8f * u - 0.6f * f, 0.9f, 0.9f)); // key
+    s.lights.push_back(light(0.9f * r + 0.1f * u - 0.5f * f, 0.3f, 0));     // fill
+    s.lights.push_back(light(0.2f * r + 0.6f * u + 0.8f * f, 0.4f, 0.4f));  // rim
     return s;
 }
 } // namespace

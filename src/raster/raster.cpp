@@ -340,6 +340,9 @@ class Frame {
           spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
           cam_(camera_matrices(scene.camera, static_cast<float>(width_) / static_cast<float>(height_), scene.bounds())),
           env_{scene.ambient, scene.lights, opt.lighting},
+          env_lighting_(scene.environment.illuminate && has_environment(scene.environment)
+                            ? std::optional<EnvironmentLighting>(scene.environment)
+                            : std::nullopt),
           need_vertex_colors_(opt.shading == ShadingFrequency::gouraud ||
                               (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl)),
           background_(has_environment(scene.environment)), gx_(kGuardPixels / (0.5f * static_cast<float>(width_))),
@@ -376,12 +379,13 @@ class Frame {
     Rgb shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const;
 
     Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
-    // The local model plus the environment-map reflection, at one point of a surface seen from
-    // its front (the side its geometric normal faces) or its back: emission leaves the front
-    // only, unless the material emits from both sides (Material::two_sided_emission).
+    // The local model plus the environment's light and its mirror reflection, at one point of a
+    // surface seen from its front (the side its geometric normal faces) or its back: emission
+    // leaves the front only, unless the material emits from both sides (Material::two_sided_emission).
     Rgb shade_point(const Material& m, Vec3 p, Vec3 n, bool front) const {
         const Vec3 v = view_dir(p);
         ShadingTerms t = shade_terms(m, p, n, v, env_);
+        if (env_lighting_) add_environment_light(t, m, *env_lighting_, n, v);
         if (!front && !m.two_sided_emission) t.emission = {0, 0, 0};
         return t.total() + environment_reflection(m, scene_.environment, n, v);
     }
@@ -408,6 +412,8 @@ class Frame {
     const bool perspective_;
     const CameraMatrices cam_;
     const LightingEnvironment env_;
+    // The environment as a light: its prefiltered maps, made once per image (theory.md#environment-lighting).
+    const std::optional<EnvironmentLighting> env_lighting_;
     const bool need_vertex_colors_, background_;
     const float gx_, gy_; // guard band in clip units
     const int tiles_x_, tiles_y_, ntiles_;

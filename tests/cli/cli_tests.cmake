@@ -191,3 +191,11 @@ shade_cli_test(set_new_material 0 "info ${D}/tiny.json --set materials.n={}" REG
 add_test(NAME cli.make_demo_one_target
          COMMAND sh -c "make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -q -- '--target shade_cli' && ! make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -E 'cmake --build [^|]*$' | grep -v -q -- '--target' && make -n -C '${PROJECT_SOURCE_DIR}' test | grep -E 'cmake --build' | grep -v -q -- '--target'")
 set_tests_properties(cli.make_demo_one_target PROPERTIES LABELS cli)
+# A picture that is black for a reason says so (docs/cli.md#warnings): nothing lights the scene, or
+# emission in a renderer that does not light with it; the picture is still written.
+shade_cli_test(warn_unlit 0 "render ${D}/unlit.json -o unlit.png -q" REGEX "shade: warning: nothing lights the scene \\(no lights, ambient or environment\\).*add a light" FILE unlit.png)
+shade_cli_test(warn_unlit_path 0 "render ${D}/unlit.json -o unlit_path.png -q --renderer path --spp 1" REGEX "warning: nothing lights the scene \\(no lights, emissive materials or environment\\)")
+shade_cli_test(warn_glow_raster 0 "render ${D}/glow.json -o glow.png -q" REGEX "warning: emissive material 'lamp' glows but lights nothing else in the rasterizer, and nothing else lights the scene; --renderer path lights with emission")
+shade_cli_test(warn_glow_path 0 "render ${D}/glow.json -o glow_path.png -q --renderer path --spp 1" FORBID "warning")
+shade_cli_test(warn_lit 0 "render ${D}/tiny.json -o lit.png -q" FORBID "warning")
+shade_cli_test(model_ground 0 "render ${D}/../models/tri.stl -o ground.png --ground --renderer trace -q --width 40 --height 30" FILE ground.png FORBID ".")
