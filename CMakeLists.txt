@@ -91,6 +91,9 @@ else()
   target_sources(shade_cli PRIVATE app/distributed_single.cpp)
 endif()
 
+# The interactive viewer (`shade view`), only where GLFW, OpenGL and Dear ImGui are installed.
+add_subdirectory(viewer)
+
 # ---- install: headers, library, CLI and a CMake package config ---------------------------------
 include(CMakePackageConfigHelpers)
 install(TARGETS shade EXPORT shadeTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -795,9 +795,28 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     return fails ? kExitDifferent : kExitOk;
 }
 
+// `shade view ARGS...` runs the viewer, the shade-view binary beside this one (docs/viewer.md),
+// with the same arguments, as git runs its subcommands. Returns only when it cannot.
+int exec_viewer(int argc, char** argv) {
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::filesystem::path viewer = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "shade-view";
+    if (!std::filesystem::exists(viewer)) {
+        std::cerr << "shade: error: the viewer is not built: install libglfw3-dev and libimgui-dev "
+                     "(scripts/install-deps.sh) and rebuild\n";
+        return kExitFailure;
+    }
+    std::vector<char*> args{const_cast<char*>(viewer.c_str())};
+    for (int i = 2; i <= argc; ++i) args.push_back(argv[i]); // argv[argc] is the closing null
+    ::execv(viewer.c_str(), args.data());
+    std::cerr << "shade: error: " << viewer.string() << ": " << std::strerror(errno) << "\n";
+    return kExitFailure;
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
+    if (argc >= 2 && std::strcmp(argv[1], "view") == 0) return exec_viewer(argc, argv);
     CLI::App app{"shade: the shading algorithms of computer graphics, faithfully, measurably and fast"};
     app.set_version_flag("--version", std::string("shade ") + SHADE_VERSION);
     app.require_subcommand(1);
@@ -864,6 +883,8 @@ int main(int argc, char** argv) {
     plot->add_option("-o,--output", plot_out, "SVG file (default: <kind>.svg)");
     plot->add_option("--cutoff", plot_cutoff, "spot: cut-off in degrees")->check(CLI::Range(0.0, 90.0));
     plot->add_option("--exponents", plot_exponents, "spot: exponents")->delimiter(',')->check(CLI::Range(0.0, 1e6));
+
+    app.add_subcommand("view", "open an interactive window on a scene (docs/viewer.md; `shade view --help`)");
 
     try {
         app.parse(argc, argv);

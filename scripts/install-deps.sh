@@ -9,6 +9,7 @@ packages=(
   libassimp-dev libtinygltf-dev libdraco-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   libopenmpi-dev openmpi-bin
+  libglfw3-dev libimgui-dev xvfb xauth libgl1-mesa-dri
 )
 
 missing=()

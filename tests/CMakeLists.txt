@@ -88,3 +88,13 @@ if(SHADE_FUZZ)
     target_link_libraries(fuzz_${t} PRIVATE shade_fuzzlib)
   endforeach()
 endif()
+
+# The viewer (tests/viewer/viewer.sh): under Xvfb with Mesa; skipped (77) where shade-view was not
+# built or xvfb-run is missing.
+foreach(case matches_render edits_match_set saved_scene no_display not_built)
+  add_test(NAME viewer.${case}
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.sh ${case} $<TARGET_FILE:shade_cli>
+                   ${CMAKE_CURRENT_BINARY_DIR}/viewer-work ${CMAKE_CURRENT_SOURCE_DIR}/viewer/scene.json
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/quad.obj)
+  set_tests_properties(viewer.${case} PROPERTIES LABELS viewer SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()

@@ -41,6 +41,17 @@ Scene parse_scene(std::string_view text, const std::string& name, const std::fil
                   RenderOptions& options, Warnings* warnings = nullptr,
                   const std::vector<SceneOverride>& overrides = {});
 
+/// The scene file `text` (named `name` in diagnostics) as JSON text with `overrides` applied,
+/// as `parse_scene` would read it: what the viewer's "save scene" writes. Syntax errors and
+/// overrides that do not fit the document throw InputError; the fields are not checked here.
+std::string scene_json_with_overrides(std::string_view text, const std::string& name,
+                                      const std::vector<SceneOverride>& overrides);
+
+/// A JSON scene that renders the model file at `path` as `load_scene(path)` does: its camera
+/// (or the framing one), the default light rig unless the model brings lights or emitters, and
+/// one object `{"mesh": "<file name>"}`, so it reads back from a file in the model's folder.
+std::string model_scene_json(const std::filesystem::path& path, bool allow_outside_paths = false);
+
 /// Load a Wavefront OBJ file as one mesh. `vn` normals are used per face-vertex as given;
 /// missing ones are generated with `crease_angle` (radians). Polygons are fan-triangulated.
 /// Unparsable or non-finite numbers, index 0 and out-of-range indices are errors.

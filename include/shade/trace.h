@@ -99,6 +99,13 @@ struct AovImage {
     bool radiance = false;
 };
 
+/// A plain-value view (not `radiance`) as a film to write or show as it is: the normal mapped
+/// from [-1, 1] to [0, 1], depth spread over [0, 1] between the nearest and farthest covered
+/// pixel, the others as they are; uncovered pixels black. The values are stored sRGB-decoded,
+/// so a display writer (clamp curve, exposure 0) puts them out unchanged. Radiance views are
+/// returned as they are (they go through the sensor).
+Film aov_display_film(const AovImage& a);
+
 /// Render the requested views with options.spp samples per pixel (the pixel centre for 1).
 /// options.renderer decides whether the terms are shadowed (trace) or not (raster).
 std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& options, std::span<const Aov> aovs);

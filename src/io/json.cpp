@@ -3,8 +3,10 @@
 // surrogates, duplicate keys (ambiguous in a scene), and nesting deeper than 200.
 #include "json.h"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include "shade/error.h"
 
@@ -311,5 +313,79 @@ class Parser {
 } // namespace
 
 Value parse(std::string_view text, const std::string& file) { return Parser(text, file).document(); }
+
+namespace {
+void write_string(std::string& out, const std::string& s) {
+    out += '"';
+    for (const char c : s) {
+        if (c == '"' || c == '\\') {
+            out += '\\';
+            out += c;
+        } else if (static_cast<unsigned char>(c) < 0x20) {
+            char buf[8];
+            std::snprintf(buf, sizeof buf, "\\u%04x", static_cast<unsigned>(c));
+            out += buf;
+        } else {
+            out += c;
+        }
+    }
+    out += '"';
+}
+
+void write_value(std::string& out, const Value& v, int indent) {
+    switch (v.type) {
+    case Value::Type::null:
+        out += "null";
+        return;
+    case Value::Type::boolean:
+        out += v.boolean ? "true" : "false";
+        return;
+    case Value::Type::number: {
+        char buf[32];
+        const auto res = std::to_chars(buf, buf + sizeof buf, v.number);
+        out.append(buf, res.ptr);
+        return;
+    }
+    case Value::Type::string:
+        write_string(out, v.string);
+        return;
+    case Value::Type::array: {
+        const bool flat =
+            std::all_of(v.items.begin(), v.items.end(), [](const Value& x) { return !x.is_array() && !x.is_object(); });
+        const std::string pad(2 * (indent + 1), ' ');
+        out += '[';
+        for (std::size_t i = 0; i < v.items.size(); ++i) {
+            out += i ? (flat ? ", " : ",\n") : (flat ? "" : "\n");
+            if (!flat) out += pad;
+            write_value(out, v.items[i], indent + 1);
+        }
+        if (!flat && !v.items.empty()) out += "\n" + std::string(2 * indent, ' ');
+        out += ']';
+        return;
+    }
+    case Value::Type::object: {
+        const std::string pad(2 * (indent + 1), ' ');
+        out += '{';
+        for (std::size_t i = 0; i < v.members.size(); ++i) {
+            out += i ? ",\n" : "\n";
+            out += pad;
+            write_string(out, v.members[i].first);
+            out += ": ";
+            write_value(out, v.members[i].second, indent + 1);
+        }
+        if (!v.members.empty()) out += "\n" + std::string(2 * indent, ' ');
+        out += '}';
+        return;
+    }
+    }
+}
+} // namespace
+
+std::string write(const Value& v) {
+    std::string out;
+    write_value(out, v, 0);
+    out += '\n';
+    return out;
+}
 
 } // namespace shade::json

@@ -47,4 +47,9 @@ const char* type_name(Value::Type t);
 /// Parse `text`; throws InputError naming `file`, line and column on the first syntax error.
 Value parse(std::string_view text, const std::string& file);
 
+/// `v` as JSON text that `parse` reads back to the same values: objects one member a line,
+/// indented by two spaces a level; arrays of plain values on one line; numbers in the shortest
+/// form that reads back to the same double.
+std::string write(const Value& v);
+
 } // namespace shade::json

@@ -882,6 +882,73 @@ Scene scene_for_model(Model model, RenderOptions&) {
 }
 } // namespace
 
+std::string scene_json_with_overrides(std::string_view text, const std::string& name,
+                                      const std::vector<SceneOverride>& overrides) {
+    Value root = json::parse(text, name);
+    for (const SceneOverride& o : overrides) apply_override(root, o, name);
+    return json::write(root);
+}
+
+std::string model_scene_json(const std::filesystem::path& path, bool allow_outside_paths) {
+    Model model = load_model(path, kDefaultCreaseAngle, nullptr, allow_outside_paths);
+    const bool own_lights = !model.lights.empty(); // placed by the object that uses the model
+    RenderOptions unused;
+    const Scene s = scene_for_model(std::move(model), unused);
+    const auto number = [](double x) {
+        Value v;
+        v.type = Value::Type::number;
+        v.number = x;
+        return v;
+    };
+    const auto triple = [&](float a, float b, float c) {
+        Value v;
+        v.type = Value::Type::array;
+        v.items = {number(a), number(b), number(c)};
+        return v;
+    };
+    const auto vec = [&](Vec3 x) { return triple(x.x, x.y, x.z); };
+    const auto object = [](std::vector<json::Member> members) {
+        Value v;
+        v.type = Value::Type::object;
+        v.members = std::move(members);
+        v.key_pos.resize(v.members.size());
+        return v;
+    };
+    const auto text = [](std::string x) {
+        Value v;
+        v.type = Value::Type::string;
+        v.string = std::move(x);
+        return v;
+    };
+    const Camera& c = s.camera;
+    std::vector<json::Member> camera = {{"position", vec(c.position)}, {"look_at", vec(c.look_at)}, {"up", vec(c.up)}};
+    if (c.type == Camera::Type::orthographic) {
+        camera.push_back({"type", text("orthographic")});
+        camera.push_back({"height", number(c.height)});
+    } else {
+        camera.push_back({"fov", number(degrees(c.fov))});
+    }
+    if (c.near > 0) camera.push_back({"near", number(c.near)});
+    if (c.far > 0) camera.push_back({"far", number(c.far)});
+    Value lights;
+    lights.type = Value::Type::array;
+    if (!own_lights)
+        for (const Light& l : s.lights) // the default rig: directional lights only
+            if (const auto* d = std::get_if<DirectionalLight>(&l))
+                lights.items.push_back(object({{"type", text("directional")},
+                                               {"direction", vec(d->direction)},
+                                               {"ambient", vec(d->color.ambient)},
+                                               {"diffuse", vec(d->color.diffuse)},
+                                               {"specular", vec(d->color.specular)}}));
+    Value objects;
+    objects.type = Value::Type::array;
+    objects.items.push_back(object({{"mesh", text(path.filename().string())}}));
+    return json::write(object({{"camera", object(std::move(camera))},
+                               {"ambient", vec(s.ambient)},
+                               {"lights", std::move(lights)},
+                               {"objects", std::move(objects)}}));
+}
+
 Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings,
                  const std::vector<SceneOverride>& overrides) {
     const std::string ext = lower_extension(path);
