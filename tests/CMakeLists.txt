@@ -89,6 +89,12 @@ if(SHADE_FUZZ)
   endforeach()
 endif()
 
+# The viewer's core without a window (only where the viewer is built).
+if(TARGET shade_view_core)
+  shade_test(test_viewer viewer test_viewer.cpp)
+  target_link_libraries(test_viewer PRIVATE shade_view_core)
+endif()
+
 # The viewer (tests/viewer/viewer.sh): under Xvfb with Mesa; skipped (77) where shade-view was not
 # built or xvfb-run is missing.
 foreach(case matches_render edits_match_set saved_scene no_display not_built)

@@ -86,3 +86,20 @@ TEST(Json, DuplicateKeyPointsAtTheSecondKey) {
     EXPECT_EQ(d.line, 2);
     EXPECT_EQ(d.column, 2);
 }
+
+// json::write is read back by json::parse to the same values (the viewer's "save scene").
+TEST(JsonWrite, RoundTrip) {
+    const std::string text = R"({"a": [1, 2.5, -3e-7, 0.1], "b": {"c": "q\"uo\\te\n", "d": [], "e": {}},
+                                 "f": [true, false, null], "g": [[1, 2], {"h": 1e300}]})";
+    const json::Value v = json::parse(text, "t.json");
+    const std::string written = json::write(v);
+    const json::Value w = json::parse(written, "w.json");
+    EXPECT_EQ(json::write(w), written); // a fixed point
+    ASSERT_TRUE(w.find("a") && w.find("a")->items.size() == 4);
+    EXPECT_EQ(w.find("a")->items[2].number, -3e-7); // shortest form, same double
+    EXPECT_EQ(w.find("a")->items[3].number, 0.1);
+    EXPECT_EQ(w.find("b")->find("c")->string, "q\"uo\\te\n");
+    EXPECT_TRUE(w.find("b")->find("d")->is_array() && w.find("b")->find("d")->items.empty());
+    EXPECT_EQ(w.find("f")->items[2].type, json::Value::Type::null);
+    EXPECT_EQ(w.find("g")->items[1].find("h")->number, 1e300);
+}

@@ -399,3 +399,54 @@ TEST(ScenePath, EmissiveModelGetsNoLightRig) {
     EXPECT_EQ(dark.lights.size(), 2u); // key and fill
     EXPECT_GT(dark.ambient.x, 0.0f);
 }
+
+// The viewer saves scenes as the file with its edits applied: the saved text must read back to
+// the scene that parse_scene makes of the file and the same overrides.
+TEST(SceneOverrides, JsonWithOverridesReadsBackTheSame) {
+    const std::string text = R"({"camera": {"position": [1, 2, 5]},
+        "lights": [{"type": "point", "position": [0, 3, 0], "intensity": 2}],
+        "materials": {"red": {"diffuse": [0.8, 0.1, 0.1], "shininess": 20}},
+        "objects": [{"shape": "sphere", "material": "red"}], "render": {"spp": 2}})";
+    const std::vector<SceneOverride> ov = {{"materials.red.shininess", "7"},
+                                           {"lights.0.intensity", "0.5"},
+                                           {"render.shading", "gouraud"},
+                                           {"camera.fov", "30"}};
+    RenderOptions a, b;
+    const Scene with = parse_scene(text, "s.json", SHADE_TEST_DATA, a, nullptr, ov);
+    const std::string saved = scene_json_with_overrides(text, "s.json", ov);
+    const Scene back = parse_scene(saved, "saved.json", SHADE_TEST_DATA, b);
+    ASSERT_EQ(back.materials.size(), with.materials.size());
+    ASSERT_EQ(back.materials.back().name, "red");
+    EXPECT_EQ(back.materials.back().shininess, 7);
+    EXPECT_EQ(with.materials.back().shininess, 7);
+    EXPECT_EQ(std::get<PointLight>(back.lights.at(0)).color.diffuse.x, 0.5f);
+    EXPECT_EQ(back.camera.fov, with.camera.fov);
+    EXPECT_EQ(back.camera.position.y, 2);
+    EXPECT_EQ(b.shading, ShadingFrequency::gouraud);
+    EXPECT_EQ(b.spp, 2);
+    // an override that does not fit the document is an error, as for --set
+    EXPECT_THROW(scene_json_with_overrides(text, "s.json", {{"lights.3.intensity", "1"}}), InputError);
+}
+
+// A model given directly and its scene JSON (saved beside it) make the same scene: camera, rig
+// lights, ambient, geometry.
+TEST(SceneOverrides, ModelSceneJsonMatchesTheModel) {
+    const std::filesystem::path model = std::string(SHADE_TEST_DATA) + "/quad.obj";
+    RenderOptions a, b;
+    const Scene direct = load_scene(model, a);
+    const Scene via = parse_scene(model_scene_json(model), "quad.json", SHADE_TEST_DATA, b);
+    EXPECT_EQ(via.triangle_count(), direct.triangle_count());
+    ASSERT_EQ(via.lights.size(), direct.lights.size());
+    ASSERT_FALSE(direct.lights.empty());
+    for (std::size_t i = 0; i < via.lights.size(); ++i) {
+        const auto& x = std::get<DirectionalLight>(via.lights[i]);
+        const auto& y = std::get<DirectionalLight>(direct.lights[i]);
+        EXPECT_NEAR(x.direction.x, y.direction.x, 1e-6f);
+        EXPECT_NEAR(x.direction.y, y.direction.y, 1e-6f);
+        EXPECT_EQ(x.color.diffuse.x, y.color.diffuse.x);
+    }
+    EXPECT_EQ(via.ambient.x, direct.ambient.x);
+    EXPECT_EQ(via.camera.position.x, direct.camera.position.x);
+    EXPECT_EQ(via.camera.look_at.z, direct.camera.look_at.z);
+    EXPECT_NEAR(via.camera.fov, direct.camera.fov, 1e-6f);
+}

@@ -33,8 +33,14 @@ add_library(shade_imgui_backends STATIC ${SHADE_IMGUI_BACKENDS}/imgui_impl_glfw.
 target_include_directories(shade_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DIRS} ${SHADE_IMGUI_BACKEND_HEADERS})
 target_link_libraries(shade_imgui_backends PUBLIC ${IMGUI_LINK_LIBRARIES} glfw OpenGL::GL ${CMAKE_DL_LIBS})
 
-add_executable(shade_view main.cpp session.cpp worker.cpp script.cpp)
+# The viewer's core (scene and edits, render worker, scripts): no window, tested on its own.
+add_library(shade_view_core STATIC session.cpp worker.cpp script.cpp)
+target_include_directories(shade_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_options(shade_view_core PRIVATE ${SHADE_WARNINGS})
+target_link_libraries(shade_view_core PUBLIC shade::shade nlohmann_json::nlohmann_json)
+
+add_executable(shade_view main.cpp)
 set_target_properties(shade_view PROPERTIES OUTPUT_NAME shade-view RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_options(shade_view PRIVATE ${SHADE_WARNINGS})
-target_link_libraries(shade_view PRIVATE shade::shade shade_imgui_backends CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(shade_view PRIVATE shade_view_core shade_imgui_backends CLI11::CLI11)
 install(TARGETS shade_view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
