@@ -140,7 +140,6 @@ class Viewer {
         m_image_path = stem + ".view.png";
         m_scene_path = stem + ".edited.json";
         glGenTextures(1, &m_texture);
-        m_worker.on_frame([] { glfwPostEmptyEvent(); });
         submit();
     }
     ~Viewer() { glDeleteTextures(1, &m_texture); }
@@ -148,13 +147,14 @@ class Viewer {
     int run() {
         auto last_reload_check = Clock::now();
         while (!glfwWindowShouldClose(m_window) && !m_quit) {
-            if (m_scripted)
-                glfwPollEvents();
+            if (m_scripted) // a frame every few ms: the worker, Mesa and Xvfb need the cores more
+                glfwWaitEventsTimeout(0.004);
             else
-                glfwWaitEventsTimeout(m_busy ? 1.0 / 60 : 0.25);
+                glfwWaitEventsTimeout(m_busy ? 1.0 / 60 : 0.25); // busy: look for frames 60 times a second
             if (Clock::now() - last_reload_check > std::chrono::seconds(1)) {
                 last_reload_check = Clock::now();
                 if (m_session.reload_if_changed()) {
+                    ++m_reloads;
                     m_message = "reloaded " + m_session.path().filename().string();
                     submit();
                 }
@@ -384,6 +384,13 @@ class Viewer {
             --m_wait_frames;
             return;
         }
+        if (m_wait_reload) {
+            if (m_reloads == m_reloads_before) {
+                if (Clock::now() - m_wait_start > std::chrono::seconds(60)) fail("wait-reload: timed out");
+                return;
+            }
+            m_wait_reload = false;
+        }
         if (m_wait_converged) {
             if (!converged()) {
                 if (Clock::now() - m_wait_start > std::chrono::seconds(300)) fail("wait-converged: timed out");
@@ -452,6 +459,11 @@ class Viewer {
                     return;
                 } else if (a.name == "wait-converged") {
                     m_wait_converged = true;
+                    m_wait_start = Clock::now();
+                    return;
+                } else if (a.name == "wait-reload") {
+                    m_wait_reload = true;
+                    m_reloads_before = m_reloads;
                     m_wait_start = Clock::now();
                     return;
                 } else if (a.name == "screenshot" || a.name == "screenshot-window") {
@@ -545,9 +557,8 @@ class Viewer {
         ImGui::SameLine();
         bool cull = o.cull == CullMode::back;
         if (ImGui::Checkbox("cull back faces", &cull)) edit("render.cull", cull ? "back" : "none");
-        ImGui::Text("terms:");
+        ImGui::Text("terms of the equation:");
         Terms t = m_terms;
-        ImGui::SameLine();
         ImGui::Checkbox("emission", &t.emission);
         ImGui::SameLine();
         ImGui::Checkbox("ambient", &t.ambient);
@@ -561,12 +572,15 @@ class Viewer {
         }
         // debug views, one click away
         View v = m_view;
-        ImGui::Text("view:");
-        ImGui::SameLine();
-        if (ImGui::RadioButton("picture", v.aov < 0)) v.aov = -1;
-        for (int a = 0; a < static_cast<int>(std::size(kAovNames)); ++a) {
-            if (a % 5 != 4) ImGui::SameLine();
-            if (ImGui::RadioButton(std::string(kAovNames[a]).c_str(), v.aov == a)) v.aov = a;
+        ImGui::Text("view (debug views of the first hit):");
+        if (ImGui::BeginTable("views", 4)) {
+            ImGui::TableNextColumn();
+            if (ImGui::RadioButton("picture", v.aov < 0)) v.aov = -1;
+            for (int a = 0; a < static_cast<int>(std::size(kAovNames)); ++a) {
+                ImGui::TableNextColumn();
+                if (ImGui::RadioButton(std::string(kAovNames[a]).c_str(), v.aov == a)) v.aov = a;
+            }
+            ImGui::EndTable();
         }
         const bool per_light =
             v.aov >= 0 && (static_cast<Aov>(v.aov) == Aov::ndotl || static_cast<Aov>(v.aov) == Aov::attenuation ||
@@ -761,8 +775,12 @@ class Viewer {
                      ImGuiWindowFlags_NoMove | ImGuiWindowFlags_NoResize | ImGuiWindowFlags_NoCollapse |
                          ImGuiWindowFlags_NoTitleBar);
         ImGui::Text("%s", m_session.path().filename().string().c_str());
-        if (!m_session.error().empty()) ImGui::TextColored(ImVec4(1, 0.4f, 0.35f, 1), "%s", m_session.error().c_str());
-        if (!m_message.empty()) ImGui::TextDisabled("%s", m_message.c_str());
+        if (!m_session.error().empty()) {
+            ImGui::PushStyleColor(ImGuiCol_Text, ImVec4(1, 0.45f, 0.4f, 1));
+            ImGui::TextWrapped("%s", m_session.error().c_str());
+            ImGui::PopStyleColor();
+        }
+        if (!m_message.empty()) ImGui::TextWrapped("%s", m_message.c_str());
         ImGui::InputText("##image", &m_image_path);
         ImGui::SameLine();
         if (ImGui::Button("save picture")) save_image(m_image_path);
@@ -784,7 +802,8 @@ class Viewer {
     bool m_scripted;
     std::size_t m_next = 0;
     int m_wait_frames = 0;
-    bool m_wait_converged = false;
+    bool m_wait_converged = false, m_wait_reload = false;
+    int m_reloads = 0, m_reloads_before = 0;
     Clock::time_point m_wait_start;
     std::string m_screenshot;
     bool m_screenshot_window = false;

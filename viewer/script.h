@@ -33,6 +33,7 @@ inline constexpr ActionSpec kActions[] = {
     {"probe", 2, 2, "probe X Y: print the pixel probe at picture pixel (X, Y) on stdout"},
     {"wait-frames", 1, 1, "wait-frames N: let N window frames pass"},
     {"wait-converged", 0, 0, "wait-converged: until the final picture of the last change is shown"},
+    {"wait-reload", 0, 0, "wait-reload: until the scene file changes on disk and is read again"},
     {"screenshot", 1, 1, "screenshot OUT.png: the picture as the window shows it, read back from the window"},
     {"screenshot-window", 1, 1, "screenshot-window OUT.png: the whole window, panels included"},
     {"save-image", 1, 1, "save-image OUT: the picture's film in any format shade writes"},

@@ -78,7 +78,6 @@ void Worker::publish(Frame f) {
         std::lock_guard lock(m_mutex);
         m_frame = std::move(f);
     }
-    if (m_on_frame) m_on_frame();
 }
 
 void Worker::run() {

@@ -9,7 +9,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
-#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -81,8 +80,6 @@ class Worker {
     std::optional<Frame> take();
     /// Generation of the newest job submitted.
     std::uint64_t generation() const { return m_submitted.load(); }
-    /// Called (from the worker thread) when a frame is published: wakes the UI.
-    void on_frame(std::function<void()> f) { m_on_frame = std::move(f); }
 
   private:
     void run();
@@ -97,7 +94,6 @@ class Worker {
     std::atomic<std::uint64_t> m_submitted{0};
     std::atomic<bool> m_cancel{false};
     bool m_quit = false;
-    std::function<void()> m_on_frame;
     // For sensor-only jobs: the generation of the last job started and its final frame, if it
     // finished. Worker thread only.
     std::uint64_t m_started = 0;

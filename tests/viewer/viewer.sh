@@ -110,6 +110,23 @@ SCRIPT
     render quad.json --width 96 --height 72 -o quad_saved.png
     same quad_ref.png quad_saved.png
     ;;
+reload) # the scene file changes on disk: the window shows the new one
+    needs_window
+    cp "$scene" live.json
+    printf 'wait-converged\nscreenshot before.png\nwait-reload\nwait-converged\nscreenshot after.png\n' >reload.txt
+    view live.json --script reload.txt >view.log 2>&1 &
+    pid=$!
+    tries=0
+    while [ ! -s before.png ] && [ $tries -lt 600 ]; do sleep 0.1; tries=$((tries + 1)); done
+    sleep 1.1 # a later modification time, whatever the file system's resolution
+    sed 's/"shininess": 64/"shininess": 4/' "$scene" >live.tmp && mv live.tmp live.json
+    wait $pid || { cat view.log; fail "shade view live.json"; }
+    render "$scene" -o before_ref.png
+    render live.json -o after_ref.png
+    same before_ref.png before.png
+    same after_ref.png after.png
+    differs before.png after.png
+    ;;
 no_display) # without a display: one line, exit 1
     needs_viewer
     env -u DISPLAY -u WAYLAND_DISPLAY "$shade" view "$scene" >out.txt 2>err.txt
