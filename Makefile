@@ -29,6 +29,7 @@ test: build
 
 gallery: build
 	@scripts/gallery.sh $(BUILD)/shade
+	@scripts/viewer-screenshot.sh $(BUILD)/shade
 
 bench: build
 	@$(BUILD)/bench/shade_bench

@@ -97,7 +97,7 @@ endif()
 
 # The viewer (tests/viewer/viewer.sh): under Xvfb with Mesa; skipped (77) where shade-view was not
 # built or xvfb-run is missing.
-foreach(case matches_render edits_match_set saved_scene reload no_display not_built)
+foreach(case matches_render edits_match_set saved_scene probe reload no_display not_built)
   add_test(NAME viewer.${case}
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/viewer/viewer.sh ${case} $<TARGET_FILE:shade_cli>
                    ${CMAKE_CURRENT_BINARY_DIR}/viewer-work ${CMAKE_CURRENT_SOURCE_DIR}/viewer/scene.json

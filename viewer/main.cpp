@@ -235,7 +235,16 @@ class Viewer {
             std::snprintf(buf, sizeof buf, "%s  %.1f ms  %zu triangles  %dx%d%s", m_frame.what.c_str(), m_frame.ms,
                           m_session.scene().triangle_count(), picture_width(), picture_height(), state);
         dl->AddText(ImVec2(6, h + 4), IM_COL32(230, 230, 230, 255), buf);
-        if (m_view.probe && !m_scripted) probe_tooltip();
+        if (!m_view.probe) return;
+        // the pixel probe: under the mouse, or where a script's `probe` put it; shown below the picture
+        const ImVec2 p = ImGui::GetIO().MousePos;
+        if (!m_scripted && !ImGui::GetIO().WantCaptureMouse && p.x >= 0 && p.y >= 0 && p.x < w && p.y < h)
+            m_probe_x = static_cast<int>(p.x), m_probe_y = static_cast<int>(p.y);
+        if (m_probe_x < 0) return;
+        dl->AddText(ImVec2(6, h + 4 + kStatusHeight), IM_COL32(230, 230, 230, 255),
+                    probe_text(m_probe_x, m_probe_y).c_str());
+        dl->AddRect(ImVec2(m_probe_x - 3.0f, m_probe_y - 3.0f), ImVec2(m_probe_x + 4.0f, m_probe_y + 4.0f),
+                    IM_COL32(255, 255, 0, 255));
     }
 
     // -- screenshots: read back what the window shows --
@@ -346,32 +355,34 @@ class Viewer {
             return std::pair(a > 0 ? f.pixels[i] / a : Rgb{0, 0, 0}, a);
         };
         const auto [radiance, alpha] = at(m_frame.film);
-        std::snprintf(buf, sizeof buf, "pixel (%d, %d)  coverage %.3g\n%-22s %.5g %.5g %.5g\n", x, y, alpha, "radiance",
+        std::snprintf(buf, sizeof buf, "pixel (%d, %d)  coverage %.3g\n%-20s %.5g %.5g %.5g\n", x, y, alpha, "radiance",
                       radiance.x, radiance.y, radiance.z);
         out += buf;
+        // one line a view; the per-light views ("ndotl.light0", ...) one line for all lights
+        std::string line_name;
         for (const AovImage& a : m_frame.probe) {
             if (a.film.width != m_frame.film.width) continue;
             const auto [v, cov] = at(a.film);
             if (cov <= 0) continue;
-            if (a.name == "ndotl" || a.name.starts_with("ndotl.") || a.name.starts_with("attenuation") ||
-                a.name.starts_with("spot") || a.name == "fresnel" || a.name == "depth")
-                std::snprintf(buf, sizeof buf, "%-22s %.5g\n", a.name.c_str(), v.x);
+            const auto dot = a.name.find(".light");
+            const std::string base = a.name.substr(0, dot);
+            if (base != line_name) {
+                if (!line_name.empty()) out += "\n";
+                std::snprintf(buf, sizeof buf, "%-20s", (base + (dot == std::string::npos ? "" : " (lights)")).c_str());
+                out += buf;
+                line_name = base;
+            }
+            const bool scalar = dot != std::string::npos || a.name == "fresnel" || a.name == "depth";
+            if (scalar)
+                std::snprintf(buf, sizeof buf, " %.5g", v.x);
             else
-                std::snprintf(buf, sizeof buf, "%-22s %.5g %.5g %.5g\n", a.name.c_str(), v.x, v.y, v.z);
+                std::snprintf(buf, sizeof buf, " %.5g %.5g %.5g", v.x, v.y, v.z);
             out += buf;
         }
+        if (!line_name.empty()) out += "\n";
         if (m_frame.probe.empty()) out += "(terms: rendering)\n";
         return out;
     }
-    void probe_tooltip() {
-        const ImVec2 p = ImGui::GetIO().MousePos;
-        if (ImGui::GetIO().WantCaptureMouse || p.x < 0 || p.y < 0 || p.x >= picture_width() || p.y >= picture_height())
-            return;
-        ImGui::BeginTooltip();
-        ImGui::TextUnformatted(probe_text(static_cast<int>(p.x), static_cast<int>(p.y)).c_str());
-        ImGui::EndTooltip();
-    }
-
     // -- scripts --
     void fail(const std::string& message) {
         std::cerr << "shade: error: " << message << "\n";
@@ -452,7 +463,8 @@ class Viewer {
                         m_wait_start = Clock::now();
                         return;
                     }
-                    std::printf("%s", probe_text(std::stoi(a.args[0]), std::stoi(a.args[1])).c_str());
+                    m_probe_x = std::stoi(a.args[0]), m_probe_y = std::stoi(a.args[1]);
+                    std::printf("%s", probe_text(m_probe_x, m_probe_y).c_str());
                     std::fflush(stdout);
                 } else if (a.name == "wait-frames") {
                     m_wait_frames = std::stoi(a.args[0]);
@@ -587,7 +599,7 @@ class Viewer {
                            static_cast<Aov>(v.aov) == Aov::spot);
         if (per_light && !m_session.scene().lights.empty())
             ImGui::SliderInt("of light", &v.light, 0, static_cast<int>(m_session.scene().lights.size()) - 1);
-        ImGui::Checkbox("pixel probe (hover the picture)", &v.probe);
+        ImGui::Checkbox("pixel probe (hover the picture; read out below it)", &v.probe);
         set_view(v);
     }
 
@@ -804,6 +816,7 @@ class Viewer {
     int m_wait_frames = 0;
     bool m_wait_converged = false, m_wait_reload = false;
     int m_reloads = 0, m_reloads_before = 0;
+    int m_probe_x = -1, m_probe_y = -1; // the probed pixel
     Clock::time_point m_wait_start;
     std::string m_screenshot;
     bool m_screenshot_window = false;

@@ -110,6 +110,25 @@ SCRIPT
     render quad.json --width 96 --height 72 -o quad_saved.png
     same quad_ref.png quad_saved.png
     ;;
+probe) # the pixel probe: the picture's radiance is the sum of the terms the probe shows
+    needs_window
+    printf 'probe 80 62\nprobe 40 100\n' >probe.txt
+    view "$scene" --script probe.txt >probe.out || fail "shade view --script probe.txt"
+    cat probe.out
+    [ "$(grep -c '^pixel' probe.out)" -eq 2 ] || fail "expected two probe readouts"
+    # each readout: radiance = emission + ambient + diffuse + specular per channel (the
+    # rasterizer's picture against the debug views of the tracer's first hit: two code paths)
+    awk '/^pixel/ { if (n) check(); n = 1; delete v }
+         /^(radiance|emission|ambient|diffuse|specular) / { for (c = 0; c < 3; c++) v[$1, c] = $(NF - 2 + c) }
+         function check(  c, sum, r) {
+             for (c = 0; c < 3; c++) {
+                 sum = v["emission", c] + v["ambient", c] + v["diffuse", c] + v["specular", c]; r = v["radiance", c]
+                 if (r - sum > 0.01 + 0.02 * r || sum - r > 0.01 + 0.02 * r) { print "channel " c ": radiance " r ", terms " sum; bad = 1 }
+                 if (!(r > 0)) { print "channel " c ": no radiance"; bad = 1 }
+             }
+         }
+         END { check(); exit bad }' probe.out || fail "the terms do not add up to the radiance"
+    ;;
 reload) # the scene file changes on disk: the window shows the new one
     needs_window
     cp "$scene" live.json
