@@ -450,3 +450,25 @@ TEST(SceneOverrides, ModelSceneJsonMatchesTheModel) {
     EXPECT_EQ(via.camera.look_at.z, direct.camera.look_at.z);
     EXPECT_NEAR(via.camera.fov, direct.camera.fov, 1e-6f);
 }
+
+// The viewer's model cache: a model file is read once, and again only when it changes on disk.
+TEST(SceneOverrides, ModelCacheReadsAChangedFileAgain) {
+    const auto dir = std::filesystem::temp_directory_path() / "shade_model_cache_test";
+    std::filesystem::create_directories(dir);
+    const auto obj = dir / "m.obj";
+    std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+    const std::string scene = R"({"objects": [{"mesh": "m.obj"}]})";
+    ModelCache cache;
+    RenderOptions o;
+    EXPECT_EQ(parse_scene(scene, "s.json", dir, o, nullptr, {}, &cache).triangle_count(), 1u);
+    // same size, same time, other content: the cache does not read it again (without it, the reader does)
+    const auto time = std::filesystem::last_write_time(obj);
+    std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 2 0\nf 1 2 3\n";
+    std::filesystem::last_write_time(obj, time);
+    EXPECT_EQ(parse_scene(scene, "s.json", dir, o, nullptr, {}, &cache).bounds().hi.y, 1);
+    EXPECT_EQ(parse_scene(scene, "s.json", dir, o).bounds().hi.y, 2);
+    std::ofstream(obj) << "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 3\nf 2 4 3\n";
+    std::filesystem::last_write_time(obj, std::filesystem::last_write_time(obj) + std::chrono::seconds(2));
+    EXPECT_EQ(parse_scene(scene, "s.json", dir, o, nullptr, {}, &cache).triangle_count(), 2u);
+    std::filesystem::remove_all(dir);
+}

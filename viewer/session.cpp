@@ -70,7 +70,7 @@ bool Session::read(bool rethrow) {
         o.allow_outside_paths = m_allow_outside;
         o.spp = o.max_depth = kUnset;
         const std::string name = m_path.string();
-        Scene s = parse_scene(m_text, name, m_path.parent_path(), o, nullptr, all);
+        Scene s = parse_scene(m_text, name, m_path.parent_path(), o, nullptr, all, &m_models);
         if (std::string e = settle_options(o); !e.empty()) throw InputError(Diagnostic{name, 0, 0, e});
         nlohmann::json doc = nlohmann::json::parse(scene_json_with_overrides(m_text, name, all));
         m_camera = s.camera;

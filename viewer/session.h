@@ -69,6 +69,7 @@ class Session {
     bool read(bool rethrow = false);
     std::vector<SceneOverride> all_overrides() const;
 
+    ModelCache m_models; // model files are not read again on every edit
     std::filesystem::path m_path;
     bool m_is_model = false, m_allow_outside = false;
     std::string m_text; // the scene file's JSON (or the model's scene JSON)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -29,17 +30,19 @@ struct SceneOverride {
     std::string value;
 };
 
+class ModelCache;
+
 /// Load a scene: a `.json` scene file, or a model file (`.obj`) given directly, which gets a
 /// camera framing it, a default light rig and the default material (docs/cli.md). Settings in
 /// the file's `image` and `render` blocks are written into `options`.
 Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings = nullptr,
-                 const std::vector<SceneOverride>& overrides = {});
+                 const std::vector<SceneOverride>& overrides = {}, ModelCache* models = nullptr);
 
 /// Parse a JSON scene held in memory; `name` is used in diagnostics and relative mesh paths
-/// resolve against `base_dir`.
+/// resolve against `base_dir`. Model files of objects are loaded through `models` when given.
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
                   RenderOptions& options, Warnings* warnings = nullptr,
-                  const std::vector<SceneOverride>& overrides = {});
+                  const std::vector<SceneOverride>& overrides = {}, ModelCache* models = nullptr);
 
 /// The scene file `text` (named `name` in diagnostics) as JSON text with `overrides` applied,
 /// as `parse_scene` would read it: what the viewer's "save scene" writes. Syntax errors and
@@ -88,6 +91,25 @@ inline constexpr std::string_view kModelExtensions[] = {".obj", ".gltf", ".glb",
 /// folder unless `allow_outside_paths`; one that escapes is an error naming it.
 Model load_model(const std::filesystem::path& path, float crease_angle = kDefaultCreaseAngle,
                  Warnings* warnings = nullptr, bool allow_outside_paths = false);
+
+/// Model files loaded once and kept, for a caller that reads the same scene again and again (the
+/// viewer re-reads its scene on every edit): `load` is `load_model`, except that a file whose
+/// size and modification time are unchanged since it was loaded with the same arguments is not
+/// read again (its warnings are reported again). Files the model refers to (MTL, textures) are not
+/// watched. Not thread-safe.
+class ModelCache {
+  public:
+    Model load(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths);
+
+  private:
+    struct Entry {
+        std::filesystem::file_time_type time;
+        std::uintmax_t size = 0;
+        Model model;
+        Warnings warnings;
+    };
+    std::map<std::string, Entry> m_entries;
+};
 
 /// `base_dir / relative` when it lies inside `base_dir` (or `allow_outside`); otherwise throws
 /// InputError naming `referrer` and the path.

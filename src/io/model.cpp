@@ -32,4 +32,24 @@ Model load_model(const std::filesystem::path& path, float crease_angle, Warnings
                                 "unknown model format '" + ext + "' (expected .obj, .gltf, .glb, .dae, .ply or .stl)"});
 }
 
+Model ModelCache::load(const std::filesystem::path& path, float crease_angle, Warnings* warnings,
+                       bool allow_outside_paths) {
+    std::error_code ec;
+    const auto time = std::filesystem::last_write_time(path, ec);
+    const auto size = ec ? 0 : std::filesystem::file_size(path, ec);
+    const std::string key =
+        path.lexically_normal().string() + "#" + std::to_string(crease_angle) + (allow_outside_paths ? "#outside" : "");
+    if (!ec)
+        if (auto it = m_entries.find(key);
+            it != m_entries.end() && it->second.time == time && it->second.size == size) {
+            if (warnings) warnings->insert(warnings->end(), it->second.warnings.begin(), it->second.warnings.end());
+            return it->second.model;
+        }
+    Entry e{time, size, {}, {}};
+    e.model = load_model(path, crease_angle, &e.warnings, allow_outside_paths);
+    if (warnings) warnings->insert(warnings->end(), e.warnings.begin(), e.warnings.end());
+    if (ec) return e.model; // no time or size to check against: not kept
+    return (m_entries[key] = std::move(e)).model;
+}
+
 } // namespace shade

@@ -23,6 +23,7 @@ class Reader {
     Reader(std::string file, std::filesystem::path base_dir) : m_file(std::move(file)), m_base(std::move(base_dir)) {}
 
     bool allow_outside_paths = false; // passed on to model loaders
+    ModelCache* models = nullptr;     // model files kept between reads, when the caller has one
 
     std::vector<Diagnostic> errors;
     Warnings warnings;
@@ -664,7 +665,8 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
                     continue;
                 }
                 try {
-                    Model loaded = load_model(path, crease, &r.warnings, r.allow_outside_paths);
+                    Model loaded = r.models ? r.models->load(path, crease, &r.warnings, r.allow_outside_paths)
+                                            : load_model(path, crease, &r.warnings, r.allow_outside_paths);
                     model = {static_cast<std::uint32_t>(s.meshes.size()),
                              static_cast<std::uint32_t>(s.materials.size()),
                              loaded.objects,
@@ -810,11 +812,13 @@ void apply_override(Value& root, const SceneOverride& o, const std::string& file
 } // namespace
 
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
-                  RenderOptions& options, Warnings* warnings, const std::vector<SceneOverride>& overrides) {
+                  RenderOptions& options, Warnings* warnings, const std::vector<SceneOverride>& overrides,
+                  ModelCache* models) {
     Value root = json::parse(text, name);
     for (const SceneOverride& o : overrides) apply_override(root, o, name);
     Reader r(name, base_dir);
     r.allow_outside_paths = options.allow_outside_paths;
+    r.models = models;
     Scene s;
     if (r.object(
             root, "scene",
@@ -950,7 +954,7 @@ std::string model_scene_json(const std::filesystem::path& path, bool allow_outsi
 }
 
 Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warnings* warnings,
-                 const std::vector<SceneOverride>& overrides) {
+                 const std::vector<SceneOverride>& overrides, ModelCache* models) {
     const std::string ext = lower_extension(path);
     if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
         if (!overrides.empty())
@@ -965,7 +969,7 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
         throw InputError(Diagnostic{path.string(), 0, 0,
                                     "unknown scene format '" + ext +
                                         "' (expected .json, or a model: .obj, .gltf, .glb, .dae, .ply, .stl)"});
-    return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings, overrides);
+    return parse_scene(read_text_file(path), path.string(), path.parent_path(), options, warnings, overrides, models);
 }
 
 } // namespace shade
