@@ -85,7 +85,6 @@ class Worker {
     void run();
     void publish(Frame f);
 
-    std::thread m_thread;
     mutable std::mutex m_mutex;
     std::condition_variable m_wake;
     std::optional<Job> m_pending;
@@ -98,6 +97,7 @@ class Worker {
     // finished. Worker thread only.
     std::uint64_t m_started = 0;
     std::optional<Frame> m_last_final;
+    std::thread m_thread; // last: it starts once every member above is constructed
 };
 
 } // namespace shade::view

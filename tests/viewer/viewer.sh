@@ -38,6 +38,13 @@ matches_render) # the window shows shade render's picture, for each renderer
     render "$scene" --renderer path --spp 8 --max-depth 3 -o path_ref.png
     same path_ref.png path.png
     differs raster.png trace.png
+    # the debug views, one click away, are shade render --aov's pictures
+    printf 'view normal\nwait-converged\nscreenshot normal.png\nview ndotl 1\nwait-converged\nscreenshot ndotl1.png\n' >views.txt
+    view "$scene" --script views.txt || fail "shade view (debug views)"
+    render "$scene" --aov normal,ndotl -o aov.png
+    same aov.normal.png normal.png
+    same aov.ndotl.light1.png ndotl1.png
+    differs normal.png ndotl1.png
     ;;
 edits_match_set) # an edit changes the picture as shade render --set of that field does
     needs_window
