@@ -6,6 +6,7 @@
 #include <chrono>
 #include <thread>
 
+#include "camera.h"
 #include "session.h"
 #include "shade/raster.h"
 #include "worker.h"
@@ -119,4 +120,40 @@ TEST(ViewerWorker, CancelsTheRenderInFlightAndShowsShadesPicture) {
     const Frame b = wait_final(w, w.submit(brighter));
     EXPECT_NE(b.what.find("developed again"), std::string::npos) << b.what;
     EXPECT_EQ(b.rgb, quantize8(develop(film, brighter.options.sensor), brighter.options.sensor.dither));
+}
+
+// The camera moves and light handles, against the library's own projection (camera_matrices).
+TEST(ViewerCamera, MovesAndHandlesFollowThePicture) {
+    Session s(kScene, {}, false);
+    const Camera c = s.camera();
+    const Bounds3 b = s.scene().bounds();
+    const int w = 160, h = 120;
+    // a light's handle dragged by (dx, dy) pixels moves its picture by exactly that
+    const Vec3 p = std::get<SpotLight>(s.scene().lights[0]).position;
+    const Vec2 before = *project(c, p, w, h, b);
+    const Vec2 after = *project(c, drag_point(c, p, 12, -7, h), w, h, b);
+    EXPECT_NEAR(after.x - before.x, 12, 1e-3f);
+    EXPECT_NEAR(after.y - before.y, -7, 1e-3f);
+    // look_at is the picture's centre; panning drags the scene at its depth along with the mouse
+    const Vec2 centre = *project(c, c.look_at, w, h, b);
+    EXPECT_NEAR(centre.x, w / 2.0f, 1e-3f);
+    EXPECT_NEAR(centre.y, h / 2.0f, 1e-3f);
+    const Vec2 panned = *project(pan(c, 10, 5, h), c.look_at, w, h, b);
+    EXPECT_NEAR(panned.x - centre.x, 10, 1e-3f);
+    EXPECT_NEAR(panned.y - centre.y, 5, 1e-3f);
+    // orbiting keeps the distance to look_at and look_at in the centre; zoom shortens it by 0.85^steps
+    const Camera o = orbit(c, radians(40), radians(15));
+    EXPECT_NEAR(length(o.position - o.look_at), length(c.position - c.look_at), 1e-4f);
+    EXPECT_GT(length(o.position - c.position), 1);
+    EXPECT_NEAR(length(zoom(c, 2).position - c.look_at), 0.85f * 0.85f * length(c.position - c.look_at), 1e-4f);
+    // framing puts the whole scene in view
+    const Camera f = fit(c, b);
+    for (int i = 0; i < 8; ++i) {
+        const Vec3 corner{i & 1 ? b.hi.x : b.lo.x, i & 2 ? b.hi.y : b.lo.y, i & 4 ? b.hi.z : b.lo.z};
+        const Vec2 q = *project(f, corner, w, w, b); // a square picture: the vertical fov bounds both axes
+        EXPECT_GE(q.x, 0);
+        EXPECT_LE(q.x, w);
+        EXPECT_GE(q.y, 0);
+        EXPECT_LE(q.y, w);
+    }
 }

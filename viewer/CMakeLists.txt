@@ -34,7 +34,7 @@ target_include_directories(shade_imgui_backends SYSTEM PUBLIC ${IMGUI_INCLUDE_DI
 target_link_libraries(shade_imgui_backends PUBLIC ${IMGUI_LINK_LIBRARIES} glfw OpenGL::GL ${CMAKE_DL_LIBS})
 
 # The viewer's core (scene and edits, render worker, scripts): no window, tested on its own.
-add_library(shade_view_core STATIC session.cpp worker.cpp script.cpp)
+add_library(shade_view_core STATIC session.cpp worker.cpp script.cpp camera.cpp)
 target_include_directories(shade_view_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(shade_view_core PRIVATE ${SHADE_WARNINGS})
 target_link_libraries(shade_view_core PUBLIC shade::shade nlohmann_json::nlohmann_json)

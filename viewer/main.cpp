@@ -15,6 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "camera.h"
 #include "imgui.h"
 #include "imgui_impl_glfw.h"
 #include "imgui_impl_opengl3.h"
@@ -70,64 +71,6 @@ bool combo(const char* label, const std::string& current, const std::string_view
         ImGui::EndCombo();
     }
     return changed;
-}
-
-// ---- the camera ----------------------------------------------------------------------------
-
-struct CameraFrame {
-    Vec3 forward, right, up;
-    float distance;
-};
-CameraFrame frame_of(const Camera& c) {
-    const Vec3 offset = c.look_at - c.position;
-    CameraFrame f;
-    f.distance = length(offset);
-    f.forward = offset / f.distance;
-    f.right = normalize(cross(f.forward, c.up));
-    f.up = cross(f.right, f.forward);
-    return f;
-}
-
-// Rotates `v` about unit axis `a` by `angle` radians (Rodrigues).
-Vec3 rotate(Vec3 v, Vec3 a, float angle) {
-    const float c = std::cos(angle), s = std::sin(angle);
-    return v * c + cross(a, v) * s + a * dot(a, v) * (1 - c);
-}
-
-Camera orbit(Camera c, float yaw, float pitch) { // radians; about the camera's up, then its right axis
-    const Vec3 up = normalize(c.up);
-    Vec3 offset = rotate(c.position - c.look_at, up, -yaw);
-    const float angle = std::acos(std::clamp(dot(normalize(offset), up), -1.0f, 1.0f)); // from up
-    const float p = std::clamp(pitch, angle - radians(179), angle - radians(1));
-    const Vec3 right = normalize(cross(up, offset));
-    offset = rotate(offset, right, -p);
-    c.position = c.look_at + offset;
-    return c;
-}
-Camera pan(Camera c, float dx, float dy, int height) { // pixels
-    const CameraFrame f = frame_of(c);
-    const float per_pixel = c.type == Camera::Type::perspective
-                                ? 2 * f.distance * std::tan(c.fov / 2) / static_cast<float>(height)
-                                : c.height / static_cast<float>(height);
-    const Vec3 move = (f.right * -dx + f.up * dy) * per_pixel;
-    c.position = c.position + move;
-    c.look_at = c.look_at + move;
-    return c;
-}
-Camera zoom(Camera c, float steps) {
-    const float k = std::pow(0.85f, steps);
-    c.position = c.look_at + (c.position - c.look_at) * k;
-    if (c.type == Camera::Type::orthographic) c.height *= k;
-    return c;
-}
-Camera fit(Camera c, const Bounds3& b) {
-    const Vec3 forward = frame_of(c).forward;
-    const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-4f);
-    const float distance = c.type == Camera::Type::perspective ? radius / std::sin(c.fov / 2) * 1.05f : 2 * radius;
-    c.look_at = b.center();
-    c.position = c.look_at - forward * distance;
-    if (c.type == Camera::Type::orthographic) c.height = 2.1f * radius;
-    return c;
 }
 
 // ---- the application -----------------------------------------------------------------------
@@ -235,6 +178,14 @@ class Viewer {
             std::snprintf(buf, sizeof buf, "%s  %.1f ms  %zu triangles  %dx%d%s", m_frame.what.c_str(), m_frame.ms,
                           m_session.scene().triangle_count(), picture_width(), picture_height(), state);
         dl->AddText(ImVec2(6, h + 4), IM_COL32(230, 230, 230, 255), buf);
+        // the overlays (light handles, probe marker) are not part of the picture a screenshot takes
+        if (!m_screenshot.empty() && !m_screenshot_window) return;
+        if (m_handles)
+            for (const auto& [i, at] : light_handles()) {
+                const bool hot = static_cast<int>(i) == m_drag_light;
+                dl->AddCircle(ImVec2(at.x, at.y), 7, IM_COL32(255, 220, 60, 255), 16, hot ? 3.0f : 1.5f);
+                dl->AddText(ImVec2(at.x + 9, at.y - 7), IM_COL32(255, 220, 60, 255), std::to_string(i).c_str());
+            }
         if (!m_view.probe) return;
         // the pixel probe: under the mouse, or where a script's `probe` put it; shown below the picture
         const ImVec2 p = ImGui::GetIO().MousePos;
@@ -301,13 +252,52 @@ class Viewer {
         submit();
     }
 
+    // -- light handles: point and spot lights of the scene file, dragged across the picture --
+    std::vector<std::pair<std::size_t, Vec2>> light_handles() const {
+        std::vector<std::pair<std::size_t, Vec2>> out;
+        const Scene& s = m_session.scene();
+        const json& doc = m_session.document();
+        const std::size_t in_file = member(doc, "lights") && doc["lights"].is_array() ? doc["lights"].size() : 0;
+        for (std::size_t i = 0; i < std::min(in_file, s.lights.size()); ++i)
+            std::visit(
+                [&](const auto& l) {
+                    if constexpr (requires { l.position; })
+                        if (auto at =
+                                project(m_session.camera(), l.position, picture_width(), picture_height(), s.bounds()))
+                            out.push_back({i, *at});
+                },
+                s.lights[i]);
+        return out;
+    }
+    void drag_light(std::size_t i, float dx, float dy) {
+        const Scene& s = m_session.scene();
+        if (i >= s.lights.size()) throw std::invalid_argument("no light " + std::to_string(i));
+        std::visit(
+            [&](const auto& l) {
+                if constexpr (requires { l.position; })
+                    edit_vec("lights." + std::to_string(i) + ".position",
+                             drag_point(m_session.camera(), l.position, dx, dy, picture_height()));
+                else
+                    throw std::invalid_argument("light " + std::to_string(i) + " has no position");
+            },
+            s.lights[i]);
+    }
+
     // -- mouse and keys (not in scripts) --
     void controls() {
         ImGuiIO& io = ImGui::GetIO();
         const Camera c = m_session.camera();
         const bool over_picture = io.MousePos.x >= 0 && io.MousePos.x < picture_width() && io.MousePos.y >= 0 &&
                                   io.MousePos.y < picture_height();
-        if (!io.WantCaptureMouse && over_picture) {
+        if (!ImGui::IsMouseDown(0)) m_drag_light = -1;
+        if (!io.WantCaptureMouse && over_picture && m_handles && ImGui::IsMouseClicked(0))
+            for (const auto& [i, at] : light_handles())
+                if (std::abs(at.x - io.MousePos.x) < 8 && std::abs(at.y - io.MousePos.y) < 8)
+                    m_drag_light = static_cast<int>(i);
+        if (m_drag_light >= 0) {
+            if (io.MouseDelta.x != 0 || io.MouseDelta.y != 0)
+                drag_light(static_cast<std::size_t>(m_drag_light), io.MouseDelta.x, io.MouseDelta.y);
+        } else if (!io.WantCaptureMouse && over_picture) {
             const ImVec2 d = io.MouseDelta;
             const bool shift = io.KeyShift;
             if (ImGui::IsMouseDown(0) && !shift && (d.x != 0 || d.y != 0))
@@ -423,6 +413,8 @@ class Viewer {
                     move_camera(pan(m_session.camera(), f(0), f(1), picture_height()));
                 } else if (a.name == "zoom") {
                     move_camera(zoom(m_session.camera(), f(0)));
+                } else if (a.name == "drag-light") {
+                    drag_light(std::stoul(a.args[0]), f(1), f(2));
                 } else if (a.name == "frame") {
                     move_camera(fit(m_session.camera(), m_session.scene().bounds()));
                 } else if (a.name == "reset-camera") {
@@ -620,6 +612,7 @@ class Viewer {
             m_session.reset_camera();
             submit();
         }
+        ImGui::Checkbox("light handles (drag them in the picture)", &m_handles);
         ImGui::TextDisabled("drag: orbit  shift/right drag: pan  wheel: zoom  WASD QE: fly");
     }
 
@@ -817,6 +810,8 @@ class Viewer {
     bool m_wait_converged = false, m_wait_reload = false;
     int m_reloads = 0, m_reloads_before = 0;
     int m_probe_x = -1, m_probe_y = -1; // the probed pixel
+    bool m_handles = true;              // light handles drawn on the picture
+    int m_drag_light = -1;              // the light whose handle is being dragged
     Clock::time_point m_wait_start;
     std::string m_screenshot;
     bool m_screenshot_window = false;

@@ -97,6 +97,7 @@ set materials.red.diffuse [0.2, 0.5, 0.8]
 set render.exposure 0.5
 orbit 30 10
 zoom 1
+drag-light 1 15 -10
 wait-converged
 screenshot edited.png
 save-scene edited.json
