@@ -79,6 +79,7 @@ class Viewer {
   public:
     Viewer(GLFWwindow* w, Session& s, std::vector<Action> script)
         : m_window(w), m_session(s), m_script(std::move(script)), m_scripted(!m_script.empty()) {
+        m_view.keep_refining = !m_scripted; // a person watches it refine; a script waits for spp
         const std::string stem = (s.path().parent_path() / s.path().stem()).string();
         m_image_path = stem + ".view.png";
         m_scene_path = stem + ".edited.json";
@@ -592,6 +593,7 @@ class Viewer {
         if (per_light && !m_session.scene().lights.empty())
             ImGui::SliderInt("of light", &v.light, 0, static_cast<int>(m_session.scene().lights.size()) - 1);
         ImGui::Checkbox("pixel probe (hover the picture; read out below it)", &v.probe);
+        if (o.renderer == Renderer::path) ImGui::Checkbox("path: keep refining past spp", &v.keep_refining);
         set_view(v);
     }
 

@@ -160,21 +160,22 @@ void Worker::run() {
                 f.final = true;
                 f.what = "trace";
                 develop_into(f, o.sensor);
-            } else { // the path tracer, pass by pass: 1, 2, 4, ... samples a pass, up to o.spp
+            } else { // the path tracer, pass by pass: 1, 2, 4, ... samples a pass, up to the goal
                 PathTracer tracer(scene, o);
+                const int goal = job.view.keep_refining ? max_spp(Renderer::path) : o.spp;
                 int pass = 1;
-                while (tracer.samples() < o.spp) {
+                while (tracer.samples() < goal) {
                     const auto p0 = Clock::now();
-                    const int count = std::min(pass, o.spp - tracer.samples());
+                    const int count = std::min(pass, goal - tracer.samples());
                     if (!tracer.render_pass(count, {}, &m_cancel)) throw Cancelled{};
                     Frame p;
                     p.generation = gen;
                     p.film = tracer.film();
                     p.samples = tracer.samples();
-                    p.target = o.spp;
+                    p.target = goal;
                     p.ms = ms_since(p0);
                     p.what = "path";
-                    p.final = tracer.samples() >= o.spp;
+                    p.final = tracer.samples() >= goal;
                     develop_into(p, o.sensor);
                     if (p.final) {
                         f = std::move(p);

@@ -3,7 +3,7 @@
 // renderers' progress hook throws when a newer job is waiting; the path tracer's pass takes the
 // cancel flag), develops the film with shade's sensor and publishes frames that the UI takes
 // without waiting. The rasterizer's frame is final at once; the Whitted tracer first shows a
-// quarter-resolution preview; the path tracer refines pass by pass up to options.spp.
+// quarter-resolution preview; the path tracer refines pass by pass up to options.spp (or on).
 #pragma once
 
 #include <atomic>
@@ -37,6 +37,8 @@ struct View {
     int aov = -1;       ///< -1: the picture; else an index into kAovNames
     int light = 0;      ///< for the per-light views
     bool probe = false; ///< also render every view for the pixel probe
+    /// The path tracer goes on past options.spp, up to max_spp(path), while nothing changes.
+    bool keep_refining = false;
     bool operator==(const View&) const = default;
 };
 
