@@ -33,6 +33,7 @@ test: build
 
 gallery: cli
 	@scripts/gallery.sh $(BUILD)/shade
+	@scripts/viewer-screenshot.sh $(BUILD)/shade
 
 bench: build
 	@$(BUILD)/bench/shade_bench

@@ -4,11 +4,15 @@
 // threshold; a second Ctrl-C during a path-traced render ends it by SIGINT (130 in a shell).
 // This file only dispatches: each subcommand lives in its own app/cmd_*.cpp, the shared flags,
 // errors and progress in app/cli.h.
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <unistd.h>
 
 #include "cli.h"
 #include "distributed.h"
@@ -16,7 +20,30 @@
 
 using namespace shade::app;
 
+namespace {
+
+// `shade view ARGS...` runs the viewer, the shade-view binary beside this one (docs/viewer.md),
+// with the same arguments, as git runs its subcommands. Returns only when it cannot.
+int exec_viewer(int argc, char** argv) {
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::filesystem::path viewer = (ec ? std::filesystem::path(argv[0]) : self).parent_path() / "shade-view";
+    if (!std::filesystem::exists(viewer)) {
+        say("error", "the viewer is not built: install libglfw3-dev and libimgui-dev (scripts/install-deps.sh) and "
+                     "rebuild");
+        return kExitFailure;
+    }
+    std::vector<char*> args{const_cast<char*>(viewer.c_str())};
+    for (int i = 2; i <= argc; ++i) args.push_back(argv[i]); // argv[argc] is the closing null
+    ::execv(viewer.c_str(), args.data());
+    say("error", viewer.string() + ": " + std::strerror(errno));
+    return kExitFailure;
+}
+
+} // namespace
+
 int main(int argc, char** argv) {
+    if (argc >= 2 && std::strcmp(argv[1], "view") == 0) return exec_viewer(argc, argv);
     CLI::App app{"shade: the shading algorithms of computer graphics, faithfully, measurably and fast"};
     app.set_version_flag("--version", std::string("shade ") + SHADE_VERSION);
     app.require_subcommand(1);
@@ -32,6 +59,8 @@ int main(int argc, char** argv) {
         CLI::App* sub = c->bind(app);
         commands.push_back({std::move(c), sub});
     }
+
+    app.add_subcommand("view", "open an interactive window on a scene (docs/viewer.md; `shade view --help`)");
 
     try {
         app.parse(argc, argv);
