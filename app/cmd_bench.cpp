@@ -9,11 +9,13 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include <sys/resource.h>
 #include <tbb/info.h>
+#include <tbb/task_arena.h>
 
 #include "cli.h"
 #include "shade/path.h"
@@ -93,24 +95,26 @@ class BenchCommand final : public Command {
         double work_per_frame = 0; // triangles (raster) or rays (trace, path) of one frame
         double build_s = -1;       // BVH build of the ray tracers
         if (o.renderer == shade::Renderer::raster) {
+            shade::Rasterizer raster; // warm frames: its buffers are kept from one frame to the next
             for (int i = 0; i < m_warmup + m_frames; ++i) {
                 shade::RasterStats stats;
                 const auto t0 = Clock::now();
-                shade::render_raster(scene, o, {}, &stats);
+                raster.render(scene, o, {}, &stats);
                 const double ms = 1e3 * seconds_since(t0);
                 if (i >= m_warmup) frame_ms.push_back(ms);
                 work_per_frame = static_cast<double>(stats.triangles);
             }
         } else if (o.renderer == shade::Renderer::trace) {
-            { // render_trace builds its BVH in every frame; this build is timed on its own
-                const auto t0 = Clock::now();
-                const shade::TraceScene bvh(scene);
-                build_s = seconds_since(t0);
-            }
+            // The BVH is built once, timed on its own (in an arena of the frames' thread count),
+            // and every frame traces with it.
+            tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+            const auto t_build = Clock::now();
+            const auto bvh = arena.execute([&] { return std::make_unique<shade::TraceScene>(scene); });
+            build_s = seconds_since(t_build);
             for (int i = 0; i < m_warmup + m_frames; ++i) {
                 shade::TraceStats stats;
                 const auto t0 = Clock::now();
-                shade::render_trace(scene, o, {}, &stats);
+                shade::render_trace(*bvh, scene, o, {}, &stats);
                 const double ms = 1e3 * seconds_since(t0);
                 if (i >= m_warmup) frame_ms.push_back(ms);
                 work_per_frame = static_cast<double>(stats.rays);
