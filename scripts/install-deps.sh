@@ -18,9 +18,13 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-[ ${#missing[@]} -eq 0 ] && exit 0
+# The viewer compiles Dear ImGui's GLFW and OpenGL 3 backends from the copies libimgui-dev ships
+# under /usr/share/doc; container images that exclude /usr/share/doc from dpkg lose them, so the
+# package is then (re)installed with that folder included.
+backends=/usr/share/doc/libimgui-dev/examples/backends/imgui_impl_glfw.cpp
+[ ${#missing[@]} -eq 0 ] && [ -f "$backends" ] && exit 0
 
-echo "install-deps: installing ${missing[*]}" >&2
+echo "install-deps: installing ${missing[*]:-libimgui-dev (its backend sources)}" >&2
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then
   command -v sudo >/dev/null || { echo "install-deps: need root or sudo to install: ${missing[*]}" >&2; exit 1; }
@@ -28,4 +32,8 @@ if [ "$(id -u)" -ne 0 ]; then
 fi
 export DEBIAN_FRONTEND=noninteractive
 "${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+[ ${#missing[@]} -eq 0 ] || "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}"
+if [ ! -f "$backends" ]; then
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends --reinstall \
+    -o Dpkg::Options::="--path-include=/usr/share/doc/libimgui-dev/*" libimgui-dev
+fi
