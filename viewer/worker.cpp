@@ -135,7 +135,7 @@ void Worker::run() {
                 if (images.empty() || !images[i].radiance) s = {0, ToneMap::clamp, INFINITY, false};
                 develop_into(f, s);
             } else if (o.renderer == Renderer::raster) {
-                f.film = render_raster(scene, o, check);
+                f.film = m_raster.render(scene, o, check);
                 f.ms = ms_since(t0);
                 f.final = true;
                 f.what = "raster";

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "shade/image.h"
+#include "shade/raster.h"
 #include "shade/options.h"
 #include "shade/scene.h"
 #include "shade/trace.h"
@@ -99,6 +100,7 @@ class Worker {
     // finished. Worker thread only.
     std::uint64_t m_started = 0;
     std::optional<Frame> m_last_final;
+    Rasterizer m_raster;  // the render thread's: its buffers are kept from frame to frame
     std::thread m_thread; // last: it starts once every member above is constructed
 };
 
