@@ -333,6 +333,8 @@ TEST(ObjAssets, FastReaderEqualsTheReferenceOnEverySharedObj) {
         }
     }
     EXPECT_GE(compared, 3);
+}
+
 namespace {
 // A one-triangle OBJ using material "m" of an MTL with `mtl` as its body, in a temp folder.
 std::filesystem::path obj_with_mtl(const std::string& name, const std::string& mtl) {
