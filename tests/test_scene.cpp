@@ -401,6 +401,6 @@ TEST(ScenePath, EmissiveModelGetsNoLightRig) {
     EXPECT_EQ(lit.ambient, (Rgb{0, 0, 0}));
     EXPECT_TRUE(lit.validate().empty());
     const Scene dark = load_scene(write_gltf("plain.gltf", R"({"name": "plain"})", 1), o);
-    EXPECT_EQ(dark.lights.size(), 2u); // key and fill
+    EXPECT_EQ(dark.lights.size(), 3u); // key, fill and rim
     EXPECT_GT(dark.ambient.x, 0.0f);
 }
