@@ -254,6 +254,27 @@ template <class Weight> EnvironmentImage lobe_map(const Source& s, int width, fl
     return out;
 }
 
+// c^e for c in [cos_max, 1], tabulated and interpolated linearly (std::pow per texel was most of
+// the prefiltering's time); the table's relative error is below 1e-5 for every stored exponent.
+class PowerTable {
+  public:
+    PowerTable(float e, float cos_max) : m_lo(cos_max), m_scale(kN / std::max(1 - cos_max, 1e-12f)) {
+        for (int i = 0; i <= kN; ++i)
+            m_t[static_cast<std::size_t>(i)] =
+                e > 0 ? static_cast<float>(std::pow(static_cast<double>(cos_max) + (1.0 - cos_max) * i / kN, e)) : 1.0f;
+    }
+    float operator()(float c) const {
+        const float x = std::clamp((c - m_lo) * m_scale, 0.0f, static_cast<float>(kN));
+        const int i = std::min(static_cast<int>(x), kN - 1);
+        return std::lerp(m_t[static_cast<std::size_t>(i)], m_t[static_cast<std::size_t>(i) + 1], x - i);
+    }
+
+  private:
+    static constexpr int kN = 4096;
+    float m_lo, m_scale;
+    std::array<float, kN + 1> m_t{};
+};
+
 std::shared_ptr<const detail::PrefilteredMaps> prefilter(const EnvironmentImage& img) {
     auto maps = std::make_shared<detail::PrefilteredMaps>();
     if (img.width <= 0 || img.height <= 0 || img.texels.empty()) return maps;
@@ -292,8 +313,7 @@ std::shared_ptr<const detail::PrefilteredMaps> prefilter(const EnvironmentImage&
         const float e = detail::kGlossyExponents[k];
         const float cos_max = e > 0 ? std::pow(detail::kLobeCut, 1 / e) : 0.0f;
         const int width = std::min(detail::kGlossyWidth[k], std::max(32, img.width));
-        maps->glossy[k] = lobe_map(make_source(img, detail::kGlossySource[k]), width, cos_max,
-                                   [e](float c) { return e > 0 ? std::pow(c, e) : 1.0f; });
+        maps->glossy[k] = lobe_map(make_source(img, detail::kGlossySource[k]), width, cos_max, PowerTable(e, cos_max));
     }
     return maps;
 }
