@@ -256,3 +256,44 @@ TEST(EnvironmentLighting, RasterAndPathTracerDirectLightAgreeOnABlenderHdri) {
         if (raster.alpha[i] == 1 && path_film.alpha[i] == 1) a += raster.pixels[i], b += path_film.pixels[i];
     EXPECT_LT(rel_error(a, b), 0.01f);
 }
+
+TEST(EnvironmentLighting, PbrInAUniformEnvironmentIsTheShadingCoresIntegral) {
+    // Under a uniform environment the split sum is exact, so the rasterizer's pbr terms must equal
+    // the integral of the shading core's own direct-light pbr term over all directions,
+    // (1 / pi) int add_light_direct(colour L, from w) dw, integrated here on a fine grid.
+    Environment env;
+    env.color = {1, 1, 1};
+    const EnvironmentLighting el(env);
+    const Vec3 n{0, 0, 1};
+    for (float rough : {0.2f, 0.5f, 1.0f})
+        for (float metal : {0.0f, 1.0f})
+            for (float cos_v : {1.0f, 0.7f, 0.3f}) {
+                Material m = black();
+                m.model = ReflectionModel::pbr;
+                m.base_color = {0.9f, 0.6f, 0.3f};
+                m.roughness = rough;
+                m.metallic = metal;
+                const Vec3 v{std::sqrt(1 - cos_v * cos_v), 0, cos_v};
+                ShadingTerms exact{};
+                const int nt = 1024, np = 512; // theta in (0, pi/2), phi in (0, 2 pi)
+                for (int i = 0; i < nt; ++i) {
+                    const float t = (i + 0.5f) * kPi / 2 / nt;
+                    for (int j = 0; j < np; ++j) {
+                        const float p = (j + 0.5f) * 2 * kPi / np;
+                        LightIncidence inc;
+                        inc.l = {std::sin(t) * std::cos(p), std::sin(t) * std::sin(p), std::cos(t)};
+                        const float d_omega = std::sin(t) * (kPi / 2 / nt) * (2 * kPi / np);
+                        add_light_direct(exact, m, LightColor{{0, 0, 0}, {1, 1, 1}, {1, 1, 1}}, inc, n, v,
+                                         d_omega / kPi);
+                    }
+                }
+                ShadingTerms approx{};
+                add_environment_light(approx, m, el, n, v);
+                const std::string what = "roughness " + std::to_string(rough) + " metallic " + std::to_string(metal) +
+                                         " n.v " + std::to_string(cos_v);
+                for (int c = 0; c < 3; ++c) {
+                    EXPECT_NEAR(approx.diffuse[c], exact.diffuse[c], 0.01f * exact.diffuse[c] + 1e-4f) << what;
+                    EXPECT_NEAR(approx.specular[c], exact.specular[c], 0.03f * exact.specular[c] + 2e-3f) << what;
+                }
+            }
+}
