@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include <stb/stb_image.h>
+#include <sys/stat.h>
 
 #include "shade/io.h"
 
@@ -134,6 +135,46 @@ TEST(ImageIo, FailedWritesLeaveNothingBehind) {
     fs::create_directories(d / "taken.png" / "x");
     EXPECT_THROW(write_image(f, d / "taken.png", {}), IoError);
     EXPECT_EQ(file_count(d), 1u); // only taken.png/
+    fs::remove_all(d);
+}
+
+// The one writer (src/io/output_file.cpp): several files all or nothing, never over a FIFO or a
+// folder, a symbolic link replaced rather than followed, temporaries removed by
+// remove_partial_outputs.
+TEST(ImageIo, AtomicWriterAllOrNothing) {
+    const fs::path d = temp_dir("all_or_nothing");
+    fs::create_directories(d / "b.txt");
+    EXPECT_THROW(write_files_atomic({{d / "a.txt", "first"}, {d / "b.txt", "second"}}), IoError);
+    EXPECT_FALSE(fs::exists(d / "a.txt")); // a.txt could have been written, but b.txt could not
+    EXPECT_EQ(file_count(d), 1u);          // only b.txt/: no temporary file
+    write_files_atomic({{d / "a.txt", "first"}, {d / "c.txt", "third"}});
+    std::ifstream a(d / "a.txt"), c(d / "c.txt");
+    std::string sa, sc;
+    std::getline(a, sa);
+    std::getline(c, sc);
+    EXPECT_EQ(sa, "first");
+    EXPECT_EQ(sc, "third");
+    fs::remove_all(d);
+}
+
+TEST(ImageIo, AtomicWriterRefusesSpecialFilesAndReplacesLinks) {
+    const fs::path d = temp_dir("special");
+    ASSERT_EQ(::mkfifo((d / "fifo").c_str(), 0600), 0);
+    EXPECT_THROW(write_file_atomic(d / "fifo", "x"), IoError);
+    EXPECT_TRUE(fs::is_fifo(d / "fifo"));
+    EXPECT_THROW(check_output_path(d), IoError);                     // a folder
+    EXPECT_THROW(check_output_path(d / "no" / "such.png"), IoError); // its folder is missing
+    EXPECT_NO_THROW(check_output_path(d / "new.png"));
+    // A link to a file elsewhere: the link is replaced, the file it points at is untouched.
+    { std::ofstream(d / "target") << "keep"; }
+    fs::create_symlink(d / "target", d / "link");
+    write_file_atomic(d / "link", "new");
+    EXPECT_FALSE(fs::is_symlink(d / "link"));
+    std::ifstream t(d / "target");
+    std::string s;
+    std::getline(t, s);
+    EXPECT_EQ(s, "keep");
+    EXPECT_EQ(file_count(d), 3u); // fifo, target, link
     fs::remove_all(d);
 }
 

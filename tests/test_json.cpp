@@ -86,3 +86,17 @@ TEST(Json, DuplicateKeyPointsAtTheSecondKey) {
     EXPECT_EQ(d.line, 2);
     EXPECT_EQ(d.column, 2);
 }
+
+// printable(): what every message of the CLI passes names through (docs/cli.md#messages-and-exit-codes).
+TEST(Printable, EscapesControlBytesKeepsText) {
+    EXPECT_EQ(shade::printable("plain name 1.5"), "plain name 1.5");
+    EXPECT_EQ(shade::printable("a\x1b[2Jb"), "a\\x1b[2Jb"); // C0: ESC
+    EXPECT_EQ(shade::printable(std::string("x\0y\ty\n\x7f", 7)), "x\\x00y\\x09y\\x0a\\x7f");
+    EXPECT_EQ(shade::printable("\xc2\x9b"
+                               "31m"),
+              "\\xc2\\x9b31m");                                                          // C1 CSI in UTF-8
+    EXPECT_EQ(shade::printable("bad\xff\xfe"), "bad\\xff\\xfe");                         // not UTF-8
+    EXPECT_EQ(shade::printable("\xc0\xaf"), "\\xc0\\xaf");                               // overlong '/'
+    EXPECT_EQ(shade::printable("caf\xc3\xa9 \xe6\x97\xa5"), "caf\xc3\xa9 \xe6\x97\xa5"); // kept
+    EXPECT_EQ(shade::printable("\xe6\x97"), "\\xe6\\x97");                               // truncated sequence
+}
