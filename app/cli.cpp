@@ -215,6 +215,9 @@ void RenderFlags::bind(CLI::App* app) {
     o_path_sampling = app->add_option("--path-sampling", path_sampling, "path: estimators for emitters")
                           ->check(one_of(names(shade::kPathSamplingNames)));
     o_no_rr = app->add_flag("--no-russian-roulette", no_russian_roulette, "path: trace every path to --max-depth");
+    o_fov = app->add_option("--fov", fov, "camera's vertical field of view in degrees (perspective cameras)")
+                ->check(number(0.001, 179.999));
+    o_env = app->add_option("--env", env, "environment image (.hdr, .exr, .pfm, ...), radiance around the scene");
     o_aperture = app->add_option("--aperture", aperture, "camera lens diameter (0 = pinhole; ray tracers)")
                      ->check(kFiniteNonNegative);
     o_focus = app->add_option("--focus-distance", focus_distance, "camera focus distance (0 = to look_at)")
@@ -279,6 +282,11 @@ void RenderFlags::apply(shade::Scene& s) const {
     if ((*o_aperture || *o_focus) && s.camera.type != shade::Camera::Type::perspective)
         throw CLI::ValidationError(*o_aperture ? "--aperture" : "--focus-distance",
                                    "only a perspective camera has a lens");
+    if (*o_fov && s.camera.type != shade::Camera::Type::perspective)
+        throw CLI::ValidationError("--fov", "only a perspective camera has a field of view");
+    if (*o_fov) s.camera.fov = shade::radians(fov);
+    if (*o_env)
+        s.environment.image = std::make_shared<const shade::EnvironmentImage>(shade::load_environment_image(env));
     if (*o_aperture) s.camera.aperture = aperture;
     if (*o_focus) s.camera.focus_distance = focus_distance;
     if (!*o_model) return;

@@ -122,7 +122,8 @@ extern "C" void on_sigint(int);
 /// on the command line overrides the scene file's setting.
 struct RenderFlags {
     int width = 0, height = 0, spp = 1, threads = 0, max_depth = 5, light_samples = 16;
-    float exposure = 0, white = 0, aperture = 0, focus_distance = 0;
+    float exposure = 0, white = 0, aperture = 0, focus_distance = 0, fov = 0;
+    std::string env;
     double time_limit = 0;
     std::uint32_t seed = 0;
     std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model, path_sampling;
@@ -130,7 +131,7 @@ struct RenderFlags {
     bool allow_outside_paths = false, no_russian_roulette = false;
     CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
         *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model, *o_time,
-        *o_path_sampling, *o_no_rr, *o_aperture, *o_focus;
+        *o_path_sampling, *o_no_rr, *o_aperture, *o_focus, *o_fov, *o_env;
 
     void bind(CLI::App* app);
 
@@ -141,7 +142,8 @@ struct RenderFlags {
 
     void apply(shade::RenderOptions& o) const;
 
-    /// --model: every material converted to one reflection model; --aperture, --focus-distance.
+    /// --model: every material converted to one reflection model; --aperture, --focus-distance,
+    /// --fov; --env. For scene files and model files alike.
     void apply(shade::Scene& s) const;
 
     /// Loads a scene to render and settles its options: the file's settings, then the flags, then

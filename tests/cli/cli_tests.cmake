@@ -191,3 +191,15 @@ shade_cli_test(set_new_material 0 "info ${D}/tiny.json --set materials.n={}" REG
 add_test(NAME cli.make_demo_one_target
          COMMAND sh -c "make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -q -- '--target shade_cli' && ! make -n -C '${PROJECT_SOURCE_DIR}' demo | grep -E 'cmake --build [^|]*$' | grep -v -q -- '--target' && make -n -C '${PROJECT_SOURCE_DIR}' test | grep -E 'cmake --build' | grep -v -q -- '--target'")
 set_tests_properties(cli.make_demo_one_target PROPERTIES LABELS cli)
+# --fov and --env work for model files as for scene files: a narrower field of view and an
+# environment behind the model each change the picture (compare exits 3 at threshold 0).
+add_test(NAME cli.model_fov_env COMMAND sh -c "cd '${SHADE_CLI_WORK}' && S='$<TARGET_FILE:shade_cli>' && \
+\"$S\" render '${D}/../quad.obj' -o fov_a.pfm --width 80 -q && \"$S\" render '${D}/../quad.obj' -o fov_b.pfm --width 80 --fov 15 -q && \
+{ \"$S\" compare fov_a.pfm fov_b.pfm --threshold 0 >/dev/null; test $? -eq 3; } && \
+\"$S\" render '${D}/tiny.json' -o env_src.exr -q && \"$S\" render '${D}/../quad.obj' -o env_b.pfm --width 80 --env env_src.exr --renderer trace -q && \
+\"$S\" render '${D}/../quad.obj' -o env_a.pfm --width 80 --renderer trace -q && \
+{ \"$S\" compare env_a.pfm env_b.pfm --threshold 0 >/dev/null; test $? -eq 3; }")
+set_tests_properties(cli.model_fov_env PROPERTIES LABELS cli)
+shade_cli_test(fov_nan 2 "render ${D}/../quad.obj --fov nan" REGEX "--fov: 'nan' is not a finite number")
+shade_cli_test(fov_ortho 2 "render ${D}/tiny.json --set camera.type=orthographic --fov 30" REGEX "--fov: only a perspective camera")
+shade_cli_test(env_missing 1 "render ${D}/../quad.obj --env nope.hdr -o env_missing.png" REGEX "nope.hdr: cannot open file" NOFILE env_missing.png)
