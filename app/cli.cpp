@@ -395,7 +395,7 @@ extern "C" void on_fatal_signal(int sig) {
 }
 
 void remove_partial_outputs_on_signals() {
-    for (int sig : {SIGTERM, SIGHUP, SIGINT}) std::signal(sig, on_fatal_signal);
+    for (int sig : {SIGTERM, SIGHUP, SIGINT, SIGXFSZ}) std::signal(sig, on_fatal_signal);
 }
 
 } // namespace shade::app

@@ -181,8 +181,8 @@ void check_output(const std::string& out, std::span<const std::string_view> exte
 /// message gives the size it would need. Throws IoError.
 void check_request_size(const shade::RenderOptions& o);
 
-/// SIGTERM, SIGHUP and SIGINT remove the temporary files of writes in progress
-/// (shade::remove_partial_outputs) and then end the process as the signal would.
+/// SIGTERM, SIGHUP, SIGINT and SIGXFSZ (a file-size limit hit while writing) remove the temporary files of writes in
+/// progress (shade::remove_partial_outputs) and then end the process as the signal would.
 void remove_partial_outputs_on_signals();
 extern "C" void on_fatal_signal(int);
 

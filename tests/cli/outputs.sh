@@ -48,6 +48,13 @@ for delay in 0.05 0.1 0.2 0.3 0.4 0.6 0.8 1.0 1.3; do
     if [ -e big.png ]; then "$shade" compare big.png big.png >/dev/null 2>&1 || fail "big.png incomplete after SIGTERM"; fi
 done
 
+# A signal in the middle of writing the temporary file (deterministic: SIGXFSZ, from a file-size
+# limit of 8 KiB, arrives inside write()): the temporary file is removed, the output never appears.
+(ulimit -f 16 && exec "$shade" render "$scene" --width 200 --height 200 -o limited.png -q) >log 2>&1; code=$?
+[ $code -ne 0 ] || fail "the render wrote past the file-size limit"
+[ -n "$(leftovers)" ] && fail "a file-size limit left $(leftovers)"
+[ -e limited.png ] && fail "limited.png appeared although its write failed"
+
 # A test image with NaN pixels (PFM, little-endian: 0x7fc00000) never passes a threshold.
 for metric in rmse psnr ssim max; do
     "$shade" compare ref.pfm nan.pfm --metric $metric --threshold 1e30 >log 2>&1; code=$?
