@@ -15,10 +15,10 @@
 #include <ImfRgbaFile.h>
 #include <ImfStdIO.h>
 #include <png.h>
-#include <zlib.h>
 #include <stb/stb_image.h>
 #include <stb/stb_image_write.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "shade/io.h"
 
