@@ -199,3 +199,15 @@ shade_cli_test(warn_glow_raster 0 "render ${D}/glow.json -o glow.png -q" REGEX "
 shade_cli_test(warn_glow_path 0 "render ${D}/glow.json -o glow_path.png -q --renderer path --spp 1" FORBID "warning")
 shade_cli_test(warn_lit 0 "render ${D}/tiny.json -o lit.png -q" FORBID "warning")
 shade_cli_test(model_ground 0 "render ${D}/../models/tri.stl -o ground.png --ground --renderer trace -q --width 40 --height 30" FILE ground.png FORBID ".")
+# --fov and --env work for model files as for scene files: a narrower field of view and an
+# environment behind the model each change the picture (compare exits 3 at threshold 0).
+add_test(NAME cli.model_fov_env COMMAND sh -c "cd '${SHADE_CLI_WORK}' && S='$<TARGET_FILE:shade_cli>' && \
+\"$S\" render '${D}/../quad.obj' -o fov_a.pfm --width 80 -q && \"$S\" render '${D}/../quad.obj' -o fov_b.pfm --width 80 --fov 15 -q && \
+{ \"$S\" compare fov_a.pfm fov_b.pfm --threshold 0 >/dev/null; test $? -eq 3; } && \
+\"$S\" render '${D}/tiny.json' -o env_src.exr -q && \"$S\" render '${D}/../quad.obj' -o env_b.pfm --width 80 --env env_src.exr --renderer trace -q && \
+\"$S\" render '${D}/../quad.obj' -o env_a.pfm --width 80 --renderer trace -q && \
+{ \"$S\" compare env_a.pfm env_b.pfm --threshold 0 >/dev/null; test $? -eq 3; }")
+set_tests_properties(cli.model_fov_env PROPERTIES LABELS cli)
+shade_cli_test(fov_nan 2 "render ${D}/../quad.obj --fov nan" REGEX "--fov: 'nan' is not a finite number")
+shade_cli_test(fov_ortho 2 "render ${D}/tiny.json --set camera.type=orthographic --fov 30" REGEX "--fov: only a perspective camera")
+shade_cli_test(env_missing 1 "render ${D}/../quad.obj --env nope.hdr -o env_missing.png" REGEX "nope.hdr: cannot open file" NOFILE env_missing.png)
