@@ -53,9 +53,11 @@ set(SHADE_SOURCES
   src/io/obj.cpp
   src/io/scene_json.cpp
   src/io/image_io.cpp
+  src/io/radiance_hdr.cpp
   src/io/model.cpp
   src/io/model_gltf.cpp
-  src/io/model_assimp.cpp)
+  src/io/model_assimp.cpp
+  src/io/model_guards.cpp)
 list(TRANSFORM SHADE_SOURCES PREPEND ${PROJECT_SOURCE_DIR}/)
 
 configure_file(cmake/version.h.in ${CMAKE_CURRENT_BINARY_DIR}/generated/shade/version.h @ONLY)

@@ -179,9 +179,14 @@ TEST(ModelsInScenes, OverrideMaterialsByName) {
 TEST(ModelSafety, ReferencesMayNotEscapeTheModelsFolder) {
     EXPECT_EQ(load_model(kData / "external.gltf").meshes.size(), 2u); // a buffer beside the file is fine
     EXPECT_NE(first_error(kData / "escape" / "escape.gltf").find("outside the model's folder"), std::string::npos);
-    EXPECT_NE(first_error(kData / "escape" / "escape.obj")
-                  .find("refers to '../../mtl/illum.mtl', outside the model's folder"),
-              std::string::npos);
+    // A material library outside the folder is not read: a warning, and the default material.
+    Warnings w;
+    const Model confined = load_model(kData / "escape" / "escape.obj", kDefaultCreaseAngle, &w);
+    ASSERT_FALSE(w.empty());
+    EXPECT_NE(w[0].message.find("'../../mtl/illum.mtl' lies outside the model's folder (pass --allow-outside-paths"),
+              std::string::npos)
+        << w[0].message;
+    EXPECT_EQ(confined.materials[0].shininess, Material{}.shininess);
     EXPECT_EQ(load_model(kData / "escape" / "escape.gltf", kDefaultCreaseAngle, nullptr, true).meshes.size(), 2u);
     const Model obj = load_model(kData / "escape" / "escape.obj", kDefaultCreaseAngle, nullptr, true);
     EXPECT_EQ(obj.materials[0].shininess, 50); // glossy, from the library outside

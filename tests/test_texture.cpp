@@ -161,7 +161,7 @@ TEST(TextureLoaders, ObjMtlMapsAndGltfImages) {
     EXPECT_EQ(m.materials[0].color_map.texture->width(), 2);
     ASSERT_EQ(m.meshes[0].uvs.size(), 3u);
     bool missing_warned = false; // map_bump h.png does not exist: a warning and a checkerboard
-    for (const auto& x : w) missing_warned |= x.file.find("h.png") != std::string::npos && x.message.find("not found") != std::string::npos;
+    for (const auto& x : w) missing_warned |= x.message.find("'h.png' not found") != std::string::npos;
     EXPECT_TRUE(missing_warned);
     EXPECT_TRUE(m.materials[0].normal_map); // a height map becomes a normal map
     // vt (0, 0) is the bottom-left of the image: shade's uv (0, 1).

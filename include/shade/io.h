@@ -5,6 +5,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -83,6 +84,15 @@ Model load_model(const std::filesystem::path& path, float crease_angle = kDefaul
 std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, const std::string& relative,
                                         bool allow_outside, const std::string& referrer);
 
+/// Where a file that a model refers to (a texture, a material library, a buffer) is read from:
+/// `base_dir / reference` (backslashes read as slashes) when it exists and lies inside
+/// `base_dir` (or `allow_outside`); else, when the reference is a path, the file of its base
+/// name in `base_dir` (exporters write the author's absolute paths). Returns nothing when
+/// neither is there. `*note` says what was not found or was outside the folder, and which file
+/// was used instead; it stays empty when the reference was found as written.
+std::optional<std::filesystem::path> find_reference(const std::filesystem::path& base_dir, std::string reference,
+                                                    bool allow_outside, const std::string& referrer, std::string* note);
+
 /// An OBJ file with its MTL materials: one mesh and object per material it uses (in order of
 /// first use). MTL colours and illumination models map to shade's material as
 /// docs/models.md#mtl tables; a missing library or material is a warning and the default.
@@ -126,17 +136,27 @@ Film read_pfm(const std::filesystem::path& path);
 /// Read an RGB(A) float EXR file into a film.
 Film read_exr(const std::filesystem::path& path);
 
-/// Read an equirectangular environment image: Radiance `.hdr` (RGBE, via stb_image) or OpenEXR
+/// Read an equirectangular environment image: Radiance `.hdr` (RGBE, shade's own bounds-checked
+/// decoder: a truncated file is an error) or OpenEXR
 /// `.exr` (any compression OpenEXR reads, DWAA/DWAB included; half or float). Images larger
 /// than 32768 x 16384 are refused before any pixel is allocated.
 EnvironmentImage load_environment_image(const std::filesystem::path& path);
 
+/// Textures over this many texels (4096 x 4096) are downsampled by a power of two, with a warning.
+inline constexpr long long kMaxTextureTexels = 1ll << 24;
+/// Textures over this many texels (8192 x 8192), or over 16384 on a side, are not decoded.
+inline constexpr long long kMaxDecodedTexels = 1ll << 26;
+
 /// Read a texture image (PNG, JPEG, TGA, BMP, ... through stb_image): colour images (`srgb`) are
-/// decoded from sRGB to linear, data images are not. Images over 16384 x 16384 are refused
-/// before decoding. A texture that cannot be read is a warning and a visible fallback (a magenta
-/// and black checkerboard), not a failure.
+/// decoded from sRGB to linear, data images are not. Images over `kMaxDecodedTexels` are
+/// refused before decoding; those over `kMaxTextureTexels` are box-filtered down (by 2, 4, ...)
+/// until they fit, with a warning. A texture that cannot be read (missing, not a regular file,
+/// undecodable, too large) is a warning and a visible fallback (a magenta and black
+/// checkerboard), not a failure.
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb, Wrap wrap_u, Wrap wrap_v,
                                             Warnings* warnings);
+/// The visible stand-in for a texture that cannot be read: an 8 x 8 magenta and black checkerboard.
+std::shared_ptr<const Texture> fallback_texture();
 /// The same from encoded bytes in memory (glTF buffer views and data URIs); `name` for messages.
 std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::size_t size, const std::string& name,
                                               bool srgb, Wrap wrap_u, Wrap wrap_v, Warnings* warnings);
@@ -144,10 +164,19 @@ std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::si
 /// The extension of `path`, lowercased (".png"): what picks a file's format.
 std::string lower_extension(const std::filesystem::path& path);
 
-/// Throws InputError naming `path` unless it is a regular file.
+/// Throws InputError naming `path` unless it is a regular file (a FIFO, device, socket or
+/// directory is refused with what it is).
 void require_file(const std::filesystem::path& path);
 
-/// Read a whole file; throws InputError naming it when it cannot be read.
+/// The largest input file shade reads (4 GiB); a larger one is refused before it is read.
+inline constexpr unsigned long long kMaxInputFileBytes = 4ull << 30;
+
+/// Read a whole file, only if it is a regular file (checked on the opened descriptor, so a
+/// FIFO, device or directory never blocks or streams forever); throws InputError naming it
+/// when it cannot be read or is larger than `kMaxInputFileBytes`. Every input goes through here.
+std::string read_file_bytes(const std::filesystem::path& path);
+
+/// The same (the bytes of a text file, unchanged).
 std::string read_text_file(const std::filesystem::path& path);
 
 } // namespace shade

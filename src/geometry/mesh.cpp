@@ -1,6 +1,7 @@
 // Mesh assembly and normal generation (angle-weighted with a crease angle), and the simple
 // built-in shapes. Vertices are shared only where position and normal agree, so flat faces and
 // creases come from the data, not from a shading flag.
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
@@ -34,9 +35,28 @@ std::uint32_t bits(float f) {
     std::memcpy(&u, &f, sizeof u);
     return u;
 }
+// atan2 of |sin| and cos, not acos of the dot product: exact for the thin triangles of a fan
+// (acos loses every digit near 1 and weights them 0 or far too much).
 float corner_angle(Vec3 p, Vec3 a, Vec3 b) {
     const Vec3 e1 = normalize(a - p), e2 = normalize(b - p);
-    return std::acos(std::clamp(dot(e1, e2), -1.0f, 1.0f));
+    return std::atan2(length(cross(e1, e2)), dot(e1, e2));
+}
+
+// Around a position shared by more faces than this, the crease test compares groups of faces
+// with similar normals instead of every pair of faces (which is quadratic in the faces).
+constexpr std::uint32_t kExactValence = 64;
+// The groups: cells of an octahedral map of the unit sphere, kCells x kCells (about 6 degrees).
+constexpr int kCells = 32;
+int normal_cell(Vec3 n) {
+    const float l1 = std::abs(n.x) + std::abs(n.y) + std::abs(n.z);
+    float u = n.x / l1, v = n.y / l1;
+    if (n.z < 0) {
+        const float su = u < 0 ? -1.0f : 1.0f, sv = v < 0 ? -1.0f : 1.0f;
+        const float fu = (1 - std::abs(v)) * su, fv = (1 - std::abs(u)) * sv;
+        u = fu, v = fv;
+    }
+    const auto cell = [](float x) { return std::clamp(static_cast<int>((x + 1) * 0.5f * kCells), 0, kCells - 1); };
+    return cell(u) * kCells + cell(v);
 }
 } // namespace
 
@@ -103,6 +123,41 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
             for (int k = 0; k < 3; ++k) around[fill[corners[3 * faces[f] + k].position]++] = f;
     }
     const float cos_crease = std::cos(crease_angle);
+    // The angle of face `around[i]` at position `p`, times its normal.
+    const auto weighted = [&](std::uint32_t p, std::uint32_t i) {
+        const std::uint32_t g = around[i], t = faces[g];
+        int at = 0;
+        while (corners[3 * t + at].position != p) ++at;
+        const Vec3 a = positions[corners[3 * t + (at + 1) % 3].position];
+        const Vec3 b = positions[corners[3 * t + (at + 2) % 3].position];
+        return face_normal[g] * corner_angle(positions[p], a, b);
+    };
+    // Positions of high valence: the normal of each face there from groups (see kExactValence):
+    // the faces of one cell are summed once, and a face adds up the sums of the cells whose mean
+    // normal lies within the crease angle of its own normal (its own cell always).
+    std::vector<Vec3> grouped(need_generated ? around.size() : 0);
+    for (std::uint32_t p = 0; need_generated && p < positions.size(); ++p) {
+        if (start[p + 1] - start[p] <= kExactValence) continue;
+        std::unordered_map<int, std::size_t> slot;
+        std::vector<std::pair<Vec3, Vec3>> cells; // (sum of normals, then their mean; weighted sum)
+        std::vector<std::uint32_t> cell_of(start[p + 1] - start[p]);
+        for (std::uint32_t i = start[p]; i < start[p + 1]; ++i) {
+            const auto [it, added] = slot.try_emplace(normal_cell(face_normal[around[i]]), cells.size());
+            if (added) cells.push_back({});
+            cells[it->second].first += face_normal[around[i]];
+            cells[it->second].second += weighted(p, i);
+            cell_of[i - start[p]] = static_cast<std::uint32_t>(it->second);
+        }
+        for (auto& c : cells) c.first = normalize(c.first);
+        for (std::uint32_t i = start[p]; i < start[p + 1]; ++i) {
+            const Vec3 nf = face_normal[around[i]];
+            const std::uint32_t own = cell_of[i - start[p]];
+            Vec3 n;
+            for (std::size_t b = 0; b < cells.size(); ++b)
+                if (b == own || dot(nf, cells[b].first) >= cos_crease) n += cells[b].second;
+            grouped[i] = normalize(n);
+        }
+    }
 
     bool has_uvs = false;
     for (const MeshCorner& c : corners) has_uvs |= c.uv.has_value();
@@ -117,18 +172,16 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
             if (c.normal) {
                 n = normalize(*c.normal);
                 if (dot(n, n) == 0) n = face_normal[f];
+            } else if (start[c.position + 1] - start[c.position] > kExactValence) {
+                // `around` lists the faces of a position in increasing order: find f there.
+                const auto first = around.begin() + start[c.position], last = around.begin() + start[c.position + 1];
+                n = grouped[static_cast<std::size_t>(std::lower_bound(first, last, f) - around.begin())];
+                if (dot(n, n) == 0) n = face_normal[f];
             } else {
                 for (std::uint32_t i = start[c.position]; i < start[c.position + 1]; ++i) {
                     const std::uint32_t g = around[i];
                     if (g != f && dot(face_normal[g], face_normal[f]) < cos_crease) continue;
-                    // The angle of face g at this position weights its normal.
-                    const std::uint32_t t = faces[g];
-                    int at = 0;
-                    while (corners[3 * t + at].position != c.position) ++at;
-                    const Vec3 p = positions[c.position];
-                    const Vec3 a = positions[corners[3 * t + (at + 1) % 3].position];
-                    const Vec3 b = positions[corners[3 * t + (at + 2) % 3].position];
-                    n += face_normal[g] * corner_angle(p, a, b);
+                    n += weighted(c.position, i); // the angle of face g at this position weights its normal
                 }
                 n = normalize(n);
                 if (dot(n, n) == 0) n = face_normal[f];

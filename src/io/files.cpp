@@ -1,9 +1,15 @@
 // Small file helpers every loader shares: reading a whole file, checking that one exists, and
-// the lowercased extension that picks a format.
+// the lowercased extension that picks a format. Every input file shade reads (scenes, models,
+// buffers, material libraries, textures, images) is read here, and only when it is a regular
+// file: a FIFO, device or directory given as an input would block or never end.
 #include <algorithm>
 #include <cctype>
-#include <fstream>
-#include <sstream>
+#include <cerrno>
+#include <cstring>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include "shade/io.h"
 
@@ -15,22 +21,58 @@ std::string lower_extension(const std::filesystem::path& path) {
     return ext;
 }
 
+namespace {
+[[noreturn]] void refuse(const std::filesystem::path& path, const std::string& what) {
+    throw InputError(Diagnostic{path.string(), 0, 0, what});
+}
+const char* kind_of(mode_t mode) {
+    if (S_ISDIR(mode)) return "is a directory, expected a file";
+    if (S_ISFIFO(mode)) return "is a FIFO, expected a regular file";
+    if (S_ISCHR(mode) || S_ISBLK(mode)) return "is a device, expected a regular file";
+    if (S_ISSOCK(mode)) return "is a socket, expected a regular file";
+    return "is not a regular file";
+}
+} // namespace
+
 void require_file(const std::filesystem::path& path) {
-    std::error_code ec;
-    if (std::filesystem::is_directory(path, ec))
-        throw InputError(Diagnostic{path.string(), 0, 0, "is a directory, expected a file"});
-    if (!std::filesystem::is_regular_file(path, ec))
-        throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
+    struct stat st {};
+    if (::stat(path.c_str(), &st) != 0) refuse(path, "cannot open file (does it exist and is it readable?)");
+    if (!S_ISREG(st.st_mode)) refuse(path, kind_of(st.st_mode));
 }
 
-std::string read_text_file(const std::filesystem::path& path) {
-    require_file(path);
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw InputError(Diagnostic{path.string(), 0, 0, "cannot open file (does it exist and is it readable?)"});
-    std::ostringstream s;
-    s << in.rdbuf();
-    if (in.bad()) throw InputError(Diagnostic{path.string(), 0, 0, "read error"});
-    return s.str();
+std::string read_file_bytes(const std::filesystem::path& path) {
+    // O_NONBLOCK: opening a FIFO without a writer returns at once instead of waiting; the type
+    // is then checked on the open descriptor itself (no race with a swapped file).
+    const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+    if (fd < 0) {
+        struct stat st {};
+        if (::stat(path.c_str(), &st) == 0 && S_ISDIR(st.st_mode)) refuse(path, kind_of(st.st_mode));
+        refuse(path, "cannot open file (does it exist and is it readable?)");
+    }
+    struct Closer {
+        int fd;
+        ~Closer() { ::close(fd); }
+    } closer{fd};
+    struct stat st {};
+    if (::fstat(fd, &st) != 0) refuse(path, "cannot open file (does it exist and is it readable?)");
+    if (!S_ISREG(st.st_mode)) refuse(path, kind_of(st.st_mode));
+    if (static_cast<unsigned long long>(st.st_size) > kMaxInputFileBytes)
+        refuse(path, "the file has " + std::to_string(st.st_size) + " bytes, more than the " +
+                         std::to_string(kMaxInputFileBytes >> 30) + " GiB an input may have");
+    std::string bytes;
+    bytes.reserve(static_cast<std::size_t>(st.st_size));
+    char buf[1 << 16];
+    for (;;) {
+        const ssize_t n = ::read(fd, buf, sizeof buf);
+        if (n < 0 && errno == EINTR) continue;
+        if (n < 0) refuse(path, std::string("read error: ") + std::strerror(errno));
+        if (n == 0) break;
+        bytes.append(buf, static_cast<std::size_t>(n));
+        if (bytes.size() > kMaxInputFileBytes) refuse(path, "the file grew while it was read");
+    }
+    return bytes;
 }
+
+std::string read_text_file(const std::filesystem::path& path) { return read_file_bytes(path); }
 
 } // namespace shade

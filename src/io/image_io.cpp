@@ -19,6 +19,7 @@
 #include <stb/stb_image_write.h>
 #include <unistd.h>
 
+#include "radiance_hdr.h"
 #include "shade/io.h"
 
 namespace shade {
@@ -293,20 +294,24 @@ Film read_image(const std::filesystem::path& path) {
     const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
     if (ext != ".png" && ext != ".jpg" && ext != ".jpeg" && ext != ".hdr")
         fail("unknown image format '" + ext + "' (expected .png, .jpg, .exr, .hdr or .pfm)");
-    require_file(path);
+    const std::string bytes = read_file_bytes(path);
+    if (ext == ".hdr") {
+        detail::RadianceImage img = detail::decode_radiance_hdr(bytes, path.string(), 65536, 16384);
+        Film film(img.width, img.height);
+        film.pixels = std::move(img.pixels);
+        return film;
+    }
+    const auto* raw = reinterpret_cast<const unsigned char*>(bytes.data());
+    if (bytes.size() >= (1u << 31)) fail("image file is too large");
+    const int len = static_cast<int>(bytes.size());
     int w = 0, h = 0, n = 0;
-    if (!stbi_info(path.c_str(), &w, &h, &n)) fail(std::string("not a readable image: ") + stbi_failure_reason());
+    if (!stbi_info_from_memory(raw, len, &w, &h, &n))
+        fail(std::string("not a readable image: ") + stbi_failure_reason());
     if (w > 65536 || h > 65536 || static_cast<long long>(w) * h > (1ll << 30)) fail("image is too large");
     Film film(w, h);
-    if (ext == ".hdr") {
-        float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
-        if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
-        for (std::size_t i = 0; i < film.pixels.size(); ++i)
-            film.pixels[i] = {data[3 * i], data[3 * i + 1], data[3 * i + 2]};
-        stbi_image_free(data);
-    } else {
+    {
         // Display values as stored (16-bit PNGs keep their precision); no linearisation.
-        stbi_us* data = stbi_load_16(path.c_str(), &w, &h, &n, 3);
+        stbi_us* data = stbi_load_16_from_memory(raw, len, &w, &h, &n, 3);
         if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
         for (std::size_t i = 0; i < film.pixels.size(); ++i)
             film.pixels[i] = Rgb{static_cast<float>(data[3 * i]), static_cast<float>(data[3 * i + 1]),
@@ -319,7 +324,9 @@ Film read_image(const std::filesystem::path& path) {
 
 Film read_exr(const std::filesystem::path& path) {
     try {
-        Imf::InputFile file(path.c_str());
+        Imf::StdISStream stream;
+        stream.str(read_file_bytes(path));
+        Imf::InputFile file(stream);
         const Imath::Box2i dw = file.header().dataWindow();
         const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
         Film film(w, h);
@@ -333,6 +340,8 @@ Film read_exr(const std::filesystem::path& path) {
         file.setFrameBuffer(fb);
         file.readPixels(dw.min.y, dw.max.y);
         return film;
+    } catch (const InputError&) {
+        throw;
     } catch (const std::exception& e) {
         throw InputError(Diagnostic{path.string(), 0, 0, std::string("cannot read EXR: ") + e.what()});
     }
@@ -342,25 +351,19 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
     constexpr int kMaxWidth = 32768, kMaxHeight = 16384;
     const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), 0, 0, what}); };
     const std::string ext = lower_extension(path);
-    require_file(path);
+    if (ext != ".hdr" && ext != ".exr") fail("unknown environment image format '" + ext + "' (expected .hdr or .exr)");
+    const std::string bytes = read_file_bytes(path);
     EnvironmentImage img;
     if (ext == ".hdr") {
-        int w = 0, h = 0, n = 0;
-        if (!stbi_info(path.c_str(), &w, &h, &n))
-            fail(std::string("not a readable Radiance HDR image: ") + stbi_failure_reason());
-        if (w > kMaxWidth || h > kMaxHeight)
-            fail("image of " + std::to_string(w) + " x " + std::to_string(h) + " is too large");
-        float* data = stbi_loadf(path.c_str(), &w, &h, &n, 3);
-        if (!data) fail(std::string("cannot decode the Radiance HDR image: ") + stbi_failure_reason());
-        img.width = w;
-        img.height = h;
-        img.texels.reserve(static_cast<std::size_t>(w) * h);
-        for (std::size_t i = 0; i < static_cast<std::size_t>(w) * h; ++i)
-            img.texels.push_back({data[3 * i], data[3 * i + 1], data[3 * i + 2]});
-        stbi_image_free(data);
-    } else if (ext == ".exr") {
+        detail::RadianceImage hdr = detail::decode_radiance_hdr(bytes, path.string(), kMaxWidth, kMaxHeight);
+        img.width = hdr.width;
+        img.height = hdr.height;
+        img.texels = std::move(hdr.pixels);
+    } else {
         try {
-            Imf::RgbaInputFile file(path.c_str());
+            Imf::StdISStream stream;
+            stream.str(bytes);
+            Imf::RgbaInputFile file(stream);
             const Imath::Box2i dw = file.dataWindow();
             const long w = static_cast<long>(dw.max.x) - dw.min.x + 1, h = static_cast<long>(dw.max.y) - dw.min.y + 1;
             if (w <= 0 || h <= 0 || w > kMaxWidth || h > kMaxHeight)
@@ -378,8 +381,6 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
         } catch (const std::exception& e) {
             fail(std::string("cannot read the EXR image: ") + e.what());
         }
-    } else {
-        fail("unknown environment image format '" + ext + "' (expected .hdr or .exr)");
     }
     for (Rgb& t : img.texels) {
         if (!is_finite(t)) fail("the image has non-finite radiance (NaN or infinity)");
@@ -388,7 +389,6 @@ EnvironmentImage load_environment_image(const std::filesystem::path& path) {
     return img;
 }
 
-namespace {
 std::shared_ptr<const Texture> fallback_texture() {
     static const std::shared_ptr<const Texture> t = [] {
         std::vector<Vec4f> texels(64);
@@ -398,13 +398,29 @@ std::shared_ptr<const Texture> fallback_texture() {
     return t;
 }
 
-std::shared_ptr<const Texture> texture_from_rgba(const unsigned char* px, int w, int h, bool srgb, Wrap wu, Wrap wv) {
-    std::vector<Vec4f> texels(static_cast<std::size_t>(w) * h);
+namespace {
+// 8-bit RGBA to linear texels, each output texel the mean of a `step` x `step` block (step 1:
+// the image as it is; a power of two when a large texture is downsampled).
+std::shared_ptr<const Texture> texture_from_rgba(const unsigned char* px, int w, int h, int step, bool srgb, Wrap wu,
+                                                 Wrap wv) {
+    const int ow = std::max(w / step, 1), oh = std::max(h / step, 1);
+    std::vector<Vec4f> texels(static_cast<std::size_t>(ow) * oh);
     float lut[256];
     for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(static_cast<float>(i) / 255.0f) : static_cast<float>(i) / 255.0f;
-    for (std::size_t i = 0; i < texels.size(); ++i)
-        texels[i] = {lut[px[4 * i]], lut[px[4 * i + 1]], lut[px[4 * i + 2]], static_cast<float>(px[4 * i + 3]) / 255.0f};
-    return make_texture(w, h, std::move(texels), wu, wv);
+    for (int y = 0; y < oh; ++y)
+        for (int x = 0; x < ow; ++x) {
+            float sum[4] = {0, 0, 0, 0};
+            int count = 0;
+            for (int j = y * step; j < std::min((y + 1) * step, h); ++j)
+                for (int i = x * step; i < std::min((x + 1) * step, w); ++i, ++count) {
+                    const unsigned char* p = px + 4 * (static_cast<std::size_t>(j) * w + i);
+                    for (int c = 0; c < 3; ++c) sum[c] += lut[p[c]];
+                    sum[3] += static_cast<float>(p[3]) / 255.0f;
+                }
+            const float k = 1.0f / static_cast<float>(count);
+            texels[static_cast<std::size_t>(y) * ow + x] = {sum[0] * k, sum[1] * k, sum[2] * k, sum[3] * k};
+        }
+    return make_texture(ow, oh, std::move(texels), wu, wv);
 }
 } // namespace
 
@@ -418,22 +434,37 @@ std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::si
     if (size > (1u << 31)) return warn("too large");
     const int len = static_cast<int>(size);
     if (!stbi_info_from_memory(data, len, &w, &h, &n)) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
-    if (w <= 0 || h <= 0 || w > 16384 || h > 16384) return warn(std::to_string(w) + " x " + std::to_string(h) + " is too large");
+    const long long texels = static_cast<long long>(w) * h;
+    if (w <= 0 || h <= 0 || w > 16384 || h > 16384 || texels > kMaxDecodedTexels)
+        return warn(std::to_string(w) + " x " + std::to_string(h) + " is too large (at most " +
+                    std::to_string(kMaxDecodedTexels) + " texels are decoded)");
     unsigned char* px = stbi_load_from_memory(data, len, &w, &h, &n, 4);
     if (!px) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
-    auto t = texture_from_rgba(px, w, h, srgb, wrap_u, wrap_v);
+    int step = 1;
+    while (texels / (static_cast<long long>(step) * step) > kMaxTextureTexels) step *= 2;
+    if (step > 1 && warnings)
+        warnings->push_back({name, 0, 0,
+                             "texture of " + std::to_string(w) + " x " + std::to_string(h) + " downsampled to " +
+                                 std::to_string(std::max(w / step, 1)) + " x " +
+                                 std::to_string(std::max(h / step, 1))});
+    auto t = texture_from_rgba(px, w, h, step, srgb, wrap_u, wrap_v);
     stbi_image_free(px);
     return t;
 }
 
 std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, bool srgb, Wrap wrap_u, Wrap wrap_v,
                                             Warnings* warnings) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) {
-        if (warnings) warnings->push_back({path.string(), 0, 0, "texture not found; using a checkerboard in its place"});
+    std::string bytes;
+    try {
+        bytes = read_file_bytes(path);
+    } catch (const InputError& e) {
+        if (warnings) {
+            Diagnostic d = e.diagnostics()[0];
+            d.message = "texture: " + d.message + "; using a checkerboard in its place";
+            warnings->push_back(d);
+        }
         return fallback_texture();
     }
-    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     return decode_texture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path.string(), srgb, wrap_u,
                           wrap_v, warnings);
 }

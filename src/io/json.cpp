@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <unordered_set>
 
 #include "shade/error.h"
 
@@ -131,16 +132,17 @@ class Parser {
             advance();
             return;
         }
+        std::unordered_set<std::string> seen;
         for (;;) {
             skip_ws();
             const Position kp = here();
             if (peek() != '"') fail("expected a field name in double quotes" + describe_here());
             std::string key = string();
-            for (const auto& m : v.members)
-                if (m.first == key) {
-                    m_line = kp.line, m_col = kp.column;
-                    fail("duplicate field '" + key + "'");
-                }
+            // A hash set, not a scan of the members: an object of 100,000 keys stays linear.
+            if (!seen.insert(key).second) {
+                m_line = kp.line, m_col = kp.column;
+                fail("duplicate field '" + key + "'");
+            }
             skip_ws();
             expect(':', "':' after the field name");
             skip_ws();

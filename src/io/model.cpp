@@ -1,4 +1,6 @@
 // load_model: one entry for every model format, chosen by extension.
+#include <algorithm>
+
 #include "model_loaders.h"
 
 namespace shade {
@@ -20,14 +22,38 @@ std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, c
     return full;
 }
 
+std::optional<std::filesystem::path> find_reference(const std::filesystem::path& base_dir, std::string reference,
+                                                    bool allow_outside, const std::string& referrer,
+                                                    std::string* note) {
+    namespace fs = std::filesystem;
+    std::replace(reference.begin(), reference.end(), '\\', '/'); // Windows-style paths
+    std::error_code ec;
+    std::string problem;
+    try {
+        const fs::path full = resolve_reference(base_dir, reference, allow_outside, referrer);
+        if (fs::exists(full, ec)) return full;
+        problem = "'" + reference + "' not found";
+    } catch (const InputError&) {
+        problem = "'" + reference + "' lies outside the model's folder (pass --allow-outside-paths to read it)";
+    }
+    // Exporters often write the path of the author's machine (C:\Users\...\wood.png) while the
+    // file itself sits beside the model: look for its base name there.
+    const fs::path name = fs::path(reference).filename();
+    const fs::path beside = base_dir / name;
+    if (!name.empty() && name != "." && name != ".." && fs::path(reference) != name && fs::exists(beside, ec)) {
+        if (note) *note = problem + "; using '" + name.string() + "' from the model's folder";
+        return beside;
+    }
+    if (note) *note = problem;
+    return std::nullopt;
+}
+
 Model load_model(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     const std::string ext = lower_extension(path);
     if (ext == ".obj") return load_obj_model(path, crease_angle, warnings, allow_outside_paths);
     if (ext == ".gltf" || ext == ".glb") return detail::load_gltf(path, warnings, allow_outside_paths);
-    if (ext == ".dae" || ext == ".ply" || ext == ".stl") {
-        require_file(path);
+    if (ext == ".dae" || ext == ".ply" || ext == ".stl")
         return detail::load_assimp(path, crease_angle, warnings, allow_outside_paths);
-    }
     throw InputError(Diagnostic{path.string(), 0, 0,
                                 "unknown model format '" + ext + "' (expected .obj, .gltf, .glb, .dae, .ply or .stl)"});
 }

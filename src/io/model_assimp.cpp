@@ -63,93 +63,49 @@ Material to_material(const aiMaterial& src, const std::filesystem::path& path, b
     // The diffuse texture, relative to the model's folder.
     aiString tex;
     if (src.GetTexture(aiTextureType_DIFFUSE, 0, &tex) == AI_SUCCESS && tex.length > 0) {
-        std::string file = tex.C_Str();
-        std::replace(file.begin(), file.end(), '\\', '/');
+        const std::string file = tex.C_Str();
         if (file[0] == '*') {
             if (warnings)
                 warnings->push_back({path.string(), 0, 0, "embedded textures are not read; material '" + m.name + "' keeps its colour"});
         } else {
-            const std::filesystem::path p = resolve_reference(path.parent_path(), file, allow_outside, path.string());
-            m.color_map.texture = load_texture(p, true, Wrap::repeat, Wrap::repeat, warnings);
+            std::string note;
+            const auto p = find_reference(path.parent_path(), file, allow_outside, path.string(), &note);
+            if (!note.empty() && warnings)
+                warnings->push_back(
+                    {path.string(), 0, 0, "texture " + note + (p ? "" : "; using a checkerboard in its place")});
+            m.color_map.texture = p ? load_texture(*p, true, Wrap::repeat, Wrap::repeat, warnings) : fallback_texture();
         }
     }
     return m;
-}
-
-// Assimp 5.2's PLY reader loops forever on some malformed headers (found by fuzzing): check the
-// header ourselves first (Turk 1994, "The PLY polygon file format") and name the bad line.
-void check_ply_header(const std::filesystem::path& path) {
-    std::ifstream in(path, std::ios::binary);
-    std::string line;
-    int n = 0;
-    const auto fail = [&](const std::string& what) { throw InputError(Diagnostic{path.string(), n, 0, what}); };
-    const auto words = [](const std::string& l) {
-        std::vector<std::string> w;
-        std::istringstream ss(l);
-        for (std::string x; ss >> x;) w.push_back(x);
-        return w;
-    };
-    static const std::set<std::string> kTypes = {"char",  "uchar",  "short",   "ushort", "int",   "uint",
-                                                 "float", "double", "int8",    "uint8",  "int16", "uint16",
-                                                 "int32", "uint32", "float32", "float64"};
-    bool element = false;
-    while (std::getline(in, line)) {
-        ++n;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
-        const std::vector<std::string> w = words(line);
-        if (n == 1) {
-            if (line != "ply") fail("not a PLY file: expected 'ply' on the first line");
-            continue;
-        }
-        if (n > 10000) break;
-        if (w.empty()) fail("empty line in the PLY header");
-        if (w[0] == "end_header") {
-            if (!element) fail("the PLY header declares no element");
-            return;
-        }
-        if (w[0] == "comment" || w[0] == "obj_info") continue;
-        if (w[0] == "format") {
-            if (w.size() != 3 || (w[1] != "ascii" && w[1] != "binary_little_endian" && w[1] != "binary_big_endian"))
-                fail("expected 'format ascii|binary_little_endian|binary_big_endian 1.0'");
-            continue;
-        }
-        if (w[0] == "element") {
-            long long count = -1;
-            if (w.size() != 3 || std::sscanf(w[2].c_str(), "%lld", &count) != 1 || count < 0 || count > (1ll << 28))
-                fail("expected 'element NAME COUNT' with a count up to 2^28");
-            element = true;
-            continue;
-        }
-        if (w[0] == "property") {
-            if (!element) fail("a property before any element");
-            const bool list = w.size() == 5 && w[1] == "list" && kTypes.count(w[2]) && kTypes.count(w[3]);
-            if (!list && !(w.size() == 3 && kTypes.count(w[1])))
-                fail("expected 'property TYPE NAME' or 'property list TYPE TYPE NAME'");
-            continue;
-        }
-        fail("unexpected '" + w[0] + "' in the PLY header");
-    }
-    fail("the PLY header has no 'end_header'");
 }
 
 } // namespace
 
 Model load_assimp(const std::filesystem::path& path, float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     const std::string ext = lower_extension(path);
-    if (ext == ".ply") check_ply_header(path);
+    // Read once (regular files only), check what Assimp cannot survive, then parse from memory.
+    const std::string bytes = read_file_bytes(path);
+    if (ext == ".ply") check_ply(bytes, path);
+    if (ext == ".dae") check_collada(bytes, path);
     Assimp::Importer importer;
     // Refuse absurd files before Assimp allocates for them.
     importer.SetPropertyInteger(AI_CONFIG_PP_SLM_VERTEX_LIMIT, 1 << 24);
+    // Without meshes Assimp would draw the node hierarchy as a "skeleton" mesh of boxes: a light
+    // rig must stay lights only.
+    importer.SetPropertyBool(AI_CONFIG_IMPORT_NO_SKELETON_MESHES, true);
     const aiScene* sc =
-        importer.ReadFile(path.string(), aiProcess_Triangulate | aiProcess_SortByPType |
-                                             aiProcess_ValidateDataStructure | aiProcess_JoinIdenticalVertices);
+        importer.ReadFileFromMemory(bytes.data(), bytes.size(),
+                                    aiProcess_Triangulate | aiProcess_SortByPType | aiProcess_ValidateDataStructure |
+                                        aiProcess_JoinIdenticalVertices,
+                                    ext.c_str() + 1);
     if (!sc || !sc->mRootNode) {
         std::string e = importer.GetErrorString();
         throw InputError(Diagnostic{path.string(), 0, 0,
                                     "cannot read the model: " + (e.empty() ? std::string("unknown error") : e)});
     }
-    if ((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0)
-        throw InputError(Diagnostic{path.string(), 0, 0, "the model has no meshes (only cameras or lights?)"});
+    // A file of lights only (a light rig) is a model too; Assimp marks it incomplete.
+    if (((sc->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || sc->mNumMeshes == 0) && sc->mNumLights == 0)
+        throw InputError(Diagnostic{path.string(), 0, 0, "the model has no meshes and no lights"});
     Model model;
     for (unsigned i = 0; i < sc->mNumMaterials; ++i)
         model.materials.push_back(to_material(*sc->mMaterials[i], path, allow_outside_paths, warnings));
@@ -188,7 +144,9 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
             {path.string(), 0, 0, std::to_string(skipped) + " point or line meshes skipped (shade draws triangles)"});
     // The node hierarchy places the meshes, lights and cameras.
     std::map<std::string, Mat4> node_world;
+    InstanceBudget budget(path);
     const auto walk = [&](auto&& self, const aiNode& node, const Mat4& parent) -> void {
+        budget.visit();
         const Mat4 world = parent * to_mat4(node.mTransformation);
         node_world[node.mName.C_Str()] = world;
         for (unsigned k = 0; k < node.mNumMeshes; ++k) {
@@ -196,12 +154,14 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
             if (mi < 0) continue;
             const unsigned mat = std::min(sc->mMeshes[node.mMeshes[k]]->mMaterialIndex,
                                           static_cast<unsigned>(model.materials.size() - 1));
+            budget.add(model.meshes[mi].indices.size() / 3);
             model.objects.push_back({node.mName.C_Str(), static_cast<std::uint32_t>(mi), mat, world, 0});
         }
         for (unsigned k = 0; k < node.mNumChildren; ++k) self(self, *node.mChildren[k], world);
     };
     walk(walk, *sc->mRootNode, Mat4{});
-    if (model.objects.empty()) throw InputError(Diagnostic{path.string(), 0, 0, "the model has no triangles"});
+    if (model.objects.empty() && sc->mNumLights == 0)
+        throw InputError(Diagnostic{path.string(), 0, 0, "the model has no triangles"});
     for (unsigned i = 0; i < sc->mNumLights; ++i) {
         const aiLight& al = *sc->mLights[i];
         const auto it = node_world.find(al.mName.C_Str());

@@ -10,6 +10,8 @@
 #define TINYGLTF_NO_STB_IMAGE_WRITE
 #include <tiny_gltf.h>
 
+#include <cstring>
+#include <limits>
 #include <map>
 #include <tuple>
 
@@ -260,30 +262,73 @@ Material to_material(const tinygltf::Material& g, TextureTable& tex) {
     return m;
 }
 
+// tinygltf parses JSON recursively (nlohmann-json, then its own walk of `extras`): a document
+// nested 100,000 deep overflows the stack. Count the nesting first; strings are skipped.
+void check_json_depth(std::string_view json, const std::filesystem::path& path) {
+    constexpr int kMaxDepth = 256;
+    int depth = 0;
+    bool in_string = false;
+    for (std::size_t i = 0; i < json.size(); ++i) {
+        const char c = json[i];
+        if (in_string) {
+            if (c == '\\')
+                ++i;
+            else if (c == '"')
+                in_string = false;
+        } else if (c == '"') {
+            in_string = true;
+        } else if (c == '[' || c == '{') {
+            if (++depth > kMaxDepth)
+                fail(path, "the JSON is nested deeper than " + std::to_string(kMaxDepth) + " levels");
+        } else if (c == ']' || c == '}') {
+            --depth;
+        }
+    }
+}
+
+// The JSON chunk of a .glb (glTF 2.0 spec, 4.4: a 12-byte header, then chunks of length, type, data).
+std::string_view glb_json(std::string_view glb, const std::filesystem::path& path) {
+    if (glb.size() < 20) fail(path, "not a glTF binary file: shorter than its header");
+    std::uint32_t length = 0;
+    std::memcpy(&length, glb.data() + 12, 4);
+    if (glb.substr(16, 4) != "JSON" || length > glb.size() - 20)
+        fail(path, "not a glTF binary file: the first chunk is not JSON within the file");
+    return glb.substr(20, length);
+}
+
 } // namespace
 
 Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allow_outside_paths) {
     tinygltf::TinyGLTF loader;
-    // External buffers must stay inside the model's folder (unless allowed).
+    // Every name "exists": the read below resolves it (find_reference: inside the folder, or by
+    // its base name there) and reads only regular files; tinygltf would also look in the
+    // working directory.
     struct Policy {
         std::filesystem::path base;
         bool allow;
         std::string file;
-        std::string refused;
-    } policy{path.parent_path(), allow_outside_paths, path.string(), {}};
+        std::optional<Diagnostic> refused;
+        Warnings* warnings;
+    } policy{path.parent_path(), allow_outside_paths, path.string(), {}, warnings};
     tinygltf::FsCallbacks fs{
-        &tinygltf::FileExists, &tinygltf::ExpandFilePath,
+        [](const std::string&, void*) { return true; }, &tinygltf::ExpandFilePath,
         [](std::vector<unsigned char>* out, std::string* err, const std::string& file, void* user) {
             auto* p = static_cast<Policy*>(user);
+            std::string rel = std::filesystem::path(file).lexically_relative(p->base).string();
+            if (rel.empty() || p->base.empty()) rel = file;
+            std::string note;
+            const auto found = find_reference(p->base, rel, p->allow, p->file, &note);
             try {
-                const std::string rel = std::filesystem::path(file).lexically_relative(p->base).string();
-                resolve_reference(p->base, rel.empty() ? file : rel, p->allow, p->file);
+                if (!found) throw InputError(Diagnostic{p->file, 0, 0, note});
+                if (!note.empty() && p->warnings) p->warnings->push_back({p->file, 0, 0, note});
+                const std::string bytes = read_file_bytes(*found);
+                out->assign(bytes.begin(), bytes.end());
+                return true;
             } catch (const InputError& e) {
-                p->refused = e.diagnostics()[0].message;
-                if (err) *err += p->refused;
+                p->refused = e.diagnostics()[0];
+                if (err) *err += p->refused->file + ": " + p->refused->message;
                 return false;
             }
-            return tinygltf::ReadWholeFile(out, err, file, nullptr);
         },
         &tinygltf::WriteWholeFile, &policy};
     loader.SetFsCallbacks(fs);
@@ -298,10 +343,16 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
     tinygltf::Model g;
     std::string err, warn;
     const std::string ext = lower_extension(path);
-    require_file(path);
-    const bool ok = ext == ".glb" ? loader.LoadBinaryFromFile(&g, &err, &warn, path.string())
-                                  : loader.LoadASCIIFromFile(&g, &err, &warn, path.string());
-    if (!ok && !policy.refused.empty()) fail(path, policy.refused);
+    const std::string bytes = read_file_bytes(path);
+    check_json_depth(ext == ".glb" ? glb_json(bytes, path) : std::string_view(bytes), path);
+    if (bytes.size() > std::numeric_limits<unsigned int>::max()) fail(path, "the file is too large for glTF");
+    const std::string base = path.parent_path().string();
+    const bool ok =
+        ext == ".glb"
+            ? loader.LoadBinaryFromMemory(&g, &err, &warn, reinterpret_cast<const unsigned char*>(bytes.data()),
+                                          static_cast<unsigned int>(bytes.size()), base)
+            : loader.LoadASCIIFromString(&g, &err, &warn, bytes.data(), static_cast<unsigned int>(bytes.size()), base);
+    if (!ok && policy.refused) throw InputError(*policy.refused);
     if (!ok) {
         while (!err.empty() && (err.back() == '\n' || err.back() == ' ')) err.pop_back();
         fail(path, "not a readable glTF file: " + (err.empty() ? std::string("unknown error") : err));
@@ -394,17 +445,21 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
             if (!child[i]) roots.push_back(static_cast<int>(i));
     }
     std::vector<int> depth_guard(g.nodes.size(), 0);
+    InstanceBudget budget(path);
     const auto walk = [&](auto&& self, int ni, const Mat4& parent, int depth) -> void {
         if (ni < 0 || ni >= static_cast<int>(g.nodes.size()))
             fail(path, "node " + std::to_string(ni) + " does not exist");
         if (depth > 256 || depth_guard[ni]) fail(path, "the node hierarchy has a cycle or is deeper than 256");
         depth_guard[ni] = 1;
+        budget.visit();
         const tinygltf::Node& n = g.nodes[ni];
         const Mat4 world = parent * node_matrix(n);
         if (n.mesh >= 0 && n.mesh < static_cast<int>(mesh_parts.size()))
-            for (auto [mesh, material] : mesh_parts[n.mesh])
+            for (auto [mesh, material] : mesh_parts[n.mesh]) {
+                budget.add(model.meshes[mesh].indices.size() / 3);
                 model.objects.push_back(
                     {n.name.empty() ? "node " + std::to_string(ni) : n.name, mesh, material, world, 0});
+            }
         if (n.camera >= 0 && n.camera < static_cast<int>(g.cameras.size()) && !model.camera) {
             const tinygltf::Camera& c = g.cameras[n.camera];
             Camera cam;
@@ -453,7 +508,8 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
         depth_guard[ni] = 0;
     };
     for (int r : roots) walk(walk, r, Mat4{}, 0);
-    if (model.objects.empty()) fail(path, "the scene has no triangle meshes");
+    // A file of lights only (a light rig) is a model too; nothing at all is an error.
+    if (model.objects.empty() && model.lights.empty()) fail(path, "the scene has no triangle meshes and no lights");
     return model;
 }
 

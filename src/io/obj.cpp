@@ -502,33 +502,47 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
                       float crease_angle, Warnings* warnings, bool allow_outside_paths) {
     const ObjData data = read_obj(text, name, warnings);
     std::vector<MtlRecord> records;
-    for (std::string lib : data.mtllibs) {
-        std::replace(lib.begin(), lib.end(), '\\', '/'); // Windows-style paths
-        std::vector<std::filesystem::path> candidates{resolve_reference(base_dir, lib, allow_outside_paths, name)};
-        if (!std::filesystem::exists(candidates[0]))
-            for (const Token& t : split(lib))
-                candidates.push_back(resolve_reference(base_dir, std::string(t.text), allow_outside_paths, name));
-        bool found = false;
-        for (const auto& p : candidates) {
-            if (!std::filesystem::is_regular_file(p)) continue;
-            std::vector<MtlRecord> r = read_mtl(read_text_file(p), p.string(), warnings);
-            for (MtlRecord& rec : r) rec.dir = p.parent_path();
-            records.insert(records.end(), r.begin(), r.end());
-            found = true;
-            break;
+    for (const std::string& lib : data.mtllibs) {
+        // The whole rest of the line names the file; an older form lists several names.
+        std::string note;
+        std::optional<std::filesystem::path> found = find_reference(base_dir, lib, allow_outside_paths, name, &note);
+        for (const Token& t : split(lib))
+            if (!found && t.text != lib)
+                found = find_reference(base_dir, std::string(t.text), allow_outside_paths, name, nullptr);
+        if (found) {
+            std::string text;
+            try {
+                text = read_text_file(*found);
+            } catch (const InputError& e) { // not readable (a directory, FIFO, device...)
+                note = "'" + found->string() + "' " + e.diagnostics()[0].message;
+                found.reset();
+            }
+            if (found) {
+                std::vector<MtlRecord> r = read_mtl(text, found->string(), warnings);
+                for (MtlRecord& rec : r) rec.dir = found->parent_path();
+                records.insert(records.end(), r.begin(), r.end());
+                if (!note.empty() && warnings) warnings->push_back({name, 0, 0, "material library " + note});
+                continue;
+            }
         }
-        if (!found && warnings)
-            warnings->push_back({name, 0, 0, "material library '" + lib + "' not found; using the default material"});
+        if (warnings)
+            warnings->push_back(
+                {name, 0, 0,
+                 "material library " + (note.empty() ? "'" + lib + "'" : note) + "; using the default material"});
     }
     // Texture maps, each file read once.
     std::map<std::pair<std::string, bool>, std::shared_ptr<const Texture>> textures;
     const auto texture = [&](const MtlRecord& rec, const MtlRecord::Map& map, bool srgb) {
-        std::string file = map.file;
-        std::replace(file.begin(), file.end(), '\\', '/');
-        const std::filesystem::path p = resolve_reference(rec.dir, file, allow_outside_paths, name);
-        auto& t = textures[{p.lexically_normal().string(), srgb}];
+        std::string note;
+        const std::optional<std::filesystem::path> p =
+            find_reference(rec.dir, map.file, allow_outside_paths, name, &note);
+        auto& t = textures[{p ? p->lexically_normal().string() : "?" + map.file, srgb}];
         const Wrap w = map.clamp ? Wrap::clamp : Wrap::repeat;
-        if (!t) t = load_texture(p, srgb, w, w, warnings);
+        if (!t) {
+            if (!note.empty() && warnings)
+                warnings->push_back({name, 0, 0, "texture " + note + (p ? "" : "; using a checkerboard in its place")});
+            t = p ? load_texture(*p, srgb, w, w, warnings) : fallback_texture();
+        }
         TextureRef ref{t, map.offset, map.scale, 0};
         return ref;
     };

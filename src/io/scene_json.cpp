@@ -4,6 +4,7 @@
 // together. Light types live in one table (kLightTypes) next to the one function that reads them.
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -555,6 +556,42 @@ void read_objects(Reader& r, const Value& v, Scene& s, std::map<std::string, Loa
     std::vector<std::string> scene_material_names;
     for (const Material& m : s.materials) scene_material_names.push_back(m.name);
     const std::vector<std::string_view> material_names(scene_material_names.begin(), scene_material_names.end());
+    // The triangles the built-in shapes ask for, in all, counted before any is made: a few
+    // lines of JSON must not tessellate billions (values out of range are reported below).
+    {
+        constexpr double kMaxShapeTriangles = double(1 << 24);
+        const auto param = [](const Value& o, const char* key, double fallback, double hi) {
+            const Value* p = o.find(key);
+            return p && p->is_number() ? std::clamp(p->number, 1.0, hi) : fallback;
+        };
+        double triangles = 0;
+        for (const Value& o : v.items) {
+            const Value* shape = o.is_object() ? o.find("shape") : nullptr;
+            if (!shape || !shape->is_string()) continue;
+            if (shape->string == "sphere") {
+                const double n = std::floor(param(o, "segments", 64, 4096));
+                triangles += 2 * n * std::max(std::floor(n / 2), 2.0);
+            } else if (shape->string == "teapot") {
+                const double n = std::floor(param(o, "subdivisions", 8, 512));
+                triangles += 2.0 * 32 * n * n;
+            } else if (shape->string == "plane") {
+                const Value* c = o.find("checker");
+                const double n = c && c->is_object() ? std::floor(param(*c, "squares", 8, 4096)) : 1;
+                triangles += 2 * n * n;
+            } else if (shape->string == "box") {
+                triangles += 12;
+            }
+        }
+        if (triangles > kMaxShapeTriangles) {
+            char size[32];
+            std::snprintf(size, sizeof size, "%.0f", triangles);
+            r.error(v, std::string("objects: the shapes ask for ") + size + " triangles in all (about " +
+                           std::to_string(static_cast<long long>(triangles * 100 / (1 << 30)) + 1) +
+                           " GiB), more than the limit of " + std::to_string(1 << 24) +
+                           "; use fewer segments or subdivisions");
+            return;
+        }
+    }
     for (std::size_t i = 0; i < v.items.size(); ++i) {
         const Value& o = v.items[i];
         const std::string what = "objects[" + std::to_string(i) + "]";
@@ -888,8 +925,12 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
     if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
         if (!overrides.empty())
             throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
-        Scene s =
-            scene_for_model(load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths), options);
+        Model model = load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths);
+        if (model.objects.empty()) // a light rig: nothing to frame or see on its own
+            throw InputError(
+                Diagnostic{path.string(), 0, 0,
+                           "the model holds only lights; place it in a scene file beside the objects it lights"});
+        Scene s = scene_for_model(std::move(model), options);
         settle_max_depth(options, false);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));
         return s;
