@@ -333,14 +333,28 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
         &tinygltf::WriteWholeFile, &policy};
     loader.SetFsCallbacks(fs);
     // Keep every image's encoded bytes; a material that uses one decodes it as colour (sRGB) or data.
+    // tinygltf hands an image in a buffer view over without checking the view against its
+    // buffer (found by fuzzing): check it here, on the model being filled (its buffers and views
+    // are read before the images).
+    tinygltf::Model g;
     loader.SetImageLoader(
-        [](tinygltf::Image* image, const int, std::string*, std::string*, int, int, const unsigned char* bytes,
-           int size, void*) {
+        [](tinygltf::Image* image, const int index, std::string* err, std::string*, int, int,
+           const unsigned char* bytes, int size, void* user) {
+            const auto* m = static_cast<const tinygltf::Model*>(user);
+            if (image->bufferView >= 0) {
+                const tinygltf::BufferView& bv = m->bufferViews.at(static_cast<std::size_t>(image->bufferView));
+                const std::size_t have = m->buffers.at(static_cast<std::size_t>(bv.buffer)).data.size();
+                if (bv.byteOffset > have || bv.byteLength > have - bv.byteOffset || size < 0) {
+                    if (err)
+                        *err +=
+                            "image " + std::to_string(index) + ": its buffer view reaches past the end of its buffer";
+                    return false;
+                }
+            }
             image->image.assign(bytes, bytes + std::max(size, 0));
             return true;
         },
-        nullptr);
-    tinygltf::Model g;
+        &g);
     std::string err, warn;
     const std::string ext = lower_extension(path);
     const std::string bytes = read_file_bytes(path);
