@@ -516,18 +516,23 @@ TEST(ModelReferences, MissingOrOutsideTexturesAndLibrariesAreWarnings) {
 TEST(ModelReferences, ABareFileNameInTheWorkingFolderLoadsWithItsTexture) {
     const fs::path d = scratch("bare");
     write(d / "t.png", bmp_2x2());
-    write(d / "a.mtl", "newmtl m\nmap_Kd t.png\n");
-    write(d / "model.obj", std::string("mtllib a.mtl\nusemtl m\n") + kTriObj);
+    write(d / "a.mtl", "newmtl m\nmap_Kd t.png\nnewmtl gone\nmap_Kd gone.png\n");
+    write(d / "model.obj",
+          std::string("mtllib a.mtl\nmtllib nope.mtl\nusemtl m\n") + kTriObj + "usemtl gone\nf 1/1 2/2 3/3\n");
     const fs::path cwd = fs::current_path();
     fs::current_path(d);
     Warnings w;
     Model m;
     EXPECT_NO_THROW(m = load_model("model.obj", kDefaultCreaseAngle, &w));
     fs::current_path(cwd);
-    ASSERT_FALSE(m.materials.empty());
-    EXPECT_TRUE(m.materials.back().color_map.texture);
-    EXPECT_NE(m.materials.back().color_map.texture, fallback_texture());
-    EXPECT_TRUE(w.empty()) << w[0].message;
+    ASSERT_EQ(m.materials.size(), 2u); // m, gone
+    EXPECT_TRUE(m.materials[0].color_map.texture);
+    EXPECT_NE(m.materials[0].color_map.texture, fallback_texture());
+    EXPECT_EQ(m.materials[1].color_map.texture, fallback_texture());
+    // Missing files beside a bare name are "not found", not "outside the folder".
+    ASSERT_EQ(w.size(), 2u);
+    EXPECT_NE(w[0].message.find("'nope.mtl' not found"), std::string::npos) << w[0].message;
+    EXPECT_NE(w[1].message.find("'gone.png' not found"), std::string::npos) << w[1].message;
 }
 
 TEST(ModelReferences, ColladaTextureUnderAWindowsPathIsFoundBesideTheModel) {

@@ -12,8 +12,10 @@ std::filesystem::path resolve_reference(const std::filesystem::path& base_dir, c
     const fs::path full = rel.is_absolute() ? rel : base_dir / rel;
     if (allow_outside) return full;
     std::error_code ec;
-    const fs::path base = fs::weakly_canonical(base_dir.empty() ? fs::path(".") : base_dir, ec);
-    const fs::path target = fs::weakly_canonical(full, ec);
+    // Absolute first: weakly_canonical leaves a relative path that does not exist relative, and a
+    // missing file beside a model given by its bare name would then look outside the folder.
+    const fs::path base = fs::weakly_canonical(fs::absolute(base_dir.empty() ? fs::path(".") : base_dir, ec), ec);
+    const fs::path target = fs::weakly_canonical(fs::absolute(full, ec), ec);
     const auto [b, t] = std::mismatch(base.begin(), base.end(), target.begin(), target.end());
     if (ec || b != base.end())
         throw InputError(Diagnostic{referrer, 0, 0,
