@@ -178,7 +178,8 @@ shade_cli_test(info_control_bytes 0 "info ${D}/control_name.json"
 shade_cli_test(info_light_colour 0 "info ${D}/control_name.json" REGEX "point .*colour diffuse \\(0.5, 0.25, 1\\)")
 shade_cli_test(info_textures 0 "info ${D}/../models/textured/quad.obj" REGEX "textures: colour [0-9]+x[0-9]+")
 shade_cli_test(info_outside_paths 0 "info ${D}/../models/escape/escape.obj --allow-outside-paths" REGEX "triangles")
-shade_cli_test(info_outside_refused 1 "info ${D}/../models/escape/escape.obj" REGEX "pass --allow-outside-paths")
+# Without the flag the outside material library is not read: a problem line, not a failure (issue 12).
+shade_cli_test(info_outside_refused 0 "info ${D}/../models/escape/escape.obj" REGEX "problems +2.*outside the model.s folder \\(pass --allow-outside-paths")
 # --set: a field of a material that does not exist, a number out of range, a bad value: each
 # error names the argument.
 shade_cli_test(set_no_material 1 "render ${D}/tiny.json -o set_nm.png --set materials.n.shininess=3"
