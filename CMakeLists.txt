@@ -53,6 +53,9 @@ set(SHADE_SOURCES
   src/io/obj.cpp
   src/io/obj_fast.cpp
   src/io/scene_json.cpp
+  src/io/scene_objects.cpp
+  src/io/scene_overrides.cpp
+  src/io/scene_zero_config.cpp
   src/io/image_io.cpp
   src/io/output_file.cpp
   src/io/radiance_hdr.cpp
