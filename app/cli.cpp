@@ -17,16 +17,6 @@
 
 namespace shade::app {
 
-namespace {
-
-std::string exact(double v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
-
-} // namespace
-
 CLI::Validator number(double lo, double hi, bool integer) {
     std::string range = exact(lo) + ".." + exact(hi);
     return CLI::Validator(

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <charconv>
 #include <chrono>
 #include <cstdint>
 #include <exception>
@@ -20,6 +21,13 @@
 #include "shade/io.h"
 
 namespace shade::app {
+
+/// The shortest text that reads back as `v` (no %g rounding that would hide the value).
+template <class T> std::string exact(T v) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, r.ptr);
+}
 
 /// Exit codes (docs/cli.md).
 constexpr int kExitOk = 0, kExitFailure = 1, kExitUsage = 2, kExitDifferent = 3;

@@ -11,13 +11,7 @@ namespace shade::app {
 
 namespace {
 
-/// The shortest text that reads back as `v` (no %g rounding).
-std::string num(float v) {
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v);
-    return std::string(buf, r.ptr);
-}
-std::string vec(Vec3 v) { return "(" + num(v.x) + ", " + num(v.y) + ", " + num(v.z) + ")"; }
+std::string vec(Vec3 v) { return "(" + exact(v.x) + ", " + exact(v.y) + ", " + exact(v.z) + ")"; }
 
 std::string colour(const shade::LightColor& c) {
     return "colour diffuse " + vec(c.diffuse) + ", specular " + vec(c.specular) + ", ambient " + vec(c.ambient);
@@ -30,14 +24,14 @@ std::string describe(const shade::Light& l) {
                           },
                           [&](const shade::PointLight& p) {
                               return "point        position " + vec(p.position) + ", attenuation [" +
-                                     num(p.attenuation.constant) + ", " + num(p.attenuation.linear) + ", " +
-                                     num(p.attenuation.quadratic) + "], radius " + num(p.radius) + ", " +
+                                     exact(p.attenuation.constant) + ", " + exact(p.attenuation.linear) + ", " +
+                                     exact(p.attenuation.quadratic) + "], radius " + exact(p.radius) + ", " +
                                      colour(p.color);
                           },
                           [&](const shade::SpotLight& s) {
                               return "spot         position " + vec(s.position) + ", direction " + vec(s.direction) +
-                                     ", cutoff " + num(shade::degrees(s.cutoff)) + " deg, exponent " + num(s.exponent) +
-                                     ", radius " + num(s.radius) + ", " + colour(s.color);
+                                     ", cutoff " + exact(shade::degrees(s.cutoff)) + " deg, exponent " +
+                                     exact(s.exponent) + ", radius " + exact(s.radius) + ", " + colour(s.color);
                           },
                       },
                       l);
@@ -80,7 +74,7 @@ int run_info(const std::string& path, const std::vector<shade::SceneOverride>& o
     std::printf("ambient    %s\n", vec(scene.ambient).c_str());
     if (scene.environment.image)
         std::printf("environment %d x %d image, intensity %s\n", scene.environment.image->width,
-                    scene.environment.image->height, num(scene.environment.intensity).c_str());
+                    scene.environment.image->height, exact(scene.environment.intensity).c_str());
     else if (shade::has_environment(scene.environment))
         std::printf("environment uniform %s\n", vec(scene.environment.color).c_str());
     std::printf("lights     %zu\n", scene.lights.size());
@@ -90,12 +84,12 @@ int run_info(const std::string& path, const std::vector<shade::SceneOverride>& o
     for (const auto& m : scene.materials) {
         std::string line;
         if (m.model == shade::ReflectionModel::pbr)
-            line =
-                "pbr, base " + vec(m.base_color) + ", metallic " + num(m.metallic) + ", roughness " + num(m.roughness);
+            line = "pbr, base " + vec(m.base_color) + ", metallic " + exact(m.metallic) + ", roughness " +
+                   exact(m.roughness);
         else
             line = std::string(shade::kReflectionModelNames[static_cast<int>(m.model)]) + ", diffuse " +
-                   vec(m.diffuse) + ", specular " + vec(m.specular) + ", shininess " + num(m.shininess) + ", fresnel " +
-                   kFresnel[static_cast<int>(m.fresnel)];
+                   vec(m.diffuse) + ", specular " + vec(m.specular) + ", shininess " + exact(m.shininess) +
+                   ", fresnel " + kFresnel[static_cast<int>(m.fresnel)];
         line += ", emission " + vec(m.emission);
         if (const std::string t = textures(m); !t.empty()) line += ", textures: " + t;
         std::printf("  %-12s %s\n", shade::printable(m.name).c_str(), line.c_str());
