@@ -233,6 +233,19 @@ void RenderFlags::bind(CLI::App* app) {
         ->allow_extra_args(false); // one value per --set, so it may come before the scene
     app->add_flag("--allow-outside-paths", allow_outside_paths, "let model files refer to files outside their folder");
     app->add_flag("--ground", ground, "a model file rendered directly stands on a ground plane");
+    o_up = app->add_option("--up", up, "a model file rendered directly: its up axis (z: Blender's OBJ export)")
+               ->check(one_of({"y", "z"}));
+    const CLI::Validator camera_number = number(1, 1e6, true);
+    o_camera = app->add_option("--camera", camera,
+                               "a model file rendered directly: file (its first camera), N (its N-th) or auto "
+                               "(framed, ignoring its cameras)")
+                   ->check(CLI::Validator(
+                       [=](std::string& s) -> std::string {
+                           if (s == "file" || s == "auto") return {};
+                           if (std::string n = s; camera_number(n).empty()) return {};
+                           return "'" + shade::printable(s) + "' is not file, auto or a camera number 1..1000000";
+                       },
+                       "{file,auto,N}"));
 }
 
 std::vector<shade::SceneOverride> RenderFlags::parse_assignments(const std::vector<std::string>& list,
@@ -299,6 +312,16 @@ shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o,
                                const std::vector<shade::SceneOverride>& extra) const {
     o.allow_outside_paths = allow_outside_paths;
     o.ground = ground;
+    o.z_up = up == "z";
+    o.model_camera = camera == "auto" ? -1 : camera == "file" ? 0 : static_cast<int>(std::stod(camera));
+    if (*o_up || *o_camera) { // only a model file given directly has no placement of its own
+        const std::string ext = shade::lower_extension(path);
+        if (std::find(std::begin(shade::kModelExtensions), std::end(shade::kModelExtensions), ext) ==
+            std::end(shade::kModelExtensions))
+            throw CLI::ValidationError(*o_up ? "--up" : "--camera",
+                                       "applies to a model file given directly; a scene file places its objects "
+                                       "and camera itself (rotate the object, edit its camera)");
+    }
     o.spp = o.max_depth = kUnset;
     std::vector<shade::SceneOverride> all = overrides();
     all.insert(all.end(), extra.begin(), extra.end());

@@ -53,10 +53,10 @@ TEST(Gltf, HierarchyStripsFansAndFlatNormals) {
 
 TEST(Gltf, CameraLightsAndMaterials) {
     const Model m = load_model(kData / "strip.gltf");
-    ASSERT_TRUE(m.camera);
-    EXPECT_FLOAT_EQ(m.camera->fov, 0.5f);
-    EXPECT_EQ(m.camera->position, (Vec3{0, 0, 10}));
-    EXPECT_EQ(m.camera->look_at, (Vec3{0, 0, 9})); // glTF cameras look down -z
+    ASSERT_EQ(m.cameras.size(), 1u);
+    EXPECT_FLOAT_EQ(m.cameras[0].fov, 0.5f);
+    EXPECT_EQ(m.cameras[0].position, (Vec3{0, 0, 10}));
+    EXPECT_EQ(m.cameras[0].look_at, (Vec3{0, 0, 9})); // glTF cameras look down -z
     ASSERT_EQ(m.lights.size(), 3u);
     const auto& point = std::get<PointLight>(m.lights[0]);
     EXPECT_EQ(point.position, (Vec3{0, 3, 0}));
@@ -124,6 +124,41 @@ TEST(ModelsInScenes, PlacedWithATransformAndLightsMoveAlong) {
     EXPECT_EQ(direct.lights.size(), 3u);
 }
 
+// All of a glTF's cameras, in node order; a model given directly is seen through the first, the
+// N-th (RenderOptions::model_camera) or, with -1, the framing camera as for a file without any.
+TEST(Models, CamerasInNodeOrderAndTheOnePicked) {
+    const Model m = load_model(kData / "cameras" / "two_cameras.gltf");
+    ASSERT_EQ(m.cameras.size(), 2u);
+    EXPECT_EQ(m.cameras[0].position, (Vec3{0.5f, 0.5f, 1.2f})); // the node translations
+    EXPECT_EQ(m.cameras[1].position, (Vec3{0.3f, 0.6f, 5}));
+    EXPECT_FLOAT_EQ(m.cameras[1].fov, 0.5f);
+    RenderOptions first, second, framed, none;
+    second.model_camera = 2;
+    framed.model_camera = -1;
+    EXPECT_EQ(load_scene(kData / "cameras" / "two_cameras.gltf", first).camera.position, m.cameras[0].position);
+    EXPECT_EQ(load_scene(kData / "cameras" / "two_cameras.gltf", second).camera.position, m.cameras[1].position);
+    EXPECT_EQ(load_scene(kData / "cameras" / "two_cameras.gltf", framed).camera.position,
+              load_scene(kData / "cameras" / "no_camera.gltf", none).camera.position);
+    RenderOptions third;
+    third.model_camera = 3;
+    EXPECT_THROW(load_scene(kData / "cameras" / "two_cameras.gltf", third), InputError);
+}
+
+// A Z-up model (RenderOptions::z_up) is turned to +y up: its bounds are those of the same wedge
+// turned by hand, (x, y, z) -> (x, z, -y), in wedge_yup.obj, and so is its framing camera.
+TEST(Models, ZUpTurnedToYUp) {
+    RenderOptions z, y;
+    z.z_up = true;
+    const Scene turned = load_scene(kData / "zup" / "wedge_zup.obj", z);
+    const Scene by_hand = load_scene(kData / "zup" / "wedge_yup.obj", y);
+    const Bounds3 a = turned.bounds(), b = by_hand.bounds();
+    for (int i = 0; i < 3; ++i) {
+        EXPECT_NEAR(a.lo[i], b.lo[i], 1e-6f);
+        EXPECT_NEAR(a.hi[i], b.hi[i], 1e-6f);
+        EXPECT_NEAR(turned.camera.position[i], by_hand.camera.position[i], 1e-5f);
+    }
+}
+
 TEST(ModelAssets, KhronosSamplesDracoAndTheDuck) {
     if (!fs::exists(kAssets / "gltf")) GTEST_SKIP() << "shared assets not found at " << kAssets << " (optional)";
     // The three packagings of BoxTextured (external buffer, binary, data URI) give one geometry.
@@ -156,8 +191,8 @@ TEST(ModelAssets, KhronosSamplesDracoAndTheDuck) {
     EXPECT_EQ(tris, 4212u);
     ASSERT_EQ(duck.lights.size(), 1u);
     EXPECT_TRUE(std::holds_alternative<DirectionalLight>(duck.lights[0]));
-    ASSERT_TRUE(duck.camera);
-    EXPECT_NEAR(degrees(duck.camera->fov), 37.8492f, 0.5f);
+    ASSERT_FALSE(duck.cameras.empty());
+    EXPECT_NEAR(degrees(duck.cameras[0].fov), 37.8492f, 0.5f);
     EXPECT_NE(first_error(kAssets / "collada" / "cameras.dae").find("no meshes"), std::string::npos);
 }
 

@@ -74,13 +74,14 @@ struct OutputOptions {
 };
 
 /// A model file's content in shade's terms: meshes, materials, objects placing them (their
-/// `mesh` and `material` index the two vectors here), and the lights and camera the file defines.
+/// `mesh` and `material` index the two vectors here), and the lights and cameras the file defines
+/// (cameras in the file's order: glTF's node order, COLLADA's library order; `--camera N` picks).
 struct Model {
     std::vector<Mesh> meshes;
     std::vector<Material> materials;
     std::vector<Object> objects;
     std::vector<Light> lights;
-    std::optional<Camera> camera;
+    std::vector<Camera> cameras;
 };
 
 /// The model file extensions `load_model` reads.
@@ -242,14 +243,14 @@ std::string read_text_file(const std::filesystem::path& path);
 /// A regular file's bytes, memory-mapped read-only (read into memory where mapping fails), for
 /// the large inputs the loaders parse in place. Errors as read_text_file.
 class MappedFile {
-public:
+  public:
     explicit MappedFile(const std::filesystem::path& path);
     ~MappedFile();
     MappedFile(const MappedFile&) = delete;
     MappedFile& operator=(const MappedFile&) = delete;
     std::string_view view() const;
 
-private:
+  private:
     void* map_ = nullptr;
     std::size_t size_ = 0;
     std::string fallback_;

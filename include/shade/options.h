@@ -84,6 +84,14 @@ struct RenderOptions {
     /// Loading: a model file rendered directly gets a Lambert ground plane just below it that
     /// catches its shadows (`--ground`; docs/cli.md#rendering-a-model-file). Scene files ignore it.
     bool ground = false;
+    /// Loading: a model file rendered directly has +z up (Blender's OBJ export; `--up z`) and is
+    /// turned so that its +z points along shade's +y, cameras and lights with it, before it is
+    /// framed. Scene files ignore it (the CLI refuses `--up` for them).
+    bool z_up = false;
+    /// Loading: which camera a model file rendered directly is seen through (`--camera`):
+    /// 0 = the file's first camera, or the framing one when it has none; N >= 1 = the file's N-th
+    /// camera (an error when it has fewer); -1 = the framing one, ignoring the file's cameras.
+    int model_camera = 0;
 };
 
 /// Called by a renderer with the fraction done (0..1), from any thread, one call at a time.

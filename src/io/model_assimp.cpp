@@ -83,7 +83,8 @@ Material to_material(const aiMaterial& src, const std::filesystem::path& path, b
         const std::string file = tex.C_Str();
         if (file[0] == '*') {
             if (warnings)
-                warnings->push_back({path.string(), 0, 0, "embedded textures are not read; material '" + m.name + "' keeps its colour"});
+                warnings->push_back({path.string(), 0, 0,
+                                     "embedded textures are not read; material '" + m.name + "' keeps its colour"});
         } else {
             std::string note;
             const auto p = find_reference(path.parent_path(), file, allow_outside, path.string(), &note);
@@ -218,8 +219,8 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
                 {path.string(), 0, 0, "light '" + std::string(al.mName.C_Str()) + "' of an unsupported type skipped"});
         }
     }
-    if (sc->mNumCameras > 0) {
-        const aiCamera& ac = *sc->mCameras[0];
+    for (unsigned ci = 0; ci < sc->mNumCameras; ++ci) {
+        const aiCamera& ac = *sc->mCameras[ci];
         const auto it = node_world.find(ac.mName.C_Str());
         const Mat4 w = it != node_world.end() ? it->second : Mat4{};
         Camera cam;
@@ -231,7 +232,7 @@ Model load_assimp(const std::filesystem::path& path, float crease_angle, Warning
         const float aspect = ac.mAspect > 0 ? ac.mAspect : 4.0f / 3.0f;
         cam.fov = std::clamp(2 * std::atan(std::tan(ac.mHorizontalFOV / 2) / aspect), radians(1), radians(170));
         if (length(cam.look_at - cam.position) > 0 && length(cross(cam.look_at - cam.position, cam.up)) > 1e-6f)
-            model.camera = cam;
+            model.cameras.push_back(cam);
     }
     return model;
 }

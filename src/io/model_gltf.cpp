@@ -515,7 +515,7 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
                 model.objects.push_back(
                     {n.name.empty() ? "node " + std::to_string(ni) : n.name, mesh, material, world, 0});
             }
-        if (n.camera >= 0 && n.camera < static_cast<int>(g.cameras.size()) && !model.camera) {
+        if (n.camera >= 0 && n.camera < static_cast<int>(g.cameras.size())) {
             const tinygltf::Camera& c = g.cameras[n.camera];
             Camera cam;
             cam.position = transform_point(world, {0, 0, 0});
@@ -528,7 +528,7 @@ Model load_gltf(const std::filesystem::path& path, Warnings* warnings, bool allo
                 cam.fov = static_cast<float>(c.perspective.yfov);
             }
             if (cam.fov > 0 && cam.fov < kPi && cam.height > 0 && length(cam.look_at - cam.position) > 0)
-                model.camera = cam;
+                model.cameras.push_back(cam);
         }
         if (auto it = n.extensions.find("KHR_lights_punctual"); it != n.extensions.end() && it->second.Has("light")) {
             const int li = it->second.Get("light").GetNumberAsInt();

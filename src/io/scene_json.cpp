@@ -391,6 +391,12 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
             throw InputError(
                 Diagnostic{path.string(), 0, 0,
                            "the model holds only lights; place it in a scene file beside the objects it lights"});
+        if (const std::size_t n = model.cameras.size(); options.model_camera > static_cast<int>(n))
+            throw InputError(Diagnostic{path.string(), 0, 0,
+                                        "--camera " + std::to_string(options.model_camera) + ": the model has " +
+                                            (n == 0 ? std::string("no cameras (expected file or auto)")
+                                                    : std::to_string(n) + (n == 1 ? " camera" : " cameras") +
+                                                          " (expected 1.." + std::to_string(n) + ", file or auto)")});
         Scene s = scene_for_model(std::move(model), options);
         settle_max_depth(options, false);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));

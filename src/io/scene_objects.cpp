@@ -66,7 +66,8 @@ struct LoadedModel {
     std::vector<std::string> material_names; // as the file names them
 };
 
-// A light of a model, moved by the transform that places the model.
+} // namespace
+
 Light transform_light(const Light& light, const Mat4& m) {
     return std::visit(
         [&](auto l) -> Light {
@@ -76,8 +77,6 @@ Light transform_light(const Light& light, const Mat4& m) {
         },
         light);
 }
-
-} // namespace
 
 void read_objects(Reader& r, const Value& v, Scene& s) {
     std::map<std::string, LoadedModel> mesh_cache; // each model file read once per scene

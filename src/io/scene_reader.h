@@ -177,6 +177,8 @@ template <class T, class F> void read_if(const Value& obj, std::string_view key,
 void read_objects(Reader& r, const Value& v, Scene& s);
 /// Apply one override to the parsed document (see SceneOverride; scene_overrides.cpp).
 void apply_override(Value& root, const SceneOverride& o, const std::string& file);
+/// A light of a model, moved by the transform `m` (scene_objects.cpp).
+Light transform_light(const Light& light, const Mat4& m);
 /// The scene of a model file given directly: its camera or a framing one, its lights or a rig,
 /// and with RenderOptions::ground a floor (scene_zero_config.cpp).
 Scene scene_for_model(Model model, RenderOptions& options);

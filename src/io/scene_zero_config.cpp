@@ -49,14 +49,25 @@ void frame_model(const Scene& s, Vec3 c, Vec3 dir, float aspect, Camera& cam) {
 } // namespace
 
 Scene scene_for_model(Model model, RenderOptions& options) {
+    if (options.z_up) { // +z to +y: a quarter turn about +x (y' = z, z' = -y), right-handed
+        const Mat4 turn = rotate(radians(-90), {1, 0, 0});
+        for (Object& o : model.objects) o.world_from_object = turn * o.world_from_object;
+        for (Light& l : model.lights) l = transform_light(l, turn);
+        for (Camera& c : model.cameras) {
+            c.position = transform_point(turn, c.position);
+            c.look_at = transform_point(turn, c.look_at);
+            c.up = normalize(transform_vector(turn, c.up));
+        }
+    }
     Scene s;
     s.meshes = std::move(model.meshes);
     s.materials = std::move(model.materials);
     s.objects = std::move(model.objects);
     const Bounds3 b = s.bounds();
     const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
-    if (model.camera) {
-        s.camera = *model.camera; // the file's own camera
+    if (options.model_camera >= 0 && !model.cameras.empty()) {
+        // The file's own camera: the first, or the N-th (load_scene checks that it exists).
+        s.camera = model.cameras[std::max(options.model_camera, 1) - 1];
     } else {
         const Vec3 c = b.center();
         const Vec3 dir = -normalize(Vec3{0.6f, 0.45f, 1.0f}); // the view direction

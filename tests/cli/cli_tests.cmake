@@ -219,3 +219,29 @@ add_test(NAME cli.hostile_files
   COMMAND ${CMAKE_COMMAND} -DSHADE=$<TARGET_FILE:shade_cli> -DWORKDIR=${CMAKE_CURRENT_BINARY_DIR}/cli-hostile
           -P ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_hostile.cmake)
 set_tests_properties(cli.hostile_files PROPERTIES LABELS cli TIMEOUT 120)
+
+# --up z turns a Z-up model (Blender's OBJ export) to +y up before framing: it renders as the same
+# wedge turned by hand, (x, y, z) -> (x, z, -y), does (to float rounding of the rotation), and
+# unlike the Z-up file rendered without the flag. --up on a scene file is refused.
+add_test(NAME cli.model_up_z COMMAND sh -c "cd '${SHADE_CLI_WORK}' && S='$<TARGET_FILE:shade_cli>' && M='${D}/../models/zup' && \
+\"$S\" render \"$M/wedge_zup.obj\" --up z -o up_z.pfm --width 80 -q && \"$S\" render \"$M/wedge_yup.obj\" -o up_y.pfm --width 80 -q && \
+\"$S\" render \"$M/wedge_zup.obj\" -o up_none.pfm --width 80 -q && \
+\"$S\" compare up_z.pfm up_y.pfm --threshold 1e-6 >/dev/null && \
+{ \"$S\" compare up_none.pfm up_y.pfm --threshold 1e-3 >/dev/null; test $? -eq 3; }")
+set_tests_properties(cli.model_up_z PROPERTIES LABELS cli)
+shade_cli_test(model_up_bad 2 "render ${D}/../models/zup/wedge_zup.obj --up x -o up_bad.png" REGEX "--up: 'x' is not one of y, z" NOFILE up_bad.png)
+shade_cli_test(model_up_scene 2 "render ${D}/tiny.json --up z -o up_scene.png" REGEX "--up: applies to a model file given directly" NOFILE up_scene.png)
+# --camera picks a glTF's camera: file (the default) is its first, N its N-th (as the same file
+# holding only that camera), auto the framing of the file without cameras; the two cameras differ.
+add_test(NAME cli.model_camera COMMAND sh -c "cd '${SHADE_CLI_WORK}' && S='$<TARGET_FILE:shade_cli>' && M='${D}/../models/cameras' && \
+\"$S\" render \"$M/two_cameras.gltf\" -o cam_default.pfm --width 80 -q && \"$S\" render \"$M/two_cameras.gltf\" --camera 1 -o cam_1.pfm --width 80 -q && \
+\"$S\" render \"$M/two_cameras.gltf\" --camera 2 -o cam_2.pfm --width 80 -q && \"$S\" render \"$M/second_camera.gltf\" -o cam_only2.pfm --width 80 -q && \
+\"$S\" render \"$M/two_cameras.gltf\" --camera auto -o cam_auto.pfm --width 80 -q && \"$S\" render \"$M/no_camera.gltf\" -o cam_none.pfm --width 80 -q && \
+\"$S\" compare cam_default.pfm cam_1.pfm --threshold 0 >/dev/null && \"$S\" compare cam_2.pfm cam_only2.pfm --threshold 0 >/dev/null && \
+\"$S\" compare cam_auto.pfm cam_none.pfm --threshold 0 >/dev/null && \
+{ \"$S\" compare cam_1.pfm cam_2.pfm --threshold 1e-3 >/dev/null; test $? -eq 3; }")
+set_tests_properties(cli.model_camera PROPERTIES LABELS cli)
+shade_cli_test(model_camera_missing 1 "render ${D}/../models/cameras/two_cameras.gltf --camera 3 -o cam3.png" REGEX "shade: error: [^ ]*two_cameras.gltf: --camera 3: the model has 2 cameras \\(expected 1..2, file or auto\\)" NOFILE cam3.png)
+shade_cli_test(model_camera_none 1 "render ${D}/../models/cameras/no_camera.gltf --camera 1 -o cam_n.png" REGEX "the model has no cameras" NOFILE cam_n.png)
+shade_cli_test(model_camera_bad 2 "render ${D}/../models/cameras/two_cameras.gltf --camera 0 -o cam0.png" REGEX "--camera: '0' is not file, auto or a camera number" NOFILE cam0.png)
+shade_cli_test(model_camera_scene 2 "render ${D}/tiny.json --camera auto -o cam_scene.png" REGEX "--camera: applies to a model file given directly" NOFILE cam_scene.png)
