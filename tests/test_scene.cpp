@@ -433,6 +433,25 @@ TEST(SceneOverrides, JsonWithOverridesReadsBackTheSame) {
     EXPECT_THROW(scene_json_with_overrides(text, "s.json", {{"lights.3.intensity", "1"}}), InputError);
 }
 
+// Overrides on a model given directly change the scene file shade makes of it, checked by the
+// reader: camera.fov is read in degrees, an absent light index is an error; a no-op override
+// leaves the framing camera and the rig of the direct path.
+TEST(SceneOverrides, OnAModelGivenDirectly) {
+    const std::filesystem::path model = std::string(SHADE_TEST_DATA) + "/quad.obj";
+    RenderOptions a, b, c, d;
+    const Scene direct = load_scene(model, a);
+    const Scene noop = load_scene(model, b, nullptr, {{"ambient", "[0.05, 0.05, 0.05]"}});
+    EXPECT_EQ(noop.camera.position, direct.camera.position);
+    EXPECT_EQ(noop.camera.look_at, direct.camera.look_at);
+    ASSERT_EQ(noop.lights.size(), direct.lights.size());
+    EXPECT_EQ(std::get<DirectionalLight>(noop.lights[0]).direction,
+              std::get<DirectionalLight>(direct.lights[0]).direction);
+    const Scene narrow = load_scene(model, c, nullptr, {{"camera.fov", "30"}, {"render.shading", "gouraud"}});
+    EXPECT_FLOAT_EQ(narrow.camera.fov, 3.14159265f / 6);
+    EXPECT_EQ(c.shading, ShadingFrequency::gouraud);
+    EXPECT_THROW(load_scene(model, d, nullptr, {{"lights.5.diffuse", "1"}}), InputError);
+}
+
 // A model given directly and its scene JSON (saved beside it) make the same scene: camera, rig
 // lights, ambient, geometry.
 TEST(SceneOverrides, ModelSceneJsonMatchesTheModel) {

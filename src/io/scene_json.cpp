@@ -384,9 +384,10 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
                  const std::vector<SceneOverride>& overrides, ModelCache* models) {
     const std::string ext = lower_extension(path);
     if (std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions)) {
-        if (!overrides.empty())
-            throw InputError(Diagnostic{path.string(), 0, 0, "--set needs a scene file, not a model file"});
-        Model model = load_model(path, kDefaultCreaseAngle, warnings, options.allow_outside_paths);
+        // With overrides, the model's scene file (model_scene_text) is read with them applied, so
+        // --set checks and changes it as it would a scene file; the model reports its warnings then.
+        Model model =
+            load_model(path, kDefaultCreaseAngle, overrides.empty() ? warnings : nullptr, options.allow_outside_paths);
         if (model.objects.empty()) // a light rig: nothing to frame or see on its own
             throw InputError(
                 Diagnostic{path.string(), 0, 0,
@@ -397,6 +398,9 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
                                             (n == 0 ? std::string("no cameras (expected file or auto)")
                                                     : std::to_string(n) + (n == 1 ? " camera" : " cameras") +
                                                           " (expected 1.." + std::to_string(n) + ", file or auto)")});
+        if (!overrides.empty())
+            return parse_scene(scene_json::model_scene_text(path, std::move(model), options), path.string(),
+                               path.parent_path(), options, warnings, overrides, models);
         Scene s = scene_for_model(std::move(model), options);
         settle_max_depth(options, false);
         if (auto d = s.validate(); !d.empty()) throw InputError(std::move(d));

@@ -182,5 +182,9 @@ Light transform_light(const Light& light, const Mat4& m);
 /// The scene of a model file given directly: its camera or a framing one, its lights or a rig,
 /// and with RenderOptions::ground a floor (scene_zero_config.cpp).
 Scene scene_for_model(Model model, RenderOptions& options);
+/// The scene file that says what scene_for_model(model, options) makes of the model file at `path`
+/// (z_up, model_camera and ground included): one object {"mesh": "<file name>"}, so it reads back
+/// relative to the model's folder (scene_zero_config.cpp).
+std::string model_scene_text(const std::filesystem::path& path, Model model, const RenderOptions& options);
 
 } // namespace shade::scene_json

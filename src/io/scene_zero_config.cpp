@@ -120,11 +120,11 @@ Scene scene_for_model(Model model, RenderOptions& options) {
 using json::Value;
 using scene_json::scene_for_model;
 
-std::string model_scene_json(const std::filesystem::path& path, bool allow_outside_paths) {
-    Model model = load_model(path, kDefaultCreaseAngle, nullptr, allow_outside_paths);
+std::string scene_json::model_scene_text(const std::filesystem::path& path, Model model, const RenderOptions& options) {
     const bool own_lights = !model.lights.empty(); // placed by the object that uses the model
-    RenderOptions unused;
-    const Scene s = scene_for_model(std::move(model), unused);
+    RenderOptions framing = options;
+    framing.ground = false; // the floor is an object of the document (below)
+    const Scene s = scene_for_model(std::move(model), framing);
     const auto number = [](double x) {
         Value v;
         v.type = Value::Type::number;
@@ -173,11 +173,40 @@ std::string model_scene_json(const std::filesystem::path& path, bool allow_outsi
                                                {"specular", vec(d->color.specular)}}));
     Value objects;
     objects.type = Value::Type::array;
-    objects.items.push_back(object({{"mesh", text(path.filename().string())}}));
-    return json::write(object({{"camera", object(std::move(camera))},
-                               {"ambient", vec(s.ambient)},
-                               {"lights", std::move(lights)},
-                               {"objects", std::move(objects)}}));
+    std::vector<json::Member> model_object = {{"mesh", text(path.filename().string())}};
+    if (options.z_up) { // the quarter turn of scene_for_model
+        Value rotate = triple(1, 0, 0);
+        rotate.items.insert(rotate.items.begin(), number(-90));
+        model_object.push_back({"transform", object({{"rotate", std::move(rotate)}})});
+    }
+    objects.items.push_back(object(std::move(model_object)));
+    std::vector<json::Member> root = {{"camera", object(std::move(camera))}, {"ambient", vec(s.ambient)}};
+    if (options.ground) {
+        // The floor of scene_for_model, as a plane object with its Lambert material.
+        const Bounds3 b = s.bounds();
+        if (!b.empty()) {
+            const float radius = std::max(length(b.hi - b.lo) * 0.5f, 1e-6f);
+            const Vec3 grey{0.6f, 0.6f, 0.6f};
+            root.push_back({"materials", object({{"ground", object({{"model", text("lambert")},
+                                                                    {"diffuse", vec(grey)},
+                                                                    {"ambient", vec(grey)},
+                                                                    {"specular", triple(0, 0, 0)}})}})});
+            objects.items.push_back(object(
+                {{"name", text("ground")},
+                 {"shape", text("plane")},
+                 {"size", number(radius * 12)},
+                 {"material", text("ground")},
+                 {"transform", object({{"translate", triple(b.center().x, b.lo.y - radius * 1e-3f, b.center().z)}})}}));
+        }
+    }
+    root.push_back({"lights", std::move(lights)});
+    root.push_back({"objects", std::move(objects)});
+    return json::write(object(std::move(root)));
+}
+
+std::string model_scene_json(const std::filesystem::path& path, bool allow_outside_paths) {
+    return scene_json::model_scene_text(path, load_model(path, kDefaultCreaseAngle, nullptr, allow_outside_paths),
+                                        RenderOptions{});
 }
 
 } // namespace shade

@@ -245,3 +245,21 @@ shade_cli_test(model_camera_missing 1 "render ${D}/../models/cameras/two_cameras
 shade_cli_test(model_camera_none 1 "render ${D}/../models/cameras/no_camera.gltf --camera 1 -o cam_n.png" REGEX "the model has no cameras" NOFILE cam_n.png)
 shade_cli_test(model_camera_bad 2 "render ${D}/../models/cameras/two_cameras.gltf --camera 0 -o cam0.png" REGEX "--camera: '0' is not file, auto or a camera number" NOFILE cam0.png)
 shade_cli_test(model_camera_scene 2 "render ${D}/tiny.json --camera auto -o cam_scene.png" REGEX "--camera: applies to a model file given directly" NOFILE cam_scene.png)
+# --set on a model file given directly edits the scene file shade makes of it (docs/cli.md): a
+# no-op override gives the picture of the direct path (a floor under it: to float rounding), and
+# --set camera.fov / render.shading give the pictures of --fov / --shading, which change the
+# loaded scene instead; grid --vary works on a model file too.
+add_test(NAME cli.model_set COMMAND sh -c "cd '${SHADE_CLI_WORK}' && S='$<TARGET_FILE:shade_cli>' && Q='${D}/../quad.obj' && G='${D}/../models/tri.stl' && \
+\"$S\" render \"$Q\" -o set_none.pfm --width 80 -q && \"$S\" render \"$Q\" --set ambient=[0.05,0.05,0.05] -o set_noop.pfm --width 80 -q && \
+\"$S\" compare set_none.pfm set_noop.pfm --threshold 0 >/dev/null && \
+\"$S\" render \"$G\" --ground --renderer trace -o set_g0.pfm --width 80 -q && \"$S\" render \"$G\" --ground --renderer trace --set description=x -o set_g1.pfm --width 80 -q && \
+\"$S\" compare set_g0.pfm set_g1.pfm --threshold 1e-6 >/dev/null && \
+\"$S\" render \"$Q\" --set camera.fov=15 --set render.shading=flat -o set_fov.pfm --width 80 -q && \"$S\" render \"$Q\" --fov 15 --shading flat -o flag_fov.pfm --width 80 -q && \
+\"$S\" compare set_fov.pfm flag_fov.pfm --threshold 0 >/dev/null && \
+{ \"$S\" compare set_fov.pfm set_none.pfm --threshold 1e-3 >/dev/null; test $? -eq 3; } && \
+\"$S\" render \"$Q\" --set lights.0.diffuse=[0,0,0] -o set_dark.pfm --width 80 -q && \
+{ \"$S\" compare set_dark.pfm set_none.pfm --threshold 1e-3 >/dev/null; test $? -eq 3; }")
+set_tests_properties(cli.model_set PROPERTIES LABELS cli)
+shade_cli_test(model_set_light_index 1 "render ${D}/../quad.obj --set lights.7.diffuse=1 -o set_bad.png" REGEX "shade: error: [^ ]*quad.obj: --set lights.7.diffuse=1: '7' is not an index of the array \\(it has 3 items\\)" NOFILE set_bad.png)
+shade_cli_test(model_set_range 1 "info ${D}/../quad.obj --set camera.fov=1e400" REGEX "camera.fov=1e400: number out of range")
+shade_cli_test(model_grid_vary 0 "grid ${D}/../quad.obj --vary camera.fov=20,40 --width 40 --height 30 -o model_grid.png -q" FILE model_grid.png)
