@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 #include <limits>
+#include <variant>
 
 #include "cli.h"
 #include "shade/compare.h"
@@ -14,37 +15,40 @@ namespace {
 
 int run_compare(const std::string& a_path, const std::string& b_path, const std::string& diff_path,
                 const std::string& metric, double threshold, bool has_threshold, const shade::SensorSettings& sensor) {
-    shade::Film a = shade::read_image(a_path), b = shade::read_image(b_path);
-    const bool hdr = shade::is_hdr_extension(a_path) && shade::is_hdr_extension(b_path);
+    std::variant<shade::Film, shade::DisplayImage> a = shade::read_image(a_path), b = shade::read_image(b_path);
+    const bool hdr = std::holds_alternative<shade::Film>(a) && std::holds_alternative<shade::Film>(b);
     // Mixed HDR and display images are compared as display values: the HDR one through the sensor.
-    auto to_display = [&](shade::Film& f, const std::string& path) {
-        if (hdr || !shade::is_hdr_extension(path)) return;
-        const shade::DisplayImage d = shade::develop(f, sensor);
-        for (std::size_t i = 0; i < f.pixels.size(); ++i)
-            f.pixels[i] = {d.values[3 * i], d.values[3 * i + 1], d.values[3 * i + 2]};
-    };
-    to_display(a, a_path);
-    to_display(b, b_path);
+    for (auto* image : {&a, &b})
+        if (const auto* film = std::get_if<shade::Film>(image); film && !hdr) *image = shade::develop(*film, sensor);
     float peak = 1;
     if (hdr) {
         peak = 0;
-        for (const shade::Rgb& c : a.pixels) peak = std::max(peak, shade::max_component(c));
+        for (const shade::Rgb& c : std::get<shade::Film>(a).pixels) peak = std::max(peak, shade::max_component(c));
         if (!(peak > 0)) peak = 1;
     }
+    // Both films or both display images from here on.
+    const auto both = [&](auto&& f) {
+        return hdr ? f(std::get<shade::Film>(a), std::get<shade::Film>(b))
+                   : f(std::get<shade::DisplayImage>(a), std::get<shade::DisplayImage>(b));
+    };
+    const int width = std::visit([](const auto& i) { return i.width; }, a);
+    const int height = std::visit([](const auto& i) { return i.height; }, a);
     shade::ImageDifference d;
     try {
-        d = shade::compare_images(a, b, peak);
+        d = both([&](const auto& x, const auto& y) { return shade::compare_images(x, y, peak); });
     } catch (const std::invalid_argument& e) {
         std::cerr << "shade: error: " << a_path << " vs " << b_path << ": " << e.what() << "\n";
         return kExitFailure;
     }
-    std::printf("compare    %s vs %s (%dx%d, %s values, peak %g)\n", a_path.c_str(), b_path.c_str(), a.width, a.height,
+    std::printf("compare    %s vs %s (%dx%d, %s values, peak %g)\n", a_path.c_str(), b_path.c_str(), width, height,
                 hdr ? "linear" : "display", peak);
     std::printf("RMSE       %.6g\nPSNR       %.4g dB\nSSIM       %.6f\nmax error  %.6g\n", d.rmse, d.psnr, d.ssim,
                 d.max_error);
     if (!diff_path.empty()) {
-        const shade::Film heat = shade::difference_heatmap(a, b, static_cast<float>(d.max_error > 0 ? d.max_error : 1));
-        shade::write_image(heat, diff_path, {0, shade::ToneMap::clamp, INFINITY, false});
+        const float scale = static_cast<float>(d.max_error > 0 ? d.max_error : 1);
+        const shade::DisplayImage heat =
+            both([&](const auto& x, const auto& y) { return shade::difference_heatmap(x, y, scale); });
+        shade::write_display_image(heat, diff_path, {}, false);
         std::printf("diff       %s (black = 0, white = %g)\n", diff_path.c_str(), d.max_error);
     }
     if (!has_threshold) return kExitOk;
@@ -77,6 +81,7 @@ class CompareCommand final : public Command {
     int run() override {
         if (!diff_path.empty()) {
             check_output(diff_path, shade::kImageExtensions, {cmp_a, cmp_b}); // never over an input
+            check_output(diff_path, shade::kDisplayImageExtensions, {});      // a picture: .png or .jpg
         }
         shade::SensorSettings sensor{cmp_exposure, shade::ToneMap::clamp, INFINITY, false};
         if (!cmp_tonemap.empty()) shade::parse_tonemap(cmp_tonemap, sensor.tonemap);

@@ -149,8 +149,7 @@ class GridCommand final : public Command {
     int run() override {
         const int rank = shade::app::cluster_rank();
         if (rank != 0) quiet = true;
-        static constexpr std::string_view kSheetExtensions[] = {".png", ".jpg", ".jpeg"};
-        on_every_rank([&] { check_output(grid_out, kSheetExtensions, {grid_scene}); });
+        on_every_rank([&] { check_output(grid_out, shade::kDisplayImageExtensions, {grid_scene}); });
         return run_grid(grid_scene, vary, grid_flags, grid_out, quiet);
     }
 

@@ -17,27 +17,6 @@ namespace shade::app {
 
 namespace {
 
-// An AOV film made displayable: radiance views go through the sensor; value views are stored
-// as their values (normals as (n + 1) / 2, depth from near = black to far = white).
-shade::Film displayable_aov(const shade::AovImage& a) {
-    shade::Film f = a.film;
-    if (a.radiance) return f;
-    const auto alpha = [&](std::size_t i) { return f.alpha.empty() ? 1.0f : f.alpha[i]; }; // empty: opaque
-    float lo = INFINITY, hi = -INFINITY;
-    if (a.name == "depth")
-        for (std::size_t i = 0; i < f.pixels.size(); ++i)
-            if (alpha(i) > 0) lo = std::min(lo, f.pixels[i].x / alpha(i)), hi = std::max(hi, f.pixels[i].x / alpha(i));
-    for (std::size_t i = 0; i < f.pixels.size(); ++i) {
-        shade::Rgb v = alpha(i) > 0 ? f.pixels[i] / alpha(i) : shade::Rgb{0, 0, 0};
-        if (a.name == "normal") v = (v + shade::Rgb{1, 1, 1}) * 0.5f;
-        if (a.name == "depth") v = shade::Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
-        if (alpha(i) == 0) v = {0, 0, 0};
-        f.pixels[i] = {shade::srgb_decode(v.x), shade::srgb_decode(v.y), shade::srgb_decode(v.z)}; // stored as is
-    }
-    f.alpha.clear();
-    return f;
-}
-
 // The debug views of the first hit (render_aovs), and with the path tracer the variance of its
 // mean per pixel ("variance", from a full render: samples, time limit and Ctrl-C as for the picture).
 int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const std::vector<std::string>& list,
@@ -81,10 +60,11 @@ int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const s
     for (const auto& a : images) {
         const std::filesystem::path p =
             out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
-        shade::SensorSettings sensor = o.sensor;
-        if (!a.radiance) sensor = {0, shade::ToneMap::clamp, INFINITY, false};
-        files.push_back(
-            {p, shade::encode_image(shade::is_hdr_extension(out) ? a.film : displayable_aov(a), p, sensor, output)});
+        // HDR files take every view's raw values; display files develop the radiance views and
+        // store the value views as their values (aov_display_image).
+        files.push_back({p, shade::is_hdr_extension(out) || a.radiance
+                                ? shade::encode_image(a.film, p, o.sensor, output)
+                                : shade::encode_display_image(shade::aov_display_image(a), p, output, false)});
     }
     shade::write_files_atomic(files);
     if (!quiet)

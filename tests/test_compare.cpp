@@ -25,6 +25,24 @@ TEST(Compare, RmsePsnrMaxByHand) {
     EXPECT_THROW(compare_images(a, Film(3, 1), 1), std::invalid_argument);
 }
 
+TEST(Compare, DisplayImagesByTheirValuesAlphaLeftOut) {
+    // The same numbers as RmsePsnrMaxByHand as display values, the test image with an alpha
+    // channel (straight, 4 values a pixel) that must not count.
+    DisplayImage a, b;
+    a.width = b.width = 2;
+    a.height = b.height = 1;
+    a.values = {0.5f, 0.5f, 0.5f, 1, 0, 0};
+    b.has_alpha = true;
+    b.values = {0.5f, 0.5f, 0.5f, 0.25f, 0.7f, 0, 0.4f, 0.0f};
+    const ImageDifference d = compare_images(a, b, 1);
+    EXPECT_NEAR(d.rmse, std::sqrt(0.25 / 6), 1e-7);
+    EXPECT_NEAR(d.max_error, 0.4, 1e-7);
+    DisplayImage c = a;
+    c.width = 1;
+    c.height = 2;
+    EXPECT_THROW(compare_images(a, c, 1), std::invalid_argument);
+}
+
 TEST(Compare, SsimOfConstantImagesIsTheLuminanceTerm) {
     // Two constant 16x16 images: no variance, so SSIM = (2 ma mb + C1) / (ma^2 + mb^2 + C1).
     Film a(16, 16), b(16, 16);
@@ -60,10 +78,21 @@ TEST(Compare, SsimFallsWithNoise) {
 TEST(Compare, HeatmapRamp) {
     Film a(3, 1), b(3, 1);
     b.pixels = {{0, 0, 0}, {0.5f, 0, 0}, {0, 0, 1}};
-    const Film h = difference_heatmap(a, b, 1);
-    EXPECT_EQ(h.pixels[0], (Rgb{0, 0, 0}));  // no error: black
-    EXPECT_EQ(h.pixels[2], (Rgb{1, 1, 1}));  // the scale: white
-    EXPECT_GT(h.pixels[1].x, h.pixels[1].z); // half way: red
+    const DisplayImage h = difference_heatmap(a, b, 1);
+    ASSERT_EQ(h.values.size(), 9u);
+    EXPECT_FALSE(h.has_alpha);
+    const auto px = [&](int i) { return Rgb{h.values[3 * i], h.values[3 * i + 1], h.values[3 * i + 2]}; };
+    EXPECT_EQ(px(0), (Rgb{0, 0, 0}));            // no error: black
+    EXPECT_EQ(px(2), (Rgb{1, 1, 1}));            // the scale: white
+    EXPECT_GT(px(1).x, px(1).z);                 // half way: red
+    EXPECT_EQ(px(1), (Rgb{0.8f, 0.05f, 0.05f})); // exactly the ramp's middle stop, as a display value
+    // Display images give the same map as the films with the same numbers.
+    DisplayImage da, db;
+    da.width = db.width = 3;
+    da.height = db.height = 1;
+    da.values.assign(9, 0.0f);
+    db.values = {0, 0, 0, 0.5f, 0, 0, 0, 0, 1};
+    EXPECT_EQ(difference_heatmap(da, db, 1).values, h.values);
 }
 
 TEST(Overrides, SetFieldsBeforeLoading) {
@@ -130,4 +159,37 @@ TEST(DebugViews, TermsSumToThePictureAndNormalsAreExact) {
             ++compared;
         }
     EXPECT_GT(compared, 500);
+}
+
+TEST(DebugViews, ValueViewsAreStoredAsTheirValues) {
+    // A hand-made normal view, 3 x 1: two covered pixels (one at half coverage, premultiplied)
+    // and an uncovered one. The display image is (n + 1) / 2 itself (no sRGB decode and encode on
+    // the way), and the PNG holds its 8-bit codes.
+    AovImage normal{"normal", Film(3, 1), false};
+    const Rgb n0{0.48f, 0.6f, 0.64f}, n1{0, 0, -1};
+    normal.film.pixels = {n0, n1 * 0.5f, {0.3f, 0.3f, 0.3f}};
+    normal.film.alpha = {1, 0.5f, 0};
+    const DisplayImage img = aov_display_image(normal);
+    ASSERT_EQ(img.values.size(), 9u);
+    EXPECT_FALSE(img.has_alpha);
+    for (int c = 0; c < 3; ++c) {
+        EXPECT_EQ(img.values[c], (n0[c] + 1) * 0.5f);
+        EXPECT_FLOAT_EQ(img.values[3 + c], (n1[c] + 1) * 0.5f);
+        EXPECT_EQ(img.values[6 + c], 0.0f); // uncovered: black
+    }
+    const std::vector<std::uint8_t> bytes = quantize8(img, false);
+    EXPECT_EQ(bytes[0], 189); // 0.74 * 255 = 188.7
+    EXPECT_EQ(bytes[1], 204); // 0.8 * 255
+    EXPECT_EQ(bytes[2], 209); // 0.82 * 255 = 209.1
+    // Depth: nearest covered pixel black, farthest white; values outside [0, 1] clamped.
+    AovImage depth{"depth", Film(3, 1), false};
+    depth.film.pixels = {{2, 2, 2}, {3, 3, 3}, {4, 4, 4}};
+    const DisplayImage d = aov_display_image(depth);
+    EXPECT_EQ(d.values[0], 0.0f);
+    EXPECT_EQ(d.values[3], 0.5f);
+    EXPECT_EQ(d.values[6], 1.0f);
+    AovImage ndotl{"ndotl.light0", Film(2, 1), false};
+    ndotl.film.pixels = {{1.5f, -1, NAN}, {0.25f, 0.25f, 0.25f}};
+    const DisplayImage l = aov_display_image(ndotl);
+    EXPECT_EQ(l.values, (std::vector<float>{1, 0, 0, 0.25f, 0.25f, 0.25f}));
 }

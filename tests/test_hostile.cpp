@@ -210,7 +210,7 @@ TEST(Hostile, RadianceHdrIsDecodedByTheFormulaAndTruncationIsAnError) {
     // RGBE (128, 64, 32, 129): mantissa / 256 * 2^(129 - 128) = 1.0, 0.5, 0.25.
     const unsigned char rgbe[4] = {128, 64, 32, 129};
     const std::string full = hdr_file(300, 7, rgbe);
-    const Film film = read_image(write(d / "ok.hdr", full));
+    const Film film = std::get<Film>(read_image(write(d / "ok.hdr", full)));
     ASSERT_EQ(film.width, 300);
     ASSERT_EQ(film.height, 7);
     for (const Rgb& p : film.pixels) {
@@ -221,7 +221,7 @@ TEST(Hostile, RadianceHdrIsDecodedByTheFormulaAndTruncationIsAnError) {
     // Flat (unencoded) pixels, the other form: 3 x 1 with an old-style repeat of the last one.
     const std::string flat = std::string("#?RADIANCE\n\n-Y 1 +X 4\n") + "\x80\x40\x20\x81" + "\x40\x40\x40\x80" +
                              std::string("\x01\x01\x01\x02", 4);
-    const Film f2 = read_image(write(d / "flat.hdr", flat));
+    const Film f2 = std::get<Film>(read_image(write(d / "flat.hdr", flat)));
     ASSERT_EQ(f2.pixels.size(), 4u);
     EXPECT_EQ(f2.pixels[0].x, 1.0f);
     for (int i = 1; i < 4; ++i) EXPECT_EQ(f2.pixels[i].x, 0.25f); // 64 / 256 * 2^0

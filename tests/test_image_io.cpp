@@ -99,20 +99,51 @@ TEST(ImageIo, HdrJpegAndHalfExr) {
     const fs::path d = temp_dir("formats");
     const Film f = gradient(6, 5);
     write_image(f, d / "a.hdr", {});
-    const Film hdr = read_image(d / "a.hdr");
+    const Film hdr = std::get<Film>(read_image(d / "a.hdr"));
     for (std::size_t i = 0; i < f.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c)
             EXPECT_NEAR(hdr.pixels[i][c], f.pixels[i][c], 0.01f * f.pixels[i][c] + 1e-6f); // RGBE: ~1%
     write_image(f, d / "a.exr", {}, {8, true, false, 95});
-    const Film half = read_image(d / "a.exr");
+    const Film half = std::get<Film>(read_image(d / "a.exr"));
     for (std::size_t i = 0; i < f.pixels.size(); ++i)
         for (int c = 0; c < 3; ++c) EXPECT_NEAR(half.pixels[i][c], f.pixels[i][c], 1e-3f * f.pixels[i][c] + 1e-6f);
     Film grey(16, 16);
     for (Rgb& c : grey.pixels) c = {0.2f, 0.2f, 0.2f};
     write_image(grey, d / "a.jpg", {0, ToneMap::clamp, INFINITY, false});
-    const Film jpg = read_image(d / "a.jpg");
+    const DisplayImage jpg = std::get<DisplayImage>(read_image(d / "a.jpg"));
     EXPECT_EQ(jpg.width, 16);
-    EXPECT_NEAR(jpg.pixels[40].y, srgb_encode(0.2f), 2.0f / 255); // display values
+    EXPECT_NEAR(jpg.values[3 * 40 + 1], srgb_encode(0.2f), 2.0f / 255); // display values
+    fs::remove_all(d);
+}
+
+TEST(ImageIo, PngReadsBackAsADisplayImageOfItsCodes) {
+    // Every 8-bit code once: the PNG read back is a display image (not a film) whose values are
+    // the codes stb_image finds in the file, divided by 255.
+    const fs::path d = temp_dir("codes");
+    DisplayImage img;
+    img.width = 16;
+    img.height = 16;
+    for (int i = 0; i < 256; ++i)
+        for (int c = 0; c < 3; ++c) img.values.push_back(static_cast<float>((i + 85 * c) % 256) / 255.0f);
+    write_display_image(img, d / "codes.png", {}, false);
+    const auto back = read_image(d / "codes.png");
+    ASSERT_TRUE(std::holds_alternative<DisplayImage>(back));
+    const DisplayImage& r = std::get<DisplayImage>(back);
+    ASSERT_EQ(r.width, 16);
+    ASSERT_EQ(r.height, 16);
+    EXPECT_FALSE(r.has_alpha);
+    int w = 0, h = 0, n = 0;
+    unsigned char* raw = stbi_load((d / "codes.png").c_str(), &w, &h, &n, 3);
+    ASSERT_NE(raw, nullptr);
+    ASSERT_EQ(r.values.size(), 768u);
+    for (std::size_t i = 0; i < r.values.size(); ++i) {
+        EXPECT_EQ(raw[i], (i / 3 + 85 * (i % 3)) % 256); // the codes written
+        EXPECT_FLOAT_EQ(r.values[i], raw[i] / 255.0f);
+    }
+    stbi_image_free(raw);
+    // HDR formats still give films.
+    write_image(gradient(2, 2), d / "g.pfm", {});
+    EXPECT_TRUE(std::holds_alternative<Film>(read_image(d / "g.pfm")));
     fs::remove_all(d);
 }
 

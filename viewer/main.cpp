@@ -336,7 +336,7 @@ class Viewer {
 
     // -- the pixel probe: radiance and every term under the mouse --
     std::string probe_text(int x, int y) const {
-        if (m_frame.film.width != picture_width() || x < 0 || y < 0 || x >= picture_width() || y >= picture_height())
+        if (m_frame.width != picture_width() || x < 0 || y < 0 || x >= picture_width() || y >= picture_height())
             return "(no full-resolution frame yet)";
         std::string out;
         char buf[160];
@@ -345,14 +345,18 @@ class Viewer {
             const float a = f.alpha.empty() ? 1.0f : f.alpha[i];
             return std::pair(a > 0 ? f.pixels[i] / a : Rgb{0, 0, 0}, a);
         };
-        const auto [radiance, alpha] = at(m_frame.film);
-        std::snprintf(buf, sizeof buf, "pixel (%d, %d)  coverage %.3g\n%-20s %.5g %.5g %.5g\n", x, y, alpha, "radiance",
-                      radiance.x, radiance.y, radiance.z);
+        if (m_frame.film.width == m_frame.width) {
+            const auto [radiance, alpha] = at(m_frame.film);
+            std::snprintf(buf, sizeof buf, "pixel (%d, %d)  coverage %.3g\n%-20s %.5g %.5g %.5g\n", x, y, alpha,
+                          "radiance", radiance.x, radiance.y, radiance.z);
+        } else { // a value debug view: display values, no radiance
+            std::snprintf(buf, sizeof buf, "pixel (%d, %d)\n", x, y);
+        }
         out += buf;
         // one line a view; the per-light views ("ndotl.light0", ...) one line for all lights
         std::string line_name;
         for (const AovImage& a : m_frame.probe) {
-            if (a.film.width != m_frame.film.width) continue;
+            if (a.film.width != m_frame.width) continue;
             const auto [v, cov] = at(a.film);
             if (cov <= 0) continue;
             const auto dot = a.name.find(".light");
@@ -493,9 +497,11 @@ class Viewer {
     // -- saving --
     void save_image(const std::string& path) {
         try {
-            if (m_frame.film.width == 0) throw std::runtime_error("no picture yet");
-            SensorSettings s = m_frame.sensor;
-            write_image(m_frame.film, path, s);
+            if (m_frame.width == 0) throw std::runtime_error("no picture yet");
+            if (m_frame.values.width > 0) // a value debug view: its values as shown
+                write_display_image(m_frame.values, path, {}, false);
+            else
+                write_image(m_frame.film, path, m_frame.sensor);
             m_message = "picture -> " + path;
             if (m_scripted) std::printf("%s\n", m_message.c_str());
         } catch (const std::exception& e) {

@@ -122,18 +122,28 @@ void Worker::run() {
                 std::vector<AovImage> images = render_aovs(scene, o, std::span(&a, 1));
                 check(0);
                 const std::size_t i = std::min<std::size_t>(job.view.light, images.empty() ? 0 : images.size() - 1);
-                if (images.empty()) { // a per-light view of a scene without lights
-                    f.film = Film(o.width, o.height);
-                    f.what = std::string(kAovNames[job.view.aov]) + " (no lights)";
-                } else {
-                    f.film = aov_display_film(images[i]);
-                    f.what = images[i].name;
-                }
                 f.final = true;
                 f.ms = ms_since(t0);
-                SensorSettings s = o.sensor;
-                if (images.empty() || !images[i].radiance) s = {0, ToneMap::clamp, INFINITY, false};
-                develop_into(f, s);
+                if (!images.empty() && images[i].radiance) { // a term: through the sensor like the picture
+                    f.film = images[i].film;
+                    f.what = images[i].name;
+                    develop_into(f, o.sensor);
+                } else {
+                    // plain values, shown as they are (as shade render --aov writes them)
+                    if (images.empty()) { // a per-light view of a scene without lights: black
+                        f.values.width = o.width;
+                        f.values.height = o.height;
+                        f.values.values.assign(static_cast<std::size_t>(o.width) * o.height * 3, 0.0f);
+                        f.what = std::string(kAovNames[job.view.aov]) + " (no lights)";
+                    } else {
+                        f.values = aov_display_image(images[i]);
+                        f.what = images[i].name;
+                    }
+                    f.rgb = quantize8(f.values, false);
+                    f.width = f.values.width;
+                    f.height = f.values.height;
+                    f.sensor = {0, ToneMap::clamp, INFINITY, false};
+                }
             } else if (o.renderer == Renderer::raster) {
                 f.film = m_raster.render(scene, o, check);
                 f.ms = ms_since(t0);

@@ -17,8 +17,8 @@
 #include <vector>
 
 #include "shade/image.h"
-#include "shade/raster.h"
 #include "shade/options.h"
+#include "shade/raster.h"
 #include "shade/scene.h"
 #include "shade/trace.h"
 
@@ -59,7 +59,8 @@ struct Frame {
     bool final = false;           ///< nothing more will come for this job
     int width = 0, height = 0;
     std::vector<std::uint8_t> rgb; ///< sRGB bytes through the sensor, row 0 at the top
-    Film film;                     ///< the linear film it was developed from
+    Film film;                     ///< the linear film it was developed from (none for a value view)
+    DisplayImage values;           ///< a value debug view's display values (aov_display_image), else none
     SensorSettings sensor;         ///< how
     int samples = 0, target = 0;   ///< path tracer: samples so far and the goal
     double ms = 0;                 ///< render time of this frame

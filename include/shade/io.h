@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "shade/error.h"
@@ -178,6 +179,8 @@ void write_display_image(const DisplayImage& image, const std::filesystem::path&
 
 /// The extensions `write_image` accepts.
 inline constexpr std::string_view kImageExtensions[] = {".png", ".jpg", ".jpeg", ".exr", ".hdr", ".pfm"};
+/// The extensions `write_display_image` accepts.
+inline constexpr std::string_view kDisplayImageExtensions[] = {".png", ".jpg", ".jpeg"};
 
 /// Write several films of the same size as the layers of one OpenEXR file: channels
 /// "<name>.R", "<name>.G", "<name>.B" (32-bit float), atomically.
@@ -187,9 +190,10 @@ void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& la
 /// Whether an extension names a linear HDR format (.exr, .hdr, .pfm).
 bool is_hdr_extension(const std::filesystem::path& path);
 
-/// Read any image `write_image` writes. HDR formats give linear radiance; PNG and JPEG give
-/// their display values (sRGB-encoded, 0..1), not linearised. Alpha is dropped.
-Film read_image(const std::filesystem::path& path);
+/// Read any image `write_image` writes. HDR formats give a film (linear radiance); PNG and JPEG
+/// a display image of their stored values (sRGB-encoded, code / 255 or / 65535, not linearised).
+/// Alpha is dropped.
+std::variant<Film, DisplayImage> read_image(const std::filesystem::path& path);
 
 /// Read a PFM file (colour "PF" or greyscale "Pf", either byte order) into a film, top row first.
 Film read_pfm(const std::filesystem::path& path);
@@ -242,14 +246,14 @@ std::string read_text_file(const std::filesystem::path& path);
 /// A regular file's bytes, memory-mapped read-only (read into memory where mapping fails), for
 /// the large inputs the loaders parse in place. Errors as read_text_file.
 class MappedFile {
-public:
+  public:
     explicit MappedFile(const std::filesystem::path& path);
     ~MappedFile();
     MappedFile(const MappedFile&) = delete;
     MappedFile& operator=(const MappedFile&) = delete;
     std::string_view view() const;
 
-private:
+  private:
     void* map_ = nullptr;
     std::size_t size_ = 0;
     std::string fallback_;

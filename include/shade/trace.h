@@ -103,12 +103,11 @@ struct AovImage {
     bool radiance = false;
 };
 
-/// A plain-value view (not `radiance`) as a film to write or show as it is: the normal mapped
-/// from [-1, 1] to [0, 1], depth spread over [0, 1] between the nearest and farthest covered
-/// pixel, the others as they are; uncovered pixels black. The values are stored sRGB-decoded,
-/// so a display writer (clamp curve, exposure 0) puts them out unchanged. Radiance views are
-/// returned as they are (they go through the sensor).
-Film aov_display_film(const AovImage& a);
+/// A plain-value view (not `radiance`) as the display image to write or show: the values
+/// themselves, clamped to [0, 1] (NaN as 0), the normal mapped from [-1, 1] to [0, 1], depth spread
+/// over [0, 1] between the nearest and farthest covered pixel; uncovered pixels black, no alpha.
+/// Radiance views are not for this: they are films, developed by the sensor like the picture.
+DisplayImage aov_display_image(const AovImage& a);
 
 /// Render the requested views with options.spp samples per pixel (the pixel centre for 1).
 /// options.renderer decides whether the terms are shadowed (trace) or not (raster).

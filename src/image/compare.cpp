@@ -1,6 +1,7 @@
 // Image metrics (RMSE, PSNR, SSIM, maximum error) and the difference heat map.
 #include "shade/compare.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,9 +31,25 @@ double ssim_window(const std::vector<float>& a, const std::vector<float>& b, int
         }
     return ((2 * ma * mb + c1) * (2 * cov + c2)) / ((ma * ma + mb * mb + c1) * (va + vb + c2));
 }
-} // namespace
 
-ImageDifference compare_images(const Film& ref, const Film& test, float peak) {
+// Both kinds of image seen the same way, without converting one into the other: size and the
+// RGB triple of pixel i (a film's radiance, a display image's values; alpha left out).
+struct Pixels {
+    int width = 0, height = 0;
+    std::size_t count = 0;
+    const Film* film = nullptr;
+    const DisplayImage* display = nullptr;
+    explicit Pixels(const Film& f) : width(f.width), height(f.height), count(f.pixels.size()), film(&f) {}
+    explicit Pixels(const DisplayImage& d)
+        : width(d.width), height(d.height), count(d.values.size() / d.channels()), display(&d) {}
+    Rgb operator[](std::size_t i) const {
+        if (film) return film->pixels[i];
+        const float* v = display->values.data() + display->channels() * i;
+        return {v[0], v[1], v[2]};
+    }
+};
+
+ImageDifference compare(const Pixels& ref, const Pixels& test, float peak) {
     if (ref.width != test.width || ref.height != test.height)
         throw std::invalid_argument("the images differ in size: " + std::to_string(ref.width) + "x" +
                                     std::to_string(ref.height) + " and " + std::to_string(test.width) + "x" +
@@ -40,21 +57,21 @@ ImageDifference compare_images(const Film& ref, const Film& test, float peak) {
     ImageDifference d;
     double se = 0;
     bool nan = false;
-    for (std::size_t i = 0; i < ref.pixels.size(); ++i)
+    for (std::size_t i = 0; i < ref.count; ++i)
         for (int c = 0; c < 3; ++c) {
-            const double e = static_cast<double>(ref.pixels[i][c]) - test.pixels[i][c];
+            const double e = static_cast<double>(ref[i][c]) - test[i][c];
             se += e * e;
             d.max_error = std::max(d.max_error, std::abs(e));
             if (std::isnan(e)) nan = true;
         }
     if (nan) d.max_error = std::numeric_limits<double>::quiet_NaN(); // std::max would drop it
-    d.rmse = ref.pixels.empty() ? 0 : std::sqrt(se / (3.0 * static_cast<double>(ref.pixels.size())));
+    d.rmse = ref.count == 0 ? 0 : std::sqrt(se / (3.0 * static_cast<double>(ref.count)));
     d.psnr = d.rmse == 0 ? std::numeric_limits<double>::infinity() : 20 * std::log10(peak / d.rmse);
 
-    std::vector<float> ya(ref.pixels.size()), yb(ref.pixels.size());
-    for (std::size_t i = 0; i < ref.pixels.size(); ++i) {
-        ya[i] = luminance(ref.pixels[i]);
-        yb[i] = luminance(test.pixels[i]);
+    std::vector<float> ya(ref.count), yb(ref.count);
+    for (std::size_t i = 0; i < ref.count; ++i) {
+        ya[i] = luminance(ref[i]);
+        yb[i] = luminance(test[i]);
     }
     const double c1 = std::pow(0.01 * peak, 2), c2 = std::pow(0.03 * peak, 2);
     const int size = std::min({11, ref.width, ref.height});
@@ -89,18 +106,36 @@ ImageDifference compare_images(const Film& ref, const Film& test, float peak) {
     return d;
 }
 
-Film difference_heatmap(const Film& a, const Film& b, float scale) {
+DisplayImage heatmap(const Pixels& a, const Pixels& b, float scale) {
     static const Rgb ramp[] = {{0, 0, 0}, {0.15f, 0, 0.35f}, {0.8f, 0.05f, 0.05f}, {1, 0.65f, 0}, {1, 1, 1}};
-    Film out(a.width, a.height);
-    for (std::size_t i = 0; i < a.pixels.size() && i < b.pixels.size(); ++i) {
+    DisplayImage out;
+    out.width = a.width;
+    out.height = a.height;
+    out.values.assign(static_cast<std::size_t>(a.width) * a.height * 3, 0.0f);
+    for (std::size_t i = 0; i < a.count && i < b.count; ++i) {
         float e = 0;
-        for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(a.pixels[i][c] - b.pixels[i][c]));
+        for (int c = 0; c < 3; ++c) e = std::max(e, std::abs(a[i][c] - b[i][c]));
         const float t = std::clamp(scale > 0 ? e / scale : 0.0f, 0.0f, 1.0f) * 4;
         const int k = std::min(static_cast<int>(t), 3);
         const Rgb c = lerp(ramp[k], ramp[k + 1], t - static_cast<float>(k));
-        out.pixels[i] = {srgb_decode(c.x), srgb_decode(c.y), srgb_decode(c.z)};
+        for (int j = 0; j < 3; ++j) out.values[3 * i + j] = c[j];
     }
     return out;
+}
+} // namespace
+
+ImageDifference compare_images(const Film& ref, const Film& test, float peak) {
+    return compare(Pixels(ref), Pixels(test), peak);
+}
+ImageDifference compare_images(const DisplayImage& ref, const DisplayImage& test, float peak) {
+    return compare(Pixels(ref), Pixels(test), peak);
+}
+
+DisplayImage difference_heatmap(const Film& a, const Film& b, float scale) {
+    return heatmap(Pixels(a), Pixels(b), scale);
+}
+DisplayImage difference_heatmap(const DisplayImage& a, const DisplayImage& b, float scale) {
+    return heatmap(Pixels(a), Pixels(b), scale);
 }
 
 } // namespace shade

@@ -271,7 +271,7 @@ Film read_pfm(const std::filesystem::path& path) {
     return film;
 }
 
-Film read_image(const std::filesystem::path& path) {
+std::variant<Film, DisplayImage> read_image(const std::filesystem::path& path) {
     const std::string ext = lower_extension(path);
     if (ext == ".pfm") return read_pfm(path);
     if (ext == ".exr") return read_exr(path);
@@ -292,18 +292,19 @@ Film read_image(const std::filesystem::path& path) {
     if (!stbi_info_from_memory(raw, len, &w, &h, &n))
         fail(std::string("not a readable image: ") + stbi_failure_reason());
     if (w > 65536 || h > 65536 || static_cast<long long>(w) * h > (1ll << 30)) fail("image is too large");
-    Film film(w, h);
+    DisplayImage image;
+    image.width = w;
+    image.height = h;
+    image.values.resize(static_cast<std::size_t>(w) * h * 3);
     {
         // Display values as stored (16-bit PNGs keep their precision); no linearisation.
         stbi_us* data = stbi_load_16_from_memory(raw, len, &w, &h, &n, 3);
         if (!data) fail(std::string("cannot decode: ") + stbi_failure_reason());
-        for (std::size_t i = 0; i < film.pixels.size(); ++i)
-            film.pixels[i] = Rgb{static_cast<float>(data[3 * i]), static_cast<float>(data[3 * i + 1]),
-                                 static_cast<float>(data[3 * i + 2])} /
-                             65535.0f;
+        for (std::size_t i = 0; i < image.values.size(); ++i)
+            image.values[i] = static_cast<float>(data[i]) * (1.0f / 65535.0f);
         stbi_image_free(data);
     }
-    return film;
+    return image;
 }
 
 Film read_exr(const std::filesystem::path& path) {
@@ -390,7 +391,8 @@ std::shared_ptr<const Texture> texture_from_rgba(const unsigned char* px, int w,
     const int ow = std::max(w / step, 1), oh = std::max(h / step, 1);
     std::vector<Vec4f> texels(static_cast<std::size_t>(ow) * oh);
     float lut[256];
-    for (int i = 0; i < 256; ++i) lut[i] = srgb ? srgb_decode(static_cast<float>(i) / 255.0f) : static_cast<float>(i) / 255.0f;
+    for (int i = 0; i < 256; ++i)
+        lut[i] = srgb ? srgb_decode(static_cast<float>(i) / 255.0f) : static_cast<float>(i) / 255.0f;
     for (int y = 0; y < oh; ++y)
         for (int x = 0; x < ow; ++x) {
             float sum[4] = {0, 0, 0, 0};
@@ -417,7 +419,8 @@ std::shared_ptr<const Texture> decode_texture(const unsigned char* data, std::si
     };
     if (size > (1u << 31)) return warn("too large");
     const int len = static_cast<int>(size);
-    if (!stbi_info_from_memory(data, len, &w, &h, &n)) return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
+    if (!stbi_info_from_memory(data, len, &w, &h, &n))
+        return warn(std::string("cannot decode (") + stbi_failure_reason() + ")");
     const long long texels = static_cast<long long>(w) * h;
     if (w <= 0 || h <= 0 || w > 16384 || h > 16384 || texels > kMaxDecodedTexels)
         return warn(std::to_string(w) + " x " + std::to_string(h) + " is too large (at most " +
@@ -449,8 +452,8 @@ std::shared_ptr<const Texture> load_texture(const std::filesystem::path& path, b
         }
         return fallback_texture();
     }
-    return decode_texture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path.string(), srgb, wrap_u,
-                          wrap_v, warnings);
+    return decode_texture(reinterpret_cast<const unsigned char*>(bytes.data()), bytes.size(), path.string(), srgb,
+                          wrap_u, wrap_v, warnings);
 }
 
 } // namespace shade

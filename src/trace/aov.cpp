@@ -8,23 +8,25 @@
 
 namespace shade {
 
-Film aov_display_film(const AovImage& a) {
-    Film f = a.film;
-    if (a.radiance) return f;
+DisplayImage aov_display_image(const AovImage& a) {
+    const Film& f = a.film;
     const auto alpha = [&](std::size_t i) { return f.alpha.empty() ? 1.0f : f.alpha[i]; }; // empty: opaque
     float lo = INFINITY, hi = -INFINITY;
     if (a.name == "depth")
         for (std::size_t i = 0; i < f.pixels.size(); ++i)
             if (alpha(i) > 0) lo = std::min(lo, f.pixels[i].x / alpha(i)), hi = std::max(hi, f.pixels[i].x / alpha(i));
+    DisplayImage out;
+    out.width = f.width;
+    out.height = f.height;
+    out.values.resize(f.pixels.size() * 3);
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
         Rgb v = alpha(i) > 0 ? f.pixels[i] / alpha(i) : Rgb{0, 0, 0};
         if (a.name == "normal") v = (v + Rgb{1, 1, 1}) * 0.5f;
         if (a.name == "depth") v = Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
         if (alpha(i) == 0) v = {0, 0, 0};
-        f.pixels[i] = {srgb_decode(v.x), srgb_decode(v.y), srgb_decode(v.z)}; // stored as is
+        for (int c = 0; c < 3; ++c) out.values[3 * i + c] = v[c] > 0 ? std::min(v[c], 1.0f) : 0.0f; // NaN: 0
     }
-    f.alpha.clear();
-    return f;
+    return out;
 }
 
 std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, std::span<const Aov> aovs) {
