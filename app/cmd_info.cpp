@@ -6,6 +6,7 @@
 #include <variant>
 
 #include "cli.h"
+#include "shade/path.h"
 
 namespace shade::app {
 
@@ -94,8 +95,7 @@ int run_info(const std::string& path, const std::vector<shade::SceneOverride>& o
         if (const std::string t = textures(m); !t.empty()) line += ", textures: " + t;
         std::printf("  %-12s %s\n", shade::printable(m.name).c_str(), line.c_str());
     }
-    if (scene.lights.empty() && scene.ambient == shade::Rgb{0, 0, 0} && !shade::has_environment(scene.environment))
-        warnings.push_back({path, 0, 0, "no lights, no ambient and no environment: only emission will show"});
+    for (const std::string& w : shade::scene_warnings(scene, options)) warnings.push_back({path, 0, 0, w});
     std::printf("problems   %zu\n", warnings.size());
     for (const auto& w : warnings) std::printf("  %s\n", shade::printable(w.to_string()).c_str());
     return kExitOk;
