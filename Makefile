@@ -31,7 +31,7 @@ demo: cli
 test: build
 	@ctest --preset $(PRESET) -j $(JOBS)
 
-gallery: cli
+gallery: build
 	@scripts/gallery.sh $(BUILD)/shade
 	@scripts/viewer-screenshot.sh $(BUILD)/shade
 

@@ -38,12 +38,7 @@ double peak_rss_mb() {
 }
 
 /// A number as JSON: shortest round-trip form, `null` for what does not apply (NaN).
-std::string json_number(double v) {
-    if (!(v == v)) return "null";
-    char buf[32];
-    const auto r = std::to_chars(buf, buf + sizeof buf, v); // the shortest form that reads back as v
-    return std::string(buf, r.ptr);
-}
+std::string json_number(double v) { return v == v ? exact(v) : "null"; }
 
 /// `s` as the inside of a JSON string.
 std::string json_escape(const std::string& s) {

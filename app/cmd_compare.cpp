@@ -37,7 +37,7 @@ int run_compare(const std::string& a_path, const std::string& b_path, const std:
     try {
         d = both([&](const auto& x, const auto& y) { return shade::compare_images(x, y, peak); });
     } catch (const std::invalid_argument& e) {
-        std::cerr << "shade: error: " << a_path << " vs " << b_path << ": " << e.what() << "\n";
+        say("error", a_path + " vs " + b_path + ": " + e.what());
         return kExitFailure;
     }
     std::printf("compare    %s vs %s (%dx%d, %s values, peak %g)\n", a_path.c_str(), b_path.c_str(), width, height,

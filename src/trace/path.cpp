@@ -395,15 +395,27 @@ Film render_path(const Scene& scene, const RenderOptions& options, const Progres
     return pt.film();
 }
 
-std::vector<std::string> path_notes(const Scene& scene) {
-    std::vector<std::string> notes;
+namespace {
+// Whether the scene has an ambient term, global or per light.
+bool has_ambient(const Scene& scene) {
     bool ambient = max_component(scene.ambient) > 0;
     for (const Light& l : scene.lights) ambient |= max_component(light_color(l).ambient) > 0;
-    if (ambient)
-        notes.push_back("the path tracer computes indirect light; the scene's ambient terms (global and per-light "
-                        "ambient), which stand in for it, are not used");
+    return ambient;
+}
+// Which materials some object uses.
+std::vector<bool> used_materials(const Scene& scene) {
     std::vector<bool> used(scene.materials.size(), false);
     for (const Object& o : scene.objects) used[o.material] = true;
+    return used;
+}
+} // namespace
+
+std::vector<std::string> path_notes(const Scene& scene) {
+    std::vector<std::string> notes;
+    if (has_ambient(scene))
+        notes.push_back("the path tracer computes indirect light; the scene's ambient terms (global and per-light "
+                        "ambient), which stand in for it, are not used");
+    const std::vector<bool> used = used_materials(scene);
     std::string plain;
     for (std::size_t i = 0; i < scene.materials.size(); ++i) {
         if (!used[i]) continue;
@@ -430,12 +442,10 @@ std::vector<std::string> path_notes(const Scene& scene) {
 std::vector<std::string> scene_warnings(const Scene& scene, const RenderOptions& options) {
     std::vector<std::string> out;
     const bool path = options.renderer == Renderer::path;
-    bool ambient = max_component(scene.ambient) > 0;
-    for (const Light& l : scene.lights) ambient |= max_component(light_color(l).ambient) > 0;
+    const bool ambient = has_ambient(scene);
     // The path tracer always lights with the environment; the others unless it only reflects.
     const bool env = has_environment(scene.environment) && (path || scene.environment.illuminate);
-    std::vector<bool> used(scene.materials.size(), false);
-    for (const Object& o : scene.objects) used[o.material] = true;
+    const std::vector<bool> used = used_materials(scene);
     std::string emissive;
     for (std::size_t i = 0; i < scene.materials.size(); ++i)
         if (used[i] && max_component(scene.materials[i].emission) > 0)

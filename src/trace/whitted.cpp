@@ -5,6 +5,7 @@
 #include "whitted.h"
 
 #include <atomic>
+#include <memory>
 #include <mutex>
 
 #include <tbb/parallel_for.h>
@@ -120,11 +121,11 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
 } // namespace detail
 
 Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn& progress, TraceStats* stats) {
+    // Built in an arena of the frame's thread count (Embree's build uses its threads); the frame
+    // then runs in the arena the other overload makes.
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
-    return arena.execute([&] {
-        const TraceScene accel(scene); // built in the arena: Embree's build uses its threads
-        return render_trace(accel, scene, opt, progress, stats);
-    });
+    const auto accel = arena.execute([&] { return std::make_unique<TraceScene>(scene); });
+    return render_trace(*accel, scene, opt, progress, stats);
 }
 
 Film render_trace(const TraceScene& accel, const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
