@@ -24,7 +24,7 @@ include(GNUInstallDirs)
 include(cmake/ShadeDependencies.cmake)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
-set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-psabi $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 set(SHADE_SOURCES
   src/math/math.cpp

@@ -1,0 +1,64 @@
+// Data-parallel building blocks for the renderers' inner loops: GCC/Clang vector extensions
+// (compiler vectors, no intrinsics), eight lanes wide.
+//
+// The default build targets baseline x86-64 (SSE2), where the compiler splits an eight-lane
+// operation into two four-lane ones; a kernel that wants the wider path at run time is declared
+// SHADE_SIMD_KERNEL, which compiles it twice (AVX2+FMA and baseline) and lets the loader pick the
+// one the CPU runs (GCC's target_clones, resolved once through an ifunc). Kernels take their data
+// through pointers, never vector values, so the two clones share one calling convention.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+// The helpers below are always inlined into the kernel (and its clone) that calls them, so the
+// note the compiler gives about 32-byte vector arguments without AVX (-Wpsabi, turned off in
+// CMakeLists.txt) is about no real call.
+namespace shade::simd {
+
+inline constexpr int kLanes = 8;
+
+using f32x8 = float __attribute__((vector_size(32)));
+using i32x8 = std::int32_t __attribute__((vector_size(32)));
+using u32x8 = std::uint32_t __attribute__((vector_size(32)));
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#define SHADE_SIMD_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define SHADE_SIMD_KERNEL
+#endif
+
+[[gnu::always_inline]] inline f32x8 splat(float v) { return f32x8{v, v, v, v, v, v, v, v}; }
+[[gnu::always_inline]] inline i32x8 splat_i(std::int32_t v) { return i32x8{v, v, v, v, v, v, v, v}; }
+
+[[gnu::always_inline]] inline f32x8 load(const float* p) {
+    f32x8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+[[gnu::always_inline]] inline void store(float* p, f32x8 v) { std::memcpy(p, &v, sizeof v); }
+[[gnu::always_inline]] inline i32x8 load(const std::int32_t* p) {
+    i32x8 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+[[gnu::always_inline]] inline void store(std::int32_t* p, i32x8 v) { std::memcpy(p, &v, sizeof v); }
+
+// Lane-wise choice: m is a comparison result (all bits set where true).
+[[gnu::always_inline]] inline f32x8 select(i32x8 m, f32x8 a, f32x8 b) { return m ? a : b; }
+[[gnu::always_inline]] inline i32x8 select(i32x8 m, i32x8 a, i32x8 b) { return m ? a : b; }
+[[gnu::always_inline]] inline f32x8 min(f32x8 a, f32x8 b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline f32x8 max(f32x8 a, f32x8 b) { return a > b ? a : b; }
+
+[[gnu::always_inline]] inline bool any(i32x8 m) {
+    std::int32_t r = 0;
+    for (int i = 0; i < kLanes; ++i) r |= m[i];
+    return r != 0;
+}
+[[gnu::always_inline]] inline bool all(i32x8 m) {
+    std::int32_t r = -1;
+    for (int i = 0; i < kLanes; ++i) r &= m[i];
+    return r == -1;
+}
+
+} // namespace shade::simd
