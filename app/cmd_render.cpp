@@ -40,17 +40,18 @@ int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const s
     if (with_variance) {
         Progress progress(!quiet && ::isatty(2));
         std::string work;
-        shade::AovImage v{std::string(kVarianceAov), {}, false};
-        render_film(scene, o, progress, work, &v.film);
+        shade::ValueImage v;
+        render_film(scene, o, progress, work, &v);
         progress.finish();
-        v.film.alpha.clear(); // a value per pixel, covered or not
-        images.push_back(std::move(v));
+        images.push_back({std::string(kVarianceAov), std::move(v)}); // a value per pixel, covered or not
         if (!quiet) std::printf("variance of the mean: %s\n", work.c_str());
     }
     const std::filesystem::path out(out_path);
     if (shade::is_hdr_extension(out) && out.extension() == ".exr") {
-        std::vector<std::pair<std::string, const shade::Film*>> layers;
-        for (const auto& a : images) layers.push_back({a.name, &a.film});
+        std::vector<shade::ExrLayer> layers;
+        for (const auto& a : images)
+            layers.push_back(
+                {a.name, std::visit([](const auto& img) -> shade::ExrLayer::Image { return &img; }, a.image)});
         shade::write_exr_layers(layers, out);
         if (!quiet) std::printf("%zu debug views -> %s (EXR layers)\n", images.size(), out_path.c_str());
         return kExitOk;
@@ -60,11 +61,17 @@ int write_aovs(const shade::Scene& scene, const shade::RenderOptions& o, const s
     for (const auto& a : images) {
         const std::filesystem::path p =
             out.parent_path() / (out.stem().string() + "." + a.name + out.extension().string());
-        // HDR files take every view's raw values; display files develop the radiance views and
-        // store the value views as their values (aov_display_image).
-        files.push_back({p, shade::is_hdr_extension(out) || a.radiance
-                                ? shade::encode_image(a.film, p, o.sensor, output)
-                                : shade::encode_display_image(shade::aov_display_image(a), p, output, false)});
+        // Radiance views are films: through the sensor to a display file, raw to an HDR one. Value
+        // views: raw to an HDR file, to a display file as their values (aov_display_image).
+        const bool hdr = shade::is_hdr_extension(out);
+        if (const shade::Film* f = std::get_if<shade::Film>(&a.image))
+            files.push_back({p, shade::encode_image(*f, p, o.sensor, output)});
+        else {
+            const shade::ValueImage& v = std::get<shade::ValueImage>(a.image);
+            files.push_back(
+                {p, hdr ? shade::encode_value_image(v, p)
+                        : shade::encode_display_image(shade::aov_display_image(a.name, v), p, output, false)});
+        }
     }
     shade::write_files_atomic(files);
     if (!quiet)

@@ -22,7 +22,7 @@ namespace {
 // split. Stops when `spp` samples are in, after the pass that passes `time_limit`, or on the
 // first SIGINT. The first pass always completes, so the picture has at least one sample.
 shade::Film render_progressive(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress,
-                               std::string& work, shade::Film* variance) {
+                               std::string& work, shade::ValueImage* variance) {
     using Clock = std::chrono::steady_clock;
     constexpr double kPassSeconds = 0.35;
     constexpr int kMaxGrowth = 8; // a pass takes at most this many times the last one's samples
@@ -90,7 +90,7 @@ shade::Film render_progressive(const shade::Scene& scene, const shade::RenderOpt
 // after each round whether to stop (all samples in, --time passed, Ctrl-C) and tells every rank,
 // so all stop after the same block. Only rank 0's film and summary are meaningful.
 shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress,
-                            std::string& work, shade::Film* variance) {
+                            std::string& work, shade::ValueImage* variance) {
     using Clock = std::chrono::steady_clock;
     namespace app = shade::app;
     constexpr int B = shade::PathTracer::kBlockSamples;
@@ -161,7 +161,7 @@ shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOption
 // summary. `variance` (path tracer only) receives the variance of the mean per pixel.
 // With `job`, the path tracer splits its samples over the ranks of an MPI job.
 shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress, std::string& work,
-                        shade::Film* variance, bool job) {
+                        shade::ValueImage* variance, bool job) {
     const auto t0 = std::chrono::steady_clock::now();
     const shade::ProgressFn report = [&](float f) { progress(f); };
     if (o.renderer == shade::Renderer::path)

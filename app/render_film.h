@@ -16,7 +16,7 @@ namespace shade::app {
 /// summary. `variance` (path tracer only) receives the variance of the mean per pixel.
 /// With `job`, the path tracer splits its samples over the ranks of an MPI job.
 shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress, std::string& work,
-                        shade::Film* variance = nullptr, bool job = false);
+                        shade::ValueImage* variance = nullptr, bool job = false);
 
 /// Rank 0 takes the other ranks' tiles of a frame rendered in parts (RenderOptions::tile_stride):
 /// a value whose bits are not all zero (+0.0, what a rank holds where it did not render) comes

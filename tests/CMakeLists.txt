@@ -27,7 +27,8 @@ target_include_directories(test_hostile PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(test_hostile PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 shade_test(test_image image
   test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp test_environment.cpp)
-target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
+# OpenEXR: test_image_io reads the EXR files back with OpenEXR's own reader.
+target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY} OpenEXR::OpenEXR)
 # The path tracer: samplers against their pdfs (chi-square) and renders against closed forms.
 shade_test(test_sampling stat test_sampling.cpp)
 shade_test(test_path stat test_path.cpp)

@@ -152,10 +152,11 @@ TEST(DebugViews, TermsSumToThePictureAndNormalsAreExact) {
                 for (int dx = -1; dx <= 1; ++dx) interior &= picture.alpha[(y + dy) * 48 + x + dx] == 1.0f;
             if (!interior) continue;
             const std::size_t i = static_cast<std::size_t>(y) * 48 + x;
-            const Rgb sum =
-                aov[0].film.pixels[i] + aov[1].film.pixels[i] + aov[2].film.pixels[i] + aov[3].film.pixels[i];
+            Rgb sum{0, 0, 0};
+            for (int k = 0; k < 4; ++k) sum += std::get<Film>(aov[k].image).pixels[i]; // the terms: radiance
             for (int c = 0; c < 3; ++c) ASSERT_NEAR(sum[c], picture.pixels[i][c], 2e-3f) << x << "," << y;
-            EXPECT_NEAR(length(aov[4].film.pixels[i]), 1.0f, 1e-3f); // unit normals
+            const ValueImage& normal = std::get<ValueImage>(aov[4].image); // plain values
+            EXPECT_NEAR(length(normal.rgb(i)), 1.0f, 1e-3f);               // unit normals
             ++compared;
         }
     EXPECT_GT(compared, 500);
@@ -165,11 +166,11 @@ TEST(DebugViews, ValueViewsAreStoredAsTheirValues) {
     // A hand-made normal view, 3 x 1: two covered pixels (one at half coverage, premultiplied)
     // and an uncovered one. The display image is (n + 1) / 2 itself (no sRGB decode and encode on
     // the way), and the PNG holds its 8-bit codes.
-    AovImage normal{"normal", Film(3, 1), false};
+    ValueImage normal(3, 1, {"x", "y", "z"});
     const Rgb n0{0.48f, 0.6f, 0.64f}, n1{0, 0, -1};
-    normal.film.pixels = {n0, n1 * 0.5f, {0.3f, 0.3f, 0.3f}};
-    normal.film.alpha = {1, 0.5f, 0};
-    const DisplayImage img = aov_display_image(normal);
+    normal.values = {n0.x, n0.y, n0.z, 0, 0, -0.5f, 0.3f, 0.3f, 0.3f};
+    normal.coverage = {1, 0.5f, 0};
+    const DisplayImage img = aov_display_image("normal", normal);
     ASSERT_EQ(img.values.size(), 9u);
     EXPECT_FALSE(img.has_alpha);
     for (int c = 0; c < 3; ++c) {
@@ -182,14 +183,17 @@ TEST(DebugViews, ValueViewsAreStoredAsTheirValues) {
     EXPECT_EQ(bytes[1], 204); // 0.8 * 255
     EXPECT_EQ(bytes[2], 209); // 0.82 * 255 = 209.1
     // Depth: nearest covered pixel black, farthest white; values outside [0, 1] clamped.
-    AovImage depth{"depth", Film(3, 1), false};
-    depth.film.pixels = {{2, 2, 2}, {3, 3, 3}, {4, 4, 4}};
-    const DisplayImage d = aov_display_image(depth);
-    EXPECT_EQ(d.values[0], 0.0f);
-    EXPECT_EQ(d.values[3], 0.5f);
-    EXPECT_EQ(d.values[6], 1.0f);
-    AovImage ndotl{"ndotl.light0", Film(2, 1), false};
-    ndotl.film.pixels = {{1.5f, -1, NAN}, {0.25f, 0.25f, 0.25f}};
-    const DisplayImage l = aov_display_image(ndotl);
-    EXPECT_EQ(l.values, (std::vector<float>{1, 0, 0, 0.25f, 0.25f, 0.25f}));
+    ValueImage depth(3, 1, {"depth"});
+    depth.values = {2, 3, 4};
+    const DisplayImage d = aov_display_image("depth", depth);
+    EXPECT_EQ(d.values, (std::vector<float>{0, 0, 0, 0.5f, 0.5f, 0.5f, 1, 1, 1})); // one channel: grey
+    ValueImage ndotl(4, 1, {"ndotl"});
+    ndotl.values = {1.5f, -1, NAN, 0.25f};
+    const DisplayImage l = aov_display_image("ndotl.light0", ndotl);
+    EXPECT_EQ(l.values, (std::vector<float>{1, 1, 1, 0, 0, 0, 0, 0, 0, 0.25f, 0.25f, 0.25f}));
+    // Three channels, clamped each; a value image of another channel count is refused.
+    ValueImage fresnel(1, 1, {"r", "g", "b"});
+    fresnel.values = {0.9f, 1.2f, -0.1f};
+    EXPECT_EQ(aov_display_image("fresnel", fresnel).values, (std::vector<float>{0.9f, 1, 0}));
+    EXPECT_THROW(ValueImage(1, 1, {"u", "v"}), std::invalid_argument);
 }

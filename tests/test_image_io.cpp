@@ -6,8 +6,13 @@
 #include <filesystem>
 #include <fstream>
 
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <stb/stb_image.h>
 #include <sys/stat.h>
+#include <type_traits>
 
 #include "shade/io.h"
 
@@ -153,6 +158,71 @@ TEST(ImageIo, ExrLayers) {
     write_exr_layers({{"normal", &a}, {"depth", &b}}, d / "l.exr");
     EXPECT_TRUE(fs::exists(d / "l.exr"));
     EXPECT_THROW(write_exr_layers({}, d / "m.exr"), IoError);
+    fs::remove_all(d);
+}
+
+// A value image is not radiance: neither the sensor nor the radiance writer takes one (a
+// conversion added to either would make this file fail to compile).
+static_assert(!std::is_invocable_v<decltype(&develop), const ValueImage&, const SensorSettings&>);
+static_assert(!std::is_invocable_v<decltype(&encode_image), const ValueImage&, const fs::path&, const SensorSettings&,
+                                   const OutputOptions&>);
+static_assert(std::is_invocable_v<decltype(&encode_value_image), const ValueImage&, const fs::path&>);
+
+namespace {
+// The float channels `names` of an EXR file, read with OpenEXR itself (not our reader), a plane each.
+std::vector<std::vector<float>> exr_channels(const fs::path& file, const std::vector<std::string>& names, int& w,
+                                             int& h) {
+    Imf::InputFile in(file.c_str());
+    const Imath::Box2i dw = in.header().dataWindow();
+    w = dw.max.x - dw.min.x + 1;
+    h = dw.max.y - dw.min.y + 1;
+    std::vector<std::vector<float>> planes(names.size(), std::vector<float>(static_cast<std::size_t>(w) * h));
+    Imf::FrameBuffer fb;
+    for (std::size_t c = 0; c < names.size(); ++c) {
+        const Imf::Channel* ch = in.header().channels().findChannel(names[c]);
+        EXPECT_TRUE(ch && ch->type == Imf::FLOAT) << names[c];
+        fb.insert(names[c],
+                  Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(planes[c].data()), sizeof(float), sizeof(float) * w));
+    }
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+    return planes;
+}
+bool same_bits(float a, float b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+} // namespace
+
+TEST(ImageIo, ValueImagesKeepNegativeAndLargeValuesExactlyInExr) {
+    // Plain values (normals, depth, variance) pass no sensor and no clamp: negative values, values
+    // above 1, tiny and huge ones and -0 come back bit for bit; a one-channel image as grey.
+    const fs::path d = temp_dir("values");
+    ValueImage normal(2, 2, {"x", "y", "z"});
+    normal.values = {-1, 0.5f, 2.75f, -0.0f, 1e-30f, -3e7f, 1.0f, -0.25f, 1e30f, 0.3f, -1e-3f, 65504.5f};
+    ValueImage depth(2, 2, {"depth"});
+    depth.values = {-4.5f, 0, 123.456f, 1.5f};
+    depth.coverage = {1, 0, 0.5f, 1}; // not a channel of the file: the values are written as stored
+    write_exr_layers({{"normal", &normal}, {"depth", &depth}}, d / "v.exr");
+    int w = 0, h = 0;
+    const auto p =
+        exr_channels(d / "v.exr", {"normal.R", "normal.G", "normal.B", "depth.R", "depth.G", "depth.B"}, w, h);
+    ASSERT_EQ(w, 2);
+    ASSERT_EQ(h, 2);
+    for (std::size_t i = 0; i < 4; ++i)
+        for (std::size_t c = 0; c < 3; ++c) {
+            EXPECT_TRUE(same_bits(p[c][i], normal.values[3 * i + c])) << i << " " << c << ": " << p[c][i];
+            EXPECT_TRUE(same_bits(p[3 + c][i], depth.values[i])) << i << " " << c << ": " << p[3 + c][i];
+        }
+    // One value image alone: R, G, B without a layer name; PFM likewise untouched.
+    write_file_atomic(d / "n.exr", encode_value_image(normal, d / "n.exr"));
+    const auto q = exr_channels(d / "n.exr", {"R", "G", "B"}, w, h);
+    for (std::size_t i = 0; i < 4; ++i)
+        for (std::size_t c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(q[c][i], normal.values[3 * i + c]));
+    write_file_atomic(d / "n.pfm", encode_value_image(normal, d / "n.pfm"));
+    const Film pfm = read_pfm(d / "n.pfm");
+    for (int y = 0; y < 2; ++y)
+        for (int x = 0; x < 2; ++x)
+            for (int c = 0; c < 3; ++c) EXPECT_TRUE(same_bits(pfm.at(x, y)[c], normal.values[3 * (2 * y + x) + c]));
+    // No display format takes plain values (aov_display_image makes them showable first).
+    EXPECT_THROW(encode_value_image(normal, d / "n.png"), IoError);
     fs::remove_all(d);
 }
 

@@ -148,14 +148,15 @@ TEST(PathFurnace, NormalisedAndPbrMaterialsNeverExceedOne) {
         o.path_sampling = PathSampling::bsdf;
         PathTracer pt(s, o);
         pt.render_pass(o.spp);
-        const Film f = pt.film(), var = pt.variance();
+        const Film f = pt.film();
+        const ValueImage var = pt.variance();
         const Stats st = over_covered(f, 0);
         ASSERT_GT(st.n, 50);
         // Every pixel's mean is within 4 standard errors of a value <= 1.
         for (std::size_t i = 0; i < f.pixels.size(); ++i)
             if (f.alpha[i] == 1)
                 for (int c = 0; c < 3; ++c)
-                    ASSERT_LE(f.pixels[i][c] - 4 * std::sqrt(var.pixels[i][c]), 1.0f)
+                    ASSERT_LE(f.pixels[i][c] - 4 * std::sqrt(var.values[3 * i + c]), 1.0f)
                         << int(m.model) << " " << m.shininess << " " << m.roughness;
         EXPECT_LE(st.mean, 1.0 + 1e-3) << int(m.model) << " " << m.shininess << " " << m.roughness;
     }
@@ -303,8 +304,7 @@ TEST(PathDeterminism, SameFilmForAnyThreadCountAndAnySplitIntoPasses) {
         const Film b = pt.film();
         ASSERT_EQ(pt.samples(), 8);
         ASSERT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(Rgb)), 0) << threads;
-        const Film va = one.variance(), vb = pt.variance();
-        ASSERT_EQ(std::memcmp(va.pixels.data(), vb.pixels.data(), va.pixels.size() * sizeof(Rgb)), 0) << threads;
+        ASSERT_EQ(one.variance().values, pt.variance().values) << threads;
     }
 }
 
@@ -335,7 +335,7 @@ TEST(PathDeterminism, BlocksAddedInOrderGiveTheFilmOfAnySplitIntoPasses) {
     };
     EXPECT_TRUE(same(one.film(), split.film()));
     EXPECT_TRUE(same(one.film(), blocks.film()));
-    EXPECT_TRUE(same(one.variance(), blocks.variance()));
+    EXPECT_EQ(one.variance().values, blocks.variance().values);
     // Passes may continue after blocks: block 2's open sums carry on as render_pass's do.
     PathTracer mixed(s, o);
     mixed.add_block(parts[2]);
@@ -375,11 +375,14 @@ TEST(PathVariance, VarianceOfTheMeanShrinksAsOneOverN) {
     RenderOptions o = opts(16, 16, 64);
     PathTracer pt(s, o);
     pt.render_pass(64);
-    double v64 = 0;
-    for (const Rgb& v : pt.variance().pixels) v64 += luminance(v);
+    const auto luminance_sum = [](const ValueImage& var) { // over every pixel
+        double sum = 0;
+        for (std::size_t i = 0; i < var.pixel_count(); ++i) sum += luminance(var.rgb(i));
+        return sum;
+    };
+    const double v64 = luminance_sum(pt.variance());
     pt.render_pass(192);
-    double v256 = 0;
-    for (const Rgb& v : pt.variance().pixels) v256 += luminance(v);
+    const double v256 = luminance_sum(pt.variance());
     EXPECT_NEAR(v256 / v64, 0.25, 0.08);
 }
 

@@ -356,9 +356,19 @@ class Viewer {
         // one line a view; the per-light views ("ndotl.light0", ...) one line for all lights
         std::string line_name;
         for (const AovImage& a : m_frame.probe) {
-            if (a.film.width != m_frame.width) continue;
-            const auto [v, cov] = at(a.film);
-            if (cov <= 0) continue;
+            // a term's radiance or a view's values, over the pixel's covered samples
+            std::vector<float> v;
+            if (const Film* f = std::get_if<Film>(&a.image)) {
+                if (f->width != m_frame.width) continue;
+                const auto [c, cov] = at(*f);
+                if (cov <= 0) continue;
+                v = {c.x, c.y, c.z};
+            } else {
+                const ValueImage& img = std::get<ValueImage>(a.image);
+                const std::size_t i = static_cast<std::size_t>(y) * img.width + x;
+                if (img.width != m_frame.width || img.covered(i) <= 0) continue;
+                for (int c = 0; c < img.channel_count(); ++c) v.push_back(img.mean(i, c));
+            }
             const auto dot = a.name.find(".light");
             const std::string base = a.name.substr(0, dot);
             if (base != line_name) {
@@ -367,12 +377,10 @@ class Viewer {
                 out += buf;
                 line_name = base;
             }
-            const bool scalar = dot != std::string::npos || a.name == "fresnel" || a.name == "depth";
-            if (scalar)
-                std::snprintf(buf, sizeof buf, " %.5g", v.x);
-            else
-                std::snprintf(buf, sizeof buf, " %.5g %.5g %.5g", v.x, v.y, v.z);
-            out += buf;
+            for (float value : v) {
+                std::snprintf(buf, sizeof buf, " %.5g", value);
+                out += buf;
+            }
         }
         if (!line_name.empty()) out += "\n";
         if (m_frame.probe.empty()) out += "(terms: rendering)\n";

@@ -124,8 +124,8 @@ void Worker::run() {
                 const std::size_t i = std::min<std::size_t>(job.view.light, images.empty() ? 0 : images.size() - 1);
                 f.final = true;
                 f.ms = ms_since(t0);
-                if (!images.empty() && images[i].radiance) { // a term: through the sensor like the picture
-                    f.film = images[i].film;
+                if (!images.empty() && images[i].radiance()) { // a term: through the sensor like the picture
+                    f.film = std::get<Film>(images[i].image);
                     f.what = images[i].name;
                     develop_into(f, o.sensor);
                 } else {
@@ -136,7 +136,7 @@ void Worker::run() {
                         f.values.values.assign(static_cast<std::size_t>(o.width) * o.height * 3, 0.0f);
                         f.what = std::string(kAovNames[job.view.aov]) + " (no lights)";
                     } else {
-                        f.values = aov_display_image(images[i]);
+                        f.values = aov_display_image(images[i].name, std::get<ValueImage>(images[i].image));
                         f.what = images[i].name;
                     }
                     f.rgb = quantize8(f.values, false);

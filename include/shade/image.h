@@ -4,6 +4,8 @@
 #pragma once
 
 #include <cstdint>
+#include <stdexcept>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -21,6 +23,45 @@ struct Film {
     Film(int w, int h) : width(w), height(h), pixels(static_cast<std::size_t>(w) * h) {}
     Rgb& at(int x, int y) { return pixels[static_cast<std::size_t>(y) * width + x]; }
     const Rgb& at(int x, int y) const { return pixels[static_cast<std::size_t>(y) * width + x]; }
+};
+
+/// Plain values per pixel that are not radiance: the value debug views (normals, depth, n.l,
+/// ...) and the path tracer's variance. A separate type from `Film`, so the compiler refuses to
+/// develop one with the sensor or to write one as radiance; they leave it raw (EXR/PFM/HDR,
+/// `write_value_image`, `write_exr_layers`) or made showable (`aov_display_image`).
+struct ValueImage {
+    int width = 0, height = 0;
+    /// What each channel holds, in order ({"x", "y", "z"} of a normal, {"depth"}, ...): 1 or 3
+    /// channels. A file format with three channels stores a one-channel image grey (R = G = B).
+    std::vector<std::string> channels;
+    /// channels.size() values per pixel, interleaved, row-major, row 0 at the top; each the
+    /// mean over the pixel's samples with a sample that hits nothing counting 0 (premultiplied
+    /// by coverage, as a film is). Any float: negative, above 1, NaN are kept as they are.
+    std::vector<float> values;
+    std::vector<float> coverage; ///< per pixel in [0, 1]; empty: every pixel covered
+
+    ValueImage() = default;
+    /// A zero image of `channel_names.size()` channels (1 or 3; std::invalid_argument otherwise).
+    ValueImage(int w, int h, std::vector<std::string> channel_names)
+        : width(w), height(h), channels(std::move(channel_names)) {
+        if (channels.size() != 1 && channels.size() != 3)
+            throw std::invalid_argument("a value image has 1 or 3 channels");
+        values.assign(pixel_count() * channels.size(), 0.0f);
+    }
+    int channel_count() const { return static_cast<int>(channels.size()); }
+    std::size_t pixel_count() const { return static_cast<std::size_t>(width) * height; }
+    /// The coverage of a pixel (1 when `coverage` is empty).
+    float covered(std::size_t pixel) const { return coverage.empty() ? 1.0f : coverage[pixel]; }
+    /// Channel `c` of a pixel over its covered samples (value / coverage); 0 where nothing is covered.
+    float mean(std::size_t pixel, int c) const {
+        const float a = covered(pixel);
+        return a > 0 ? values[pixel * channels.size() + c] / a : 0.0f;
+    }
+    /// The stored (premultiplied) values of a pixel as three channels: a one-channel image grey.
+    Rgb rgb(std::size_t pixel) const {
+        const float* v = values.data() + pixel * channels.size();
+        return channels.size() == 1 ? Rgb{v[0], v[0], v[0]} : Rgb{v[0], v[1], v[2]};
+    }
 };
 
 /// Tone-mapping curves (docs/theory.md#the-sensor), applied to exposed linear radiance.

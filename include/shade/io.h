@@ -183,10 +183,24 @@ inline constexpr std::string_view kImageExtensions[] = {".png", ".jpg", ".jpeg",
 /// The extensions `write_display_image` accepts.
 inline constexpr std::string_view kDisplayImageExtensions[] = {".png", ".jpg", ".jpeg"};
 
-/// Write several films of the same size as the layers of one OpenEXR file: channels
-/// "<name>.R", "<name>.G", "<name>.B" (32-bit float), atomically.
-void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers,
-                      const std::filesystem::path& path);
+/// The bytes of a value image (debug views, the path tracer's variance) as a raw file, by the
+/// extension of `path`: `.exr` (R, G, B float32), `.pfm` (float) or `.hdr` (RGBE, which holds no
+/// negative values: they become 0). The stored values are written as they are (premultiplied by
+/// coverage, no coverage channel), a one-channel image grey (R = G = B). A value image has no
+/// display format: other extensions are an IoError (show it with aov_display_image first).
+std::string encode_value_image(const ValueImage& image, const std::filesystem::path& path);
+
+/// One layer of a multi-layer EXR: a film's radiance or a value image's values.
+struct ExrLayer {
+    using Image = std::variant<const Film*, const ValueImage*>;
+    std::string name;
+    Image image;
+};
+
+/// Write several images of the same size as the layers of one OpenEXR file: channels
+/// "<name>.R", "<name>.G", "<name>.B" (32-bit float; a one-channel value image grey), the values
+/// as stored (a film's premultiplied radiance, no alpha), atomically.
+void write_exr_layers(const std::vector<ExrLayer>& layers, const std::filesystem::path& path);
 
 /// Whether an extension names a linear HDR format (.exr, .hdr, .pfm).
 bool is_hdr_extension(const std::filesystem::path& path);

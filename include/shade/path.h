@@ -69,9 +69,10 @@ class PathTracer {
 
     /// The mean radiance per pixel (alpha: coverage); an all-zero film before the first pass.
     Film film() const;
-    /// The variance of that mean per pixel and channel (sample variance / samples); zero with
-    /// fewer than two samples.
-    Film variance() const;
+    /// The variance of that mean per pixel and channel (sample variance / samples; channels "r",
+    /// "g", "b", every pixel counted as covered); zero with fewer than two samples. Plain values,
+    /// not radiance: a ValueImage.
+    ValueImage variance() const;
 
     struct Impl;
 

@@ -11,6 +11,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "shade/image.h"
@@ -95,19 +96,25 @@ enum class Aov {
 inline constexpr std::string_view kAovNames[] = {"normal",  "ndotl",    "attenuation", "spot",     "fresnel",
                                                  "diffuse", "specular", "ambient",     "emission", "depth"};
 
-/// One debug view: `radiance` views (the four terms) are developed by the sensor like the
-/// picture; the others hold plain values (normal components in [-1, 1], depth in world units).
+/// One debug view: the four terms (diffuse, specular, ambient, emission) are radiance, a `Film`
+/// developed by the sensor like the picture; the others hold plain values, a `ValueImage`
+/// (normal components in [-1, 1], depth in world units, ...), which the sensor does not take.
 struct AovImage {
-    std::string name; ///< "normal", "ndotl.light0", ...
-    Film film;        ///< alpha: coverage
-    bool radiance = false;
+    std::string name;                     ///< "normal", "ndotl.light0", ...
+    std::variant<Film, ValueImage> image; ///< coverage: the film's alpha, the values' coverage
+    bool radiance() const { return std::holds_alternative<Film>(image); }
 };
 
-/// A plain-value view (not `radiance`) as the display image to write or show: the values
-/// themselves, clamped to [0, 1] (NaN as 0), the normal mapped from [-1, 1] to [0, 1], depth spread
-/// over [0, 1] between the nearest and farthest covered pixel; uncovered pixels black, no alpha.
-/// Radiance views are not for this: they are films, developed by the sensor like the picture.
-DisplayImage aov_display_image(const AovImage& a);
+/// The channels of a value view: {"x", "y", "z"} (normal), {"r", "g", "b"} (fresnel), one named
+/// after the view for the scalar ones (ndotl, attenuation, spot, depth).
+std::vector<std::string> aov_channels(Aov a);
+
+/// A value view as the display image to write or show: the values themselves, clamped to [0, 1]
+/// (NaN as 0), the normal mapped from [-1, 1] to [0, 1], depth spread over [0, 1] between the
+/// nearest and farthest covered pixel (`name` "normal", "depth"; any other name: clamped); a
+/// one-channel image grey; uncovered pixels black, no alpha. Radiance views are films,
+/// developed by the sensor like the picture.
+DisplayImage aov_display_image(std::string_view name, const ValueImage& values);
 
 /// Render the requested views with options.spp samples per pixel (the pixel centre for 1).
 /// options.renderer decides whether the terms are shadowed (trace) or not (raster).

@@ -95,27 +95,31 @@ std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
     return out;
 }
 
-std::string encode_hdr(const Film& film) {
+// Radiance HDR of the three channels `at(i)` gives for pixel i (RGBE: negatives as 0).
+template <class RgbAt> std::string encode_hdr(int width, int height, const RgbAt& at) {
     std::vector<float> rgb;
-    rgb.reserve(film.pixels.size() * 3);
-    for (const Rgb& c : film.pixels)
+    const std::size_t n = static_cast<std::size_t>(width) * height;
+    rgb.reserve(n * 3);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Rgb c = at(i);
         rgb.insert(rgb.end(), {std::max(c.x, 0.0f), std::max(c.y, 0.0f), std::max(c.z, 0.0f)});
+    }
     std::string out;
-    if (!stbi_write_hdr_to_func(sink_to_string, &out, film.width, film.height, 3, rgb.data()))
+    if (!stbi_write_hdr_to_func(sink_to_string, &out, width, height, 3, rgb.data()))
         throw IoError("Radiance HDR encoding failed");
     return out;
 }
 
 // PFM (Portable Float Map, P. Debevec's HDRShop format): "PF\n<w> <h>\n<scale>\n" then rows of
 // RGB float32, bottom row first; a negative scale means little-endian.
-std::string encode_pfm(const Film& film) {
-    std::string out = "PF\n" + std::to_string(film.width) + " " + std::to_string(film.height) + "\n-1.0\n";
+template <class RgbAt> std::string encode_pfm(int width, int height, const RgbAt& at) {
+    std::string out = "PF\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1.0\n";
     const std::size_t header = out.size();
-    out.resize(header + film.pixels.size() * 12);
+    out.resize(header + static_cast<std::size_t>(width) * height * 12);
     char* p = out.data() + header;
-    for (int y = film.height - 1; y >= 0; --y)
-        for (int x = 0; x < film.width; ++x) {
-            const Rgb& c = film.at(x, y);
+    for (int y = height - 1; y >= 0; --y)
+        for (int x = 0; x < width; ++x) {
+            const Rgb c = at(static_cast<std::size_t>(y) * width + x);
             const float v[3] = {c.x, c.y, c.z};
             std::memcpy(p, v, 12); // x86-64 and aarch64 Linux are little-endian
             p += 12;
@@ -171,34 +175,71 @@ void write_display_image(const DisplayImage& image, const std::filesystem::path&
     write_file_atomic(path, encode_display_image(image, path, output, dither));
 }
 
-void write_exr_layers(const std::vector<std::pair<std::string, const Film*>>& layers,
-                      const std::filesystem::path& path) {
+namespace {
+// The layers as one EXR in memory: channels "<name>.R", ... (".R" without a name: "R", ...).
+std::string encode_exr_layers(const std::vector<ExrLayer>& layers, const std::filesystem::path& path) {
     if (layers.empty()) throw IoError(path.string() + ": no layers to write");
-    const int w = layers[0].second->width, h = layers[0].second->height;
-    std::string bytes;
+    const auto size = [](const ExrLayer& l) {
+        return std::visit([](const auto* img) { return std::pair(img->width, img->height); }, l.image);
+    };
+    const auto [w, h] = size(layers[0]);
     try {
         Imf::StdOSStream stream;
         Imf::Header header(w, h);
         Imf::FrameBuffer fb;
-        for (const auto& [name, film] : layers) {
-            if (film->width != w || film->height != h) throw IoError(path.string() + ": layers differ in size");
-            char* base = const_cast<char*>(reinterpret_cast<const char*>(film->pixels.data()));
-            const char* comp[3] = {".R", ".G", ".B"};
+        for (const ExrLayer& layer : layers) {
+            if (size(layer) != std::pair(w, h)) throw IoError(path.string() + ": layers differ in size");
+            // Interleaved floats: a film's Rgb, or a value image's channels (one channel: grey).
+            const float* data = nullptr;
+            std::size_t stride = 3; // floats per pixel
+            bool grey = false;
+            if (const Film* const* f = std::get_if<const Film*>(&layer.image)) {
+                static_assert(sizeof(Rgb) == 3 * sizeof(float));
+                data = reinterpret_cast<const float*>((*f)->pixels.data());
+            } else {
+                const ValueImage& v = *std::get<const ValueImage*>(layer.image);
+                data = v.values.data();
+                stride = v.channels.size();
+                grey = stride == 1;
+            }
+            char* base = const_cast<char*>(reinterpret_cast<const char*>(data));
+            const char* comp[3] = {"R", "G", "B"};
             for (int c = 0; c < 3; ++c) {
-                header.channels().insert(name + comp[c], Imf::Channel(Imf::FLOAT));
-                fb.insert(name + comp[c], Imf::Slice(Imf::FLOAT, base + 4 * c, sizeof(Rgb), sizeof(Rgb) * w));
+                const std::string ch = layer.name.empty() ? comp[c] : layer.name + "." + comp[c];
+                header.channels().insert(ch, Imf::Channel(Imf::FLOAT));
+                fb.insert(ch, Imf::Slice(Imf::FLOAT, base + sizeof(float) * (grey ? 0 : c), sizeof(float) * stride,
+                                         sizeof(float) * stride * w));
             }
         }
         Imf::OutputFile file(stream, header);
         file.setFrameBuffer(fb);
         file.writePixels(h);
-        bytes = stream.str();
+        return stream.str();
     } catch (const IoError&) {
         throw;
     } catch (const std::exception& e) {
         throw IoError(path.string() + ": EXR encoding failed: " + e.what());
     }
-    write_file_atomic(path, bytes);
+}
+} // namespace
+
+void write_exr_layers(const std::vector<ExrLayer>& layers, const std::filesystem::path& path) {
+    write_file_atomic(path, encode_exr_layers(layers, path));
+}
+
+std::string encode_value_image(const ValueImage& image, const std::filesystem::path& path) {
+    const std::string ext = lower_extension(path);
+    const auto at = [&](std::size_t i) { return image.rgb(i); };
+    try {
+        if (ext == ".exr") return encode_exr_layers({{"", &image}}, path);
+        if (ext == ".pfm") return encode_pfm(image.width, image.height, at);
+        if (ext == ".hdr") return encode_hdr(image.width, image.height, at);
+    } catch (const IoError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw IoError(path.string() + ": encoding failed: " + e.what());
+    }
+    throw IoError(path.string() + ": plain values are written as .exr, .pfm or .hdr, not '" + ext + "'");
 }
 
 bool is_hdr_extension(const std::filesystem::path& path) {
@@ -217,10 +258,11 @@ std::string encode_image(const Film& film, const std::filesystem::path& path, co
     }
     std::string bytes;
     try {
+        const auto at = [&](std::size_t i) { return film.pixels[i]; };
         if (ext == ".pfm")
-            bytes = encode_pfm(film);
+            bytes = encode_pfm(film.width, film.height, at);
         else if (ext == ".hdr")
-            bytes = encode_hdr(film);
+            bytes = encode_hdr(film.width, film.height, at);
         else if (ext == ".exr")
             bytes = encode_exr(film, output.exr_half, output.alpha);
         else

@@ -8,22 +8,36 @@
 
 namespace shade {
 
-DisplayImage aov_display_image(const AovImage& a) {
-    const Film& f = a.film;
-    const auto alpha = [&](std::size_t i) { return f.alpha.empty() ? 1.0f : f.alpha[i]; }; // empty: opaque
+std::vector<std::string> aov_channels(Aov a) {
+    switch (a) {
+    case Aov::normal:
+        return {"x", "y", "z"};
+    case Aov::fresnel:
+        return {"r", "g", "b"};
+    default:
+        return {std::string(kAovNames[static_cast<std::size_t>(a)])};
+    }
+}
+
+DisplayImage aov_display_image(std::string_view name, const ValueImage& f) {
+    const std::size_t n = f.pixel_count();
+    const bool normal = name == "normal", depth = name == "depth";
     float lo = INFINITY, hi = -INFINITY;
-    if (a.name == "depth")
-        for (std::size_t i = 0; i < f.pixels.size(); ++i)
-            if (alpha(i) > 0) lo = std::min(lo, f.pixels[i].x / alpha(i)), hi = std::max(hi, f.pixels[i].x / alpha(i));
+    if (depth)
+        for (std::size_t i = 0; i < n; ++i)
+            if (f.covered(i) > 0) lo = std::min(lo, f.mean(i, 0)), hi = std::max(hi, f.mean(i, 0));
     DisplayImage out;
     out.width = f.width;
     out.height = f.height;
-    out.values.resize(f.pixels.size() * 3);
-    for (std::size_t i = 0; i < f.pixels.size(); ++i) {
-        Rgb v = alpha(i) > 0 ? f.pixels[i] / alpha(i) : Rgb{0, 0, 0};
-        if (a.name == "normal") v = (v + Rgb{1, 1, 1}) * 0.5f;
-        if (a.name == "depth") v = Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
-        if (alpha(i) == 0) v = {0, 0, 0};
+    out.values.resize(n * 3);
+    const int nc = f.channel_count();
+    for (std::size_t i = 0; i < n; ++i) {
+        Rgb v{0, 0, 0};
+        if (f.covered(i) > 0) {
+            for (int c = 0; c < 3; ++c) v[c] = f.mean(i, nc == 1 ? 0 : c);
+            if (normal) v = (v + Rgb{1, 1, 1}) * 0.5f;
+            if (depth) v = Rgb{1, 1, 1} * (hi > lo ? (v.x - lo) / (hi - lo) : 0.0f);
+        }
         for (int c = 0; c < 3; ++c) out.values[3 * i + c] = v[c] > 0 ? std::min(v[c], 1.0f) : 0.0f; // NaN: 0
     }
     return out;
@@ -41,9 +55,16 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
         const bool per_light = a == Aov::ndotl || a == Aov::attenuation || a == Aov::spot;
         const bool radiance = a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission;
         for (std::size_t l = 0; l < (per_light ? nl : 1); ++l) {
-            AovImage img{std::string(kAovNames[k]) + (per_light ? ".light" + std::to_string(l) : ""),
-                         Film(width, height), radiance};
-            img.film.alpha.assign(img.film.pixels.size(), 0.0f);
+            AovImage img{std::string(kAovNames[k]) + (per_light ? ".light" + std::to_string(l) : ""), Film{}};
+            if (radiance) {
+                Film f(width, height);
+                f.alpha.assign(f.pixels.size(), 0.0f);
+                img.image = std::move(f);
+            } else {
+                ValueImage v(width, height, aov_channels(a));
+                v.coverage.assign(v.pixel_count(), 0.0f);
+                img.image = std::move(v);
+            }
             out.push_back(std::move(img));
         }
     }
@@ -81,8 +102,15 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                     for (Aov a : aovs) {
                         const int base = first[static_cast<std::size_t>(a)];
                         auto add = [&](int i, Rgb c) {
-                            out[i].film.pixels[pixel] += c * w;
-                            out[i].film.alpha[pixel] += w;
+                            if (Film* f = std::get_if<Film>(&out[i].image)) {
+                                f->pixels[pixel] += c * w;
+                                f->alpha[pixel] += w;
+                            } else {
+                                ValueImage& values = std::get<ValueImage>(out[i].image);
+                                const int nc = values.channel_count();
+                                for (int ch = 0; ch < nc; ++ch) values.values[pixel * nc + ch] += c[ch] * w;
+                                values.coverage[pixel] += w;
+                            }
                         };
                         if ((a == Aov::diffuse || a == Aov::specular || a == Aov::ambient || a == Aov::emission) &&
                             !have_terms) {

@@ -362,18 +362,18 @@ Film PathTracer::film() const {
     return f;
 }
 
-Film PathTracer::variance() const {
+ValueImage PathTracer::variance() const {
     const Impl& im = *m_impl;
-    Film f(im.opt.width, im.opt.height);
+    ValueImage f(im.opt.width, im.opt.height, {"r", "g", "b"});
     const double n = im.samples;
     if (n < 2) return f;
-    for (std::size_t i = 0; i < f.pixels.size(); ++i)
+    for (std::size_t i = 0; i < f.pixel_count(); ++i)
         for (int ch = 0; ch < 3; ++ch) {
             const std::size_t j = 3 * i + ch;
             const double mean = (im.closed.sum[j] + im.open.sum[j]) / n;
             const double sq = im.closed.sum_sq[j] + im.open.sum_sq[j];
             const double sample_var = std::max(0.0, (sq - n * mean * mean) / (n - 1));
-            f.pixels[i][ch] = static_cast<float>(sample_var / n);
+            f.values[j] = static_cast<float>(sample_var / n);
         }
     return f;
 }
