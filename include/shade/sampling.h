@@ -22,6 +22,18 @@ inline void orthonormal_basis(Vec3 n, Vec3& t, Vec3& b) {
     b = {bb, sign + n.y * n.y * a, -n.y};
 }
 
+/// Reverses the bits of a 32-bit word.
+inline std::uint32_t reverse_bits(std::uint32_t x) {
+    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
+    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
+    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
+    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
+    return (x >> 16) | (x << 16);
+}
+
+/// The van der Corput radical inverse in base 2 of `i`, in [0, 1): its bits mirrored about the point.
+inline float radical_inverse(std::uint32_t i) { return static_cast<float>(reverse_bits(i)) * 0x1p-32f; }
+
 /// A local frame (tangent, bitangent, normal) for moving directions between world and local
 /// coordinates, where the normal is +z.
 struct Frame {

@@ -9,6 +9,7 @@
 #include <tbb/parallel_for.h>
 
 #include "metals_data.h"
+#include "shade/sampling.h"
 #include "shade/shading.h"
 
 namespace shade {
@@ -328,14 +329,6 @@ struct PbrTables {
     std::array<float, kN> c{};
     PbrTables() {
         constexpr int kSamples = 512;
-        const auto radical_inverse = [](std::uint32_t i) {
-            i = (i << 16) | (i >> 16);
-            i = ((i & 0x55555555u) << 1) | ((i & 0xAAAAAAAAu) >> 1);
-            i = ((i & 0x33333333u) << 2) | ((i & 0xCCCCCCCCu) >> 2);
-            i = ((i & 0x0F0F0F0Fu) << 4) | ((i & 0xF0F0F0F0u) >> 4);
-            i = ((i & 0x00FF00FFu) << 8) | ((i & 0xFF00FF00u) >> 8);
-            return static_cast<float>(i) * 0x1p-32f;
-        };
         for (int i = 0; i < kN; ++i) {
             const float n_dot_v = std::max(static_cast<float>(i) / (kN - 1), 1e-4f);
             const Vec3 v{std::sqrt(1 - n_dot_v * n_dot_v), 0, n_dot_v};

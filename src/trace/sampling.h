@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "shade/math.h"
+#include "shade/sampling.h" // reverse_bits
 
 namespace shade::detail {
 
@@ -46,15 +47,6 @@ inline Vec2 stratified(int s, int count, float u1, float u2) {
     if (k * k != count) return {(static_cast<float>(s) + u1) / static_cast<float>(count), u2};
     return {(static_cast<float>(s % k) + u1) / static_cast<float>(k),
             (static_cast<float>(s / k) + u2) / static_cast<float>(k)};
-}
-
-/// Reverses the bits of a 32-bit word.
-inline std::uint32_t reverse_bits(std::uint32_t x) {
-    x = ((x >> 1) & 0x55555555u) | ((x & 0x55555555u) << 1);
-    x = ((x >> 2) & 0x33333333u) | ((x & 0x33333333u) << 2);
-    x = ((x >> 4) & 0x0F0F0F0Fu) | ((x & 0x0F0F0F0Fu) << 4);
-    x = ((x >> 8) & 0x00FF00FFu) | ((x & 0x00FF00FFu) << 8);
-    return (x >> 16) | (x << 16);
 }
 
 /// A hash-based nested uniform (Owen) scramble of a 32-bit fixed-point number in [0, 1):
