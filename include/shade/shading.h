@@ -173,13 +173,26 @@ struct EnvironmentImage {
     detail::PrefilterCache prefiltered; ///< irradiance and glossy maps, made on first use
 };
 
+/// An angle about +y (radians, counter-clockwise from above) with its cosine and sine, computed
+/// once when it is set rather than at every lookup that turns a direction by it.
+class RotationY {
+  public:
+    RotationY(float radians = 0) : m_radians(radians), m_cos(std::cos(radians)), m_sin(std::sin(radians)) {}
+    operator float() const { return m_radians; } ///< the angle in radians
+    float cos() const { return m_cos; }
+    float sin() const { return m_sin; }
+
+  private:
+    float m_radians, m_cos, m_sin;
+};
+
 /// Light from infinitely far away in every direction (lecture, "Environment light map"): what
 /// escaping rays see and what mirrors reflect. Black (the default) is no environment.
 struct Environment {
     Rgb color{0, 0, 0};                            ///< uniform radiance, used when there is no image
     std::shared_ptr<const EnvironmentImage> image; ///< equirectangular radiance, or null
     float intensity = 1;                           ///< scales the radiance, >= 0
-    float rotation = 0;                            ///< radians about +y, counter-clockwise from above
+    RotationY rotation;                            ///< about +y, counter-clockwise from above (radians)
     /// The environment lights surfaces: the rasterizer with prefiltered maps, the Whitted tracer
     /// with shadow rays towards it (theory.md#environment-lighting). false keeps the lecture's use:
     /// background and mirror reflection only. The path tracer always lights with it.

@@ -73,12 +73,12 @@ Vec3 environment_direction(Vec2 uv) {
 }
 
 Vec3 environment_to_image(const Environment& env, Vec3 d) {
-    const float c = std::cos(env.rotation), s = std::sin(env.rotation);
+    const float c = env.rotation.cos(), s = env.rotation.sin();
     return {c * d.x - s * d.z, d.y, s * d.x + c * d.z};
 }
 
 Vec3 environment_from_image(const Environment& env, Vec3 r) {
-    const float c = std::cos(env.rotation), s = std::sin(env.rotation);
+    const float c = env.rotation.cos(), s = env.rotation.sin();
     return {c * r.x + s * r.z, r.y, -s * r.x + c * r.z};
 }
 
