@@ -221,6 +221,10 @@ inline bool has_environment(const Environment& env) {
     return env.image != nullptr || (max_component(env.color) > 0 && env.intensity > 0);
 }
 
+/// Whether the environment lights surfaces in the rasterizer and the Whitted tracer (and the debug
+/// views): it gives light and `illuminate` is on. The path tracer lights with any environment.
+inline bool lights_surfaces(const Environment& env) { return env.illuminate && has_environment(env); }
+
 /// The lecture's environment-map reflection (slide "Ambient Illumination"): the environment looked
 /// up in the mirror direction of v, weighted by reflection x F(n.v). Used by the rasterizer, which
 /// has no secondary rays; the ray tracer traces the mirror ray instead.

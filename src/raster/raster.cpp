@@ -340,7 +340,7 @@ class Frame {
           spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
           cam_(camera_matrices(scene.camera, static_cast<float>(width_) / static_cast<float>(height_), scene.bounds())),
           env_{scene.ambient, scene.lights, opt.lighting},
-          env_lighting_(scene.environment.illuminate && has_environment(scene.environment)
+          env_lighting_(lights_surfaces(scene.environment)
                             ? std::optional<EnvironmentLighting>(scene.environment)
                             : std::nullopt),
           need_vertex_colors_(opt.shading == ShadingFrequency::gouraud ||

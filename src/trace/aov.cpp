@@ -76,9 +76,7 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
         const TraceScene accel(scene);
         const detail::WhittedIntegrator integrator(scene, accel, opt);
         const std::optional<EnvironmentLighting> env_lighting =
-            scene.environment.illuminate && has_environment(scene.environment)
-                ? std::optional<EnvironmentLighting>(scene.environment)
-                : std::nullopt;
+            lights_surfaces(scene.environment) ? std::optional<EnvironmentLighting>(scene.environment) : std::nullopt;
         tbb::parallel_for(0, height, [&](int y) {
             std::uint64_t rays = 0;
             for (int x = 0; x < width; ++x) {

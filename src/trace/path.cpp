@@ -444,7 +444,7 @@ std::vector<std::string> scene_warnings(const Scene& scene, const RenderOptions&
     const bool path = options.renderer == Renderer::path;
     const bool ambient = has_ambient(scene);
     // The path tracer always lights with the environment; the others unless it only reflects.
-    const bool env = has_environment(scene.environment) && (path || scene.environment.illuminate);
+    const bool env = path ? has_environment(scene.environment) : lights_surfaces(scene.environment);
     const std::vector<bool> used = used_materials(scene);
     std::string emissive;
     for (std::size_t i = 0; i < scene.materials.size(); ++i)

@@ -15,7 +15,7 @@ class WhittedIntegrator {
   public:
     WhittedIntegrator(const Scene& scene, const TraceScene& accel, const RenderOptions& opt)
         : m_scene(scene), m_accel(accel), m_opt(opt), m_footprint(scene.camera, opt.height, opt.spp),
-          m_env_light(scene.environment.illuminate && has_environment(scene.environment)) {
+          m_env_light(lights_surfaces(scene.environment)) {
         if (m_env_light) m_env = EnvironmentLight(scene.environment);
     }
 
