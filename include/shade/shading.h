@@ -435,6 +435,12 @@ inline float specular_normalization(ReflectionModel model, float alpha) {
 inline float pbr_dielectric_f0(const Material& m) { return std::min(schlick_f0(m.ior) * m.specular_weight, 1.0f); }
 /// The pbr model's F0: the dielectric one blended towards base_color by metallic (theory.md#pbr).
 inline Rgb pbr_f0(const Material& m) { return lerp(Rgb{1, 1, 1} * pbr_dielectric_f0(m), m.base_color, m.metallic); }
+/// The pbr model's GGX alpha: roughness^2 (glTF), at least 1e-3 (a smooth surface's lobe stays a
+/// lobe, not a delta).
+inline float pbr_alpha(const Material& m) { return std::max(m.roughness * m.roughness, 1e-3f); }
+/// The Blinn-Phong exponent of the lobe closest to GGX of `alpha`, 2 / alpha^2 - 2 (Walter et al.
+/// 2007, "Microfacet Models for Refraction through Rough Surfaces"); negative for alpha > 1.
+inline float ggx_blinn_exponent(float alpha) { return 2 / (alpha * alpha) - 2; }
 
 /// The specular lobe of `model` (0 for lambert and pbr, which add_light_direct evaluates whole).
 inline float specular_lobe(ReflectionModel model, Vec3 n, Vec3 l, Vec3 v, float alpha) {

@@ -39,7 +39,7 @@ Bsdf::Bsdf(const Material& m, Vec3 n, Vec3 ng, Vec3 wo, bool front)
     const float cos_o = std::max(dot(n, wo), 0.0f);
     float w_diffuse = 0, w_glossy = 0;
     if (m.model == ReflectionModel::pbr) {
-        m_alpha = std::max(m.roughness * m.roughness, 1e-3f);
+        m_alpha = pbr_alpha(m);
         m_ks = pbr_f0(m);
         m_kd = m.base_color * (1 - m.metallic);
         m_diffuse_weight = 1 - fresnel_schlick(cos_o, pbr_dielectric_f0(m));

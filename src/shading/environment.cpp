@@ -437,15 +437,15 @@ void add_environment_light(ShadingTerms& t, const Material& m, const Environment
     const Vec3 r = normalize(reflect(v, n));
     if (m.model == ReflectionModel::pbr) {
         // Split sum: int F D V cos L dw ~ L_prefiltered(r) (F0 A + B); the GGX lobe's Blinn exponent is
-        // 2 / alpha^2 - 2 (as convert_model), a quarter of it about r (as for Blinn-Phong below). Diffuse: (1 -
-        // metallic) base E / pi times the cosine-weighted mean of the (1 - F) factor, (1 - F0) (1 - C).
+        // 2 / alpha^2 - 2 (ggx_blinn_exponent, as convert_model), a quarter of it about r (as for Blinn-Phong below).
+        // Diffuse: (1 - metallic) base E / pi times the cosine-weighted mean of the (1 - F) factor, (1 - F0) (1 - C).
         const PbrTables& tab = pbr_tables();
-        const float alpha = std::max(m.roughness * m.roughness, 1e-3f);
         const float f0d = pbr_dielectric_f0(m);
         t.diffuse += m.base_color * env.irradiance(n) * ((1 - m.metallic) * (1 - f0d) * (1 - tab.lookup_c(n_dot_v)));
         const float a = PbrTables::lookup(tab.a, n_dot_v, m.roughness),
                     b = PbrTables::lookup(tab.b, n_dot_v, m.roughness);
-        t.specular += (pbr_f0(m) * a + Rgb{b, b, b}) * env.radiance(r, std::max(2 / (alpha * alpha) - 2, 0.0f) / 4);
+        t.specular +=
+            (pbr_f0(m) * a + Rgb{b, b, b}) * env.radiance(r, std::max(ggx_blinn_exponent(pbr_alpha(m)), 0.0f) / 4);
         return;
     }
     t.diffuse += m.diffuse * env.irradiance(n);

@@ -182,8 +182,7 @@ Material convert_model(const Material& m, ReflectionModel to) {
         r.diffuse = r.ambient = m.base_color * (1 - m.metallic);
         r.specular =
             to == ReflectionModel::lambert ? Rgb{0, 0, 0} : lerp(Rgb{0.04f, 0.04f, 0.04f}, m.base_color, m.metallic);
-        const float alpha = std::max(m.roughness * m.roughness, 1e-3f);
-        r.shininess = std::max(2 / (alpha * alpha) - 2, 1.0f); // Walter et al. 2007
+        r.shininess = std::max(ggx_blinn_exponent(pbr_alpha(m)), 1.0f);
     } else if (!from_pbr && to_pbr) {
         r.base_color = min(m.diffuse + m.specular, Rgb{1, 1, 1});
         r.metallic = 0;
