@@ -312,7 +312,7 @@ shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o,
                                        "applies to a model file given directly; a scene file places its objects "
                                        "and camera itself (rotate the object, edit its camera)");
     }
-    o.spp = o.max_depth = kUnset;
+    o.spp = o.max_depth = shade::kUnsetOption;
     std::vector<shade::SceneOverride> all = overrides();
     all.insert(all.end(), extra.begin(), extra.end());
     shade::Scene scene;
@@ -329,16 +329,7 @@ shade::Scene RenderFlags::load(const std::string& path, shade::RenderOptions& o,
     }
     apply(o);
     apply(scene);
-    if (o.max_depth == kUnset) o.max_depth = shade::default_max_depth(o.renderer);
-    // A time limit without a sample count: as many samples as the time allows.
-    const bool timed = o.renderer == shade::Renderer::path && o.time_limit > 0;
-    if (o.spp == kUnset) o.spp = timed ? shade::max_spp(o.renderer) : 1;
-    if (o.spp > shade::max_spp(o.renderer)) {
-        const std::string name(shade::kRendererNames[static_cast<int>(o.renderer)]);
-        const std::string msg = std::to_string(o.spp) + " samples per pixel is more than the " + name +
-                                " renderer takes: at most " + std::to_string(shade::max_spp(o.renderer)) +
-                                " (the path renderer takes up to " +
-                                std::to_string(shade::max_spp(shade::Renderer::path)) + ")";
+    if (std::string msg = shade::settle_options(o); !msg.empty()) {
         if (*o_spp) throw CLI::ValidationError("--spp", msg);
         throw shade::InputError(shade::Diagnostic{path, 0, 0, "render.spp: " + msg});
     }

@@ -63,9 +63,10 @@ void say(const char* level, const std::string& text);
 /// with the subcommand's name.
 std::string usage_error(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv);
 
-/// Marks "not chosen by the scene file" in the options handed to the loader, resolved once the
-/// flags have been applied and the renderer is known.
-constexpr int kUnset = -1;
+/// Seconds of wall-clock time (steady clock) since `t0`: every timing the CLI prints.
+inline double seconds_since(std::chrono::steady_clock::time_point t0) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 /// The `--aov` view that is the path tracer's own: the variance of its mean per pixel.
 constexpr std::string_view kVarianceAov = "variance";

@@ -65,6 +65,27 @@ TEST(ViewerSession, EditsGoThroughTheReader) {
     EXPECT_EQ(s.scene().lights.size(), 2u);
 }
 
+TEST(ViewerSession, SettlesTheOptionsAsShadeRenderDoes) {
+    // The rule shade render applies once the file and the flags are read (settle_options): each
+    // renderer's default depth, spp 1, as many samples as the path tracer takes under a time limit,
+    // and the renderer's spp limit, as the reader's error.
+    Session s(kScene, {}, false);
+    EXPECT_EQ(s.options().spp, 1);
+    EXPECT_EQ(s.options().max_depth, 5);
+    ASSERT_TRUE(s.set("render.renderer", "\"path\""));
+    EXPECT_EQ(s.options().spp, 1);
+    EXPECT_EQ(s.options().max_depth, 16);
+    ASSERT_TRUE(s.set("render.time", "2"));
+    EXPECT_EQ(s.options().spp, 1 << 20);
+    ASSERT_TRUE(s.set("render.spp", "300"));
+    EXPECT_EQ(s.options().spp, 300); // a given count wins over the time limit's
+    EXPECT_FALSE(s.set("render.renderer", "\"raster\""));
+    EXPECT_NE(s.error().find("render.spp: 300 samples per pixel is more than the raster renderer takes: at most 256"),
+              std::string::npos)
+        << s.error();
+    EXPECT_EQ(s.options().renderer, Renderer::path); // the edit taken back
+}
+
 TEST(ViewerSession, SavedSceneHasTheEditsAndTheCamera) {
     Session s(kScene, {{"render.shading", "flat"}}, false);
     ASSERT_TRUE(s.set("lights.0.cutoff", "12.5"));

@@ -7,8 +7,6 @@
 namespace shade::view {
 
 namespace {
-constexpr int kUnset = -1;
-
 bool is_model_file(const std::filesystem::path& p) {
     const std::string ext = lower_extension(p);
     return std::find(std::begin(kModelExtensions), std::end(kModelExtensions), ext) != std::end(kModelExtensions);
@@ -28,16 +26,6 @@ std::string json_number(double x) {
 }
 std::string json_vec3(Vec3 v) {
     return "[" + json_number(v.x) + ", " + json_number(v.y) + ", " + json_number(v.z) + "]";
-}
-
-std::string settle_options(RenderOptions& o) {
-    if (o.max_depth == kUnset) o.max_depth = default_max_depth(o.renderer);
-    if (o.spp == kUnset) o.spp = 1;
-    if (o.spp > max_spp(o.renderer))
-        return "render.spp: " + std::to_string(o.spp) + " samples per pixel is more than the " +
-               std::string(kRendererNames[static_cast<int>(o.renderer)]) + " renderer takes: at most " +
-               std::to_string(max_spp(o.renderer));
-    return {};
 }
 
 Session::Session(std::filesystem::path path, std::vector<SceneOverride> overrides, bool allow_outside_paths)
@@ -68,11 +56,12 @@ bool Session::read(bool rethrow) {
         const std::vector<SceneOverride> all = all_overrides();
         RenderOptions o;
         o.allow_outside_paths = m_allow_outside;
-        o.spp = o.max_depth = kUnset;
+        o.spp = o.max_depth = kUnsetOption;
         const std::string name = m_path.string();
-        Scene s = parse_scene(m_text, name, m_path.parent_path(), o, nullptr, all, &m_models);
-        if (std::string e = settle_options(o); !e.empty()) throw InputError(Diagnostic{name, 0, 0, e});
-        nlohmann::json doc = nlohmann::json::parse(scene_json_with_overrides(m_text, name, all));
+        std::string text; // the document with the overrides applied, for the panels
+        Scene s = parse_scene(m_text, name, m_path.parent_path(), o, nullptr, all, &m_models, &text);
+        if (std::string e = settle_options(o); !e.empty()) throw InputError(Diagnostic{name, 0, 0, "render.spp: " + e});
+        nlohmann::json doc = nlohmann::json::parse(text);
         m_camera = s.camera;
         m_scene = std::make_shared<const Scene>(std::move(s));
         m_options = o;

@@ -84,11 +84,6 @@ class Session {
     std::uint64_t m_version = 0;
 };
 
-/// Fills the options that the command line leaves to the renderer once the scene is read, as
-/// `shade render` does: max_depth's default for the renderer, spp 1; an spp beyond what the
-/// renderer takes is an error message (empty when fine).
-std::string settle_options(RenderOptions& o);
-
 /// A float as JSON text that reads back to the same float.
 std::string json_number(double x);
 /// [x, y, z] (a point, direction or colour) as JSON.

@@ -42,9 +42,12 @@ Scene load_scene(const std::filesystem::path& path, RenderOptions& options, Warn
 
 /// Parse a JSON scene held in memory; `name` is used in diagnostics and relative mesh paths
 /// resolve against `base_dir`. Model files of objects are loaded through `models` when given.
+/// `document`, when given, receives the JSON text read (the overrides applied), as
+/// scene_json_with_overrides gives it, also when the scene then fails to read.
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
                   RenderOptions& options, Warnings* warnings = nullptr,
-                  const std::vector<SceneOverride>& overrides = {}, ModelCache* models = nullptr);
+                  const std::vector<SceneOverride>& overrides = {}, ModelCache* models = nullptr,
+                  std::string* document = nullptr);
 
 /// The scene file `text` (named `name` in diagnostics) as JSON text with `overrides` applied,
 /// as `parse_scene` would read it: what the viewer's "save scene" writes. Syntax errors and

@@ -37,6 +37,10 @@ constexpr int max_spp(Renderer r) { return r == Renderer::path ? 1048576 : 256; 
 /// chooses: 16 for the path tracer (indirect light needs them), 5 for the Whitted tracer.
 constexpr int default_max_depth(Renderer r) { return r == Renderer::path ? 16 : 5; }
 
+/// RenderOptions::spp and max_depth handed to the scene reader as "not chosen yet", so that once
+/// the file and the flags have been applied, settle_options can tell what they chose.
+inline constexpr int kUnsetOption = -1;
+
 /// Which estimators the path tracer combines for light that reaches a surface from emitters and
 /// the environment (docs/theory.md#the-estimator). Delta lights (point, spot, directional) are always
 /// sampled: no BSDF sample can hit them.
@@ -93,6 +97,23 @@ struct RenderOptions {
     /// camera (an error when it has fewer); -1 = the framing one, ignoring the file's cameras.
     int model_camera = 0;
 };
+
+/// What depends on the renderer the scene file and the flags chose together, as every renderer's
+/// caller (the CLI, the viewer) settles it: max_depth still kUnsetOption becomes
+/// default_max_depth(renderer); spp still kUnsetOption becomes 1, or as many samples as the
+/// renderer takes (max_spp) for the path tracer under a time limit. Returns what is wrong, without
+/// a prefix ("512 samples per pixel is more than the raster renderer takes: at most 256 (...)"),
+/// or "" when nothing is.
+inline std::string settle_options(RenderOptions& o) {
+    if (o.max_depth == kUnsetOption) o.max_depth = default_max_depth(o.renderer);
+    const bool timed = o.renderer == Renderer::path && o.time_limit > 0;
+    if (o.spp == kUnsetOption) o.spp = timed ? max_spp(o.renderer) : 1;
+    if (o.spp <= max_spp(o.renderer)) return {};
+    return std::to_string(o.spp) + " samples per pixel is more than the " +
+           std::string(kRendererNames[static_cast<int>(o.renderer)]) + " renderer takes: at most " +
+           std::to_string(max_spp(o.renderer)) + " (the path renderer takes up to " +
+           std::to_string(max_spp(Renderer::path)) + ")";
+}
 
 /// Called by a renderer with the fraction done (0..1), from any thread, one call at a time.
 using ProgressFn = std::function<void(float)>;

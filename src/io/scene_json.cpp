@@ -346,9 +346,10 @@ using namespace scene_json;
 
 Scene parse_scene(std::string_view text, const std::string& name, const std::filesystem::path& base_dir,
                   RenderOptions& options, Warnings* warnings, const std::vector<SceneOverride>& overrides,
-                  ModelCache* models) {
+                  ModelCache* models, std::string* document) {
     Value root = json::parse(text, name);
     for (const SceneOverride& o : overrides) apply_override(root, o, name);
+    if (document) *document = json::write(root);
     Reader r(name, base_dir);
     r.allow_outside_paths = options.allow_outside_paths;
     r.models = models;
