@@ -28,8 +28,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
 /// Peak resident set size of this process in MiB (Linux reports ru_maxrss in KiB).
 double peak_rss_mb() {
     rusage u{};

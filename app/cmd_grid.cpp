@@ -114,18 +114,16 @@ int run_grid(const std::string& scene_path, const std::vector<std::string>& vary
         }
     }
     if (rank != 0) return kExitOk;
-    shade::SensorSettings sensor;
-    sensor.dither = count > 0 && dither[count - 1] != 0; // as the last cell's options say
+    const bool dither_sheet = count > 0 && dither[count - 1] != 0; // as the last cell's options say
     if (progress) std::fprintf(stderr, "\r%*s\r", 20, "");
     std::string title = std::filesystem::path(scene_path).filename().string() + ":";
     for (const Axis& a : axes) title += " " + a.path;
     const shade::DisplayImage sheet =
         shade::app::contact_sheet(cells, static_cast<int>(axes.empty() ? 1 : axes[0].values.size()), title, font);
-    shade::write_display_image(sheet, out_path, {}, sensor.dither);
+    shade::write_display_image(sheet, out_path, {}, dither_sheet);
     if (!quiet)
-        std::printf("%s: %zu renders in %.2f s -> %s (%dx%d)\n", scene_path.c_str(), count,
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), out_path.c_str(),
-                    sheet.width, sheet.height);
+        std::printf("%s: %zu renders in %.2f s -> %s (%dx%d)\n", scene_path.c_str(), count, seconds_since(t0),
+                    out_path.c_str(), sheet.width, sheet.height);
     return kExitOk;
 }
 

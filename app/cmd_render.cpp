@@ -104,7 +104,6 @@ class RenderCommand final : public Command {
 
     int run() override {
         using Clock = std::chrono::steady_clock;
-        const auto since = [](Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); };
         const int rank = shade::app::cluster_rank();
         if (rank != 0) quiet = true;
         if (out_path.empty()) out_path = std::filesystem::path(scene_path).stem().string() + ".png";
@@ -117,7 +116,7 @@ class RenderCommand final : public Command {
             scene = render_flags.load(scene_path, options, &warnings);
             check_request_size(options);
         });
-        const double load_seconds = since(t_load);
+        const double load_seconds = seconds_since(t_load);
         if (rank == 0) {
             print_diagnostics(warnings, "warning");
             for (const std::string& w : output_flags.ignored(out_path)) say("warning", w);
@@ -151,11 +150,11 @@ class RenderCommand final : public Command {
         });
         if (tiles) gather_tiles(film);
         if (rank != 0) return kExitOk;
-        const double seconds = since(t0);
+        const double seconds = seconds_since(t0);
         progress.finish();
         const auto t_write = Clock::now();
         shade::write_image(film, out_path, options.sensor, output_flags.options());
-        const double write_seconds = since(t_write);
+        const double write_seconds = seconds_since(t_write);
         if (!quiet)
             std::printf("%s: %dx%d, %zu triangles, %zu lights, %s, load %.3f s, render %.3f s, write %.3f s -> %s\n",
                         shade::printable(scene_path).c_str(), options.width, options.height, scene.triangle_count(),

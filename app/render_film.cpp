@@ -16,6 +16,26 @@ namespace shade::app {
 
 namespace {
 
+// The progress bar's fraction of a path-traced render: the samples done of o.spp, or the time
+// passed of the time limit when that is further along.
+float fraction_done(double samples, const shade::RenderOptions& o, double elapsed) {
+    const double f = samples / o.spp;
+    return static_cast<float>(o.time_limit > 0 ? std::max(f, elapsed / o.time_limit) : f);
+}
+
+// The summary of a path-traced render; `ranks` > 0 for a job over that many ranks.
+std::string path_summary(const shade::RenderOptions& o, const shade::PathTracer& tracer, bool interrupted,
+                         bool timed_out, double seconds, int ranks = 0) {
+    char buf[220];
+    int n = std::snprintf(buf, sizeof buf, "path tracer, depth %d, %s%d spp%s, %.3g rays (%.3g rays/s)", o.max_depth,
+                          interrupted ? "interrupted after " : "", tracer.samples(),
+                          timed_out ? " (time limit reached)" : "", static_cast<double>(tracer.rays()),
+                          static_cast<double>(tracer.rays()) / seconds);
+    if (ranks > 0 && n >= 0 && n < static_cast<int>(sizeof buf))
+        std::snprintf(buf + n, sizeof buf - n, ", %d ranks", ranks);
+    return buf;
+}
+
 // The path tracer in passes (docs/cli.md#the-path-tracer): each pass adds samples to every pixel
 // and is sized from the last one's time to take about kPassSeconds, so the progress bar moves,
 // a time limit is met closely and Ctrl-C is answered quickly; the film does not depend on the
@@ -28,16 +48,13 @@ shade::Film render_progressive(const shade::Scene& scene, const shade::RenderOpt
     constexpr int kMaxGrowth = 8; // a pass takes at most this many times the last one's samples
     shade::PathTracer tracer(scene, o);
     const auto start = Clock::now(); // sampling time: the BVH build is not counted
-    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    const auto elapsed = [&] { return seconds_since(start); };
     const int total = o.spp;
     int pass = 1;              // samples per pixel of the next pass
     double sample_seconds = 0; // one sample per pixel, as the last pass measured it
     double rays_per_second = 0;
     bool interrupted = false, timed_out = false;
-    const auto fraction = [&](double samples) {
-        const double f = samples / total;
-        return static_cast<float>(o.time_limit > 0 ? std::max(f, elapsed() / o.time_limit) : f);
-    };
+    const auto fraction = [&](double samples) { return fraction_done(samples, o, elapsed()); };
     const auto detail = [&](double samples) {
         char buf[96];
         std::snprintf(buf, sizeof buf, "%.0f/%d spp  %.3g rays/s", samples, total, rays_per_second);
@@ -73,12 +90,7 @@ shade::Film render_progressive(const shade::Scene& scene, const shade::RenderOpt
         pass = static_cast<int>(
             std::clamp(std::round(kPassSeconds / sample_seconds), 1.0, static_cast<double>(count) * kMaxGrowth));
     }
-    const double seconds = std::max(elapsed(), 1e-9);
-    char buf[200];
-    std::snprintf(buf, sizeof buf, "path tracer, depth %d, %s%d spp%s, %.3g rays (%.3g rays/s)", o.max_depth,
-                  interrupted ? "interrupted after " : "", tracer.samples(), timed_out ? " (time limit reached)" : "",
-                  static_cast<double>(tracer.rays()), static_cast<double>(tracer.rays()) / seconds);
-    work = buf;
+    work = path_summary(o, tracer, interrupted, timed_out, std::max(elapsed(), 1e-9));
     if (variance) *variance = tracer.variance();
     return tracer.film();
 }
@@ -96,16 +108,12 @@ shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOption
     constexpr int B = shade::PathTracer::kBlockSamples;
     shade::PathTracer tracer(scene, o);
     const auto start = Clock::now();
-    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - start).count(); };
+    const auto elapsed = [&] { return seconds_since(start); };
     const int rank = app::cluster_rank(), ranks = app::cluster_size();
     const int total = o.spp, blocks = (total + B - 1) / B;
     const auto block_samples = [&](int k) { return std::min(B, total - k * B); };
     bool interrupted = false, timed_out = false;
     shade::BlockSums mine, theirs;
-    const auto fraction = [&] {
-        const double f = static_cast<double>(tracer.samples()) / total;
-        return static_cast<float>(o.time_limit > 0 ? std::max(f, elapsed() / o.time_limit) : f);
-    };
     for (int round = 0;; ++round) {
         const int k = round * ranks + rank;
         on_every_rank([&] {
@@ -129,7 +137,7 @@ shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOption
             char buf[96];
             std::snprintf(buf, sizeof buf, "%d/%d spp  %d ranks  %.3g rays/s", tracer.samples(), total, ranks,
                           static_cast<double>(tracer.rays()) / std::max(elapsed(), 1e-9));
-            progress(fraction(), buf);
+            progress(fraction_done(tracer.samples(), o, elapsed()), buf);
         } else if (k < blocks) {
             app::cluster_send(0, mine.sum.data(), mine.sum.size() * sizeof(double));
             app::cluster_send(0, mine.sum_sq.data(), mine.sum_sq.size() * sizeof(double));
@@ -145,12 +153,7 @@ shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOption
         }
         if (app::cluster_broadcast(stop)) break;
     }
-    const double seconds = std::max(elapsed(), 1e-9);
-    char buf[220];
-    std::snprintf(buf, sizeof buf, "path tracer, depth %d, %s%d spp%s, %.3g rays (%.3g rays/s), %d ranks", o.max_depth,
-                  interrupted ? "interrupted after " : "", tracer.samples(), timed_out ? " (time limit reached)" : "",
-                  static_cast<double>(tracer.rays()), static_cast<double>(tracer.rays()) / seconds, ranks);
-    work = buf;
+    work = path_summary(o, tracer, interrupted, timed_out, std::max(elapsed(), 1e-9), ranks);
     if (variance) *variance = tracer.variance();
     return tracer.film();
 }
@@ -170,7 +173,7 @@ shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o
     if (o.renderer == shade::Renderer::trace) {
         shade::TraceStats stats;
         shade::Film f = shade::render_trace(scene, o, report, &stats);
-        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        const double s = seconds_since(t0);
         char buf[160];
         std::snprintf(buf, sizeof buf, "ray tracer, depth %d, %.3g rays (%.3g rays/s), %d spp", o.max_depth,
                       static_cast<double>(stats.rays), static_cast<double>(stats.rays) / s, o.spp);

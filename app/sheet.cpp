@@ -71,15 +71,23 @@ std::string default_font_path() {
 
 namespace {
 constexpr int kPad = 8;
-float label_size(int cell_width) { return std::clamp(static_cast<float>(cell_width) / 16.0f, 12.0f, 22.0f); }
+// The sheet's layout for cells `cell_width` wide: the label's font size and the heights of a
+// cell's label and of the title line (0 without a title), in pixels.
+struct Layout {
+    float label_size;
+    int label_h, title_h;
+};
+Layout layout(int cell_width, bool title) {
+    const float ls = std::clamp(static_cast<float>(cell_width) / 16.0f, 12.0f, 22.0f);
+    return {ls, static_cast<int>(ls * 1.6f), title ? static_cast<int>(ls * 2.2f) : 0};
+}
 } // namespace
 
 std::pair<int, int> sheet_size(std::size_t count, int columns, int cw, int ch, bool title) {
     const long long rows = (static_cast<long long>(count) + columns - 1) / columns;
-    const float ls = label_size(cw);
-    const long long label_h = static_cast<int>(ls * 1.6f), title_h = title ? static_cast<int>(ls * 2.2f) : 0;
+    const Layout l = layout(cw, title);
     const long long w = kPad + static_cast<long long>(columns) * (cw + kPad),
-                    h = kPad + title_h + rows * (ch + label_h + kPad);
+                    h = kPad + l.title_h + rows * (ch + static_cast<long long>(l.label_h) + kPad);
     constexpr long long kMax = 1 << 30;
     return {static_cast<int>(std::min(w, kMax)), static_cast<int>(std::min(h, kMax))};
 }
@@ -87,9 +95,8 @@ std::pair<int, int> sheet_size(std::size_t count, int columns, int cw, int ch, b
 DisplayImage contact_sheet(const std::vector<SheetCell>& cells, int columns, const std::string& title,
                            const Font& font) {
     const int cw = cells.empty() ? 0 : cells[0].image.width, ch = cells.empty() ? 0 : cells[0].image.height;
-    const float label_size = shade::app::label_size(cw);
-    const int pad = kPad, label_h = static_cast<int>(label_size * 1.6f);
-    const int title_h = title.empty() ? 0 : static_cast<int>(label_size * 2.2f);
+    const auto [label_size, label_h, title_h] = layout(cw, !title.empty());
+    const int pad = kPad;
     DisplayImage sheet;
     std::tie(sheet.width, sheet.height) = sheet_size(cells.size(), columns, cw, ch, !title.empty());
     sheet.values.assign(static_cast<std::size_t>(sheet.width) * sheet.height * 3, 0.12f);
