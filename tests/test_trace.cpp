@@ -7,8 +7,10 @@
 #include <cstring>
 
 #include "shade/raster.h"
+#include "shade/texture.h"
 #include "shade/trace.h"
 #include "test_util.h"
+#include "trace/whitted.h"
 
 using namespace shade;
 using namespace shade::test;
@@ -421,4 +423,136 @@ TEST(TraceGeometry, ManyExactSpheres) {
         EXPECT_NEAR(h->t, 9.0f, 1e-5f) << i;
         EXPECT_EQ(h->object, static_cast<std::uint32_t>(i));
     }
+}
+
+namespace {
+// A small scene with everything the packet path must handle as the single-ray path does: a
+// mesh, exact mirror and glass spheres (user geometry), an alpha-masked quad (filter
+// callbacks), a checker floor, hard and spherical lights and a sampled environment.
+Scene packet_scene() {
+    Scene s;
+    s.camera.position = {0, 2, 6};
+    s.camera.look_at = {0, 0.6f, 0};
+    s.environment.color = {0.2f, 0.25f, 0.3f};
+    s.environment.illuminate = true;
+    s.ambient = {0.05f, 0.05f, 0.05f};
+    DirectionalLight d;
+    d.direction = {-0.4f, -1, -0.6f};
+    s.lights.push_back(d);
+    PointLight hard;
+    hard.position = {-2, 3, 2};
+    s.lights.push_back(hard);
+    PointLight soft;
+    soft.position = {2, 3, 1};
+    soft.radius = 0.4f;
+    s.lights.push_back(soft);
+    Material mirror = black();
+    mirror.reflection = {0.9f, 0.9f, 0.9f};
+    Material glass = black();
+    glass.reflection = glass.transmission = {1, 1, 1};
+    glass.fresnel = FresnelMode::dielectric;
+    glass.absorption = {0.2f, 0.1f, 0.05f};
+    Material shiny = lambert(0.6f);
+    shiny.specular = {0.5f, 0.5f, 0.5f};
+    shiny.shininess = 40;
+    add_object(s, make_sphere(0.6f, 8), add_material(s, mirror), translate({-1.3f, 0.6f, 0}), 0.6f);
+    add_object(s, make_sphere(0.6f, 8), add_material(s, glass), translate({1.3f, 0.6f, 0.3f}), 0.6f);
+    add_object(s, make_teapot(3), add_material(s, shiny), translate({0, 0, -1}) * scale({0.5f, 0.5f, 0.5f}));
+    // An alpha-masked quad: a 2x2 texture whose left column is transparent.
+    Material masked = lambert(0.8f);
+    masked.color_map.texture = make_texture(2, 2, {{1, 1, 1, 0}, {1, 1, 1, 1}, {1, 1, 1, 0}, {1, 1, 1, 1}});
+    masked.alpha_mask = true;
+    Mesh quad = make_plane(1.2f);
+    quad.uvs = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};
+    add_object(s, quad, add_material(s, masked), translate({0, 1.4f, 0.8f}) * rotate(radians(70), {1, 0, 0}));
+    add_object(s, make_plane(8, 8, 0), add_material(s, lambert(0.7f)));
+    add_object(s, make_plane(8, 8, 1), add_material(s, lambert(0.2f)));
+    return s;
+}
+} // namespace
+
+TEST(TracePackets, SameHitsAsOneRayAtATime) {
+    // Random rays through the scene, in random subsets of lanes: intersect8 and occluded8 answer
+    // what intersect and occluded answer ray by ray.
+    const Scene s = packet_scene();
+    const TraceScene accel(s);
+    std::uint64_t state = 12345;
+    const auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<float>(state >> 40) * 0x1p-24f;
+    };
+    int hits = 0, blocked_count = 0;
+    for (int batch = 0; batch < 400; ++batch) {
+        Ray rays[TraceScene::kPacket];
+        float t_max[TraceScene::kPacket];
+        // Coherent batches (one origin, nearby directions) and incoherent ones.
+        const Vec3 eye{uniform() * 6 - 3, uniform() * 3, uniform() * 6 - 3};
+        const bool coherent = batch % 2 == 0;
+        const Vec3 centre = normalize(Vec3{uniform() - 0.5f, uniform() - 0.7f, uniform() - 0.5f});
+        for (int k = 0; k < TraceScene::kPacket; ++k) {
+            const Vec3 jitter{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f};
+            const Vec3 o = coherent ? eye : Vec3{uniform() * 6 - 3, uniform() * 3, uniform() * 6 - 3};
+            rays[k] = {o, normalize(coherent ? centre + jitter * 0.1f : jitter)};
+            t_max[k] = 0.5f + 6 * uniform();
+        }
+        const unsigned active = batch < 50 ? 0xFFu : static_cast<unsigned>(uniform() * 256);
+        std::optional<SurfaceHit> h[TraceScene::kPacket];
+        bool blocked[TraceScene::kPacket];
+        accel.intersect8(rays, active, h);
+        accel.occluded8(rays, t_max, active, blocked);
+        for (int k = 0; k < TraceScene::kPacket; ++k) {
+            if (!((active >> k) & 1)) {
+                EXPECT_FALSE(h[k]);
+                EXPECT_FALSE(blocked[k]);
+                continue;
+            }
+            const auto one = accel.intersect(rays[k]);
+            ASSERT_EQ(one.has_value(), h[k].has_value()) << batch << " " << k;
+            EXPECT_EQ(accel.occluded(rays[k], t_max[k]), blocked[k]) << batch << " " << k;
+            blocked_count += blocked[k];
+            if (!one) continue;
+            ++hits;
+            EXPECT_EQ(one->object, h[k]->object);
+            EXPECT_EQ(one->primitive, h[k]->primitive);
+            EXPECT_NEAR(one->t, h[k]->t, 1e-5f * std::max(1.0f, one->t));
+            expect_near(one->p, h[k]->p, 1e-4f);
+            expect_near(one->n, h[k]->n, 1e-4f);
+        }
+    }
+    // The rays met the geometry often, and the shadow queries found blockers and free paths.
+    EXPECT_GT(hits, 500);
+    EXPECT_GT(blocked_count, 200);
+    EXPECT_LT(blocked_count, 2500);
+}
+
+TEST(TracePackets, SamePictureAsOneRayAtATime) {
+    // The whole frame both ways (4x2 packets and single rays), with soft shadows, environment
+    // light, mirror, glass and several samples per pixel: the same picture up to float rounding.
+    const Scene s = packet_scene();
+    RenderOptions o = opts(61, 43); // not a multiple of the tile or block size: partial blocks
+    o.spp = 2;
+    o.light_samples = 2;
+    o.max_depth = 5;
+    const TraceScene accel(s);
+    TraceStats single_stats, packet_stats;
+    const Film single = detail::render_whitted(accel, s, o, {}, &single_stats, false);
+    const Film packets = detail::render_whitted(accel, s, o, {}, &packet_stats, true);
+    EXPECT_EQ(single_stats.rays, packet_stats.rays);
+    int differ = 0;
+    float worst = 0;
+    for (std::size_t i = 0; i < single.pixels.size(); ++i) {
+        const float d = max_component(detail::abs(single.pixels[i] - packets.pixels[i]));
+        worst = std::max(worst, d);
+        differ += d > 1e-4f;
+        EXPECT_EQ(single.alpha[i], packets.alpha[i]) << i;
+    }
+    EXPECT_EQ(differ, 0) << "worst " << worst;
+    // The picture is not trivial: lit and dark pixels, full and partial coverage.
+    float lo = INFINITY, hi = 0;
+    for (const Rgb& p : single.pixels) lo = std::min(lo, luminance(p)), hi = std::max(hi, luminance(p));
+    EXPECT_GT(hi - lo, 0.3f);
+    // render_trace takes the packet path.
+    EXPECT_EQ(std::memcmp(render_trace(accel, s, o).pixels.data(), packets.pixels.data(),
+                          packets.pixels.size() * sizeof(Rgb)),
+              0);
 }

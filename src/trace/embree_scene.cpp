@@ -2,6 +2,7 @@
 // over world-space triangles, exact spheres as Embree user geometry intersected in double
 // precision, alpha masks through Embree filters, hit points with floating-point error bounds and
 // robust ray origins from them.
+#include <bit>
 #include <cstring>
 #include <stdexcept>
 
@@ -143,14 +144,17 @@ struct TraceScene::Impl {
     }
 
     // A hit on an alpha-masked mesh counts only where the material's alpha reaches its cut-off.
+    // Embree asks for one ray or for a packet's lanes (args->N), those where valid[i] is set.
     static void alpha_filter(const RTCFilterFunctionNArguments* args) {
-        if (args->N != 1 || !args->valid[0]) return;
         const auto& g = *static_cast<const MeshGeom*>(args->geometryUserPtr);
-        const auto* hit = reinterpret_cast<const RTCHit*>(args->hit);
-        const std::uint32_t* i = &(*g.indices)[3 * hit->primID];
-        const auto& uv = *g.uvs;
-        const Vec2 t = uv[i[0]] * (1 - hit->u - hit->v) + uv[i[1]] * hit->u + uv[i[2]] * hit->v;
-        if (material_alpha(*g.material, t, 0) < g.material->alpha_cutoff) args->valid[0] = 0;
+        for (unsigned k = 0; k < args->N; ++k) {
+            if (!args->valid[k]) continue;
+            const float hu = RTCHitN_u(args->hit, args->N, k), hv = RTCHitN_v(args->hit, args->N, k);
+            const std::uint32_t* i = &(*g.indices)[3 * RTCHitN_primID(args->hit, args->N, k)];
+            const auto& uv = *g.uvs;
+            const Vec2 t = uv[i[0]] * (1 - hu - hv) + uv[i[1]] * hu + uv[i[2]] * hv;
+            if (material_alpha(*g.material, t, 0) < g.material->alpha_cutoff) args->valid[k] = 0;
+        }
     }
 
     static void sphere_bounds(const RTCBoundsFunctionArguments* args) {
@@ -163,30 +167,45 @@ struct TraceScene::Impl {
         *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0, b.hi.x, b.hi.y, b.hi.z, 0};
     }
 
+    // Intersect and occluded callbacks: one ray, or the valid lanes of a packet (args->N).
     static void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
-        if (args->N != 1 || !args->valid[0]) return;
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
-        auto* rh = reinterpret_cast<RTCRayHit*>(args->rayhit);
-        float t;
-        if (!sphere_root(s, {rh->ray.org_x, rh->ray.org_y, rh->ray.org_z},
-                         {rh->ray.dir_x, rh->ray.dir_y, rh->ray.dir_z}, rh->ray.tnear, rh->ray.tfar, t))
-            return;
-        rh->ray.tfar = t;
-        rh->hit.u = rh->hit.v = 0;
-        rh->hit.Ng_x = rh->hit.Ng_y = rh->hit.Ng_z = 0; // computed exactly in `intersect`
-        rh->hit.primID = args->primID;
-        rh->hit.geomID = args->geomID;
-        rh->hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        const unsigned n = args->N;
+        RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
+        RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
+        for (unsigned k = 0; k < n; ++k) {
+            if (!args->valid[k]) continue;
+            float t;
+            if (!sphere_root(s, {RTCRayN_org_x(ray, n, k), RTCRayN_org_y(ray, n, k), RTCRayN_org_z(ray, n, k)},
+                             {RTCRayN_dir_x(ray, n, k), RTCRayN_dir_y(ray, n, k), RTCRayN_dir_z(ray, n, k)},
+                             RTCRayN_tnear(ray, n, k), RTCRayN_tfar(ray, n, k), t))
+                continue;
+            RTCRayN_tfar(ray, n, k) = t;
+            RTCHitN_u(hit, n, k) = RTCHitN_v(hit, n, k) = 0;
+            // The normal is computed exactly in `hit_from`.
+            RTCHitN_Ng_x(hit, n, k) = RTCHitN_Ng_y(hit, n, k) = RTCHitN_Ng_z(hit, n, k) = 0;
+            RTCHitN_primID(hit, n, k) = args->primID;
+            RTCHitN_geomID(hit, n, k) = args->geomID;
+            RTCHitN_instID(hit, n, k, 0) = RTC_INVALID_GEOMETRY_ID;
+        }
     }
 
     static void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
-        if (args->N != 1 || !args->valid[0]) return;
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
-        auto* r = reinterpret_cast<RTCRay*>(args->ray);
-        float t;
-        if (sphere_root(s, {r->org_x, r->org_y, r->org_z}, {r->dir_x, r->dir_y, r->dir_z}, r->tnear, r->tfar, t))
-            r->tfar = -INFINITY; // Embree's "occluded" marker
+        const unsigned n = args->N;
+        RTCRayN* ray = args->ray;
+        for (unsigned k = 0; k < n; ++k) {
+            if (!args->valid[k]) continue;
+            float t;
+            if (sphere_root(s, {RTCRayN_org_x(ray, n, k), RTCRayN_org_y(ray, n, k), RTCRayN_org_z(ray, n, k)},
+                            {RTCRayN_dir_x(ray, n, k), RTCRayN_dir_y(ray, n, k), RTCRayN_dir_z(ray, n, k)},
+                            RTCRayN_tnear(ray, n, k), RTCRayN_tfar(ray, n, k), t))
+                RTCRayN_tfar(ray, n, k) = -INFINITY; // Embree's "occluded" marker
+        }
     }
+
+    // The hit Embree found along `ray` (distance t, geometry, primitive, barycentrics u, v).
+    SurfaceHit hit_from(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v) const;
 };
 
 TraceScene::TraceScene(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {}
@@ -210,23 +229,17 @@ RTCRay to_rtc(const Ray& ray, float t_max) {
 }
 } // namespace
 
-std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) const {
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    RTCRayHit rh{};
-    rh.ray = to_rtc(ray, t_max);
-    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect1(m_impl->rtc, &ctx, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+SurfaceHit TraceScene::Impl::hit_from(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u,
+                                      float v) const {
     SurfaceHit h;
-    h.t = rh.ray.tfar;
-    h.primitive = rh.hit.primID;
-    const Impl::GeomRef ref = m_impl->geoms[rh.hit.geomID];
-    if (ref.kind == Impl::Kind::mesh) {
-        const Impl::MeshGeom& g = m_impl->meshes[ref.index];
+    h.t = t;
+    h.primitive = prim_id;
+    const GeomRef ref = geoms[geom_id];
+    if (ref.kind == Kind::mesh) {
+        const MeshGeom& g = meshes[ref.index];
         h.object = g.object;
         const std::uint32_t* i = &(*g.indices)[3 * h.primitive];
-        const float u = rh.hit.u, v = rh.hit.v, w = 1 - u - v;
+        const float w = 1 - u - v;
         h.barycentric = {w, u, v};
         const Vec3 p0 = g.position[i[0]], p1 = g.position[i[1]], p2 = g.position[i[2]];
         // The hit from barycentrics, with its error bound (PBR 4th ed., 6.8.4).
@@ -262,7 +275,7 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
             }
         }
     } else {
-        const Impl::SphereGeom& s = m_impl->spheres[ref.index];
+        const SphereGeom& s = spheres[ref.index];
         h.object = s.object;
         // Reproject the hit onto the exact sphere in object space (PBR 4th ed., 6.8.5).
         Vec3 po = transform_point(s.object_from_world, ray.origin + ray.direction * h.t);
@@ -279,12 +292,85 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
     return h;
 }
 
+std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    RTCRayHit rh{};
+    rh.ray = to_rtc(ray, t_max);
+    rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect1(m_impl->rtc, &ctx, &rh);
+    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+    return m_impl->hit_from(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v);
+}
+
 bool TraceScene::occluded(const Ray& ray, float t_max) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     RTCRay r = to_rtc(ray, t_max);
     rtcOccluded1(m_impl->rtc, &ctx, &r);
     return r.tfar < 0;
+}
+
+namespace {
+// Lanes with fewer rays than this go one at a time: a packet's traversal pays only when it shares
+// nodes among several rays.
+constexpr int kMinPacketLanes = 3;
+
+// The lanes of an Embree packet from ours (inactive lanes: valid 0).
+template <class RTCRayPacket>
+void to_rtc8(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket& r, int* valid) {
+    for (int k = 0; k < TraceScene::kPacket; ++k) {
+        valid[k] = (active >> k) & 1 ? -1 : 0;
+        const Ray& ray = rays[valid[k] ? k : std::countr_zero(active)]; // inactive lanes: a copy of an active one
+        r.org_x[k] = ray.origin.x;
+        r.org_y[k] = ray.origin.y;
+        r.org_z[k] = ray.origin.z;
+        r.tnear[k] = 0;
+        r.dir_x[k] = ray.direction.x;
+        r.dir_y[k] = ray.direction.y;
+        r.dir_z[k] = ray.direction.z;
+        r.time[k] = 0;
+        r.tfar[k] = t_max ? t_max[k] : INFINITY;
+        r.mask[k] = 0xFFFFFFFFu;
+        r.id[k] = 0;
+        r.flags[k] = 0;
+    }
+}
+} // namespace
+
+void TraceScene::intersect8(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const {
+    if (std::popcount(active) < kMinPacketLanes) {
+        for (int k = 0; k < kPacket; ++k) hits[k] = (active >> k) & 1 ? intersect(rays[k]) : std::nullopt;
+        return;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) RTCRayHit8 rh;
+    alignas(32) int valid[kPacket];
+    to_rtc8(rays, nullptr, active, rh.ray, valid);
+    for (int k = 0; k < kPacket; ++k) rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect8(valid, m_impl->rtc, &ctx, &rh);
+    for (int k = 0; k < kPacket; ++k)
+        hits[k] = valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID
+                      ? std::optional<SurfaceHit>(m_impl->hit_from(rays[k], rh.ray.tfar[k], rh.hit.geomID[k],
+                                                                   rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k]))
+                      : std::nullopt;
+}
+
+void TraceScene::occluded8(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const {
+    if (std::popcount(active) < kMinPacketLanes) {
+        for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(rays[k], t_max[k]);
+        return;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(32) RTCRay8 r;
+    alignas(32) int valid[kPacket];
+    to_rtc8(rays, t_max, active, r, valid);
+    rtcOccluded8(valid, m_impl->rtc, &ctx, &r);
+    for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
 }
 
 Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) {

@@ -20,6 +20,7 @@ inline std::uint64_t mix64(std::uint64_t z) {
 /// algorithms for random number generation").
 class Rng {
   public:
+    Rng() = default; // a placeholder (a batch's idle lane), to be assigned before use
     Rng(std::uint64_t pixel, std::uint64_t sample, std::uint64_t seed) {
         m_inc = (mix64(seed * 0x100000001B3ull + sample) << 1) | 1u;
         m_state = mix64(pixel ^ mix64(sample + (seed << 32)));
@@ -36,7 +37,7 @@ class Rng {
     float uniform() { return static_cast<float>(next() >> 8) * 0x1p-24f; }
 
   private:
-    std::uint64_t m_state, m_inc;
+    std::uint64_t m_state = 0, m_inc = 1;
 };
 
 /// Stratum (i, j) of an nx x ny grid of `count` strata for index `s` (nx = ny = k when count = k^2,

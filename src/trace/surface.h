@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "shade/trace.h"
 
@@ -38,9 +39,8 @@ struct SurfacePoint {
     bool front = true; ///< the ray arrives on the side the surface's normal faces
     Vec3 ng, n, v;     ///< geometric and shading normals on the ray's side; v = -ray direction
     const Material* base = nullptr;
-    Material with_textures;
-    bool textured = false;
-    const Material& material() const { return textured ? with_textures : *base; }
+    std::optional<Material> with_textures; // the base with its textures looked up, when it has any
+    const Material& material() const { return with_textures ? *with_textures : *base; }
 };
 
 /// The surface point of `hit` for a ray along `dir`; `footprint` is the world-space side of the
@@ -51,8 +51,8 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
     sp.ng = sp.front ? hit.ng : -hit.ng;
     sp.n = sp.front ? hit.n : -hit.n;
     sp.base = &scene.materials[scene.objects[hit.object].material];
-    sp.textured = has_textures(*sp.base) && hit.uv_per_area > 0;
-    if (sp.textured) {
+    sp.with_textures.reset();
+    if (has_textures(*sp.base) && hit.uv_per_area > 0) {
         const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
         sp.with_textures = textured(*sp.base, hit.uv, lod);
         sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);

@@ -5,6 +5,7 @@
 #include "whitted.h"
 
 #include <atomic>
+#include <bit>
 #include <memory>
 #include <mutex>
 
@@ -21,78 +22,186 @@ namespace {
 // Branches whose path weight falls below this are not traced (docs/raytracer.md#recursion).
 constexpr float kMinPathWeight = 1e-4f;
 constexpr int kTile = 16;
+// Mirror and refraction rays go on as a batch while at least this many lanes follow, up to this
+// depth; past either, one ray at a time.
+constexpr int kMinBatchLanes = 2;
+constexpr int kMaxBatchDepth = 4;
 
 } // namespace
 
+// The set lanes of a batch, lowest first.
+#define SHADE_FOR_LANES(k, mask)                                                                                       \
+    for (unsigned k##_m = (mask), k = 0; k##_m; k##_m &= k##_m - 1)                                                    \
+        if (k = static_cast<unsigned>(std::countr_zero(k##_m)); true)
+
+template <int N>
+void WhittedIntegrator::occluded(const Ray* ray, const float* t_max, unsigned active, bool* blocked) const {
+    if constexpr (N == 1)
+        blocked[0] = (active & 1) && m_accel.occluded(ray[0], t_max[0]);
+    else
+        m_accel.occluded8(ray, t_max, active, blocked);
+}
+
 Rgb WhittedIntegrator::radiance(const Ray& ray, int depth, Rgb weight, Rng& rng, std::uint64_t& rays,
                                 bool* hit_geometry, float travelled) const {
-    ++rays;
-    const std::optional<SurfaceHit> hit = m_accel.intersect(ray);
-    if (hit_geometry) *hit_geometry = hit.has_value();
-    if (!hit) return environment_radiance(m_scene.environment, ray.direction);
-    SurfacePoint sp;
-    surface_point(m_scene, *hit, ray.direction, footprint(travelled + hit->t), sp);
-    const Material& m = sp.material();
-    const float next_travelled = travelled + hit->t;
+    Rgb out;
+    bool hit = false;
+    radiance<1>(&ray, 1, depth, &weight, &rng, rays, &out, &hit, &travelled);
+    if (hit_geometry) *hit_geometry = hit;
+    return out;
+}
 
-    Rgb result = local(*hit, sp, rng, rays).total();
-    if (depth < m_opt.max_depth) {
-        // Mirror and refraction directions need a normal facing the viewer: near silhouettes an
-        // interpolated normal may not, and then the true one is used.
-        const Vec3 nv = dot(sp.n, sp.v) > 0 ? sp.n : sp.ng;
-        const float cos_i = std::max(dot(nv, sp.v), 0.0f);
-        const Rgb f = fresnel_reflectance(m, cos_i, sp.front);
-        const Rgb w_reflect = m.reflection * f;
-        if (max_component(w_reflect * weight) > kMinPathWeight) {
-            const Vec3 r = normalize(reflect(sp.v, nv));
-            const Ray next{offset_ray_origin(hit->p, hit->p_error, sp.ng, r), r};
-            result += w_reflect * radiance(next, depth + 1, weight * w_reflect, rng, rays, nullptr, next_travelled);
+template <int N>
+void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, const Rgb* weight, Rng* rng,
+                                 std::uint64_t& rays, Rgb* out, bool* hit_geometry, const float* travelled) const {
+    static_assert(N == 1 || N == TraceScene::kPacket);
+    rays += static_cast<unsigned>(std::popcount(active));
+    std::optional<SurfaceHit> hit[N];
+    if constexpr (N == 1)
+        hit[0] = m_accel.intersect(ray[0]);
+    else
+        m_accel.intersect8(ray, active, hit);
+    SurfacePoint sp[N];
+    const SurfaceHit* h[N];
+    unsigned lit = 0; // the lanes that hit a surface
+    SHADE_FOR_LANES(k, active) {
+        if (hit_geometry) hit_geometry[k] = hit[k].has_value();
+        if (!hit[k]) {
+            out[k] = environment_radiance(m_scene.environment, ray[k].direction);
+            continue;
         }
-        const bool conductor = m.fresnel == FresnelMode::conductor || m.fresnel == FresnelMode::conductor_approx;
-        if (!conductor && max_component(m.transmission) > 0) {
-            const float eta = sp.front ? m.ior : 1 / m.ior;
-            if (const std::optional<Vec3> t = refract(sp.v, nv, eta)) {
-                const Rgb w_transmit =
-                    m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
-                if (max_component(w_transmit * weight) > kMinPathWeight) {
-                    const Ray next{offset_ray_origin(hit->p, hit->p_error, sp.ng, *t), *t};
-                    result +=
-                        w_transmit * radiance(next, depth + 1, weight * w_transmit, rng, rays, nullptr, next_travelled);
+        lit |= 1u << k;
+        h[k] = &*hit[k];
+        surface_point(m_scene, *hit[k], ray[k].direction, footprint(travelled[k] + hit[k]->t), sp[k]);
+    }
+    ShadingTerms terms[N];
+    local<N>(h, sp, lit, rng, rays, terms);
+    SHADE_FOR_LANES(k, lit) out[k] = terms[k].total();
+
+    if (depth < m_opt.max_depth) {
+        // The mirror and refraction rays of every lane, then each set traced as a batch: every
+        // lane still meets its random numbers in the order a single ray would (its local model,
+        // its reflection's subtree, its refraction's subtree).
+        Ray reflected[N], refracted[N];
+        Rgb w_reflect[N], w_transmit[N], w_path[N];
+        float next_travelled[N];
+        unsigned reflect_lanes = 0, refract_lanes = 0;
+        SHADE_FOR_LANES(k, lit) {
+            const Material& m = sp[k].material();
+            next_travelled[k] = travelled[k] + hit[k]->t;
+            // Mirror and refraction directions need a normal facing the viewer: near silhouettes
+            // an interpolated normal may not, and then the true one is used.
+            const Vec3 nv = dot(sp[k].n, sp[k].v) > 0 ? sp[k].n : sp[k].ng;
+            const float cos_i = std::max(dot(nv, sp[k].v), 0.0f);
+            const Rgb f = fresnel_reflectance(m, cos_i, sp[k].front);
+            w_reflect[k] = m.reflection * f;
+            if (max_component(w_reflect[k] * weight[k]) > kMinPathWeight) {
+                const Vec3 r = normalize(reflect(sp[k].v, nv));
+                reflected[k] = {offset_ray_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, r), r};
+                reflect_lanes |= 1u << k;
+            }
+            const bool conductor = m.fresnel == FresnelMode::conductor || m.fresnel == FresnelMode::conductor_approx;
+            if (!conductor && max_component(m.transmission) > 0) {
+                const float eta = sp[k].front ? m.ior : 1 / m.ior;
+                if (const std::optional<Vec3> t = refract(sp[k].v, nv, eta)) {
+                    w_transmit[k] =
+                        m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
+                    if (max_component(w_transmit[k] * weight[k]) > kMinPathWeight) {
+                        refracted[k] = {offset_ray_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, *t), *t};
+                        refract_lanes |= 1u << k;
+                    }
                 }
             }
         }
+        const auto trace = [&](const Ray* next, unsigned lanes, const Rgb* w) {
+            if (!lanes) return;
+            Rgb got[N];
+            SHADE_FOR_LANES(k, lanes) w_path[k] = weight[k] * w[k];
+            if constexpr (N > 1) {
+                // A batch goes on while enough lanes follow and the recursion is shallow (its
+                // stack frames are N times a single ray's); the rest one ray at a time.
+                if (std::popcount(lanes) >= kMinBatchLanes && depth < kMaxBatchDepth) {
+                    radiance<N>(next, lanes, depth + 1, w_path, rng, rays, got, nullptr, next_travelled);
+                } else {
+                    SHADE_FOR_LANES(k, lanes)
+                    radiance<1>(&next[k], 1, depth + 1, &w_path[k], &rng[k], rays, &got[k], nullptr,
+                                &next_travelled[k]);
+                }
+            } else {
+                radiance<1>(next, lanes, depth + 1, w_path, rng, rays, got, nullptr, next_travelled);
+            }
+            SHADE_FOR_LANES(k, lanes) out[k] += w[k] * got[k];
+        };
+        trace(reflected, reflect_lanes, w_reflect);
+        trace(refracted, refract_lanes, w_transmit);
     }
     // The ray travelled inside this object's medium: Beer-Lambert over its length.
-    if (!sp.front && max_component(m.absorption) > 0) result *= exp(m.absorption * -hit->t);
-    return result;
+    SHADE_FOR_LANES(k, lit) {
+        const Material& m = sp[k].material();
+        if (!sp[k].front && max_component(m.absorption) > 0) out[k] *= exp(m.absorption * -hit[k]->t);
+    }
 }
 
 ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& sp, Rng& rng,
                                       std::uint64_t& rays) const {
-    const Material& m = sp.material();
-    ShadingTerms t{emission_visible(sp) ? m.emission : Rgb{0, 0, 0}, m.ambient * m_scene.ambient, {}, {}};
+    const SurfaceHit* hp = &h;
+    ShadingTerms t;
+    local<1>(&hp, &sp, 1, &rng, rays, &t);
+    return t;
+}
+
+template <int N>
+void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp, unsigned active, Rng* rng,
+                              std::uint64_t& rays, ShadingTerms* t) const {
+    SHADE_FOR_LANES(k, active) {
+        const Material& m = sp[k].material();
+        t[k] = {emission_visible(sp[k]) ? m.emission : Rgb{0, 0, 0}, m.ambient * m_scene.ambient, {}, {}};
+    }
+    if (!active) return;
+    // Per light (or light sample): each lane's shadow ray, then all of them cast together.
+    Ray shadow[N];
+    float distance[N]{};
+    bool blocked[N];
+    LightIncidence inc[N];
+    const auto cast = [&](unsigned lanes) {
+        rays += static_cast<unsigned>(std::popcount(lanes));
+        occluded<N>(shadow, distance, lanes, blocked);
+    };
     for (const Light& light : m_scene.lights) {
         const LightColor& c = light_color(light);
-        const LightIncidence inc = light_incidence(light, h.p);
-        add_light_ambient(t, m, c, inc, m_opt.lighting);
         const float radius = light_radius(light);
+        unsigned lanes = 0;
+        SHADE_FOR_LANES(k, active) {
+            inc[k] = light_incidence(light, h[k]->p);
+            add_light_ambient(t[k], sp[k].material(), c, inc[k], m_opt.lighting);
+            if (radius > 0 || lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
+            shadow[k] = {shadow_origin(*h[k], sp[k].ng, inc[k].l, sp[k].front), inc[k].l};
+            distance[k] = inc[k].distance;
+            lanes |= 1u << k;
+        }
         if (radius <= 0) {
-            if (lambert(sp.n, inc.l) <= 0 || inc.attenuation * inc.spot == 0) continue;
-            ++rays;
-            const bool blocked = m_accel.occluded({shadow_origin(h, sp.ng, inc.l, sp.front), inc.l}, inc.distance);
-            if (!blocked) add_light_direct(t, m, c, inc, sp.n, sp.v, 1.0f);
+            cast(lanes);
+            SHADE_FOR_LANES(k, lanes)
+            if (!blocked[k]) add_light_direct(t[k], sp[k].material(), c, inc[k], sp[k].n, sp[k].v, 1.0f);
             continue;
         }
         // A spherical light: stratified samples over the cone of directions it subtends.
         const int count = m_opt.light_samples;
         for (int s = 0; s < count; ++s) {
-            const Vec2 u = stratified(s, count, rng.uniform(), rng.uniform());
-            const LightSample ls = sample_light(light, h.p, u);
-            const LightIncidence li = light_incidence(light, h.p, ls.point);
-            if (lambert(sp.n, li.l) <= 0 || li.attenuation * li.spot == 0) continue;
-            ++rays;
-            if (!m_accel.occluded({shadow_origin(h, sp.ng, li.l, sp.front), li.l}, li.distance))
-                add_light_direct(t, m, c, li, sp.n, sp.v, 1.0f / static_cast<float>(count));
+            lanes = 0;
+            SHADE_FOR_LANES(k, active) {
+                const Vec2 u = stratified(s, count, rng[k].uniform(), rng[k].uniform());
+                const LightSample ls = sample_light(light, h[k]->p, u);
+                inc[k] = light_incidence(light, h[k]->p, ls.point);
+                if (lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
+                shadow[k] = {shadow_origin(*h[k], sp[k].ng, inc[k].l, sp[k].front), inc[k].l};
+                distance[k] = inc[k].distance;
+                lanes |= 1u << k;
+            }
+            cast(lanes);
+            SHADE_FOR_LANES(k, lanes)
+            if (!blocked[k])
+                add_light_direct(t[k], sp[k].material(), c, inc[k], sp[k].n, sp[k].v, 1.0f / static_cast<float>(count));
         }
     }
     if (m_env_light) {
@@ -100,22 +209,124 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
         // by its radiance, stratified; each unblocked one adds f L cos / pdf, which in the lecture's
         // units is add_light_direct with colour L and weight 1 / (pi pdf count).
         const int count = m_opt.light_samples;
+        Rgb l[N];
+        float pdf[N];
         for (int s = 0; s < count; ++s) {
-            const Vec2 u = stratified(s, count, rng.uniform(), rng.uniform());
-            float pdf = 0;
-            const Vec3 wi = m_env.sample(u, pdf);
-            if (!(pdf > 0) || lambert(sp.n, wi) <= 0) continue;
-            const Rgb l = m_env.radiance(wi);
-            if (max_component(l) <= 0) continue;
-            ++rays;
-            if (m_accel.occluded({shadow_origin(h, sp.ng, wi, sp.front), wi}, INFINITY)) continue;
-            LightIncidence inc;
-            inc.l = wi;
-            add_light_direct(t, m, LightColor{{0, 0, 0}, l, l}, inc, sp.n, sp.v,
-                             1 / (kPi * pdf * static_cast<float>(count)));
+            unsigned lanes = 0;
+            SHADE_FOR_LANES(k, active) {
+                const Vec2 u = stratified(s, count, rng[k].uniform(), rng[k].uniform());
+                pdf[k] = 0;
+                const Vec3 wi = m_env.sample(u, pdf[k]);
+                if (!(pdf[k] > 0) || lambert(sp[k].n, wi) <= 0) continue;
+                l[k] = m_env.radiance(wi);
+                if (max_component(l[k]) <= 0) continue;
+                shadow[k] = {shadow_origin(*h[k], sp[k].ng, wi, sp[k].front), wi};
+                distance[k] = INFINITY;
+                lanes |= 1u << k;
+            }
+            cast(lanes);
+            SHADE_FOR_LANES(k, lanes) {
+                if (blocked[k]) continue;
+                LightIncidence env;
+                env.l = shadow[k].direction;
+                add_light_direct(t[k], sp[k].material(), LightColor{{0, 0, 0}, l[k], l[k]}, env, sp[k].n, sp[k].v,
+                                 1 / (kPi * pdf[k] * static_cast<float>(count)));
+            }
         }
     }
-    return t;
+}
+
+template void WhittedIntegrator::radiance<TraceScene::kPacket>(const Ray*, unsigned, int, const Rgb*, Rng*,
+                                                               std::uint64_t&, Rgb*, bool*, const float*) const;
+
+namespace {
+
+// The pixels of one tile, in blocks of N (1x1, or 4x2 for packets) traced together.
+template <int N>
+void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const CameraMatrices& cam,
+                const RenderOptions& opt, int x0, int y0, Film& film, std::uint64_t& rays) {
+    constexpr int bw = N == 1 ? 1 : 4, bh = N / bw;
+    static_assert(kTile % bw == 0 && kTile % bh == 0);
+    const int width = opt.width, height = opt.height;
+    const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+    for (int by = y0; by < y1; by += bh)
+        for (int bx = x0; bx < x1; bx += bw) {
+            unsigned active = 0;
+            std::uint64_t pixel[N];
+            Rgb sum[N], weight[N];
+            int covered[N];
+            float travelled[N];
+            for (int k = 0; k < N; ++k) {
+                const int x = bx + k % bw, y = by + k / bw;
+                if (x < x1 && y < y1) active |= 1u << k;
+                pixel[k] = static_cast<std::uint64_t>(y) * width + x;
+                sum[k] = {0, 0, 0};
+                weight[k] = {1, 1, 1};
+                covered[k] = 0;
+                travelled[k] = 0;
+            }
+            for (int s = 0; s < opt.spp; ++s) {
+                Rng rng[N];
+                Ray ray[N];
+                Rgb l[N];
+                bool hit[N];
+                SHADE_FOR_LANES(k, active) {
+                    rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
+                    // One sample: the pixel centre. More: stratified jittered over the pixel (box filter).
+                    const Vec2 u =
+                        opt.spp == 1 ? Vec2{0.5f, 0.5f} : stratified(s, opt.spp, rng[k].uniform(), rng[k].uniform());
+                    const Vec2 lens =
+                        scene.camera.aperture > 0 ? Vec2{rng[k].uniform(), rng[k].uniform()} : Vec2{0.5f, 0.5f};
+                    ray[k] = camera_ray(scene.camera, cam, static_cast<float>(bx + static_cast<int>(k) % bw) + u.x,
+                                        static_cast<float>(by + static_cast<int>(k) / bw) + u.y, width, height, lens);
+                }
+                integrator.radiance<N>(ray, active, 0, weight, rng, rays, l, hit, travelled);
+                SHADE_FOR_LANES(k, active) {
+                    sum[k] += l[k];
+                    covered[k] += hit[k];
+                }
+            }
+            SHADE_FOR_LANES(k, active) {
+                film.pixels[pixel[k]] = sum[k] / static_cast<float>(opt.spp);
+                film.alpha[pixel[k]] = static_cast<float>(covered[k]) / static_cast<float>(opt.spp);
+            }
+        }
+}
+
+} // namespace
+
+Film render_whitted(const TraceScene& accel, const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
+                    TraceStats* stats, bool packets) {
+    const int width = opt.width, height = opt.height;
+    Film film(width, height);
+    film.alpha.assign(film.pixels.size(), 0.0f);
+    const CameraMatrices cam =
+        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
+    std::atomic<std::uint64_t> total_rays{0};
+    tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        const WhittedIntegrator integrator(scene, accel, opt);
+        const int tiles_x = (width + kTile - 1) / kTile, tiles_y = (height + kTile - 1) / kTile;
+        std::atomic<int> done{0};
+        std::mutex progress_mutex;
+        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
+            if (tile % opt.tile_stride != opt.tile_offset) return; // another process's part of the frame
+            std::uint64_t rays = 0;
+            const int x0 = (tile % tiles_x) * kTile, y0 = (tile / tiles_x) * kTile;
+            if (packets)
+                trace_tile<TraceScene::kPacket>(integrator, scene, cam, opt, x0, y0, film, rays);
+            else
+                trace_tile<1>(integrator, scene, cam, opt, x0, y0, film, rays);
+            total_rays += rays;
+            const int d = ++done;
+            if (progress) {
+                std::unique_lock lock(progress_mutex, std::try_to_lock);
+                if (lock.owns_lock()) progress(static_cast<float>(d) / static_cast<float>(tiles_x * tiles_y));
+            }
+        });
+    });
+    if (stats) stats->rays = total_rays;
+    return film;
 }
 
 } // namespace detail
@@ -130,54 +341,7 @@ Film render_trace(const Scene& scene, const RenderOptions& opt, const ProgressFn
 
 Film render_trace(const TraceScene& accel, const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
                   TraceStats* stats) {
-    const int width = opt.width, height = opt.height;
-    Film film(width, height);
-    film.alpha.assign(film.pixels.size(), 0.0f);
-    const CameraMatrices cam =
-        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
-    std::atomic<std::uint64_t> total_rays{0};
-    tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
-        const detail::WhittedIntegrator integrator(scene, accel, opt);
-        const int tiles_x = (width + detail::kTile - 1) / detail::kTile,
-                  tiles_y = (height + detail::kTile - 1) / detail::kTile;
-        std::atomic<int> done{0};
-        std::mutex progress_mutex;
-        tbb::parallel_for(0, tiles_x * tiles_y, [&](int tile) {
-            if (tile % opt.tile_stride != opt.tile_offset) return; // another process's part of the frame
-            std::uint64_t rays = 0;
-            const int x0 = (tile % tiles_x) * detail::kTile, y0 = (tile / tiles_x) * detail::kTile;
-            for (int y = y0; y < std::min(height, y0 + detail::kTile); ++y)
-                for (int x = x0; x < std::min(width, x0 + detail::kTile); ++x) {
-                    Rgb sum{0, 0, 0};
-                    int covered = 0;
-                    const std::uint64_t pixel = static_cast<std::uint64_t>(y) * width + x;
-                    for (int s = 0; s < opt.spp; ++s) {
-                        detail::Rng rng(pixel, static_cast<std::uint64_t>(s), opt.seed);
-                        // One sample: the pixel centre. More: stratified jittered over the pixel (box filter).
-                        const Vec2 u = opt.spp == 1 ? Vec2{0.5f, 0.5f}
-                                                    : detail::stratified(s, opt.spp, rng.uniform(), rng.uniform());
-                        const Vec2 lens =
-                            scene.camera.aperture > 0 ? Vec2{rng.uniform(), rng.uniform()} : Vec2{0.5f, 0.5f};
-                        const Ray ray = camera_ray(scene.camera, cam, static_cast<float>(x) + u.x,
-                                                   static_cast<float>(y) + u.y, width, height, lens);
-                        bool hit = false;
-                        sum += integrator.radiance(ray, 0, {1, 1, 1}, rng, rays, &hit);
-                        covered += hit;
-                    }
-                    film.at(x, y) = sum / static_cast<float>(opt.spp);
-                    film.alpha[pixel] = static_cast<float>(covered) / static_cast<float>(opt.spp);
-                }
-            total_rays += rays;
-            const int d = ++done;
-            if (progress) {
-                std::unique_lock lock(progress_mutex, std::try_to_lock);
-                if (lock.owns_lock()) progress(static_cast<float>(d) / static_cast<float>(tiles_x * tiles_y));
-            }
-        });
-    });
-    if (stats) stats->rays = total_rays;
-    return film;
+    return detail::render_whitted(accel, scene, opt, progress, stats, true);
 }
 
 } // namespace shade

@@ -25,14 +25,30 @@ class WhittedIntegrator {
     Rgb radiance(const Ray& ray, int depth, Rgb weight, Rng& rng, std::uint64_t& rays, bool* hit_geometry = nullptr,
                  float travelled = 0) const;
 
+    /// The same for a batch of N rays (1, or TraceScene::kPacket for Embree ray packets), the
+    /// lanes set in `active`: each lane's result, random numbers and ray count are those of
+    /// `radiance` on that lane alone (up to float rounding in the packet traversal). Every array
+    /// has N elements; `out` and `hit_geometry` are written in the active lanes.
+    template <int N>
+    void radiance(const Ray* ray, unsigned active, int depth, const Rgb* weight, Rng* rng, std::uint64_t& rays,
+                  Rgb* out, bool* hit_geometry, const float* travelled) const;
+
     /// The local model at a hit, with shadow rays: emission (front side), ambient, diffuse,
     /// specular; the environment's light (Environment::illuminate) by `light_samples` shadow rays
     /// importance-sampled towards it.
     ShadingTerms local(const SurfaceHit& h, const SurfacePoint& sp, Rng& rng, std::uint64_t& rays) const;
 
+    /// The same for the lanes of a batch of N hits set in `active`, the shadow rays of all the
+    /// lanes towards one light (or one light sample) cast together.
+    template <int N>
+    void local(const SurfaceHit* const* h, const SurfacePoint* sp, unsigned active, Rng* rng, std::uint64_t& rays,
+               ShadingTerms* terms) const;
+
     float footprint(float distance) const { return m_footprint.side(distance); }
 
   private:
+    template <int N> void occluded(const Ray* ray, const float* t_max, unsigned active, bool* blocked) const;
+
     const Scene& m_scene;
     const TraceScene& m_accel;
     const RenderOptions& m_opt;
@@ -40,5 +56,11 @@ class WhittedIntegrator {
     bool m_env_light;
     EnvironmentLight m_env; // the path tracer's environment sampling, when m_env_light
 };
+
+/// The Whitted frame over `accel`: with `packets`, blocks of 4x2 pixels traced as Embree ray
+/// packets (TraceScene::kPacket lanes: camera, shadow and, while enough lanes follow, mirror and
+/// refraction rays); without, one ray at a time. Both give the same picture up to float rounding.
+Film render_whitted(const TraceScene& accel, const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
+                    TraceStats* stats, bool packets);
 
 } // namespace shade::detail
