@@ -60,10 +60,18 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
 }
 
 /// Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe
-/// (SurfaceHit::p_smooth), then offset past its error bound towards the lit side.
-inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {
+/// (SurfaceHit::p_smooth), then offset past its error bound to the side `ng` faces (the side the
+/// ray arrives on). It is the same point for every shadow ray leaving the hit: towards a light on
+/// that side the offset goes that way, and towards one behind the surface it goes that way too (a
+/// shadow ray through its own surface is blocked). One per hit serves all its lights.
+inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, bool front) {
     const Vec3 p = h.p_smooth[front ? 0 : 1];
-    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, dot(ng, l) >= 0 ? l : ng);
+    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, ng);
+}
+/// The same, for a shadow ray towards `l` (which does not move it).
+inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {
+    (void)l;
+    return shadow_origin(h, ng, front);
 }
 
 /// Whether the emission of the surface at `sp` reaches the viewer (front side, or two-sided).

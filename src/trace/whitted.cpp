@@ -163,6 +163,8 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
     float distance[N]{};
     bool blocked[N];
     LightIncidence inc[N];
+    Vec3 origin[N]; // one shadow-ray origin per hit serves every light (surface.h)
+    SHADE_FOR_LANES(k, active) origin[k] = shadow_origin(*h[k], sp[k].ng, sp[k].front);
     const auto cast = [&](unsigned lanes) {
         rays += static_cast<unsigned>(std::popcount(lanes));
         occluded<N>(shadow, distance, lanes, blocked);
@@ -175,7 +177,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
             inc[k] = light_incidence(light, h[k]->p);
             add_light_ambient(t[k], sp[k].material(), c, inc[k], m_opt.lighting);
             if (radius > 0 || lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
-            shadow[k] = {shadow_origin(*h[k], sp[k].ng, inc[k].l, sp[k].front), inc[k].l};
+            shadow[k] = {origin[k], inc[k].l};
             distance[k] = inc[k].distance;
             lanes |= 1u << k;
         }
@@ -194,7 +196,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
                 const LightSample ls = sample_light(light, h[k]->p, u);
                 inc[k] = light_incidence(light, h[k]->p, ls.point);
                 if (lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
-                shadow[k] = {shadow_origin(*h[k], sp[k].ng, inc[k].l, sp[k].front), inc[k].l};
+                shadow[k] = {origin[k], inc[k].l};
                 distance[k] = inc[k].distance;
                 lanes |= 1u << k;
             }
@@ -220,7 +222,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
                 if (!(pdf[k] > 0) || lambert(sp[k].n, wi) <= 0) continue;
                 l[k] = m_env.radiance(wi);
                 if (max_component(l[k]) <= 0) continue;
-                shadow[k] = {shadow_origin(*h[k], sp[k].ng, wi, sp[k].front), wi};
+                shadow[k] = {origin[k], wi};
                 distance[k] = INFINITY;
                 lanes |= 1u << k;
             }
