@@ -472,7 +472,7 @@ Scene packet_scene() {
 } // namespace
 
 TEST(TracePackets, SameHitsAsOneRayAtATime) {
-    // Random rays through the scene, in random subsets of lanes: intersect8 and occluded8 answer
+    // Random rays through the scene, in random subsets of lanes: intersect_packet and occluded_packet answer
     // what intersect and occluded answer ray by ray.
     const Scene s = packet_scene();
     const TraceScene accel(s);
@@ -495,11 +495,12 @@ TEST(TracePackets, SameHitsAsOneRayAtATime) {
             rays[k] = {o, normalize(coherent ? centre + jitter * 0.1f : jitter)};
             t_max[k] = 0.5f + 6 * uniform();
         }
-        const unsigned active = batch < 50 ? 0xFFu : static_cast<unsigned>(uniform() * 256);
+        const unsigned all = (1u << TraceScene::kPacket) - 1;
+        const unsigned active = batch < 50 ? all : static_cast<unsigned>(uniform() * static_cast<float>(all + 1));
         std::optional<SurfaceHit> h[TraceScene::kPacket];
         bool blocked[TraceScene::kPacket];
-        accel.intersect8(rays, active, h);
-        accel.occluded8(rays, t_max, active, blocked);
+        accel.intersect_packet(rays, active, h);
+        accel.occluded_packet(rays, t_max, active, blocked);
         for (int k = 0; k < TraceScene::kPacket; ++k) {
             if (!((active >> k) & 1)) {
                 EXPECT_FALSE(h[k]);
@@ -526,7 +527,7 @@ TEST(TracePackets, SameHitsAsOneRayAtATime) {
 }
 
 TEST(TracePackets, SamePictureAsOneRayAtATime) {
-    // The whole frame both ways (4x2 packets and single rays), with soft shadows, environment
+    // The whole frame both ways (4x4 packets and single rays), with soft shadows, environment
     // light, mirror, glass and several samples per pixel: the same picture up to float rounding.
     const Scene s = packet_scene();
     RenderOptions o = opts(61, 43); // not a multiple of the tile or block size: partial blocks

@@ -57,13 +57,14 @@ class TraceScene {
     /// Whether anything lies along `ray` with distance in (0, t_max).
     bool occluded(const Ray& ray, float t_max) const;
 
-    /// Eight rays at once, those whose bit is set in `active` (bit k: rays[k]): Embree ray
-    /// packets, faster than one at a time when the rays are coherent (a block of camera rays, the
+    /// kPacket rays at once, those whose bit is set in `active` (bit k: rays[k]): Embree ray
+    /// packets (16 lanes: on AVX-512 Embree's native width, elsewhere Embree splits them), faster
+    /// than one at a time when the rays are coherent (a block of camera rays, the
     /// shadow rays of neighbouring points towards one light). The same answers as `intersect` and
     /// `occluded` ray by ray, up to float rounding; inactive lanes come back empty / unblocked.
-    static constexpr int kPacket = 8;
-    void intersect8(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const;
-    void occluded8(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const;
+    static constexpr int kPacket = 16;
+    void intersect_packet(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const;
+    void occluded_packet(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const;
 
     struct Impl;
 

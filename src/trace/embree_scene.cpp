@@ -318,7 +318,7 @@ constexpr int kMinPacketLanes = 3;
 
 // The lanes of an Embree packet from ours (inactive lanes: valid 0).
 template <class RTCRayPacket>
-void to_rtc8(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket& r, int* valid) {
+void to_rtc_packet(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket& r, int* valid) {
     for (int k = 0; k < TraceScene::kPacket; ++k) {
         valid[k] = (active >> k) & 1 ? -1 : 0;
         const Ray& ray = rays[valid[k] ? k : std::countr_zero(active)]; // inactive lanes: a copy of an active one
@@ -338,7 +338,7 @@ void to_rtc8(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket&
 }
 } // namespace
 
-void TraceScene::intersect8(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const {
+void TraceScene::intersect_packet(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const {
     if (std::popcount(active) < kMinPacketLanes) {
         for (int k = 0; k < kPacket; ++k) hits[k] = (active >> k) & 1 ? intersect(rays[k]) : std::nullopt;
         return;
@@ -346,11 +346,11 @@ void TraceScene::intersect8(const Ray* rays, unsigned active, std::optional<Surf
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    alignas(32) RTCRayHit8 rh;
-    alignas(32) int valid[kPacket];
-    to_rtc8(rays, nullptr, active, rh.ray, valid);
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[kPacket];
+    to_rtc_packet(rays, nullptr, active, rh.ray, valid);
     for (int k = 0; k < kPacket; ++k) rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
-    rtcIntersect8(valid, m_impl->rtc, &ctx, &rh);
+    rtcIntersect16(valid, m_impl->rtc, &ctx, &rh);
     for (int k = 0; k < kPacket; ++k)
         hits[k] = valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID
                       ? std::optional<SurfaceHit>(m_impl->hit_from(rays[k], rh.ray.tfar[k], rh.hit.geomID[k],
@@ -358,7 +358,7 @@ void TraceScene::intersect8(const Ray* rays, unsigned active, std::optional<Surf
                       : std::nullopt;
 }
 
-void TraceScene::occluded8(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const {
+void TraceScene::occluded_packet(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const {
     if (std::popcount(active) < kMinPacketLanes) {
         for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(rays[k], t_max[k]);
         return;
@@ -366,10 +366,10 @@ void TraceScene::occluded8(const Ray* rays, const float* t_max, unsigned active,
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-    alignas(32) RTCRay8 r;
-    alignas(32) int valid[kPacket];
-    to_rtc8(rays, t_max, active, r, valid);
-    rtcOccluded8(valid, m_impl->rtc, &ctx, &r);
+    alignas(64) RTCRay16 r;
+    alignas(64) int valid[kPacket];
+    to_rtc_packet(rays, t_max, active, r, valid);
+    rtcOccluded16(valid, m_impl->rtc, &ctx, &r);
     for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
 }
 

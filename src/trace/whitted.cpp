@@ -39,7 +39,7 @@ void WhittedIntegrator::occluded(const Ray* ray, const float* t_max, unsigned ac
     if constexpr (N == 1)
         blocked[0] = (active & 1) && m_accel.occluded(ray[0], t_max[0]);
     else
-        m_accel.occluded8(ray, t_max, active, blocked);
+        m_accel.occluded_packet(ray, t_max, active, blocked);
 }
 
 Rgb WhittedIntegrator::radiance(const Ray& ray, int depth, Rgb weight, Rng& rng, std::uint64_t& rays,
@@ -60,7 +60,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
     if constexpr (N == 1)
         hit[0] = m_accel.intersect(ray[0]);
     else
-        m_accel.intersect8(ray, active, hit);
+        m_accel.intersect_packet(ray, active, hit);
     SurfacePoint sp[N];
     const SurfaceHit* h[N];
     unsigned lit = 0; // the lanes that hit a surface
@@ -243,7 +243,7 @@ template void WhittedIntegrator::radiance<TraceScene::kPacket>(const Ray*, unsig
 
 namespace {
 
-// The pixels of one tile, in blocks of N (1x1, or 4x2 for packets) traced together.
+// The pixels of one tile, in blocks of N (1x1, or 4x4 for packets) traced together.
 template <int N>
 void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const CameraMatrices& cam,
                 const RenderOptions& opt, int x0, int y0, Film& film, std::uint64_t& rays) {

@@ -57,7 +57,7 @@ class WhittedIntegrator {
     EnvironmentLight m_env; // the path tracer's environment sampling, when m_env_light
 };
 
-/// The Whitted frame over `accel`: with `packets`, blocks of 4x2 pixels traced as Embree ray
+/// The Whitted frame over `accel`: with `packets`, blocks of 4x4 pixels traced as Embree ray
 /// packets (TraceScene::kPacket lanes: camera, shadow and, while enough lanes follow, mirror and
 /// refraction rays); without, one ray at a time. Both give the same picture up to float rounding.
 Film render_whitted(const TraceScene& accel, const Scene& scene, const RenderOptions& opt, const ProgressFn& progress,
