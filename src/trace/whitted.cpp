@@ -172,10 +172,12 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
     for (const Light& light : m_scene.lights) {
         const LightColor& c = light_color(light);
         const float radius = light_radius(light);
+        // Most lights have no ambient part: then it adds nothing, and is not evaluated.
+        const bool ambient = c.ambient.x != 0 || c.ambient.y != 0 || c.ambient.z != 0;
         unsigned lanes = 0;
         SHADE_FOR_LANES(k, active) {
             inc[k] = light_incidence(light, h[k]->p);
-            add_light_ambient(t[k], sp[k].material(), c, inc[k], m_opt.lighting);
+            if (ambient) add_light_ambient(t[k], sp[k].material(), c, inc[k], m_opt.lighting);
             if (radius > 0 || lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
             shadow[k] = {origin[k], inc[k].l};
             distance[k] = inc[k].distance;
