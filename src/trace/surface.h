@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "shade/trace.h"
 
@@ -38,9 +39,8 @@ struct SurfacePoint {
     bool front = true; ///< the ray arrives on the side the surface's normal faces
     Vec3 ng, n, v;     ///< geometric and shading normals on the ray's side; v = -ray direction
     const Material* base = nullptr;
-    Material with_textures;
-    bool textured = false;
-    const Material& material() const { return textured ? with_textures : *base; }
+    std::optional<Material> with_textures; // the base with its textures looked up, when it has any
+    const Material& material() const { return with_textures ? *with_textures : *base; }
 };
 
 /// The surface point of `hit` for a ray along `dir`; `footprint` is the world-space side of the
@@ -51,8 +51,8 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
     sp.ng = sp.front ? hit.ng : -hit.ng;
     sp.n = sp.front ? hit.n : -hit.n;
     sp.base = &scene.materials[scene.objects[hit.object].material];
-    sp.textured = has_textures(*sp.base) && hit.uv_per_area > 0;
-    if (sp.textured) {
+    sp.with_textures.reset();
+    if (has_textures(*sp.base) && hit.uv_per_area > 0) {
         const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
         sp.with_textures = textured(*sp.base, hit.uv, lod);
         sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);
@@ -60,10 +60,18 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
 }
 
 /// Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe
-/// (SurfaceHit::p_smooth), then offset past its error bound towards the lit side.
-inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {
+/// (SurfaceHit::p_smooth), then offset past its error bound to the side `ng` faces (the side the
+/// ray arrives on). It is the same point for every shadow ray leaving the hit: towards a light on
+/// that side the offset goes that way, and towards one behind the surface it goes that way too (a
+/// shadow ray through its own surface is blocked). One per hit serves all its lights.
+inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, bool front) {
     const Vec3 p = h.p_smooth[front ? 0 : 1];
-    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, dot(ng, l) >= 0 ? l : ng);
+    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, ng);
+}
+/// The same, for a shadow ray towards `l` (which does not move it).
+inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {
+    (void)l;
+    return shadow_origin(h, ng, front);
 }
 
 /// Whether the emission of the surface at `sp` reaches the viewer (front side, or two-sided).
