@@ -1,8 +1,10 @@
 // The OBJ reader: faces, indices, normals as given or generated, and strict diagnostics.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "io/obj_data.h"
 #include "shade/io.h"
@@ -266,13 +268,29 @@ TEST(ObjFast, EqualsTheReferenceReaderForAnyChunking) {
 
 TEST(ObjFast, GivesUpOnAnythingTheReferenceReportsOrWarnsAbout) {
     const std::string ok = "v 0 0 0\nv 1 0 0\nv 0 1 0\n";
-    for (std::string bad : {"f 1 2 4\n", "f 1 2 -4\n", "f 0 1 2\n", "f 1 2\n", "f 1/9 2 3\n", "f 1//1 2 3\n",
-                            "f 1 2 3/1/1/1\n", "f 1 2 x\n", "f 99999999999999999999 1 2\n", "v 1 2\n",
-                            "v 1 2 3 4 5 6 7 8\n", "vn 1 2\n", "v 1 nan 0\n", "v 1 1e99 0\n", "vt\n", "s\n",
-                            "s 1 2\n", "s -1\n", "vp 0.5\nf 1 2 3\n", "curv 0 1\n", "f 1 2 3\ncstype bezier\n"}) {
+    for (std::string bad : {"f 1 2 4\n",
+                            "f 1 2 -4\n",
+                            "f 0 1 2\n",
+                            "f 1 2\n",
+                            "f 1/9 2 3\n",
+                            "f 1//1 2 3\n",
+                            "f 1 2 3/1/1/1\n",
+                            "f 1 2 x\n",
+                            "f 99999999999999999999 1 2\n",
+                            "v 1 2\n",
+                            "v 1 2 3 4 5 6 7 8\n",
+                            "vn 1 2\n",
+                            "v 1 nan 0\n",
+                            "v 1 1e99 0\n",
+                            "vt\n",
+                            "s\n",
+                            "s 1 2\n",
+                            "s -1\n",
+                            "vp 0.5\nf 1 2 3\n",
+                            "curv 0 1\n",
+                            "f 1 2 3\ncstype bezier\n"}) {
         const std::string text = ok + bad;
-        for (std::size_t chunks : {1, 3})
-            EXPECT_FALSE(obj::read_fast(text, chunks).has_value()) << bad;
+        for (std::size_t chunks : {1, 3}) EXPECT_FALSE(obj::read_fast(text, chunks).has_value()) << bad;
     }
     EXPECT_FALSE(obj::read_fast("v 0 0 0\n# no faces\n", 1).has_value()); // the reference says "no faces"
     // What the reference accepts, the fast reader accepts: the same file with a clean tail.
@@ -381,4 +399,224 @@ TEST(Mtl, NegativeColoursAndNsAreErrorsAtTheirPosition) {
     EXPECT_NE(mtl_error(obj_with_mtl("negns", "Ns -3\n")).find("negns.mtl:2:4: Ns: -3 is out of range"),
               std::string::npos);
     EXPECT_NE(mtl_error(obj_with_mtl("bigke", "Ke 1e31\n")).find("Ke: 1e+31 is out of range"), std::string::npos);
+}
+
+namespace {
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kStrings = 100000; // the sanitized build runs ten times slower
+#else
+constexpr int kStrings = 1000000;
+#endif
+
+std::uint32_t float_bits(float f) {
+    std::uint32_t u;
+    std::memcpy(&u, &f, sizeof u);
+    return u;
+}
+
+// A number as OBJ files and other writers spell them: fixed or scientific, short or with more
+// digits than a float holds, signs, -0, exponents near and beyond the fast path's range.
+std::string random_number(std::mt19937& rng) {
+    std::uniform_int_distribution<int> pick(0, 99);
+    std::string s;
+    const int sign = pick(rng);
+    if (sign < 30)
+        s += '-';
+    else if (sign < 35)
+        s += '+';
+    const int digits = pick(rng) < 70 ? 1 + pick(rng) % 9 : 1 + pick(rng) % 25;
+    const int point = pick(rng) < 80 ? pick(rng) % (digits + 1) : -1; // where '.' goes, -1: none
+    const bool zeros = pick(rng) < 10;                                // leading zeros: 0.000123
+    for (int i = 0; i < digits; ++i) {
+        if (i == point) s += '.';
+        s += static_cast<char>('0' + ((zeros && i < digits / 2) ? 0 : pick(rng) % 10));
+    }
+    if (point == digits) s += '.';
+    if (pick(rng) < 25) {
+        s += pick(rng) % 2 ? 'e' : 'E';
+        const int es = pick(rng) % 3;
+        if (es == 1) s += '-';
+        if (es == 2) s += '+';
+        s += std::to_string(pick(rng) < 80 ? pick(rng) % 30 : pick(rng) % 2 == 0 ? 30 + pick(rng) : 12345);
+    }
+    return s;
+}
+
+// Random bytes from the characters a number uses (most of them not numbers).
+std::string random_garbage(std::mt19937& rng) {
+    static constexpr char kChars[] = "0123456789.-+eEinfatyxX";
+    std::uniform_int_distribution<int> len(1, 8), ch(0, sizeof kChars - 2);
+    std::string s;
+    for (int i = len(rng); i > 0; --i) s += kChars[ch(rng)];
+    return s;
+}
+} // namespace
+
+TEST(ObjNumbers, FastFloatParserEqualsFromChars) {
+    // parse_float (the hand-written common forms, from_chars for the rest) against from_chars
+    // alone: the same tokens accepted, the same float bit for bit (-0 included).
+    std::mt19937 rng(12345);
+    const auto same = [](const std::string& s) {
+        const auto fast = obj::parse_float(s), ref = obj::parse_float_reference(s);
+        if (fast.has_value() != ref.has_value()) return false;
+        return !fast || float_bits(*fast) == float_bits(*ref);
+    };
+    int failures = 0;
+    for (int i = 0; i < kStrings && failures < 10; ++i) {
+        const std::string s = i % 8 == 7 ? random_garbage(rng) : random_number(rng);
+        if (!same(s)) {
+            ADD_FAILURE() << "'" << s << "'";
+            ++failures;
+        }
+    }
+    // Decimals next to the halfway points between neighbouring floats (where rounding first to
+    // double and then to float could differ from rounding once), and the floats themselves.
+    std::uniform_int_distribution<std::uint32_t> any_bits(0x00800000u, 0x7F000000u);
+    for (int i = 0; i < kStrings / 4 && failures < 10; ++i) {
+        std::uint32_t u = any_bits(rng);
+        float f, g;
+        std::memcpy(&f, &u, sizeof f);
+        ++u;
+        std::memcpy(&g, &u, sizeof g);
+        const double mid = (static_cast<double>(f) + static_cast<double>(g)) / 2;
+        char buf[64];
+        for (const int precision : {9, 12, 16, 17, 18, 19}) {
+            std::snprintf(buf, sizeof buf, "%.*g", precision, i % 2 ? mid : static_cast<double>(f));
+            if (!same(buf)) {
+                ADD_FAILURE() << "'" << buf << "'";
+                ++failures;
+            }
+        }
+    }
+    for (const char* s : {"-0",
+                          "0",
+                          "+0",
+                          "-0.0",
+                          "0.",
+                          ".5",
+                          "-.5",
+                          "5.",
+                          "1e5",
+                          "1E+5",
+                          "1e-5",
+                          "-1e-0",
+                          "1e22",
+                          "1e23",
+                          "1e-22",
+                          "1e-23",
+                          "9007199254740992",
+                          "9007199254740993",
+                          "16777217",
+                          "0.000000000000000000001",
+                          "1234567890123456789",
+                          "12345678901234567890",
+                          "1e",
+                          "1e+",
+                          "-",
+                          "+",
+                          ".",
+                          "e5",
+                          "1.2.3",
+                          "+-1",
+                          "--1",
+                          "1-",
+                          "0x10",
+                          "inf",
+                          "-nan",
+                          "1e99999"})
+        EXPECT_TRUE(same(s)) << s;
+    EXPECT_EQ(float_bits(*obj::parse_float("-0")), 0x80000000u);
+    EXPECT_EQ(*obj::parse_float("-4.500000"), -4.5f);
+}
+
+namespace {
+// A random valid OBJ: attributes and faces interleaved, every corner form, absolute and relative
+// indices, polygons, materials switched back and forth, numbers in random_number's spellings,
+// zero-length and repeated normals, comments, CRLF and blank lines.
+std::string random_obj(std::mt19937& rng, int statements) {
+    std::uniform_int_distribution<int> pick(0, 99);
+    std::string s = "mtllib m.mtl\n";
+    int nv = 0, nvt = 0, nvn = 0;
+    const char* materials[] = {"a", "b", "c d"};
+    for (int i = 0; i < statements; ++i) {
+        const int what = pick(rng);
+        const auto number = [&] {
+            if (pick(rng) < 60) return std::to_string(pick(rng) / 10.0f - 5);
+            for (;;) // a finite float (the others are errors)
+                if (std::string n = random_number(rng); obj::parse_float_reference(n)) return n;
+        };
+        if (what < 30 || nv < 3) {
+            s += "v " + number() + " " + number() + " " + number() + (pick(rng) < 10 ? " 1" : "") + "\n";
+            ++nv;
+        } else if (what < 45) {
+            s += pick(rng) < 5 ? std::string("vn 0 0 0") : "vn " + number() + " " + number() + " " + number();
+            s += pick(rng) < 10 ? "\r\n" : "\n";
+            ++nvn;
+        } else if (what < 55) {
+            s += "vt " + number() + (pick(rng) < 80 ? " " + number() : "") + "\n";
+            ++nvt;
+        } else if (what < 58) {
+            s += std::string("usemtl ") + materials[pick(rng) % 3] + "\n";
+        } else if (what < 60) {
+            s += pick(rng) < 50 ? "# a comment\n" : "\n  \t\n";
+        } else {
+            const int corners = pick(rng) < 85 ? 3 : 4 + pick(rng) % 4;
+            const int form = pick(rng) % 4; // v, v/vt, v//vn, v/vt/vn: one form per face
+            s += "f";
+            for (int k = 0; k < corners; ++k) {
+                const auto index = [&](int count) {
+                    const int at = pick(rng) % count;
+                    return std::to_string(pick(rng) < 30 ? -(count - at) : at + 1);
+                };
+                s += " " + index(nv);
+                if (form == 1 && nvt > 0) s += "/" + index(nvt);
+                if (form == 2 && nvn > 0) s += "//" + index(nvn);
+                if (form == 3 && nvt > 0 && nvn > 0) s += "/" + index(nvt) + "/" + index(nvn);
+            }
+            s += pick(rng) < 5 ? " # face\n" : "\n";
+        }
+    }
+    return s;
+}
+
+template <class T> bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+    return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0);
+}
+} // namespace
+
+TEST(ObjFast, RandomFilesEqualTheReferenceAndBuildTheSameMeshes) {
+    // The fast reader against the reference reader on random files, for several chunkings; and
+    // each material group's mesh built from its indices against the mesh built from the corners'
+    // values (the reference build_mesh): positions, normals, uvs and indices equal.
+    std::mt19937 rng(7);
+    for (int file = 0; file < 20; ++file) {
+        const std::string text = random_obj(rng, 3000);
+        const obj::Data ref = obj::read_reference(text, "r.obj", nullptr);
+        for (std::size_t chunks : {1, 2, 5, 64}) {
+            const auto fast = obj::read_fast(text, chunks);
+            ASSERT_TRUE(fast.has_value()) << "file " << file << ", " << chunks << " chunks";
+            EXPECT_TRUE(*fast == ref) << "file " << file << ", " << chunks << " chunks";
+        }
+        for (const obj::Group& g : ref.groups) {
+            std::vector<IndexedCorner> with_normals;
+            std::vector<MeshCorner> values;
+            for (std::size_t t = 0; t + 2 < g.corners.size(); t += 3) {
+                if (g.corners[t].normal < 0 || g.corners[t + 1].normal < 0 || g.corners[t + 2].normal < 0) continue;
+                for (std::size_t k = t; k < t + 3; ++k) {
+                    const IndexedCorner& c = g.corners[k];
+                    with_normals.push_back(c);
+                    values.push_back(
+                        {c.position, ref.normals[static_cast<std::size_t>(c.normal)],
+                         c.uv >= 0 ? std::optional(ref.uvs[static_cast<std::size_t>(c.uv)]) : std::nullopt});
+                }
+            }
+            const Mesh by_index = build_mesh(ref.positions, ref.normals, ref.uvs, with_normals, kDefaultCreaseAngle);
+            const Mesh by_value = build_mesh(ref.positions, values, kDefaultCreaseAngle);
+            EXPECT_EQ(by_index.indices, by_value.indices) << "file " << file << " group " << g.material;
+            // Bit for bit: a normal of overflowing numbers normalises to NaN in both.
+            EXPECT_TRUE(same_bits(by_index.positions, by_value.positions));
+            EXPECT_TRUE(same_bits(by_index.normals, by_value.normals));
+            EXPECT_TRUE(same_bits(by_index.uvs, by_value.uvs));
+        }
+    }
 }

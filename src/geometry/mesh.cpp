@@ -7,6 +7,7 @@
 #include <cstring>
 #include <unordered_map>
 
+#include "geometry/huge_pages.h"
 #include "shade/geometry.h"
 
 namespace shade {
@@ -214,17 +215,28 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
         }
         return build_mesh(positions, values, crease_angle);
     }
-    std::vector<Vec3> unit(normals.size());
-    for (std::size_t i = 0; i < normals.size(); ++i) unit[i] = normalize(normals[i]);
+    // Positions are looked up in the range the corners use (a group of a large file uses a
+    // small part of its positions).
+    std::uint32_t lo = 0xFFFFFFFFu, hi = 0;
+    for (const IndexedCorner& c : corners) lo = std::min(lo, c.position), hi = std::max(hi, c.position);
+    const std::size_t range = corners.empty() ? 0 : std::size_t{hi} - lo + 1;
     constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-    std::vector<std::uint32_t> first(positions.size(), kNone); // the first vertex made at each position
+    // The first vertex made at each position, and the normal and uv indices it was made from:
+    // a corner with the same indices is that vertex without computing its key (unless its
+    // normal has no length, when the vertex takes its triangle's normal).
+    std::vector<std::uint32_t> first(range, kNone);
+    struct Source {
+        std::int32_t normal, uv;
+    };
+    std::vector<Source> source;
     std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> others;
     Mesh mesh;
-    mesh.indices.reserve(corners.size());
-    const std::size_t expect = std::min(positions.size(), corners.size()); // one vertex a position, usually
-    mesh.positions.reserve(expect);
-    mesh.normals.reserve(expect);
-    if (has_uvs) mesh.uvs.reserve(expect);
+    const std::size_t expect = std::min(range, corners.size()); // one vertex a position, usually
+    detail::reserve_huge(mesh.indices, corners.size());
+    detail::reserve_huge(mesh.positions, expect);
+    detail::reserve_huge(mesh.normals, expect);
+    source.reserve(expect);
+    if (has_uvs) detail::reserve_huge(mesh.uvs, expect);
     const auto key_of = [](Vec3 n, Vec2 uv) {
         return std::array<std::uint32_t, 5>{bits(n.x), bits(n.y), bits(n.z), bits(uv.x), bits(uv.y)};
     };
@@ -234,12 +246,17 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
         const Vec3 ng = cross(b - a, e - a);
         if (!(dot(ng, ng) > 0)) continue;
         for (int k = 0; k < 3; ++k) {
-            Vec3 n = unit[c[k].normal];
-            if (dot(n, n) == 0) n = normalize(ng);
-            const Vec2 uv = c[k].uv >= 0 ? uvs[c[k].uv] : Vec2{0, 0};
-            const auto key = key_of(n, uv);
             const auto next = static_cast<std::uint32_t>(mesh.positions.size());
-            std::uint32_t& at = first[c[k].position];
+            std::uint32_t& at = first[c[k].position - lo];
+            if (at != kNone && source[at].normal == c[k].normal && source[at].uv == c[k].uv) {
+                mesh.indices.push_back(at);
+                continue;
+            }
+            Vec3 n = normalize(normals[static_cast<std::size_t>(c[k].normal)]);
+            const bool usable = dot(n, n) != 0;
+            if (!usable) n = normalize(ng);
+            const Vec2 uv = c[k].uv >= 0 ? uvs[static_cast<std::size_t>(c[k].uv)] : Vec2{0, 0};
+            const auto key = key_of(n, uv);
             std::uint32_t id = next;
             if (at == kNone) {
                 at = next;
@@ -254,6 +271,7 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
                 mesh.positions.push_back(positions[c[k].position]);
                 mesh.normals.push_back(n);
                 if (has_uvs) mesh.uvs.push_back(uv);
+                source.push_back(usable ? Source{c[k].normal, c[k].uv} : Source{-1, -1});
             }
             mesh.indices.push_back(id);
         }

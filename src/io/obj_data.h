@@ -4,6 +4,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,8 +16,77 @@
 
 namespace shade::obj {
 
+namespace detail {
+
+inline constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+
+inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
+
+} // namespace detail
+
+/// The common decimal forms of a number, `[-]digits[.digits][(e|E)[+|-]digits]`, read from `p`
+/// up to the first character that cannot continue it: where it stopped, or nullptr when the
+/// number is not one this path decides exactly (then from_chars must). The value is the
+/// correctly rounded float, as from_chars gives it: the significand (at most 19 digits, below
+/// 2^53) and the power of ten (|e| <= 22) are exact doubles, so one multiplication or division
+/// rounds the decimal value once to the nearest double (Clinger 1990, "How to read floating
+/// point numbers accurately"); rounding that double to float then gives the float nearest to
+/// the decimal value unless the double lies exactly halfway between two floats (the halfway
+/// points are doubles, and rounding is monotonic), and that case, subnormal results and
+/// anything longer go to from_chars. tests/test_obj.cpp compares the two on millions of strings.
+inline const char* parse_float_prefix(const char* p, const char* end, float& out) {
+    const bool negative = p != end && *p == '-';
+    p += negative;
+    std::uint64_t m = 0;
+    const char* const first = p;
+    while (p != end && detail::is_digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+    long digits = p - first, fraction = 0;
+    if (p != end && *p == '.') {
+        const char* const f = ++p;
+        while (p != end && detail::is_digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+        fraction = p - f;
+        digits += fraction;
+    }
+    if (digits == 0 || digits > 19) return nullptr;
+    long e = 0;
+    if (p != end && (*p == 'e' || *p == 'E')) {
+        ++p;
+        const bool minus = p != end && *p == '-';
+        p += p != end && (*p == '-' || *p == '+');
+        const char* const s = p;
+        while (p != end && detail::is_digit(*p) && p - s < 4) e = e * 10 + (*p++ - '0');
+        if (p == s || (p != end && detail::is_digit(*p))) return nullptr;
+        if (minus) e = -e;
+    }
+    e -= fraction;
+    double d = 0;
+    if (m != 0) {
+        if (m > (std::uint64_t{1} << 53) || e < -22 || e > 22) return nullptr;
+        d = e < 0 ? static_cast<double>(m) / detail::kPow10[-e] : static_cast<double>(m) * detail::kPow10[e];
+        std::uint64_t bits = 0;
+        std::memcpy(&bits, &d, sizeof bits);
+        constexpr std::uint64_t kBelowFloat = (std::uint64_t{1} << 29) - 1; // the 29 fraction bits a float drops
+        if (d < 0x1p-126 || (bits & kBelowFloat) == (std::uint64_t{1} << 28)) return nullptr;
+    }
+    const auto f = static_cast<float>(d); // at most 2^53 * 1e22 < FLT_MAX: finite
+    out = negative ? -f : f;
+    return p;
+}
+
 /// A number token of an OBJ or MTL file: the whole token, finite, an optional leading '+'.
+/// std::from_chars decides; parse_float_prefix answers first where it can (the same value).
 inline std::optional<float> parse_float(std::string_view s) {
+    float v = 0;
+    if (!s.empty() && s[0] == '+') s.remove_prefix(1);
+    if (parse_float_prefix(s.data(), s.data() + s.size(), v) == s.data() + s.size()) return v;
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (res.ec != std::errc() || res.ptr != s.data() + s.size() || !std::isfinite(v)) return std::nullopt;
+    return v;
+}
+
+/// parse_float by std::from_chars alone: the reference the tests hold parse_float to.
+inline std::optional<float> parse_float_reference(std::string_view s) {
     float v = 0;
     if (!s.empty() && s[0] == '+') s.remove_prefix(1);
     const auto res = std::from_chars(s.data(), s.data() + s.size(), v);

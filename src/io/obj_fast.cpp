@@ -1,24 +1,42 @@
-// The fast OBJ geometry reader (obj_data.h): the file cut at line ends into chunks parsed in
-// parallel without per-statement allocation, then joined: attribute arrays concatenated,
-// relative and absolute indices resolved against the counts defined so far, triangles sorted
-// into their material groups. It accepts exactly what the reference reader accepts without a
-// diagnostic, and gives up (std::nullopt) on anything else, so that every message comes from
-// the reference reader.
+// The fast OBJ geometry reader (obj_data.h). The file is cut at line ends into chunks, and read
+// in two parallel passes over them: the first counts what each chunk defines (vertices,
+// normals, texture coordinates, triangles) and collects its material and smoothing statements;
+// from those counts every attribute and every triangle has its place in the result before a
+// number is read, so the second pass parses straight into the final arrays, resolving relative
+// and absolute indices against the counts defined so far and writing each triangle into its
+// material group. Nothing is allocated per statement and nothing is copied afterwards. It
+// accepts exactly what the reference reader accepts without a diagnostic, and gives up
+// (std::nullopt) on anything else, so that every message comes from the reference reader.
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <cstring>
+#include <span>
 #include <thread>
 #include <unordered_map>
 
 #include <tbb/parallel_for.h>
 
+#include "geometry/huge_pages.h"
 #include "io/obj_data.h"
 
 namespace shade::obj {
 
 namespace {
 
+// Eight bytes at a time in a 64-bit word (byte 0 the first in memory: little-endian).
+namespace swar {
+static_assert(std::endian::native == std::endian::little, "the byte scans assume a little-endian machine");
+constexpr std::uint64_t kOnes = 0x0101010101010101ull, kHigh = 0x8080808080808080ull, kLow7 = 0x7F7F7F7F7F7F7F7Full;
+// The high bit of every byte of x equal to c, exactly (no carries between bytes).
+constexpr std::uint64_t equal(std::uint64_t x, char c) {
+    const std::uint64_t t = x ^ (kOnes * static_cast<unsigned char>(c));
+    return ~(((t & kLow7) + kLow7) | t | kLow7);
+}
+} // namespace swar
+
 bool blank(char c) { return c == ' ' || c == '\t' || c == '\r'; }
+using detail::is_digit;
 
 // The tokens of the statement at `p`, which ends at a newline or a '#' (a comment); `end` is the
 // chunk's end.
@@ -45,8 +63,44 @@ struct Cursor {
         while (e > s && blank(e[-1])) --e;
         return std::string(s, e);
     }
+    // The number of tokens left in the statement (as many as token() would give), leaving the
+    // cursor at its end: one pass without branches per character.
+    std::uint32_t count_tokens() {
+        std::uint32_t n = 0;
+        std::uint64_t blank_before = 0x80; // the byte before p is blank (the keyword's end)
+        while (end - p >= 8) {
+            std::uint64_t x;
+            std::memcpy(&x, p, 8);
+            const std::uint64_t stop = swar::equal(x, '\n') | swar::equal(x, '#');
+            const std::uint64_t b = swar::equal(x, ' ') | swar::equal(x, '\t') | swar::equal(x, '\r');
+            const std::uint64_t before_stop = stop ? ((stop & (0 - stop)) >> 7) - 1 : ~std::uint64_t{0};
+            const std::uint64_t starts = ~b & ((b << 8) | blank_before) & before_stop & swar::kHigh;
+            n += static_cast<std::uint32_t>(((starts >> 7) * swar::kOnes) >> 56); // the bytes set: at most 8
+            if (stop) {
+                p += std::countr_zero(stop) / 8;
+                return n;
+            }
+            blank_before = b >> 56;
+            p += 8;
+        }
+        for (bool in_blank = blank_before != 0; !at_end(); ++p) {
+            const bool b = blank(*p);
+            n += in_blank & !b;
+            in_blank = b;
+        }
+        return n;
+    }
     // Past the end of this line.
     void next_line() {
+        if (p < end && *p == '\n') return void(++p); // where a statement read to its end stops
+        for (; end - p >= 8; p += 8) {               // lines are short: eight bytes at a time, no call
+            std::uint64_t x;
+            std::memcpy(&x, p, 8);
+            if (const std::uint64_t nl = swar::equal(x, '\n')) {
+                p += std::countr_zero(nl) / 8 + 1;
+                return;
+            }
+        }
         const auto* nl = static_cast<const char*>(std::memchr(p, '\n', static_cast<std::size_t>(end - p)));
         p = nl ? nl + 1 : end;
     }
@@ -58,36 +112,27 @@ struct RawCorner {
     std::int32_t v, vt, vn;
 };
 
-// What one chunk holds; `tri` fields count the chunk's own triangles.
-struct Chunk {
-    std::vector<Vec3> v, vn;
-    std::vector<Vec2> vt;
-    std::vector<RawCorner> corners;
-    struct Counts { // attributes defined in this chunk before triangle `tri` and after the previous Counts
-        std::uint32_t tri, v, vt, vn;
-    };
-    std::vector<Counts> counts;
-    struct Event { // before triangle `tri`: a usemtl (material) or an `s` (smoothing)
-        std::uint32_t tri;
-        bool is_material;
-        std::string material;
-        long smoothing;
-    };
-    std::vector<Event> events;
-    std::vector<std::string> mtllibs;
-    bool smoothing_groups = false;
-    bool ok = true;
-};
+// Whether a token ends at `q` (as Cursor::token ends it).
+bool token_ends(const char* q, const char* end) { return q == end || blank(*q) || *q == '\n' || *q == '#'; }
+
+// The number token at the cursor (not at the statement's end): read in place when
+// parse_float_prefix decides it and it ends the token, else the token through parse_float.
+bool number(Cursor& c, float& out) {
+    if (const char* q = parse_float_prefix(c.p, c.end, out); q && token_ends(q, c.end)) {
+        c.p = q;
+        return true;
+    }
+    const auto f = parse_float(c.token());
+    if (f) out = *f;
+    return f.has_value();
+}
 
 // Parses numbers into out[0..max) until the statement ends; their count, or -1 when one is not a
 // finite number or there are more than max.
 int numbers(Cursor& c, float* out, int max) {
     int n = 0;
     while (!c.done()) {
-        if (n == max) return -1;
-        const auto f = parse_float(c.token());
-        if (!f) return -1;
-        out[n++] = *f;
+        if (n == max || !number(c, out[n++])) return -1;
     }
     return n;
 }
@@ -117,49 +162,70 @@ bool parse_corner(std::string_view s, RawCorner& out) {
     return true;
 }
 
-void parse_chunk(std::string_view text, Chunk& c) {
-    const char* p = text.data();
-    const char* const end = p + text.size();
-    std::vector<RawCorner> poly;
-    Chunk::Counts last{0, 0, 0, 0};
-    bool counted = false;
-    for (Cursor cur{p, end}; cur.p < end; cur.next_line()) {
+// An index as parse_corner accepts it, in its common form: [-]digits (at most 10), not 0, within
+// 32 bits. Where it stopped, or nullptr (then parse_corner decides).
+const char* index_prefix(const char* p, const char* end, std::int32_t& out) {
+    const bool negative = p != end && *p == '-';
+    p += negative;
+    const char* const s = p;
+    std::int64_t v = 0;
+    while (p != end && is_digit(*p) && p - s < 11) v = v * 10 + (*p++ - '0');
+    if (p == s || p - s > 10 || v == 0 || v > 0x7FFFFFFF) return nullptr;
+    out = static_cast<std::int32_t>(negative ? -v : v);
+    return p;
+}
+
+// The corner token at the cursor: read in place in the forms v, v/vt, v//vn, v/vt/vn (an empty
+// part is absent, as parse_corner has it), else the token through parse_corner.
+bool corner(Cursor& c, RawCorner& out) {
+    const char* p = c.p;
+    const char* const end = c.end;
+    out = {0, 0, 0};
+    const auto part = [&](std::int32_t& i) { // after a '/': empty, or an index
+        ++p;
+        if (p != end && (is_digit(*p) || *p == '-')) p = index_prefix(p, end, i);
+    };
+    p = index_prefix(p, end, out.v);
+    if (p && p != end && *p == '/') part(out.vt);
+    if (p && p != end && *p == '/') part(out.vn);
+    if (p && token_ends(p, end)) {
+        c.p = p;
+        return true;
+    }
+    return parse_corner(c.token(), out);
+}
+
+// Pass 1 over a chunk: what it defines and its statements other than attributes and faces.
+struct Census {
+    std::uint32_t v = 0, vt = 0, vn = 0, tris = 0;
+    struct Event { // before the chunk's triangle `tri`: a usemtl (material) or an `s` (smoothing)
+        std::uint32_t tri;
+        bool is_material;
+        std::string material;
+        long smoothing;
+    };
+    std::vector<Event> events;
+    std::vector<std::string> mtllibs;
+    bool smoothing_groups = false;
+    bool ok = true;
+};
+
+void census(std::string_view text, Census& c) {
+    for (Cursor cur{text.data(), text.data() + text.size()}; cur.p < cur.end; cur.next_line()) {
         const std::string_view kw = cur.token();
         if (kw.empty()) continue;
-        float x[7];
-        const auto tri = static_cast<std::uint32_t>(c.corners.size() / 3);
         if (kw == "v") {
-            if (numbers(cur, x, 7) < 3) return void(c.ok = false);
-            c.v.push_back({x[0], x[1], x[2]});
+            ++c.v;
         } else if (kw == "vn") {
-            if (numbers(cur, x, 3) != 3) return void(c.ok = false);
-            c.vn.push_back({x[0], x[1], x[2]});
+            ++c.vn;
         } else if (kw == "vt") {
-            const int n = numbers(cur, x, 3);
-            if (n < 1) return void(c.ok = false);
-            c.vt.push_back({x[0], 1 - (n > 1 ? x[1] : 0.0f)});
+            ++c.vt;
         } else if (kw == "f") {
-            poly.clear();
-            while (!cur.done()) {
-                RawCorner r;
-                if (!parse_corner(cur.token(), r)) return void(c.ok = false);
-                poly.push_back(r);
-            }
-            if (poly.size() < 3) return void(c.ok = false);
-            const Chunk::Counts now{tri, static_cast<std::uint32_t>(c.v.size()),
-                                    static_cast<std::uint32_t>(c.vt.size()), static_cast<std::uint32_t>(c.vn.size())};
-            if (!counted || now.v != last.v || now.vt != last.vt || now.vn != last.vn) {
-                c.counts.push_back(now);
-                last = now;
-                counted = true;
-            }
-            for (std::size_t k = 1; k + 1 < poly.size(); ++k) {
-                c.corners.push_back(poly[0]);
-                c.corners.push_back(poly[k]);
-                c.corners.push_back(poly[k + 1]);
-            }
+            const std::uint32_t corners = cur.count_tokens();
+            if (corners < 3) return void(c.ok = false);
+            c.tris += corners - 2;
         } else if (kw == "usemtl") {
-            c.events.push_back({tri, true, cur.rest(), 0});
+            c.events.push_back({c.tris, true, cur.rest(), 0});
         } else if (kw == "mtllib") {
             c.mtllibs.push_back(cur.rest());
         } else if (kw == "s") {
@@ -172,7 +238,7 @@ void parse_chunk(std::string_view text, Chunk& c) {
                 if (!v || *v < 0) return void(c.ok = false);
                 value = *v;
             }
-            c.events.push_back({tri, false, {}, value});
+            c.events.push_back({c.tris, false, {}, value});
         } else if (kw != "o" && kw != "g" && kw != "l" && kw != "p") {
             return void(c.ok = false); // the reference reader warns about it
         }
@@ -184,6 +250,69 @@ bool resolve(long raw, std::size_t count, std::int32_t& out) {
     const long i = raw > 0 ? raw - 1 : static_cast<long>(count) + raw;
     if (i < 0 || i >= static_cast<long>(count)) return false;
     out = static_cast<std::int32_t>(i);
+    return true;
+}
+
+// A run of a chunk's triangles with one material and smoothing group, in file order, and where
+// it goes in its group.
+struct Run {
+    std::size_t chunk, group;
+    std::uint32_t first, end; // the chunk's triangles
+    long smoothing;
+    std::size_t dest; // its first triangle's place in the group
+};
+
+// Where pass 2 of a chunk writes: the attributes defined before it, and its runs in order.
+struct Place {
+    std::size_t v, vt, vn;
+    std::span<const Run> runs;
+};
+
+// Pass 2 over a chunk: every statement's numbers and indices checked and written in place.
+bool fill(std::string_view text, const Place& at, Data& d) {
+    std::size_t nv = at.v, nvt = at.vt, nvn = at.vn; // defined so far
+    std::uint32_t tri = 0;                           // the chunk's triangles so far
+    const Run* run = at.runs.data();
+    const Run* const runs_end = run + at.runs.size();
+    std::vector<IndexedCorner> poly;
+    for (Cursor cur{text.data(), text.data() + text.size()}; cur.p < cur.end; cur.next_line()) {
+        const std::string_view kw = cur.token();
+        if (kw.empty()) continue;
+        float x[7];
+        if (kw == "v") {
+            if (numbers(cur, x, 7) < 3) return false;
+            d.positions[nv++] = {x[0], x[1], x[2]};
+        } else if (kw == "vn") {
+            if (numbers(cur, x, 3) != 3) return false;
+            d.normals[nvn++] = {x[0], x[1], x[2]};
+        } else if (kw == "vt") {
+            const int n = numbers(cur, x, 3);
+            if (n < 1) return false;
+            d.uvs[nvt++] = {x[0], 1 - (n > 1 ? x[1] : 0.0f)};
+        } else if (kw == "f") {
+            poly.clear();
+            while (!cur.done()) {
+                RawCorner raw;
+                IndexedCorner c;
+                std::int32_t v = 0;
+                if (!corner(cur, raw) || !resolve(raw.v, nv, v) || (raw.vt != 0 && !resolve(raw.vt, nvt, c.uv)) ||
+                    (raw.vn != 0 && !resolve(raw.vn, nvn, c.normal)))
+                    return false;
+                c.position = static_cast<std::uint32_t>(v);
+                poly.push_back(c);
+            }
+            for (std::size_t k = 1; k + 1 < poly.size(); ++k, ++tri) {
+                while (run != runs_end && run->end <= tri) ++run;
+                if (run == runs_end) return false; // not the census's triangles (cannot happen)
+                Group& g = d.groups[run->group];
+                const std::size_t out = run->dest + (tri - run->first);
+                g.corners[3 * out] = poly[0];
+                g.corners[3 * out + 1] = poly[k];
+                g.corners[3 * out + 2] = poly[k + 1];
+                if (d.smoothing_groups) g.smoothing[out] = run->smoothing;
+            }
+        } // the other statements were read by the census
+    }
     return true;
 }
 
@@ -201,45 +330,33 @@ std::optional<Data> read_fast(std::string_view text, std::size_t nchunks) {
     }
     cut.push_back(text.size());
     const std::size_t n = cut.size() - 1;
-    std::vector<Chunk> chunks(n);
-    tbb::parallel_for(std::size_t{0}, n,
-                      [&](std::size_t c) { parse_chunk(text.substr(cut[c], cut[c + 1] - cut[c]), chunks[c]); });
+    const auto chunk = [&](std::size_t c) { return text.substr(cut[c], cut[c + 1] - cut[c]); };
+    std::vector<Census> census_of(n);
+    tbb::parallel_for(std::size_t{0}, n, [&](std::size_t c) { census(chunk(c), census_of[c]); });
 
     Data d;
-    std::vector<std::size_t> base_v(n + 1, 0), base_vt(n + 1, 0), base_vn(n + 1, 0);
+    std::vector<Place> place(n);
+    std::size_t nv = 0, nvt = 0, nvn = 0;
     for (std::size_t c = 0; c < n; ++c) {
-        if (!chunks[c].ok) return std::nullopt;
-        base_v[c + 1] = base_v[c] + chunks[c].v.size();
-        base_vt[c + 1] = base_vt[c] + chunks[c].vt.size();
-        base_vn[c + 1] = base_vn[c] + chunks[c].vn.size();
-        d.smoothing_groups |= chunks[c].smoothing_groups;
+        const Census& cs = census_of[c];
+        if (!cs.ok) return std::nullopt;
+        place[c] = {nv, nvt, nvn, {}};
+        nv += cs.v, nvt += cs.vt, nvn += cs.vn;
+        d.smoothing_groups |= cs.smoothing_groups;
+        d.mtllibs.insert(d.mtllibs.end(), cs.mtllibs.begin(), cs.mtllibs.end());
     }
-    if (base_v[n] >= 0x7FFFFFFFu || base_vt[n] >= 0x7FFFFFFFu || base_vn[n] >= 0x7FFFFFFFu) return std::nullopt;
-    d.positions.reserve(base_v[n]);
-    d.uvs.reserve(base_vt[n]);
-    d.normals.reserve(base_vn[n]);
-    for (const Chunk& c : chunks) {
-        d.positions.insert(d.positions.end(), c.v.begin(), c.v.end());
-        d.uvs.insert(d.uvs.end(), c.vt.begin(), c.vt.end());
-        d.normals.insert(d.normals.end(), c.vn.begin(), c.vn.end());
-        d.mtllibs.insert(d.mtllibs.end(), c.mtllibs.begin(), c.mtllibs.end());
-    }
+    if (nv >= 0x7FFFFFFFu || nvt >= 0x7FFFFFFFu || nvn >= 0x7FFFFFFFu) return std::nullopt;
 
-    // Runs of triangles with one material and smoothing group, in file order.
-    struct Run {
-        std::size_t chunk, group;
-        std::uint32_t first, end; // the chunk's triangles
-        long smoothing;
-        std::size_t dest; // first triangle in the group
-    };
+    // The runs, chunk by chunk in file order, and the groups' sizes (first use orders them).
     std::vector<Run> runs;
     std::unordered_map<std::string, std::size_t> group_of{{"", 0}};
     d.groups.push_back({"", {}, {}});
     std::vector<std::size_t> group_size{0};
     std::size_t group = 0;
     long smoothing = 0;
+    std::vector<std::size_t> first_run(n + 1, 0);
     for (std::size_t c = 0; c < n; ++c) {
-        const auto tris = static_cast<std::uint32_t>(chunks[c].corners.size() / 3);
+        first_run[c] = runs.size();
         std::uint32_t at = 0;
         const auto close = [&](std::uint32_t upto) {
             if (upto > at) {
@@ -248,7 +365,7 @@ std::optional<Data> read_fast(std::string_view text, std::size_t nchunks) {
             }
             at = upto;
         };
-        for (const Chunk::Event& e : chunks[c].events) {
+        for (const Census::Event& e : census_of[c].events) {
             close(e.tri);
             if (!e.is_material) {
                 smoothing = e.smoothing;
@@ -261,41 +378,23 @@ std::optional<Data> read_fast(std::string_view text, std::size_t nchunks) {
             }
             group = it->second;
         }
-        close(tris);
+        close(census_of[c].tris);
     }
-    for (std::size_t g = 0; g < d.groups.size(); ++g) {
-        d.groups[g].corners.resize(3 * group_size[g]);
-        if (d.smoothing_groups) d.groups[g].smoothing.resize(group_size[g]);
-    }
+    first_run[n] = runs.size();
+    for (std::size_t c = 0; c < n; ++c)
+        place[c].runs = std::span<const Run>(runs).subspan(first_run[c], first_run[c + 1] - first_run[c]);
 
-    // Resolve the indices, in parallel over chunks (each run writes its own range of its group).
-    std::vector<std::vector<const Run*>> runs_of(n);
-    for (const Run& r : runs) runs_of[r.chunk].push_back(&r);
+    // Every array at its final size, then pass 2 writes each element once, in parallel.
+    shade::detail::resize_huge(d.positions, nv);
+    shade::detail::resize_huge(d.uvs, nvt);
+    shade::detail::resize_huge(d.normals, nvn);
+    for (std::size_t g = 0; g < d.groups.size(); ++g) {
+        shade::detail::resize_huge(d.groups[g].corners, 3 * group_size[g]);
+        if (d.smoothing_groups) shade::detail::resize_huge(d.groups[g].smoothing, group_size[g]);
+    }
     std::atomic<bool> ok{true};
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t c) {
-        const Chunk& ch = chunks[c];
-        std::size_t k = 0; // the Counts in force
-        for (const Run* r : runs_of[c]) {
-            Group& g = d.groups[r->group];
-            for (std::uint32_t t = r->first; t < r->end; ++t) {
-                while (k + 1 < ch.counts.size() && ch.counts[k + 1].tri <= t) ++k;
-                const Chunk::Counts& cnt = ch.counts[k];
-                const std::size_t out = r->dest + (t - r->first);
-                for (int i = 0; i < 3; ++i) {
-                    const RawCorner& raw = ch.corners[3 * t + i];
-                    IndexedCorner& ic = g.corners[3 * out + i];
-                    std::int32_t v = 0;
-                    if (!resolve(raw.v, base_v[c] + cnt.v, v) ||
-                        (raw.vt != 0 && !resolve(raw.vt, base_vt[c] + cnt.vt, ic.uv)) ||
-                        (raw.vn != 0 && !resolve(raw.vn, base_vn[c] + cnt.vn, ic.normal))) {
-                        ok = false;
-                        return;
-                    }
-                    ic.position = static_cast<std::uint32_t>(v);
-                }
-                if (d.smoothing_groups) g.smoothing[out] = r->smoothing;
-            }
-        }
+        if (ok && !fill(chunk(c), place[c], d)) ok = false;
     });
     if (!ok) return std::nullopt;
     std::erase_if(d.groups, [](const Group& g) { return g.corners.empty(); });
