@@ -21,6 +21,11 @@ inline void advise_huge_pages(const void* p, std::size_t bytes) {
     const auto a = reinterpret_cast<std::uintptr_t>(p);
     const std::uintptr_t first = (a + kHuge - 1) & ~(kHuge - 1), last = (a + bytes) & ~(kHuge - 1);
     if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+#ifdef MADV_POPULATE_WRITE
+    constexpr std::uintptr_t kPage = 4096;
+    const std::uintptr_t pf = (a + kPage - 1) & ~(kPage - 1), pl = (a + bytes) & ~(kPage - 1);
+    if (pl > pf) ::madvise(reinterpret_cast<void*>(pf), pl - pf, MADV_POPULATE_WRITE);
+#endif
 }
 
 /// `v` with room for `n` elements, on huge pages where that applies (see advise_huge_pages).

@@ -90,6 +90,17 @@ struct Cursor {
         }
         return n;
     }
+    // The keyword of the statement at the cursor: the attribute and face keywords at a line's
+    // start followed by a blank are told from two or three characters ("v", "vn", "vt", "f"),
+    // anything else is the token.
+    std::string_view keyword() {
+        if (end - p >= 3 && blank(p[1]) && (*p == 'v' || *p == 'f')) return {p++, 1};
+        if (end - p >= 3 && *p == 'v' && (p[1] == 'n' || p[1] == 't') && blank(p[2])) {
+            p += 2;
+            return {p - 2, 2};
+        }
+        return token();
+    }
     // Past the end of this line.
     void next_line() {
         if (p < end && *p == '\n') return void(++p); // where a statement read to its end stops
@@ -212,7 +223,7 @@ struct Census {
 
 void census(std::string_view text, Census& c) {
     for (Cursor cur{text.data(), text.data() + text.size()}; cur.p < cur.end; cur.next_line()) {
-        const std::string_view kw = cur.token();
+        const std::string_view kw = cur.keyword();
         if (kw.empty()) continue;
         if (kw == "v") {
             ++c.v;
@@ -276,7 +287,7 @@ bool fill(std::string_view text, const Place& at, Data& d) {
     const Run* const runs_end = run + at.runs.size();
     std::vector<IndexedCorner> poly;
     for (Cursor cur{text.data(), text.data() + text.size()}; cur.p < cur.end; cur.next_line()) {
-        const std::string_view kw = cur.token();
+        const std::string_view kw = cur.keyword();
         if (kw.empty()) continue;
         float x[7];
         if (kw == "v") {
@@ -385,13 +396,20 @@ std::optional<Data> read_fast(std::string_view text, std::size_t nchunks) {
         place[c].runs = std::span<const Run>(runs).subspan(first_run[c], first_run[c + 1] - first_run[c]);
 
     // Every array at its final size, then pass 2 writes each element once, in parallel.
-    shade::detail::resize_huge(d.positions, nv);
-    shade::detail::resize_huge(d.uvs, nvt);
-    shade::detail::resize_huge(d.normals, nvn);
-    for (std::size_t g = 0; g < d.groups.size(); ++g) {
-        shade::detail::resize_huge(d.groups[g].corners, 3 * group_size[g]);
-        if (d.smoothing_groups) shade::detail::resize_huge(d.groups[g].smoothing, group_size[g]);
-    }
+    // (The arrays are value-initialised first, each on its own thread.)
+    tbb::parallel_for(std::size_t{0}, d.groups.size() + 3, [&](std::size_t k) {
+        if (k == 0)
+            shade::detail::resize_huge(d.positions, nv);
+        else if (k == 1)
+            shade::detail::resize_huge(d.uvs, nvt);
+        else if (k == 2)
+            shade::detail::resize_huge(d.normals, nvn);
+        else {
+            Group& g = d.groups[k - 3];
+            shade::detail::resize_huge(g.corners, 3 * group_size[k - 3]);
+            if (d.smoothing_groups) shade::detail::resize_huge(g.smoothing, group_size[k - 3]);
+        }
+    });
     std::atomic<bool> ok{true};
     tbb::parallel_for(std::size_t{0}, n, [&](std::size_t c) {
         if (ok && !fill(chunk(c), place[c], d)) ok = false;
