@@ -620,3 +620,39 @@ TEST(ObjFast, RandomFilesEqualTheReferenceAndBuildTheSameMeshes) {
         }
     }
 }
+
+TEST(ObjFast, LargeMeshBuiltInPartsEqualsTheValueBuiltMesh) {
+    // Over 1.5 * 2^18 triangles the indexed build_mesh works in parts on their own threads and then
+    // numbers the parts' vertices in order: the result must still be the value-built mesh, with
+    // vertices shared across the parts' boundary, several normals and uvs at one position,
+    // zero-length normals (the triangle's normal instead) and degenerate triangles.
+    std::mt19937 rng(99);
+    std::uniform_int_distribution<int> pick(0, 99);
+    std::uniform_real_distribution<float> coord(-1, 1);
+    std::vector<Vec3> p(20000), n(20000);
+    std::vector<Vec2> uv(5000);
+    for (Vec3& x : p) x = {coord(rng), coord(rng), coord(rng)};
+    for (Vec3& x : n) x = pick(rng) < 2 ? Vec3{0, 0, 0} : Vec3{coord(rng), coord(rng), coord(rng)};
+    for (Vec2& x : uv) x = {coord(rng), coord(rng)};
+    std::vector<IndexedCorner> ic;
+    for (int t = 0; t < 400000; ++t) {
+        const int base = (t * 7) % 19990; // nearby positions, reused all along
+        for (int k = 0; k < 3; ++k) {
+            const auto at = static_cast<std::uint32_t>(pick(rng) < 3 ? base : base + pick(rng) % 10);
+            const std::int32_t normal = pick(rng) < 95 ? static_cast<std::int32_t>(at) : pick(rng) * 200;
+            const std::int32_t u = pick(rng) < 97 ? static_cast<std::int32_t>(at % 5000) : pick(rng);
+            ic.push_back({at, u, normal});
+        }
+    }
+    std::vector<MeshCorner> mc;
+    for (const IndexedCorner& c : ic)
+        mc.push_back({c.position, n[static_cast<std::size_t>(c.normal)], uv[static_cast<std::size_t>(c.uv)]});
+    const Mesh by_index = build_mesh(p, n, uv, ic, kDefaultCreaseAngle);
+    const Mesh by_value = build_mesh(p, mc, kDefaultCreaseAngle);
+    EXPECT_EQ(by_index.indices, by_value.indices);
+    EXPECT_TRUE(same_bits(by_index.positions, by_value.positions));
+    EXPECT_TRUE(same_bits(by_index.normals, by_value.normals));
+    EXPECT_TRUE(same_bits(by_index.uvs, by_value.uvs));
+    EXPECT_TRUE(same_bits(by_index.tangents, by_value.tangents));
+    EXPECT_LT(by_index.positions.size(), ic.size() / 2); // vertices were shared
+}

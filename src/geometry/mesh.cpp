@@ -7,6 +7,9 @@
 #include <cstring>
 #include <unordered_map>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "geometry/huge_pages.h"
 #include "shade/geometry.h"
 
@@ -203,6 +206,82 @@ Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner
     return mesh;
 }
 
+namespace {
+// A corner's vertex value (normal, uv) and whether its normal was its own (false: the normal had
+// no length and the triangle's stands in).
+struct Vertex {
+    Vec3 n;
+    Vec2 uv;
+    bool own_normal;
+};
+// The normal and uv indices a vertex was made from ({-1, -1}: not its own normal).
+struct Source {
+    std::int32_t normal, uv;
+    bool operator==(const Source&) const = default;
+};
+constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+constexpr std::size_t kPartTriangles = std::size_t{1} << 18;
+
+// The vertices made so far: the first at each position (in the range lo..lo + range), the
+// indices it was made from, and the others by value in a hash table.
+struct VertexTable {
+    std::uint32_t lo = 0;
+    std::vector<std::uint32_t> first;
+    std::vector<Source> source;
+    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> others;
+    bool has_uvs = false;
+    VertexTable() = default;
+    VertexTable(std::uint32_t lo_, std::size_t range, bool uvs) : lo(lo_), first(range, kNone), has_uvs(uvs) {}
+};
+
+// A mesh being built, with the position index of each of its vertices.
+struct Part {
+    VertexTable table;
+    Mesh mesh;
+    std::vector<std::uint32_t> position;
+    void reserve(std::size_t n) {
+        detail::reserve_huge(mesh.positions, n);
+        detail::reserve_huge(mesh.normals, n);
+        if (table.has_uvs) detail::reserve_huge(mesh.uvs, n);
+        table.source.reserve(n);
+        position.reserve(n);
+    }
+    // The vertex at position p with the value `value()` (called only when needed): the first
+    // vertex at p when made from the same indices or of the same value, else the one of this
+    // value from the hash table, else a new one.
+    template <class Value>
+    std::uint32_t vertex(std::uint32_t p, Source src, const std::vector<Vec3>& positions, const Value& value) {
+        std::uint32_t& at = table.first[p - table.lo];
+        if (at != kNone && src.normal >= 0 && table.source[at] == src) return at;
+        const Vertex v = value();
+        const std::array<std::uint32_t, 5> key{bits(v.n.x), bits(v.n.y), bits(v.n.z), bits(v.uv.x), bits(v.uv.y)};
+        const auto next = static_cast<std::uint32_t>(mesh.positions.size());
+        std::uint32_t id = next;
+        if (at == kNone) {
+            at = next;
+        } else {
+            const Vec3 n = mesh.normals[at];
+            const Vec2 uv = table.has_uvs ? mesh.uvs[at] : Vec2{0, 0};
+            if (std::array<std::uint32_t, 5>{bits(n.x), bits(n.y), bits(n.z), bits(uv.x), bits(uv.y)} == key) {
+                id = at;
+            } else {
+                VertexKey full{p, {}};
+                std::copy(key.begin(), key.end(), full.n);
+                id = table.others.try_emplace(full, next).first->second;
+            }
+        }
+        if (id == next) {
+            mesh.positions.push_back(positions[p]);
+            mesh.normals.push_back(v.n);
+            if (table.has_uvs) mesh.uvs.push_back(v.uv);
+            table.source.push_back(v.own_normal ? src : Source{-1, -1});
+            position.push_back(p);
+        }
+        return id;
+    }
+};
+} // namespace
+
 Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
                 std::span<const IndexedCorner> corners, float crease_angle) {
     const bool has_uvs = std::any_of(corners.begin(), corners.end(), [](const IndexedCorner& c) { return c.uv >= 0; });
@@ -220,62 +299,52 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
     std::uint32_t lo = 0xFFFFFFFFu, hi = 0;
     for (const IndexedCorner& c : corners) lo = std::min(lo, c.position), hi = std::max(hi, c.position);
     const std::size_t range = corners.empty() ? 0 : std::size_t{hi} - lo + 1;
-    constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-    // The first vertex made at each position, and the normal and uv indices it was made from:
-    // a corner with the same indices is that vertex without computing its key (unless its
-    // normal has no length, when the vertex takes its triangle's normal).
-    std::vector<std::uint32_t> first(range, kNone);
-    struct Source {
-        std::int32_t normal, uv;
-    };
-    std::vector<Source> source;
-    std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> others;
-    Mesh mesh;
-    const std::size_t expect = std::min(range, corners.size()); // one vertex a position, usually
-    detail::reserve_huge(mesh.indices, corners.size());
-    detail::reserve_huge(mesh.positions, expect);
-    detail::reserve_huge(mesh.normals, expect);
-    source.reserve(expect);
-    if (has_uvs) detail::reserve_huge(mesh.uvs, expect);
-    const auto key_of = [](Vec3 n, Vec2 uv) {
-        return std::array<std::uint32_t, 5>{bits(n.x), bits(n.y), bits(n.z), bits(uv.x), bits(uv.y)};
-    };
-    for (std::size_t t = 0; t < corners.size() / 3; ++t) {
-        const IndexedCorner* c = &corners[3 * t];
-        const Vec3 a = positions[c[0].position], b = positions[c[1].position], e = positions[c[2].position];
-        const Vec3 ng = cross(b - a, e - a);
-        if (!(dot(ng, ng) > 0)) continue;
-        for (int k = 0; k < 3; ++k) {
-            const auto next = static_cast<std::uint32_t>(mesh.positions.size());
-            std::uint32_t& at = first[c[k].position - lo];
-            if (at != kNone && source[at].normal == c[k].normal && source[at].uv == c[k].uv) {
-                mesh.indices.push_back(at);
-                continue;
+    // Large meshes are built in parts of kPartTriangles on their own threads, each with its own
+    // vertices; the parts' vertices are then matched against the vertices before them in order,
+    // which numbers them exactly as one pass over all corners does.
+    const std::size_t tris = corners.size() / 3;
+    const std::size_t nparts = std::max<std::size_t>(1, (tris + kPartTriangles / 2) / kPartTriangles);
+    std::vector<Part> parts(nparts);
+    tbb::parallel_for(std::size_t{0}, nparts, [&](std::size_t k) {
+        Part& part = parts[k];
+        part.table = VertexTable(lo, range, has_uvs);
+        const std::size_t t0 = tris * k / nparts, t1 = tris * (k + 1) / nparts;
+        const std::size_t expect = std::min(range, 3 * (t1 - t0));
+        detail::reserve_huge(part.mesh.indices, 3 * (k == 0 ? tris : t1 - t0)); // part 0 gathers them all
+        part.reserve(expect);
+        for (std::size_t t = t0; t < t1; ++t) {
+            const IndexedCorner* c = &corners[3 * t];
+            const Vec3 a = positions[c[0].position], b = positions[c[1].position], e = positions[c[2].position];
+            const Vec3 ng = cross(b - a, e - a);
+            if (!(dot(ng, ng) > 0)) continue;
+            for (int k3 = 0; k3 < 3; ++k3) {
+                const IndexedCorner& ck = c[k3];
+                part.mesh.indices.push_back(part.vertex(ck.position, {ck.normal, ck.uv}, positions, [&] {
+                    Vertex v{normalize(normals[static_cast<std::size_t>(ck.normal)]),
+                             ck.uv >= 0 ? uvs[static_cast<std::size_t>(ck.uv)] : Vec2{0, 0}, true};
+                    if (dot(v.n, v.n) == 0) v = {normalize(ng), v.uv, false};
+                    return v;
+                }));
             }
-            Vec3 n = normalize(normals[static_cast<std::size_t>(c[k].normal)]);
-            const bool usable = dot(n, n) != 0;
-            if (!usable) n = normalize(ng);
-            const Vec2 uv = c[k].uv >= 0 ? uvs[static_cast<std::size_t>(c[k].uv)] : Vec2{0, 0};
-            const auto key = key_of(n, uv);
-            std::uint32_t id = next;
-            if (at == kNone) {
-                at = next;
-            } else if (key_of(mesh.normals[at], has_uvs ? mesh.uvs[at] : Vec2{0, 0}) == key) {
-                id = at;
-            } else {
-                VertexKey full{c[k].position, {}};
-                std::copy(key.begin(), key.end(), full.n);
-                id = others.try_emplace(full, next).first->second;
-            }
-            if (id == next) {
-                mesh.positions.push_back(positions[c[k].position]);
-                mesh.normals.push_back(n);
-                if (has_uvs) mesh.uvs.push_back(uv);
-                source.push_back(usable ? Source{c[k].normal, c[k].uv} : Source{-1, -1});
-            }
-            mesh.indices.push_back(id);
         }
+    });
+    Part& whole = parts[0];
+    for (std::size_t k = 1; k < nparts; ++k) {
+        Part& part = parts[k];
+        std::vector<std::uint32_t> id(part.mesh.positions.size());
+        for (std::uint32_t v = 0; v < id.size(); ++v)
+            id[v] = whole.vertex(part.position[v], part.table.source[v], positions, [&] {
+                return Vertex{part.mesh.normals[v], has_uvs ? part.mesh.uvs[v] : Vec2{0, 0},
+                              part.table.source[v].normal >= 0};
+            });
+        const std::size_t at = whole.mesh.indices.size();
+        whole.mesh.indices.resize(at + part.mesh.indices.size());
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, part.mesh.indices.size(), 1 << 16), [&](const auto& r) {
+            for (std::size_t i = r.begin(); i < r.end(); ++i) whole.mesh.indices[at + i] = id[part.mesh.indices[i]];
+        });
+        part = Part{};
     }
+    Mesh mesh = std::move(whole.mesh);
     if (has_uvs) generate_tangents(mesh);
     return mesh;
 }
