@@ -2,7 +2,7 @@
 // pages where the kernel offers them (transparent huge pages in "madvise" mode). Touching fresh
 // memory 4 KB at a time costs a page fault per page, and on a virtual machine a fault costs tens
 // of microseconds: the 150 MB a million-triangle OBJ load writes took about 0.4 s in faults
-// alone, 2 MB pages take a few milliseconds (docs/performance.md#loading).
+// alone, 2 MB pages take a few milliseconds (docs/models.md#obj).
 #pragma once
 
 #include <cstddef>
@@ -14,8 +14,9 @@
 namespace shade::detail {
 
 /// Advises huge pages for the whole 2 MB-aligned pages inside [p, p + bytes) (none in a buffer
-/// under 2 MB, and never memory outside the buffer); call it before the memory is first touched.
-/// Only a hint: nothing changes where the kernel declines.
+/// under 2 MB, and never memory outside the buffer), then prefaults the buffer's whole pages in
+/// one call instead of one fault per page; call it before the memory is first touched. Only
+/// hints: nothing changes where the kernel declines (or predates MADV_POPULATE_WRITE, 5.14).
 inline void advise_huge_pages(const void* p, std::size_t bytes) {
     constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
     const auto a = reinterpret_cast<std::uintptr_t>(p);

@@ -530,15 +530,15 @@ Model parse_obj_model(std::string_view text, const std::string& name, const std:
             if (!found && t.text != lib)
                 found = find_reference(base_dir, std::string(t.text), allow_outside_paths, name, nullptr);
         if (found) {
-            std::string text;
+            std::string mtl_text;
             try {
-                text = read_text_file(*found);
+                mtl_text = read_text_file(*found);
             } catch (const InputError& e) { // not readable (a directory, FIFO, device...)
                 note = "'" + found->string() + "' " + e.diagnostics()[0].message;
                 found.reset();
             }
             if (found) {
-                std::vector<MtlRecord> r = read_mtl(text, found->string(), warnings);
+                std::vector<MtlRecord> r = read_mtl(mtl_text, found->string(), warnings);
                 for (MtlRecord& rec : r) rec.dir = found->parent_path();
                 records.insert(records.end(), r.begin(), r.end());
                 if (!note.empty() && warnings) warnings->push_back({name, 0, 0, "material library " + note});

@@ -21,6 +21,8 @@ namespace detail {
 inline constexpr double kPow10[23] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
 
+inline constexpr float kPow10f[11] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 1e7f, 1e8f, 1e9f, 1e10f};
+
 inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
 } // namespace detail
@@ -28,13 +30,15 @@ inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; 
 /// The common decimal forms of a number, `[-]digits[.digits][(e|E)[+|-]digits]`, read from `p`
 /// up to the first character that cannot continue it: where it stopped, or nullptr when the
 /// number is not one this path decides exactly (then from_chars must). The value is the
-/// correctly rounded float, as from_chars gives it: the significand (at most 19 digits, below
-/// 2^53) and the power of ten (|e| <= 22) are exact doubles, so one multiplication or division
-/// rounds the decimal value once to the nearest double (Clinger 1990, "How to read floating
-/// point numbers accurately"); rounding that double to float then gives the float nearest to
-/// the decimal value unless the double lies exactly halfway between two floats (the halfway
-/// points are doubles, and rounding is monotonic), and that case, subnormal results and
-/// anything longer go to from_chars. tests/test_obj.cpp compares the two on millions of strings.
+/// correctly rounded float, as from_chars gives it (Clinger 1990, "How to read floating point
+/// numbers accurately"). A significand up to 2^24 and a power of ten up to 10^10 are exact
+/// floats: one float multiplication or division rounds the decimal value once. Otherwise a
+/// significand of at most 19 digits below 2^53 and a power of ten up to 10^22 are exact doubles:
+/// one double operation rounds the value once to the nearest double, and rounding that to float
+/// gives the float nearest to the decimal value unless the double lies exactly halfway between
+/// two floats (the halfway points are doubles, and rounding is monotonic); that case, subnormal
+/// results and anything longer go to from_chars. tests/test_obj.cpp compares the two on
+/// millions of strings.
 inline const char* parse_float_prefix(const char* p, const char* end, float& out) {
     const bool negative = p != end && *p == '-';
     p += negative;
@@ -60,6 +64,12 @@ inline const char* parse_float_prefix(const char* p, const char* end, float& out
         if (minus) e = -e;
     }
     e -= fraction;
+    if (m <= (std::uint64_t{1} << 24) && e >= -10 && e <= 10) { // both exact floats: one rounding, in float
+        const float f =
+            e < 0 ? static_cast<float>(m) / detail::kPow10f[-e] : static_cast<float>(m) * detail::kPow10f[e];
+        out = negative ? -f : f;
+        return p;
+    }
     double d = 0;
     if (m != 0) {
         if (m > (std::uint64_t{1} << 53) || e < -22 || e > 22) return nullptr;
