@@ -34,6 +34,7 @@ set(SHADE_SOURCES
   src/geometry/teapot.cpp
   src/geometry/teapot_data.cpp
   src/shading/shading.cpp
+  src/shading/batch_shading.cpp
   src/shading/environment.cpp
   src/shading/texture.cpp
   src/shading/metals_data.cpp

@@ -193,6 +193,8 @@ void RenderFlags::bind(CLI::App* app) {
                   ->check(number(1e-6, 1e30));
     o_lighting =
         app->add_option("--lighting", lighting, "lighting equation")->check(one_of(names(shade::kLightingNames)));
+    o_math = app->add_option("--math", math, "fast (documented error bounds) or exact (C library) pow and sqrt")
+                 ->check(one_of(names(shade::kMathNames)));
     o_cull = app->add_option("--cull", cull, "face culling")->check(one_of(names(shade::kCullNames)));
     o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")
                       ->check(one_of({"on", "off"}));
@@ -270,6 +272,7 @@ void RenderFlags::apply(shade::RenderOptions& o) const {
     if (*o_tonemap) shade::parse_tonemap(tonemap, o.sensor.tonemap);
     if (*o_white) o.sensor.white = white;
     if (*o_lighting) o.lighting = enum_of<shade::LightingEquation>(lighting, shade::kLightingNames);
+    if (*o_math) o.math = enum_of<shade::MathMode>(math, shade::kMathNames);
     if (*o_cull) o.cull = enum_of<shade::CullMode>(cull, shade::kCullNames);
     if (*o_two_sided) o.two_sided = two_sided == "on";
     if (*o_renderer) o.renderer = enum_of<shade::Renderer>(renderer, shade::kRendererNames);

@@ -134,12 +134,12 @@ struct RenderFlags {
     std::string env;
     double time_limit = 0;
     std::uint32_t seed = 0;
-    std::string shading, tonemap, lighting, cull, two_sided, renderer, dither, model, path_sampling;
+    std::string shading, tonemap, lighting, math, cull, two_sided, renderer, dither, model, path_sampling;
     std::string up = "y", camera = "file"; // a model file given directly: its up axis, its camera
     std::vector<std::string> sets;
     bool allow_outside_paths = false, no_russian_roulette = false, ground = false;
     CLI::Option *o_width, *o_height, *o_shading, *o_spp, *o_threads, *o_exposure, *o_tonemap, *o_white, *o_lighting,
-        *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model, *o_time,
+        *o_math, *o_cull, *o_two_sided, *o_renderer, *o_depth, *o_light_samples, *o_seed, *o_dither, *o_model, *o_time,
         *o_path_sampling, *o_no_rr, *o_aperture, *o_focus, *o_fov, *o_env, *o_up, *o_camera;
 
     void bind(CLI::App* app);

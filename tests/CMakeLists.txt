@@ -16,7 +16,8 @@ function(shade_test name label)
 endfunction()
 
 shade_test(test_unit unit
-  test_math.cpp test_shading.cpp test_optics.cpp test_sensor.cpp test_geometry.cpp)
+  test_math.cpp test_shading.cpp test_optics.cpp test_sensor.cpp test_geometry.cpp test_fast_math.cpp
+  test_batch_shading.cpp)
 shade_test(test_loaders unit
   test_json.cpp test_scene.cpp test_obj.cpp test_models.cpp test_draco.cpp test_fuzz.cpp)
 target_link_libraries(test_loaders PRIVATE draco::draco)
@@ -26,7 +27,8 @@ target_link_libraries(test_hostile PRIVATE shade::shade GTest::gtest_main)
 target_include_directories(test_hostile PRIVATE ${PROJECT_SOURCE_DIR}/src)
 gtest_discover_tests(test_hostile PROPERTIES LABELS unit TIMEOUT 60 DISCOVERY_TIMEOUT 60)
 shade_test(test_image image
-  test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp test_environment.cpp)
+  test_raster.cpp test_trace.cpp test_image_io.cpp test_compare.cpp test_texture.cpp test_environment.cpp
+  test_math_modes.cpp)
 target_link_libraries(test_image PRIVATE ${SHADE_STB_LIBRARY})
 # The path tracer: samplers against their pdfs (chi-square) and renders against closed forms.
 shade_test(test_sampling stat test_sampling.cpp)

@@ -39,6 +39,14 @@ enum class LightingEquation {
     opengl,  ///< OpenGL 2.1 spec section 2.14.1, term for term (per-light ambient inside att and spot)
 };
 
+/// Which versions of the expensive scalar functions the lighting equations use
+/// (docs/theory.md#fast-math): `fast` evaluates pow (the specular lobes, the spot falloff) and the
+/// normalisations of the light and half vectors with shade's own polynomials, with the error
+/// bounds documented there; `exact` uses the C library's std::pow and std::sqrt, the reference
+/// (e.g. for checking a GPU shader against).
+enum class MathMode { fast, exact };
+inline constexpr std::string_view kMathNames[] = {"fast", "exact"};
+
 /// How a material's mirror and refraction weights depend on the angle (theory.md#fresnel).
 enum class FresnelMode {
     none,             ///< constant weights: reflection and transmission as given
@@ -442,11 +450,12 @@ struct LightIncidence {
     float spot = 1;            ///< spot_factor (1 for non-spot lights)
 };
 
-/// Direction, distance, attenuation and spot factor of `light` at point `p` (world space).
-LightIncidence light_incidence(const Light& light, Vec3 p);
+/// Direction, distance, attenuation and spot factor of `light` at point `p` (world space), with
+/// the spot falloff's pow and the normalisation of l per `math`.
+LightIncidence light_incidence(const Light& light, Vec3 p, MathMode math = MathMode::fast);
 /// The same with the light's position moved to `light_point` (a sample on a spherical light);
 /// directional lights ignore it.
-LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point);
+LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point, MathMode math = MathMode::fast);
 
 /// The light's ambient/diffuse/specular intensities.
 const LightColor& light_color(const Light& light);
@@ -467,6 +476,7 @@ struct LightingEnvironment {
     Rgb ambient{0, 0, 0}; ///< global ambient light La
     std::span<const Light> lights;
     LightingEquation equation = LightingEquation::lecture;
+    MathMode math = MathMode::fast; ///< fast or exact pow and normalisations (theory.md#fast-math)
 };
 
 /// Adds one light's per-light ambient term k_a L_a,k (outside attenuation and spot for the
@@ -474,9 +484,10 @@ struct LightingEnvironment {
 void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
                        LightingEquation eq);
 /// Adds one light's diffuse and specular terms, scaled by `weight` (visibility in [0, 1], or
-/// one sample's share of an area light). Only where n.l > 0.
+/// one sample's share of an area light). Only where n.l > 0. The specular lobe's pow and the half
+/// vector's normalisation per `math`.
 void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc, Vec3 n,
-                      Vec3 v, float weight);
+                      Vec3 v, float weight, MathMode math = MathMode::fast);
 
 /// The local reflection model at a point: `p` world position, `n` unit shading normal facing
 /// the viewer's side as the caller decides, `v` unit vector towards the viewer.

@@ -59,9 +59,9 @@ void read_image(Reader& r, const Value& v, RenderOptions& o) {
 
 void read_render(Reader& r, const Value& v, RenderOptions& o) {
     if (!r.object(v, "render",
-                  {"renderer", "shading", "lighting", "spp", "threads", "cull", "two_sided", "exposure", "tonemap",
-                   "max_depth", "light_samples", "seed", "white", "dither", "path_sampling", "russian_roulette",
-                   "time"}))
+                  {"renderer", "shading", "lighting", "math", "spp", "threads", "cull", "two_sided", "exposure",
+                   "tonemap", "max_depth", "light_samples", "seed", "white", "dither", "path_sampling",
+                   "russian_roulette", "time"}))
         return;
     read_if(v, "white", o.sensor.white, [&](const Value& x) { return r.number(x, "render.white", 1e-6, 1e30); });
     read_if(v, "dither", o.sensor.dither, [&](const Value& x) { return r.boolean(x, "render.dither"); });
@@ -78,6 +78,7 @@ void read_render(Reader& r, const Value& v, RenderOptions& o) {
         if (auto d = r.number(*x, "render.seed", 0, 4294967295.0)) o.seed = static_cast<std::uint32_t>(*d);
     read_if(v, "shading", o.shading, [&](const Value& x) { return r.name(x, "render.shading", kShadingNames); });
     read_if(v, "lighting", o.lighting, [&](const Value& x) { return r.name(x, "render.lighting", kLightingNames); });
+    read_if(v, "math", o.math, [&](const Value& x) { return r.name(x, "render.math", kMathNames); });
     // The widest range of any renderer: the limit of the renderer finally chosen (256 for raster
     // and trace) is checked by the caller, once the command line has had its say.
     read_if(v, "spp", o.spp, [&](const Value& x) { return r.integer(x, "render.spp", 1, max_spp(Renderer::path)); });

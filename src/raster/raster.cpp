@@ -20,6 +20,7 @@
 #include <tbb/task_arena.h>
 
 #include "shade/raster.h"
+#include "shading/batch_shading.h"
 
 namespace shade {
 
@@ -339,17 +340,29 @@ class Frame {
         : scene_(scene), opt_(opt), st_(st), vd_(st.vd), width_(opt.width), height_(opt.height), so_(opt.spp),
           spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
           cam_(camera_matrices(scene.camera, static_cast<float>(width_) / static_cast<float>(height_), scene.bounds())),
-          env_{scene.ambient, scene.lights, opt.lighting},
+          env_{scene.ambient, scene.lights, opt.lighting, opt.math}, batch_(env_),
           env_lighting_(scene.environment.illuminate && has_environment(scene.environment)
                             ? std::optional<EnvironmentLighting>(scene.environment)
                             : std::nullopt),
           need_vertex_colors_(opt.shading == ShadingFrequency::gouraud ||
                               (opt.shading == ShadingFrequency::flat && opt.lighting == LightingEquation::opengl)),
+          // Back faces are never drawn when culled, so their vertex colours are never needed.
+          need_back_colors_(need_vertex_colors_ && opt.cull != CullMode::back),
           background_(has_environment(scene.environment)), gx_(kGuardPixels / (0.5f * static_cast<float>(width_))),
           gy_(kGuardPixels / (0.5f * static_cast<float>(height_))), tiles_x_((width_ + kTile - 1) / kTile),
-          tiles_y_((height_ + kTile - 1) / kTile), ntiles_(tiles_x_ * tiles_y_) {}
+          tiles_y_((height_ + kTile - 1) / kTile), ntiles_(tiles_x_ * tiles_y_) {
+        // The batch kernel takes a material when it computes all of shade_point for it: no
+        // environment light, no environment reflection, and fast math (exact renders are the
+        // scalar path's, with the C library's functions).
+        batchable_.reserve(scene.materials.size());
+        for (const Material& m : scene.materials)
+            batchable_.push_back(opt.math == MathMode::fast && !env_lighting_ && BatchShader::accepts(m) &&
+                                 (!background_ || max_component(m.reflection) <= 0));
+    }
 
     void vertex_stage();
+    // The vertex colours of vertices [g0, g1) of one object with the batch kernel.
+    void shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1);
     RasterStats setup_and_bin();
     // Per tile: visibility, shading of the visible samples, resolve into the film.
     void tile(int tile) {
@@ -377,6 +390,9 @@ class Frame {
     void shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const;
     void resolve(const Rect& r, const Rasterizer::State::Tile& buf) const;
     Rgb shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const;
+    Vec3 sample_barycentrics(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const;
+    // Shades a full batch of `count` lanes of material `mat`, radiance into out[index[k]].
+    void flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const;
 
     Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
     // The local model plus the environment's light and its mirror reflection, at one point of a
@@ -412,10 +428,12 @@ class Frame {
     const bool perspective_;
     const CameraMatrices cam_;
     const LightingEnvironment env_;
+    const BatchShader batch_; // the lights flattened once for the batch kernel
     // The environment as a light: its prefiltered maps, made once per image (theory.md#environment-lighting).
     const std::optional<EnvironmentLighting> env_lighting_;
-    const bool need_vertex_colors_, background_;
-    const float gx_, gy_; // guard band in clip units
+    const bool need_vertex_colors_, need_back_colors_, background_;
+    std::vector<std::uint8_t> batchable_; // per material: shaded by the batch kernel
+    const float gx_, gy_;                 // guard band in clip units
     const int tiles_x_, tiles_y_, ntiles_;
 };
 
@@ -448,7 +466,7 @@ void Frame::vertex_stage() {
     vd_.uv.assign(any_uvs ? nverts : 0, Vec2{0, 0});
     vd_.tangent.assign(any_uvs ? nverts : 0, Vec4{});
     vd_.color_front.resize(need_vertex_colors_ ? nverts : 0);
-    vd_.color_back.resize(need_vertex_colors_ ? nverts : 0);
+    vd_.color_back.resize(need_back_colors_ ? nverts : 0);
     for (std::size_t o = 0; o < nobjects; ++o) {
         const Object& obj = scene_.objects[o];
         const Mesh& m = scene_.meshes[obj.mesh];
@@ -456,6 +474,7 @@ void Frame::vertex_stage() {
         const Material& mat = scene_.materials[obj.material];
         const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
         const std::uint32_t base = st_.vbase[o];
+        const bool batch_colors = need_vertex_colors_ && batchable_[obj.material];
         tbb::parallel_for(
             tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
             [&](const auto& r) {
@@ -474,13 +493,49 @@ void Frame::vertex_stage() {
                     vd_.clip[g] = transform_homogeneous(cam_.clip_from_world, p);
                     vd_.outcode[g] = static_cast<std::uint8_t>(outcode(vd_.clip[g], gx_, gy_));
                     if (vd_.outcode[g] == 0) vd_.screen[g] = to_screen(vd_.clip[g], width_, height_);
-                    if (need_vertex_colors_) {
+                    if (need_vertex_colors_ && !batch_colors) {
                         vd_.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
                         // Seen from behind: lit with the flipped normal when two-sided, no emission.
-                        vd_.color_back[g] = shade_at_uv(mat, p, opt_.two_sided ? -n : n, false, uv_at(g));
+                        if (need_back_colors_)
+                            vd_.color_back[g] = shade_at_uv(mat, p, opt_.two_sided ? -n : n, false, uv_at(g));
                     }
                 }
+                if (batch_colors) shade_vertices(obj.material, base + r.begin(), base + r.end());
             });
+    }
+}
+
+// Gouraud (and OpenGL flat) vertex colours, eight vertices at a time: shade_point at the vertex
+// seen from the front and, when back faces are drawn, from behind (the flipped normal when
+// two-sided, no emission). One-sided without emission, the two are the same colour.
+void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1) {
+    const Material& m = scene_.materials[mat];
+    const bool same_back = !opt_.two_sided && (m.two_sided_emission || max_component(m.emission) <= 0);
+    const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
+    ShadeBatch batch{};
+    for (std::uint32_t first = g0; first < g1; first += ShadeBatch::kSize) {
+        const int count = static_cast<int>(std::min<std::uint32_t>(ShadeBatch::kSize, g1 - first));
+        for (int k = 0; k < count; ++k) {
+            const Vec3 p = vd_.position[first + k], n = vd_.normal[first + k];
+            const Vec3 v = perspective_ ? eye - p : to_viewer;
+            batch.px[k] = p.x, batch.py[k] = p.y, batch.pz[k] = p.z;
+            batch.nx[k] = n.x, batch.ny[k] = n.y, batch.nz[k] = n.z;
+            batch.vx[k] = v.x, batch.vy[k] = v.y, batch.vz[k] = v.z;
+            batch.front[k] = 1;
+        }
+        batch_.shade(m, batch, count);
+        for (int k = 0; k < count; ++k) vd_.color_front[first + k] = {batch.r[k], batch.g[k], batch.b[k]};
+        if (!need_back_colors_) continue;
+        if (same_back) {
+            std::copy_n(vd_.color_front.begin() + first, count, vd_.color_back.begin() + first);
+            continue;
+        }
+        for (int k = 0; k < count; ++k) {
+            if (opt_.two_sided) batch.nx[k] = -batch.nx[k], batch.ny[k] = -batch.ny[k], batch.nz[k] = -batch.nz[k];
+            batch.front[k] = 0;
+        }
+        batch_.shade(m, batch, count);
+        for (int k = 0; k < count; ++k) vd_.color_back[first + k] = {batch.r[k], batch.g[k], batch.b[k]};
     }
 }
 
@@ -609,15 +664,20 @@ void Frame::visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) co
     }
 }
 
-// The radiance of the visible triangle `t` at the sample (sx, sy) (fixed point).
-Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const {
-    if (!st_.flat_color.empty() && opt_.shading == ShadingFrequency::flat) return st_.flat_color[t.prim];
-    // Screen-space barycentrics at the sample, then perspective-correct ones.
+// The perspective-correct barycentrics in the source triangle of `t` at the sample (sx, sy)
+// (fixed point), from its screen-space ones.
+Vec3 Frame::sample_barycentrics(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const {
     const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
     const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
     const float l1 = static_cast<float>(e1.a * sx + e1.b * sy + e1.c) * t.inv_area;
     const float l2 = static_cast<float>(e2.a * sx + e2.b * sy + e2.c) * t.inv_area;
-    const Vec3 b = source_barycentrics(chunk, t, l1, l2);
+    return source_barycentrics(chunk, t, l1, l2);
+}
+
+// The radiance of the visible triangle `t` at the sample (sx, sy) (fixed point).
+Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const {
+    if (!st_.flat_color.empty() && opt_.shading == ShadingFrequency::flat) return st_.flat_color[t.prim];
+    const Vec3 b = sample_barycentrics(chunk, t, sx, sy);
     const std::uint32_t* vi = t.v;
     if (opt_.shading == ShadingFrequency::gouraud) {
         const auto& col = t.back ? vd_.color_back : vd_.color_front;
@@ -640,10 +700,24 @@ Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx,
     return shade_textured(m, p, n, !t.back, uv, lod, f);
 }
 
+void Frame::flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const {
+    batch_.shade(scene_.materials[mat], batch, count);
+    for (int k = 0; k < count; ++k) out[index[k]] = {batch.r[k], batch.g[k], batch.b[k]};
+}
+
 // ---- 4. shading: every sample once (deferred), the environment behind uncovered ones ---------
+// Samples whose material the batch kernel takes (per-pixel shading, fast math) are gathered,
+// eight of one material at a time, into a structure of arrays and shaded together; the others
+// take the scalar path (shade_sample), which computes the same equations.
 void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     buf.radiance.resize(buf.visible.size());
     buf.covered.resize(buf.visible.size());
+    const bool batching = opt_.shading == ShadingFrequency::phong;
+    ShadeBatch batch{};
+    std::size_t index[ShadeBatch::kSize];
+    int count = 0;
+    std::uint32_t batch_mat = kNone;
+    const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
     for (int py = r.y0; py < r.y1; ++py)
         for (int px = r.x0; px < r.x1; ++px)
             for (int s = 0; s < spp_; ++s) {
@@ -662,10 +736,38 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
                     continue;
                 }
                 const Chunk& chunk = st_.chunks[id >> 16];
-                buf.radiance[i] =
-                    shade_sample(chunk, chunk.tris[id & 0xFFFF], static_cast<std::int64_t>(px) * kSub + so_.x[s],
-                                 static_cast<std::int64_t>(py) * kSub + so_.y[s]);
+                const RasterTri& t = chunk.tris[id & 0xFFFF];
+                const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
+                const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
+                const std::uint32_t mat = scene_.objects[chunk.object].material;
+                if (!batching || !batchable_[mat]) {
+                    buf.radiance[i] = shade_sample(chunk, t, sx, sy);
+                    continue;
+                }
+                if (count > 0 && mat != batch_mat) {
+                    flush(batch_mat, batch, index, count, buf.radiance.data());
+                    count = 0;
+                }
+                batch_mat = mat;
+                // What shade_sample gives shade_point: the interpolated position and normal (the
+                // kernel normalises it, and the view vector), flipped on a lit back face.
+                const Vec3 b = sample_barycentrics(chunk, t, sx, sy);
+                const std::uint32_t* vi = t.v;
+                const Vec3 p = vd_.position[vi[0]] * b.x + vd_.position[vi[1]] * b.y + vd_.position[vi[2]] * b.z;
+                Vec3 n = vd_.normal[vi[0]] * b.x + vd_.normal[vi[1]] * b.y + vd_.normal[vi[2]] * b.z;
+                if (t.back && opt_.two_sided) n = -n;
+                const Vec3 v = perspective_ ? eye - p : to_viewer;
+                batch.px[count] = p.x, batch.py[count] = p.y, batch.pz[count] = p.z;
+                batch.nx[count] = n.x, batch.ny[count] = n.y, batch.nz[count] = n.z;
+                batch.vx[count] = v.x, batch.vy[count] = v.y, batch.vz[count] = v.z;
+                batch.front[count] = !t.back;
+                index[count++] = i;
+                if (count == ShadeBatch::kSize) {
+                    flush(batch_mat, batch, index, count, buf.radiance.data());
+                    count = 0;
+                }
             }
+    if (count > 0) flush(batch_mat, batch, index, count, buf.radiance.data());
 }
 
 // ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------

@@ -2,6 +2,8 @@
 // per-light dispatch over the Light variant happens here and nowhere else.
 #include "shade/shading.h"
 
+#include "shading/lighting_kernel.h"
+
 #include <complex>
 
 namespace shade {
@@ -10,14 +12,6 @@ namespace {
 template <class... F> struct Overload : F... { using F::operator()...; };
 template <class... F> Overload(F...) -> Overload<F...>;
 
-LightIncidence local_incidence(Vec3 light_pos, const Attenuation& att, Vec3 p) {
-    const Vec3 to_light = light_pos - p;
-    LightIncidence inc;
-    inc.distance = length(to_light);
-    inc.l = inc.distance > 0 ? to_light / inc.distance : Vec3{0, 0, 0};
-    inc.attenuation = distance_attenuation(att, inc.distance);
-    return inc;
-}
 } // namespace
 
 FresnelAmplitudes fresnel_dielectric_amplitudes(float cos_i, float eta) {
@@ -86,35 +80,53 @@ Rgb fresnel_reflectance(const Material& m, float cos_i, bool entering) {
     return {1, 1, 1};
 }
 
-LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point) {
-    return std::visit(Overload{
-                          [&](const DirectionalLight&) { return light_incidence(light, p); },
-                          [&](auto l) {
-                              l.position = light_point;
-                              return light_incidence(Light{l}, p);
-                          },
-                      },
-                      light);
+namespace kernel {
+LightParams light_params(const Light& light) {
+    LightParams lp;
+    lp.color = light_color(light);
+    std::visit(Overload{
+                   [&](const DirectionalLight& d) { lp.direction = d.direction; },
+                   [&](const PointLight& pt) {
+                       lp.type = LightParams::point;
+                       lp.position = pt.position;
+                       lp.attenuation = pt.attenuation;
+                   },
+                   [&](const SpotLight& s) {
+                       lp.type = LightParams::spot;
+                       lp.position = s.position;
+                       lp.direction = s.direction;
+                       lp.attenuation = s.attenuation;
+                       lp.cos_outer = std::cos(s.cutoff);
+                       lp.exponent = s.exponent;
+                       lp.fade = s.inner_cutoff.has_value();
+                       if (s.inner_cutoff) lp.cos_inner = std::cos(*s.inner_cutoff);
+                   },
+               },
+               light);
+    return lp;
+}
+} // namespace kernel
+
+namespace {
+LightIncidence incidence_of(const kernel::LightParams& lp, Vec3 p, MathMode math) {
+    const kernel::Incidence<float> k = kernel::incidence<float>(lp, {p.x, p.y, p.z}, math);
+    LightIncidence inc;
+    inc.l = {k.l.x, k.l.y, k.l.z};
+    inc.distance = k.distance;
+    inc.attenuation = k.attenuation;
+    inc.spot = k.spot;
+    return inc;
+}
+} // namespace
+
+LightIncidence light_incidence(const Light& light, Vec3 p, Vec3 light_point, MathMode math) {
+    kernel::LightParams lp = kernel::light_params(light);
+    if (lp.type != kernel::LightParams::directional) lp.position = light_point;
+    return incidence_of(lp, p, math);
 }
 
-LightIncidence light_incidence(const Light& light, Vec3 p) {
-    return std::visit(Overload{
-                          [](const DirectionalLight& d) {
-                              LightIncidence inc;
-                              inc.l = -d.direction;
-                              return inc;
-                          },
-                          [&](const PointLight& pt) { return local_incidence(pt.position, pt.attenuation, p); },
-                          [&](const SpotLight& s) {
-                              LightIncidence inc = local_incidence(s.position, s.attenuation, p);
-                              const float cos_s = dot(-inc.l, s.direction), cos_outer = std::cos(s.cutoff);
-                              inc.spot = spot_factor(cos_s, cos_outer, s.exponent);
-                              if (s.inner_cutoff)
-                                  inc.spot *= spot_cone_fade(cos_s, std::cos(*s.inner_cutoff), cos_outer);
-                              return inc;
-                          },
-                      },
-                      light);
+LightIncidence light_incidence(const Light& light, Vec3 p, MathMode math) {
+    return incidence_of(kernel::light_params(light), p, math);
 }
 
 const LightColor& light_color(const Light& light) {
@@ -133,13 +145,13 @@ Vec3 light_position(const Light& light) {
 
 void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
                        LightingEquation eq) {
-    // Lecture: the per-light ambient k_a L_a,k is outside attenuation and spot;
-    // OpenGL 2.1 (2.14.1): it is inside both.
-    t.ambient += m.ambient * c.ambient * (eq == LightingEquation::opengl ? inc.attenuation * inc.spot : 1.0f);
+    kernel::V3<float> a{t.ambient.x, t.ambient.y, t.ambient.z};
+    kernel::ambient(a, m, c, inc.attenuation, inc.spot, eq);
+    t.ambient = {a.x, a.y, a.z};
 }
 
 void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc, Vec3 n,
-                      Vec3 v, float weight) {
+                      Vec3 v, float weight, MathMode math) {
     const float scale = inc.attenuation * inc.spot * weight;
     const float n_dot_l = lambert(n, inc.l);
     if (n_dot_l <= 0 || scale == 0) return;
@@ -162,11 +174,11 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
             (ggx_distribution(n_dot_h, alpha) * smith_ggx_visibility(n_dot_l, n_dot_v, alpha) * kPi * scale * n_dot_l);
         return;
     }
-    t.diffuse += m.diffuse * c.diffuse * (scale * n_dot_l);
-    float lobe = specular_lobe(m.model, n, inc.l, v, m.shininess);
-    // The normalised lobe: pi f_s cos(theta_i) in the lecture's units (theory.md#normalised-lobes).
-    if (m.normalized) lobe *= kPi * specular_normalization(m.model, m.shininess) * n_dot_l;
-    Rgb spec = m.specular * c.specular * (scale * lobe);
+    // The classic models: the equations shared with the batch kernels (lighting_kernel.h).
+    const kernel::Direct<float> d =
+        kernel::direct<float>(m, c, {inc.l.x, inc.l.y, inc.l.z}, scale, {n.x, n.y, n.z}, {v.x, v.y, v.z}, math);
+    t.diffuse += Rgb{d.diffuse.x, d.diffuse.y, d.diffuse.z};
+    Rgb spec{d.specular.x, d.specular.y, d.specular.z};
     if (m.fresnel_specular && m.model != ReflectionModel::lambert) {
         const Vec3 h = normalize(inc.l + v);
         spec *= fresnel_reflectance(m, std::max(dot(h, v), 0.0f), true);
@@ -196,10 +208,10 @@ Material convert_model(const Material& m, ReflectionModel to) {
 ShadingTerms shade_terms(const Material& m, Vec3 p, Vec3 n, Vec3 v, const LightingEnvironment& env) {
     ShadingTerms t{m.emission, m.ambient * env.ambient, {}, {}};
     for (const Light& light : env.lights) {
-        const LightIncidence inc = light_incidence(light, p);
+        const LightIncidence inc = light_incidence(light, p, env.math);
         const LightColor& c = light_color(light);
         add_light_ambient(t, m, c, inc, env.equation);
-        add_light_direct(t, m, c, inc, n, v, 1.0f);
+        add_light_direct(t, m, c, inc, n, v, 1.0f, env.math);
     }
     return t;
 }

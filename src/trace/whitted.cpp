@@ -73,14 +73,14 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
     ShadingTerms t{emission_visible(sp) ? m.emission : Rgb{0, 0, 0}, m.ambient * m_scene.ambient, {}, {}};
     for (const Light& light : m_scene.lights) {
         const LightColor& c = light_color(light);
-        const LightIncidence inc = light_incidence(light, h.p);
+        const LightIncidence inc = light_incidence(light, h.p, m_opt.math);
         add_light_ambient(t, m, c, inc, m_opt.lighting);
         const float radius = light_radius(light);
         if (radius <= 0) {
             if (lambert(sp.n, inc.l) <= 0 || inc.attenuation * inc.spot == 0) continue;
             ++rays;
             const bool blocked = m_accel.occluded({shadow_origin(h, sp.ng, inc.l, sp.front), inc.l}, inc.distance);
-            if (!blocked) add_light_direct(t, m, c, inc, sp.n, sp.v, 1.0f);
+            if (!blocked) add_light_direct(t, m, c, inc, sp.n, sp.v, 1.0f, m_opt.math);
             continue;
         }
         // A spherical light: stratified samples over the cone of directions it subtends.
@@ -88,11 +88,11 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
         for (int s = 0; s < count; ++s) {
             const Vec2 u = stratified(s, count, rng.uniform(), rng.uniform());
             const LightSample ls = sample_light(light, h.p, u);
-            const LightIncidence li = light_incidence(light, h.p, ls.point);
+            const LightIncidence li = light_incidence(light, h.p, ls.point, m_opt.math);
             if (lambert(sp.n, li.l) <= 0 || li.attenuation * li.spot == 0) continue;
             ++rays;
             if (!m_accel.occluded({shadow_origin(h, sp.ng, li.l, sp.front), li.l}, li.distance))
-                add_light_direct(t, m, c, li, sp.n, sp.v, 1.0f / static_cast<float>(count));
+                add_light_direct(t, m, c, li, sp.n, sp.v, 1.0f / static_cast<float>(count), m_opt.math);
         }
     }
     if (m_env_light) {
@@ -112,7 +112,7 @@ ShadingTerms WhittedIntegrator::local(const SurfaceHit& h, const SurfacePoint& s
             LightIncidence inc;
             inc.l = wi;
             add_light_direct(t, m, LightColor{{0, 0, 0}, l, l}, inc, sp.n, sp.v,
-                             1 / (kPi * pdf * static_cast<float>(count)));
+                             1 / (kPi * pdf * static_cast<float>(count)), m_opt.math);
         }
     }
     return t;

@@ -263,3 +263,10 @@ set_tests_properties(cli.model_set PROPERTIES LABELS cli)
 shade_cli_test(model_set_light_index 1 "render ${D}/../quad.obj --set lights.7.diffuse=1 -o set_bad.png" REGEX "shade: error: [^ ]*quad.obj: --set lights.7.diffuse=1: '7' is not an index of the array \\(it has 3 items\\)" NOFILE set_bad.png)
 shade_cli_test(model_set_range 1 "info ${D}/../quad.obj --set camera.fov=1e400" REGEX "camera.fov=1e400: number out of range")
 shade_cli_test(model_grid_vary 0 "grid ${D}/../quad.obj --vary camera.fov=20,40 --width 40 --height 30 -o model_grid.png -q" FILE model_grid.png)
+
+# --math and render.math (docs/theory.md#fast-math): both values render, others are refused.
+shade_cli_test(math_exact 0 "render ${D}/tiny.json -o math_exact.png --math exact -q" FILE math_exact.png FORBID ".")
+shade_cli_test(math_fast_from_file 0 "render ${D}/tiny.json -o math_fast.png --set render.math=fast -q" FILE math_fast.png)
+shade_cli_test(bad_math 2 "render ${D}/tiny.json --math quick" REGEX "--math.*quick")
+shade_cli_test(bad_math_field 1 "render ${D}/tiny.json --set render.math=quick -o bad_math.png"
+  REGEX "render.math" NOFILE bad_math.png)

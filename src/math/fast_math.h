@@ -1,0 +1,103 @@
+// Fast versions of the scalar functions the shading loops spend their time in (pow of the
+// specular lobes and the spot falloff, the reciprocal square root of normalise), written once as
+// templates over a lane type F: float (the scalar shading path) or simd::f32x8 (the batch
+// kernels), so both paths evaluate the very same polynomial. Plain arithmetic and integer bit
+// manipulation only (no libm, no intrinsics), so the compiler vectorises them in each clone of a
+// SHADE_SIMD_KERNEL. Error bounds are in docs/theory.md#fast-math and tested in
+// tests/test_fast_math.cpp against std::pow (double) over many inputs.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+
+#include "math/simd.h"
+
+namespace shade::fast {
+
+using simd::f32x8;
+using simd::i32x8;
+
+// ---- the lane helpers the templates need, for float and for f32x8 ----------------------------
+
+[[gnu::always_inline]] inline std::int32_t bits(float x) { return std::bit_cast<std::int32_t>(x); }
+[[gnu::always_inline]] inline i32x8 bits(f32x8 x) { return reinterpret_cast<i32x8>(x); }
+[[gnu::always_inline]] inline float from_bits(std::int32_t i) { return std::bit_cast<float>(i); }
+[[gnu::always_inline]] inline f32x8 from_bits(i32x8 i) { return reinterpret_cast<f32x8>(i); }
+[[gnu::always_inline]] inline float to_float(std::int32_t i) { return static_cast<float>(i); }
+[[gnu::always_inline]] inline f32x8 to_float(i32x8 i) { return __builtin_convertvector(i, f32x8); }
+// Round to the nearest integer (halves away from zero); |x| < 2^31.
+[[gnu::always_inline]] inline std::int32_t round_int(float x) {
+    return static_cast<std::int32_t>(x + (x >= 0 ? 0.5f : -0.5f));
+}
+[[gnu::always_inline]] inline i32x8 round_int(f32x8 x) {
+    return __builtin_convertvector(x + simd::select(x >= 0, simd::splat(0.5f), simd::splat(-0.5f)), i32x8);
+}
+// Lane-wise choice: m is a comparison (bool for float, all bits set where true for f32x8).
+[[gnu::always_inline]] inline float select(bool m, float a, float b) { return m ? a : b; }
+[[gnu::always_inline]] inline std::int32_t select(bool m, std::int32_t a, std::int32_t b) { return m ? a : b; }
+[[gnu::always_inline]] inline f32x8 select(i32x8 m, f32x8 a, f32x8 b) { return simd::select(m, a, b); }
+[[gnu::always_inline]] inline i32x8 select(i32x8 m, i32x8 a, i32x8 b) { return simd::select(m, a, b); }
+// Whether any lane of a comparison is true.
+[[gnu::always_inline]] inline bool any(bool m) { return m; }
+[[gnu::always_inline]] inline bool any(i32x8 m) { return simd::any(m); }
+[[gnu::always_inline]] inline float max(float a, float b) { return a > b ? a : b; }
+[[gnu::always_inline]] inline f32x8 max(f32x8 a, f32x8 b) { return simd::max(a, b); }
+[[gnu::always_inline]] inline float min(float a, float b) { return a < b ? a : b; }
+[[gnu::always_inline]] inline f32x8 min(f32x8 a, f32x8 b) { return simd::min(a, b); }
+
+// ---- the functions ----------------------------------------------------------------------------
+
+/// log2(x) for finite x > 0 (denormals included): x = m 2^e with m in [sqrt(1/2), sqrt(2)),
+/// ln m = 2 atanh(s) = 2 (s + s^3/3 + ... + s^11/11), s = (m - 1) / (m + 1), |s| <= 0.1716 (the
+/// series' remainder is below 2e-10 relative). x <= 0, inf and NaN give unspecified values.
+template <class F> [[gnu::always_inline]] inline F log2(F x) {
+    const auto tiny = x < 1.17549435e-38f; // denormal: scale into the normal range first
+    x = select(tiny, x * 16777216.0f, x);  // 2^24
+    const auto i = bits(x);
+    const auto e = (i - 0x3f3504f3) >> 23; // exponent with the mantissa in [sqrt(1/2), sqrt(2))
+    const F m = from_bits(i - (e << 23));
+    const F s = (m - 1.0f) / (m + 1.0f), s2 = s * s;
+    const F series = 1.0f + s2 * (1.0f / 3 + s2 * (1.0f / 5 + s2 * (1.0f / 7 + s2 * (1.0f / 9 + s2 * (1.0f / 11)))));
+    return to_float(e) - select(tiny, F{} + 24.0f, F{}) + s * series * 2.88539008f; // 2 / ln 2
+}
+
+/// 2^t: t = k + r with k the nearest integer and |r| <= 1/2, 2^r by its Taylor series
+/// sum (r ln 2)^j / j! to j = 7 (remainder below 4e-9 relative), 2^k added to the exponent.
+/// t < -126 gives 0 (the result would be denormal: absolute error below 2^-126); t >= 128 gives
+/// infinity for t > 127 (where it should be finite below 128); NaN gives unspecified values.
+template <class F> [[gnu::always_inline]] inline F exp2(F t) {
+    const auto under = t<-126.0f, over = t> 127.0f;
+    t = min(max(t, F{} - 126.0f), F{} + 127.0f);
+    const auto k = round_int(t);
+    const F r = (t - to_float(k)) * 0.693147181f; // ln 2
+    const F p =
+        1.0f +
+        r * (1.0f + r * (1.0f / 2 +
+                         r * (1.0f / 6 + r * (1.0f / 24 + r * (1.0f / 120 + r * (1.0f / 720 + r * (1.0f / 5040)))))));
+    const F y = from_bits(bits(p) + (k << 23));
+    return select(under, F{}, select(over, F{} + INFINITY, y));
+}
+
+/// x^y for finite x >= 0 and finite y >= 0 (the bases and exponents of shading: cosines and
+/// shininess or spot exponents), as exp2(y log2 x) with 0^0 = 1, 0^y = 0 and x^0 = 1 exactly.
+/// Relative error below 2e-7 (1 + |y log2 x|) where the result is >= 2^-126; results below that
+/// may be 0 (docs/theory.md#fast-math). Negative x or y give unspecified values.
+template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
+    const F r = exp2(y * log2(x)); // log2(0) is finite (-151) and unused
+    return select(x > 0.0f, r, select(y == 0.0f, F{} + 1.0f, F{}));
+}
+
+/// 1 / sqrt(x) for finite x > 0 (normal floats): the classic bit-level first guess (exponent
+/// halved and negated) and three Newton steps y <- y (3/2 - x/2 y^2). Relative error below 4e-7
+/// (docs/theory.md#fast-math). x = 0 gives a huge finite value, not infinity.
+template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
+    F y = from_bits(0x5f375a86 - (bits(x) >> 1));
+    const F h = 0.5f * x;
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    y = y * (1.5f - h * y * y);
+    return y;
+}
+
+} // namespace shade::fast

@@ -1,0 +1,172 @@
+// The lighting equations of the classic reflection models (lambert, Phong, Blinn-Phong) for
+// every light type, written once as templates over a lane type F: float for the scalar path
+// (light_incidence, add_light_ambient, add_light_direct in shading.cpp) and simd::f32x8 for the
+// batch kernels (batch_shading.cpp: eight samples or vertices at a time). A lane mask takes the
+// place of each early return of the scalar code, so both compute the same terms
+// (docs/theory.md#lighting-equations; the pow and normalisation per MathMode, #fast-math).
+#pragma once
+
+#include <cmath>
+
+#include "math/fast_math.h"
+#include "shade/shading.h"
+
+namespace shade::kernel {
+
+using fast::select;
+
+template <class F> struct V3 { F x, y, z; };
+template <class F> [[gnu::always_inline]] inline V3<F> splat3(Vec3 a) { return {F{} + a.x, F{} + a.y, F{} + a.z}; }
+template <class F> [[gnu::always_inline]] inline V3<F> operator+(V3<F> a, V3<F> b) {
+    return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class F> [[gnu::always_inline]] inline V3<F> operator-(V3<F> a, V3<F> b) {
+    return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class F> [[gnu::always_inline]] inline V3<F> operator-(V3<F> a) { return {-a.x, -a.y, -a.z}; }
+template <class F> [[gnu::always_inline]] inline V3<F> operator*(V3<F> a, F s) { return {a.x * s, a.y * s, a.z * s}; }
+template <class F> [[gnu::always_inline]] inline F dot(V3<F> a, V3<F> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class F, class M> [[gnu::always_inline]] inline V3<F> select3(M m, V3<F> a, V3<F> b) {
+    return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+// c (a constant colour) times s, added to `acc`.
+template <class F> [[gnu::always_inline]] inline void add_scaled(V3<F>& acc, Vec3 c, F s) {
+    acc.x += c.x * s;
+    acc.y += c.y * s;
+    acc.z += c.z * s;
+}
+
+// pow and 1/sqrt per MathMode: the batch kernels run the fast ones only (exact renders take the
+// scalar path, which calls the C library).
+[[gnu::always_inline]] inline float pow(float x, float y, MathMode m) {
+    return m == MathMode::exact ? std::pow(x, y) : fast::pow(x, y);
+}
+[[gnu::always_inline]] inline simd::f32x8 pow(simd::f32x8 x, simd::f32x8 y, MathMode) { return fast::pow(x, y); }
+[[gnu::always_inline]] inline float rsqrt(float x, MathMode m) {
+    return m == MathMode::exact ? 1.0f / std::sqrt(x) : fast::rsqrt(x);
+}
+[[gnu::always_inline]] inline simd::f32x8 rsqrt(simd::f32x8 x, MathMode) { return fast::rsqrt(x); }
+// sqrt(x) and 1 / sqrt(x) for x > 0: exactly std::sqrt and its reciprocal, or x rsqrt(x) and rsqrt(x).
+[[gnu::always_inline]] inline void sqrt_and_inverse(float x, MathMode m, float& root, float& inv) {
+    if (m == MathMode::exact) {
+        root = std::sqrt(x);
+        inv = 1.0f / root;
+    } else {
+        inv = fast::rsqrt(x);
+        root = x * inv;
+    }
+}
+[[gnu::always_inline]] inline void sqrt_and_inverse(simd::f32x8 x, MathMode, simd::f32x8& root, simd::f32x8& inv) {
+    inv = fast::rsqrt(x);
+    root = x * inv;
+}
+
+/// Unit vector along a (a zero vector stays zero), as shade::normalize.
+template <class F> [[gnu::always_inline]] inline V3<F> normalize(V3<F> a, MathMode m) {
+    const F len2 = dot(a, a);
+    const auto ok = len2 > 0.0f;
+    return select3(ok, a * rsqrt(select(ok, len2, F{} + 1.0f), m), V3<F>{F{}, F{}, F{}});
+}
+
+/// One light with what its incidence needs, flattened once per frame (or per call on the scalar
+/// path): the variant's fields plus the cosines of the spot's cones.
+struct LightParams {
+    enum Type { directional, point, spot } type = directional;
+    Vec3 position, direction;
+    Attenuation attenuation;
+    float cos_outer = -1, cos_inner = 1, exponent = 0;
+    bool fade = false; // the spot has an inner cone (spot_cone_fade)
+    LightColor color;
+};
+LightParams light_params(const Light& light);
+
+template <class F> struct Incidence {
+    V3<F> l;       // unit, towards the light
+    F distance;    // infinite for directional lights
+    F attenuation; // distance_attenuation
+    F spot;        // spot_factor (x spot_cone_fade)
+};
+
+/// light_incidence (lecture, "Point Light", "Spotlight"; theory.md#lights) at points p.
+template <class F> [[gnu::always_inline]] inline Incidence<F> incidence(const LightParams& lp, V3<F> p, MathMode m) {
+    Incidence<F> inc;
+    if (lp.type == LightParams::directional) {
+        inc.l = splat3<F>(-lp.direction);
+        inc.distance = F{} + INFINITY;
+        inc.attenuation = F{} + 1.0f;
+        inc.spot = F{} + 1.0f;
+        return inc;
+    }
+    const V3<F> to_light = splat3<F>(lp.position) - p;
+    const F d2 = dot(to_light, to_light);
+    const auto ok = d2 > 0.0f;
+    F d, inv_d;
+    sqrt_and_inverse(select(ok, d2, F{} + 1.0f), m, d, inv_d);
+    inc.distance = select(ok, d, F{});
+    inc.l = select3(ok, to_light * inv_d, V3<F>{F{}, F{}, F{}});
+    // distance_attenuation: 1 / (kc + kl d + kq d^2), 0 where the denominator is not positive.
+    const Attenuation& a = lp.attenuation;
+    const F denom = a.constant + a.linear * inc.distance + a.quadratic * inc.distance * inc.distance;
+    inc.attenuation = select(denom > 0.0f, 1.0f / select(denom > 0.0f, denom, F{} + 1.0f), F{});
+    inc.spot = F{} + 1.0f;
+    if (lp.type == LightParams::spot) {
+        // spot_factor: (cos theta_s)^alpha inside the cone (on the cut-off included), 0 outside.
+        const F cos_s = -dot(inc.l, splat3<F>(lp.direction));
+        const auto inside = cos_s >= lp.cos_outer;
+        if (!fast::any(inside)) { // every lane outside the cone: no pow to take
+            inc.spot = F{};
+            return inc;
+        }
+        inc.spot = select(inside, pow(fast::max(cos_s, F{}), F{} + lp.exponent, m), F{});
+        if (lp.fade) {
+            // spot_cone_fade: t^2, t = clamp((cos_s - cos_outer) / max(0.001, cos_inner - cos_outer), 0, 1).
+            const F t = fast::min(
+                fast::max((cos_s - lp.cos_outer) / std::max(0.001f, lp.cos_inner - lp.cos_outer), F{}), F{} + 1.0f);
+            inc.spot = inc.spot * (t * t);
+        }
+    }
+    return inc;
+}
+
+/// add_light_ambient: k_a L_a,k, outside attenuation and spot (lecture) or inside both (OpenGL).
+template <class F>
+[[gnu::always_inline]] inline void ambient(V3<F>& acc, const Material& mat, const LightColor& c, F attenuation, F spot,
+                                           LightingEquation eq) {
+    const Rgb ka_la = mat.ambient * c.ambient;
+    if (eq == LightingEquation::opengl)
+        add_scaled(acc, ka_la, attenuation * spot);
+    else
+        add_scaled(acc, ka_la, F{} + 1.0f);
+}
+
+template <class F> struct Direct { V3<F> diffuse, specular; };
+
+/// The diffuse and specular terms of one light for the classic models (add_light_direct without
+/// pbr and the Fresnel weight): kd Ld scale max(n.l, 0) and ks Ls scale lobe, only where n.l > 0
+/// and scale != 0, scale = attenuation x spot x weight; the lobe is Phong's max(r.v, 0)^alpha or
+/// Blinn-Phong's max(n.h, 0)^alpha (0 where l + v = 0), times pi N(alpha) n.l when normalised
+/// (theory.md#reflection-models, #normalised-lobes). n, v unit.
+template <class F>
+[[gnu::always_inline]] inline Direct<F> direct(const Material& mat, const LightColor& c, V3<F> l, F scale, V3<F> n,
+                                               V3<F> v, MathMode m) {
+    const F n_dot_l = dot(n, l);
+    const auto lit = (n_dot_l > 0.0f) & (scale != 0.0f);
+    Direct<F> d{{F{}, F{}, F{}}, {F{}, F{}, F{}}};
+    if (!fast::any(lit)) return d; // every lane unlit: nothing to add
+    add_scaled(d.diffuse, mat.diffuse * c.diffuse, select(lit, scale * n_dot_l, F{}));
+    if (mat.model != ReflectionModel::phong && mat.model != ReflectionModel::blinn_phong) return d;
+    F lobe;
+    if (mat.model == ReflectionModel::phong) {
+        const V3<F> r = n * (2.0f * n_dot_l) - l; // reflect(l, n)
+        lobe = pow(fast::max(dot(r, v), F{}), F{} + mat.shininess, m);
+    } else {
+        const V3<F> hv = l + v;
+        const auto defined = dot(hv, hv) > 0.0f; // l = -v: no half vector, no lobe
+        lobe = select(defined, pow(fast::max(dot(n, normalize(hv, m)), F{}), F{} + mat.shininess, m), F{});
+    }
+    if (mat.normalized) lobe = lobe * (kPi * specular_normalization(mat.model, mat.shininess) * n_dot_l);
+    add_scaled(d.specular, mat.specular * c.specular, select(lit, scale * lobe, F{}));
+    return d;
+}
+
+} // namespace shade::kernel

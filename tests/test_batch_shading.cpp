@@ -1,0 +1,134 @@
+// The batch kernel (src/shading/batch_shading.h) against the scalar shading path, shade_terms,
+// on random surfaces, materials and lights: the two are separate code paths (eight lanes with
+// masks instead of early returns, normalisation in the kernel) of the same equations, so they
+// must agree to float rounding. And with exact math, to the fast functions' error bounds.
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "shading/batch_shading.h"
+
+namespace shade {
+namespace {
+
+Vec3 random_unit(std::mt19937& g) {
+    std::normal_distribution<float> n;
+    return normalize(Vec3{n(g), n(g), n(g)});
+}
+Rgb random_color(std::mt19937& g, float scale = 1) {
+    std::uniform_real_distribution<float> u(0, scale);
+    return {u(g), u(g), u(g)};
+}
+
+Light random_light(std::mt19937& g) {
+    std::uniform_real_distribution<float> u(0, 1);
+    const LightColor c{random_color(g, 0.3f), random_color(g, 2), random_color(g, 2)};
+    const Attenuation a{u(g), 0.5f * u(g), 0.2f + u(g)};
+    const Vec3 pos = random_unit(g) * (1 + 3 * u(g));
+    switch (std::uniform_int_distribution<int>(0, 3)(g)) {
+    case 0:
+        return DirectionalLight{random_unit(g), c};
+    case 1:
+        return PointLight{pos, a, c};
+    default: {
+        SpotLight s;
+        s.position = pos;
+        s.direction = normalize(-pos + random_unit(g) * 0.5f); // towards the points near the origin
+        s.cutoff = radians(10 + 70 * u(g));
+        s.exponent = u(g) < 0.2f ? 0.0f : 40 * u(g);
+        if (u(g) < 0.5f) s.inner_cutoff = s.cutoff * u(g);
+        s.attenuation = a;
+        s.color = c;
+        return s;
+    }
+    }
+}
+
+Material random_material(std::mt19937& g) {
+    std::uniform_real_distribution<float> u(0, 1);
+    Material m;
+    const ReflectionModel models[] = {ReflectionModel::lambert, ReflectionModel::phong, ReflectionModel::blinn_phong};
+    m.model = models[std::uniform_int_distribution<int>(0, 2)(g)];
+    m.ambient = random_color(g);
+    m.diffuse = random_color(g);
+    m.specular = random_color(g);
+    m.shininess = u(g) < 0.1f ? 0.0f : std::exp2(8 * u(g));
+    m.normalized = u(g) < 0.3f;
+    if (u(g) < 0.3f) m.emission = random_color(g);
+    m.two_sided_emission = u(g) < 0.5f;
+    return m;
+}
+
+// The error relative to b, absolute below 1 (a display's white): where terms cancel to a dark
+// colour (n.l near 0 under a bright light) a relative error says nothing of what one sees.
+float relative_error(Rgb a, Rgb b) {
+    const Rgb d = a - b;
+    return max_component(Rgb{std::abs(d.x), std::abs(d.y), std::abs(d.z)}) / std::max(max_component(b), 1.0f);
+}
+
+TEST(BatchShading, AcceptsTheClassicModelsWithoutTexturesOrFresnel) {
+    Material m;
+    EXPECT_TRUE(BatchShader::accepts(m));
+    m.model = ReflectionModel::pbr;
+    EXPECT_FALSE(BatchShader::accepts(m));
+    m.model = ReflectionModel::phong;
+    m.fresnel_specular = true;
+    EXPECT_FALSE(BatchShader::accepts(m));
+}
+
+TEST(BatchShading, EqualsTheScalarPathOnRandomInputs) {
+    std::mt19937 g(42);
+    std::uniform_real_distribution<float> u(-1, 1);
+    double worst = 0, worst_exact = 0;
+    for (int scene = 0; scene < 400; ++scene) {
+        std::vector<Light> lights;
+        const int nlights = std::uniform_int_distribution<int>(0, 5)(g);
+        for (int k = 0; k < nlights; ++k) lights.push_back(random_light(g));
+        const LightingEquation eq = scene % 2 ? LightingEquation::opengl : LightingEquation::lecture;
+        LightingEnvironment env{random_color(g, 0.2f), lights, eq, MathMode::fast};
+        LightingEnvironment exact_env = env;
+        exact_env.math = MathMode::exact;
+        const BatchShader shader(env);
+        const Material m = random_material(g);
+        ASSERT_TRUE(BatchShader::accepts(m));
+        for (int b = 0; b < 8; ++b) {
+            ShadeBatch batch{};
+            const int count = 1 + b % ShadeBatch::kSize;
+            Vec3 p[ShadeBatch::kSize], n[ShadeBatch::kSize], v[ShadeBatch::kSize];
+            for (int k = 0; k < count; ++k) {
+                p[k] = Vec3{u(g), u(g), u(g)} * 0.7f;
+                n[k] = random_unit(g);
+                // Mostly on the normal's side, sometimes grazing or (l = -v) degenerate.
+                v[k] = normalize(n[k] * (0.05f + std::abs(u(g))) + random_unit(g) * 0.8f);
+                const float len = 0.5f + std::abs(u(g)); // the kernel normalises its inputs
+                batch.px[k] = p[k].x, batch.py[k] = p[k].y, batch.pz[k] = p[k].z;
+                batch.nx[k] = n[k].x * len, batch.ny[k] = n[k].y * len, batch.nz[k] = n[k].z * len;
+                batch.vx[k] = v[k].x * len, batch.vy[k] = v[k].y * len, batch.vz[k] = v[k].z * len;
+                batch.front[k] = k % 3 != 0;
+            }
+            shader.shade(m, batch, count);
+            for (int k = 0; k < count; ++k) {
+                ShadingTerms t = shade_terms(m, p[k], n[k], v[k], env);
+                ShadingTerms te = shade_terms(m, p[k], n[k], v[k], exact_env);
+                if (!batch.front[k] && !m.two_sided_emission) t.emission = te.emission = {0, 0, 0};
+                const Rgb got{batch.r[k], batch.g[k], batch.b[k]};
+                const float err = relative_error(got, t.total()), err_exact = relative_error(got, te.total());
+                worst = std::max<double>(worst, err);
+                worst_exact = std::max<double>(worst_exact, err_exact);
+                // Float rounding, and the kernel's own normalisation of n and v (rsqrt, 2e-7
+                // relative), which the lobe's exponent amplifies.
+                ASSERT_LE(err, 1e-6f * (4 + m.shininess)) << "scene " << scene << " lane " << k << " model "
+                                                          << static_cast<int>(m.model) << " shininess " << m.shininess;
+                // Against the C library: the fast functions' bounds (theory.md#fast-math) as well.
+                ASSERT_LE(err_exact, 3e-6f * (4 + m.shininess)) << "scene " << scene << " lane " << k;
+            }
+        }
+    }
+    RecordProperty("worst_relative_error_vs_scalar_fast", std::to_string(worst));
+    RecordProperty("worst_relative_error_vs_scalar_exact", std::to_string(worst_exact));
+}
+
+} // namespace
+} // namespace shade
