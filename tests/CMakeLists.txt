@@ -9,6 +9,8 @@ set(SHADE_ASSETS_DIR "${PROJECT_SOURCE_DIR}/../shared/assets" CACHE PATH "Option
 function(shade_test name label)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE shade::shade GTest::gtest_main)
+  # The eight-lane vectors of src/math/simd.h are passed only between always-inlined helpers.
+  target_compile_options(${name} PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src ${SHADE_STB_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE SHADE_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
                                              SHADE_ASSETS="${SHADE_ASSETS_DIR}")

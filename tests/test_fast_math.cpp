@@ -71,6 +71,23 @@ TEST(FastMath, RsqrtWithinItsDocumentedBound) {
     }
 }
 
+TEST(FastMath, SrgbEncodeWithinItsDocumentedBound) {
+    // Against the standard's formula in double precision, over [0, 1] and its special inputs.
+    const auto exact = [](double x) { return x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055; };
+    std::mt19937 g(7);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int i = 0; i < 2000000; ++i) {
+        const float x = i % 2 ? u(g) : std::ldexp(u(g), -std::uniform_int_distribution<int>(0, 12)(g));
+        ASSERT_LE(std::abs(fast::srgb_encode(x) - exact(x)), 2e-6) << x;
+    }
+    EXPECT_EQ(fast::srgb_encode(0.0f), 0.0f);
+    EXPECT_EQ(fast::srgb_encode(1.0f), 1.0f);
+    EXPECT_EQ(fast::srgb_encode(7.0f), 1.0f);
+    EXPECT_EQ(fast::srgb_encode(-1.0f), 0.0f);
+    EXPECT_EQ(fast::srgb_encode(NAN), 0.0f);
+    EXPECT_NEAR(fast::srgb_encode(0.5f), 0.735357f, 2e-6f);
+}
+
 TEST(FastMath, EightLanesComputeTheScalarValues) {
     std::mt19937 g(5);
     for (int i = 0; i < 10000; ++i) {

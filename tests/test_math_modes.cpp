@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "shade/compare.h"
+#include "shade/geometry.h"
 #include "shade/io.h"
 #include "shade/raster.h"
 #include "shade/trace.h"
@@ -51,6 +52,59 @@ TEST(MathModes, GalleryFastEqualsExactAbove60dB) {
     }
     EXPECT_GE(scenes, 10);
     // The switch takes effect: some pictures differ (by less than the bound).
+    EXPECT_GT(differing, 0);
+}
+
+// The rasterizer's batch kernel (fast) against its scalar path (exact) on every combination the
+// kernel takes: per-pixel and per-vertex shading (and OpenGL's flat, from vertex colours), both
+// equations, Phong and Blinn-Phong, back faces culled or lit two-sided or one-sided, every light
+// type, an emitting material seen from behind.
+TEST(MathModes, RasterBatchesEqualTheScalarPath) {
+    Scene s;
+    s.camera.position = {2.5f, 2.0f, 3.5f};
+    s.camera.look_at = {0, 0.4f, 0};
+    s.camera.fov = radians(45);
+    s.ambient = {0.05f, 0.05f, 0.05f};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-0.3f, -1, -0.5f}),
+                                        {{0.1f, 0.1f, 0.1f}, {0.5f, 0.5f, 0.5f}, {0.5f, 0.5f, 0.5f}}});
+    s.lights.push_back(PointLight{{-2, 2, 2}, {1, 0, 0.05f}, {{0.05f, 0, 0}, {1, 0.8f, 0.6f}, {1, 0.8f, 0.6f}}});
+    SpotLight spot;
+    spot.position = {0, 3, 1};
+    spot.direction = normalize(Vec3{0, -3, -1});
+    spot.cutoff = radians(30);
+    spot.inner_cutoff = radians(20);
+    spot.exponent = 8;
+    s.lights.push_back(spot);
+    Material m;
+    m.diffuse = m.ambient = {0.6f, 0.5f, 0.4f};
+    m.specular = {0.5f, 0.5f, 0.5f};
+    m.shininess = 60;
+    m.emission = {0.05f, 0.0f, 0.1f};
+    s.materials.push_back(m);
+    s.meshes.push_back(make_teapot(6));
+    s.objects.push_back({"teapot", 0, 0, {}, 0});
+    int differing = 0;
+    for (ReflectionModel model : {ReflectionModel::phong, ReflectionModel::blinn_phong})
+        for (ShadingFrequency f : {ShadingFrequency::phong, ShadingFrequency::gouraud, ShadingFrequency::flat})
+            for (LightingEquation eq : {LightingEquation::lecture, LightingEquation::opengl})
+                for (int sides = 0; sides < 3; ++sides) {
+                    s.materials[0].model = model;
+                    RenderOptions opt;
+                    opt.width = 64, opt.height = 48, opt.spp = 2;
+                    opt.shading = f;
+                    opt.lighting = eq;
+                    opt.cull = sides == 0 ? CullMode::back : CullMode::none;
+                    opt.two_sided = sides != 2;
+                    opt.math = MathMode::fast;
+                    const Film fast = render_raster(s, opt);
+                    opt.math = MathMode::exact;
+                    const Film exact = render_raster(s, opt);
+                    const ImageDifference d = compare_images(exact, fast, 1);
+                    EXPECT_LT(d.max_error, 1e-3) << static_cast<int>(model) << " " << static_cast<int>(f) << " "
+                                                 << static_cast<int>(eq) << " " << sides;
+                    EXPECT_GE(d.psnr, 60.0);
+                    differing += d.max_error > 0;
+                }
     EXPECT_GT(differing, 0);
 }
 

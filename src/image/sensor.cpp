@@ -7,6 +7,8 @@
 
 #include "shade/image.h"
 
+#include "math/fast_math.h"
+
 namespace shade {
 
 namespace {
@@ -130,7 +132,8 @@ DisplayImage develop(const Film& film, const SensorSettings& s) {
                 img.values[ch * i + 3] = a;
             }
             const Rgb t = tonemap(s, c * scale);
-            for (int k = 0; k < 3; ++k) img.values[ch * i + k] = srgb_encode(t[k]);
+            // The fast encoding: within 2e-6 of srgb_encode, far below a 16-bit step (theory.md#fast-math).
+            for (int k = 0; k < 3; ++k) img.values[ch * i + k] = fast::srgb_encode(t[k]);
         }
     });
     return img;

@@ -1,5 +1,6 @@
 // Fast versions of the scalar functions the shading loops spend their time in (pow of the
-// specular lobes and the spot falloff, the reciprocal square root of normalise), written once as
+// specular lobes and the spot falloff, the reciprocal square root of normalise, the sensor's
+// sRGB encoding), written once as
 // templates over a lane type F: float (the scalar shading path) or simd::f32x8 (the batch
 // kernels), so both paths evaluate the very same polynomial. Plain arithmetic and integer bit
 // manipulation only (no libm, no intrinsics), so the compiler vectorises them in each clone of a
@@ -98,6 +99,15 @@ template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
     y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
     return y;
+}
+
+/// The sRGB encoding (IEC 61966-2-1): 12.92 x up to 0.0031308, 1.055 x^(1/2.4) - 0.055 above,
+/// with the pow above; the input is clamped to [0, 1] and NaN gives 0, as shade::srgb_encode.
+/// Absolute error below 2e-6 (a thirtieth of a 16-bit step; docs/theory.md#fast-math).
+template <class F> [[gnu::always_inline]] inline F srgb_encode(F x) {
+    x = min(max(x, F{}), F{} + 1.0f); // max first: NaN > 0 is false, so NaN becomes 0
+    const F curve = 1.055f * pow(x, F{} + 1.0f / 2.4f) - 0.055f;
+    return select(x <= 0.0031308f, 12.92f * x, select(x >= 1.0f, F{} + 1.0f, curve));
 }
 
 } // namespace shade::fast

@@ -327,6 +327,8 @@ struct Rasterizer::State {
         std::vector<std::uint8_t> covered;
     };
     tbb::enumerable_thread_specific<Tile> tiles;
+    BatchShader batch;                   // the shading stage's lights, flattened per frame
+    std::vector<std::uint8_t> batchable; // per material: shaded by the batch kernel
     Film film;
 };
 
@@ -340,7 +342,7 @@ class Frame {
         : scene_(scene), opt_(opt), st_(st), vd_(st.vd), width_(opt.width), height_(opt.height), so_(opt.spp),
           spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
           cam_(camera_matrices(scene.camera, static_cast<float>(width_) / static_cast<float>(height_), scene.bounds())),
-          env_{scene.ambient, scene.lights, opt.lighting, opt.math}, batch_(env_),
+          env_{scene.ambient, scene.lights, opt.lighting, opt.math}, batch_(st.batch), batchable_(st.batchable),
           env_lighting_(scene.environment.illuminate && has_environment(scene.environment)
                             ? std::optional<EnvironmentLighting>(scene.environment)
                             : std::nullopt),
@@ -354,7 +356,8 @@ class Frame {
         // The batch kernel takes a material when it computes all of shade_point for it: no
         // environment light, no environment reflection, and fast math (exact renders are the
         // scalar path's, with the C library's functions).
-        batchable_.reserve(scene.materials.size());
+        batch_.reset(env_);
+        batchable_.clear();
         for (const Material& m : scene.materials)
             batchable_.push_back(opt.math == MathMode::fast && !env_lighting_ && BatchShader::accepts(m) &&
                                  (!background_ || max_component(m.reflection) <= 0));
@@ -428,12 +431,12 @@ class Frame {
     const bool perspective_;
     const CameraMatrices cam_;
     const LightingEnvironment env_;
-    const BatchShader batch_; // the lights flattened once for the batch kernel
+    BatchShader& batch_;                   // the lights flattened once for the batch kernel
+    std::vector<std::uint8_t>& batchable_; // per material: shaded by the batch kernel
     // The environment as a light: its prefiltered maps, made once per image (theory.md#environment-lighting).
     const std::optional<EnvironmentLighting> env_lighting_;
     const bool need_vertex_colors_, need_back_colors_, background_;
-    std::vector<std::uint8_t> batchable_; // per material: shaded by the batch kernel
-    const float gx_, gy_;                 // guard band in clip units
+    const float gx_, gy_; // guard band in clip units
     const int tiles_x_, tiles_y_, ntiles_;
 };
 

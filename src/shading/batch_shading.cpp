@@ -32,8 +32,10 @@ SHADE_SIMD_KERNEL void shade_batch_kernel(const Material& m, const kernel::Light
 }
 } // namespace detail
 
-BatchShader::BatchShader(const LightingEnvironment& env) : m_ambient(env.ambient), m_equation(env.equation) {
-    m_lights.reserve(env.lights.size());
+void BatchShader::reset(const LightingEnvironment& env) {
+    m_ambient = env.ambient;
+    m_equation = env.equation;
+    m_lights.clear();
     for (const Light& l : env.lights) m_lights.push_back(kernel::light_params(l));
 }
 

@@ -24,7 +24,10 @@ struct ShadeBatch {
 /// The lighting of one frame (global ambient, lights flattened once, the equation), applied to batches.
 class BatchShader {
   public:
-    explicit BatchShader(const LightingEnvironment& env);
+    BatchShader() = default;
+    explicit BatchShader(const LightingEnvironment& env) { reset(env); }
+    /// Takes the lighting of `env` (keeping its buffer: no allocation for as many lights as before).
+    void reset(const LightingEnvironment& env);
     /// Whether shade() computes `m` as shade_terms does: the lambert, Phong and Blinn-Phong models
     /// without textures and without the Fresnel-weighted highlight. Everything else takes the
     /// scalar path.
@@ -36,8 +39,8 @@ class BatchShader {
 
   private:
     std::vector<kernel::LightParams> m_lights;
-    Rgb m_ambient;
-    LightingEquation m_equation;
+    Rgb m_ambient{0, 0, 0};
+    LightingEquation m_equation = LightingEquation::lecture;
 };
 
 } // namespace shade
