@@ -13,6 +13,7 @@
 #include <atomic>
 #include <cstdint>
 #include <mutex>
+#include <optional>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -393,7 +394,17 @@ class Frame {
     void shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const;
     void resolve(const Rect& r, const Rasterizer::State::Tile& buf) const;
     Rgb shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const;
-    Vec3 sample_barycentrics(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const;
+    // The edge functions of `t` whose values at a sample are the unnormalised screen-space
+    // barycentrics of its raster vertices 1 and 2.
+    // Gouraud shading: the vertex colours interpolated with the sample's barycentrics.
+    static Rgb gouraud(const std::array<Rgb, 3>& c, Vec3 b) { return c[0] * b.x + c[1] * b.y + c[2] * b.z; }
+    struct BaryEdges {
+        Edge e1, e2;
+        explicit BaryEdges(const RasterTri& t)
+            : e1(make_edge(t.x[2], t.y[2], t.x[0], t.y[0])), e2(make_edge(t.x[0], t.y[0], t.x[1], t.y[1])) {}
+    };
+    Vec3 sample_barycentrics(const Chunk& chunk, const RasterTri& t, const BaryEdges& e, std::int64_t sx,
+                             std::int64_t sy) const;
     // Shades a full batch of `count` lanes of material `mat`, radiance into out[index[k]].
     void flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const;
 
@@ -669,22 +680,21 @@ void Frame::visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) co
 
 // The perspective-correct barycentrics in the source triangle of `t` at the sample (sx, sy)
 // (fixed point), from its screen-space ones.
-Vec3 Frame::sample_barycentrics(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const {
-    const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
-    const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
-    const float l1 = static_cast<float>(e1.a * sx + e1.b * sy + e1.c) * t.inv_area;
-    const float l2 = static_cast<float>(e2.a * sx + e2.b * sy + e2.c) * t.inv_area;
+Vec3 Frame::sample_barycentrics(const Chunk& chunk, const RasterTri& t, const BaryEdges& e, std::int64_t sx,
+                                std::int64_t sy) const {
+    const float l1 = static_cast<float>(e.e1.a * sx + e.e1.b * sy + e.e1.c) * t.inv_area;
+    const float l2 = static_cast<float>(e.e2.a * sx + e.e2.b * sy + e.e2.c) * t.inv_area;
     return source_barycentrics(chunk, t, l1, l2);
 }
 
 // The radiance of the visible triangle `t` at the sample (sx, sy) (fixed point).
 Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx, std::int64_t sy) const {
     if (!st_.flat_color.empty() && opt_.shading == ShadingFrequency::flat) return st_.flat_color[t.prim];
-    const Vec3 b = sample_barycentrics(chunk, t, sx, sy);
+    const Vec3 b = sample_barycentrics(chunk, t, BaryEdges(t), sx, sy);
     const std::uint32_t* vi = t.v;
     if (opt_.shading == ShadingFrequency::gouraud) {
         const auto& col = t.back ? vd_.color_back : vd_.color_front;
-        return col[vi[0]] * b.x + col[vi[1]] * b.y + col[vi[2]] * b.z;
+        return gouraud({col[vi[0]], col[vi[1]], col[vi[2]]}, b);
     }
     const Vec3 p = vd_.position[vi[0]] * b.x + vd_.position[vi[1]] * b.y + vd_.position[vi[2]] * b.z;
     Vec3 n = normalize(vd_.normal[vi[0]] * b.x + vd_.normal[vi[1]] * b.y + vd_.normal[vi[2]] * b.z);
@@ -721,6 +731,17 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     int count = 0;
     std::uint32_t batch_mat = kNone;
     const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
+    // The visible triangle of the previous sample, set up once for the run of samples it covers.
+    struct Visible {
+        std::uint32_t id = kNone, mat = 0;
+        const Chunk* chunk = nullptr;
+        const RasterTri* t = nullptr;
+        bool batched = false, gouraud = false;
+        std::optional<BaryEdges> edges;
+        Vec3 p[3], n[3];      // vertex positions and normals (flipped on a lit back face)
+        std::array<Rgb, 3> c; // Gouraud: the vertex colours of the side seen
+    } vis;
+    const bool gouraud_run = opt_.shading == ShadingFrequency::gouraud;
     for (int py = r.y0; py < r.y1; ++py)
         for (int px = r.x0; px < r.x1; ++px)
             for (int s = 0; s < spp_; ++s) {
@@ -738,32 +759,52 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
                     }
                     continue;
                 }
-                const Chunk& chunk = st_.chunks[id >> 16];
-                const RasterTri& t = chunk.tris[id & 0xFFFF];
+                if (id != vis.id) {
+                    vis.id = id;
+                    vis.chunk = &st_.chunks[id >> 16];
+                    vis.t = &vis.chunk->tris[id & 0xFFFF];
+                    vis.mat = scene_.objects[vis.chunk->object].material;
+                    vis.batched = batching && batchable_[vis.mat];
+                    vis.gouraud = gouraud_run;
+                    if (vis.gouraud) {
+                        vis.edges.emplace(*vis.t);
+                        const auto& col = vis.t->back ? vd_.color_back : vd_.color_front;
+                        for (int k = 0; k < 3; ++k) vis.c[k] = col[vis.t->v[k]];
+                    }
+                    if (vis.batched) {
+                        vis.edges.emplace(*vis.t);
+                        const bool flip = vis.t->back && opt_.two_sided;
+                        for (int k = 0; k < 3; ++k) {
+                            vis.p[k] = vd_.position[vis.t->v[k]];
+                            vis.n[k] = flip ? -vd_.normal[vis.t->v[k]] : vd_.normal[vis.t->v[k]];
+                        }
+                    }
+                }
                 const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
                 const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
-                const std::uint32_t mat = scene_.objects[chunk.object].material;
-                if (!batching || !batchable_[mat]) {
-                    buf.radiance[i] = shade_sample(chunk, t, sx, sy);
+                if (vis.gouraud) {
+                    buf.radiance[i] = gouraud(vis.c, sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy));
                     continue;
                 }
-                if (count > 0 && mat != batch_mat) {
+                if (!vis.batched) {
+                    buf.radiance[i] = shade_sample(*vis.chunk, *vis.t, sx, sy);
+                    continue;
+                }
+                if (count > 0 && vis.mat != batch_mat) {
                     flush(batch_mat, batch, index, count, buf.radiance.data());
                     count = 0;
                 }
-                batch_mat = mat;
+                batch_mat = vis.mat;
                 // What shade_sample gives shade_point: the interpolated position and normal (the
                 // kernel normalises it, and the view vector), flipped on a lit back face.
-                const Vec3 b = sample_barycentrics(chunk, t, sx, sy);
-                const std::uint32_t* vi = t.v;
-                const Vec3 p = vd_.position[vi[0]] * b.x + vd_.position[vi[1]] * b.y + vd_.position[vi[2]] * b.z;
-                Vec3 n = vd_.normal[vi[0]] * b.x + vd_.normal[vi[1]] * b.y + vd_.normal[vi[2]] * b.z;
-                if (t.back && opt_.two_sided) n = -n;
+                const Vec3 b = sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy);
+                const Vec3 p = vis.p[0] * b.x + vis.p[1] * b.y + vis.p[2] * b.z;
+                const Vec3 n = vis.n[0] * b.x + vis.n[1] * b.y + vis.n[2] * b.z;
                 const Vec3 v = perspective_ ? eye - p : to_viewer;
                 batch.px[count] = p.x, batch.py[count] = p.y, batch.pz[count] = p.z;
                 batch.nx[count] = n.x, batch.ny[count] = n.y, batch.nz[count] = n.z;
                 batch.vx[count] = v.x, batch.vy[count] = v.y, batch.vz[count] = v.z;
-                batch.front[count] = !t.back;
+                batch.front[count] = !vis.t->back;
                 index[count++] = i;
                 if (count == ShadeBatch::kSize) {
                     flush(batch_mat, batch, index, count, buf.radiance.data());
