@@ -116,7 +116,8 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                                 terms = integrator.local(*hit, sp, rng, rays);
                             } else {
                                 // The rasterizer's terms: its prefiltered environment light included.
-                                terms = shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting});
+                                terms =
+                                    shade_terms(m, hit->p, n, v, {scene.ambient, scene.lights, opt.lighting, opt.math});
                                 if (env_lighting) add_environment_light(terms, m, *env_lighting, n, v);
                             }
                             if (!detail::emission_visible(sp)) terms.emission = {0, 0, 0};
@@ -150,7 +151,7 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                         case Aov::attenuation:
                         case Aov::spot:
                             for (std::size_t l = 0; l < nl; ++l) {
-                                const LightIncidence inc = light_incidence(scene.lights[l], hit->p);
+                                const LightIncidence inc = light_incidence(scene.lights[l], hit->p, opt.math);
                                 const float value = a == Aov::ndotl  ? lambert(n, inc.l)
                                                     : a == Aov::spot ? inc.spot
                                                                      : inc.attenuation;

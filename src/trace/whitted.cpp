@@ -176,7 +176,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
         const bool ambient = c.ambient.x != 0 || c.ambient.y != 0 || c.ambient.z != 0;
         unsigned lanes = 0;
         SHADE_FOR_LANES(k, active) {
-            inc[k] = light_incidence(light, h[k]->p);
+            inc[k] = light_incidence(light, h[k]->p, m_opt.math);
             if (ambient) add_light_ambient(t[k], sp[k].material(), c, inc[k], m_opt.lighting);
             if (radius > 0 || lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
             shadow[k] = {origin[k], inc[k].l};
@@ -186,7 +186,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
         if (radius <= 0) {
             cast(lanes);
             SHADE_FOR_LANES(k, lanes)
-            if (!blocked[k]) add_light_direct(t[k], sp[k].material(), c, inc[k], sp[k].n, sp[k].v, 1.0f);
+            if (!blocked[k]) add_light_direct(t[k], sp[k].material(), c, inc[k], sp[k].n, sp[k].v, 1.0f, m_opt.math);
             continue;
         }
         // A spherical light: stratified samples over the cone of directions it subtends.
@@ -196,7 +196,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
             SHADE_FOR_LANES(k, active) {
                 const Vec2 u = stratified(s, count, rng[k].uniform(), rng[k].uniform());
                 const LightSample ls = sample_light(light, h[k]->p, u);
-                inc[k] = light_incidence(light, h[k]->p, ls.point);
+                inc[k] = light_incidence(light, h[k]->p, ls.point, m_opt.math);
                 if (lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
                 shadow[k] = {origin[k], inc[k].l};
                 distance[k] = inc[k].distance;
@@ -205,7 +205,8 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
             cast(lanes);
             SHADE_FOR_LANES(k, lanes)
             if (!blocked[k])
-                add_light_direct(t[k], sp[k].material(), c, inc[k], sp[k].n, sp[k].v, 1.0f / static_cast<float>(count));
+                add_light_direct(t[k], sp[k].material(), c, inc[k], sp[k].n, sp[k].v, 1.0f / static_cast<float>(count),
+                                 m_opt.math);
         }
     }
     if (m_env_light) {
@@ -234,7 +235,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
                 LightIncidence env;
                 env.l = shadow[k].direction;
                 add_light_direct(t[k], sp[k].material(), LightColor{{0, 0, 0}, l[k], l[k]}, env, sp[k].n, sp[k].v,
-                                 1 / (kPi * pdf[k] * static_cast<float>(count)));
+                                 1 / (kPi * pdf[k] * static_cast<float>(count)), m_opt.math);
             }
         }
     }
