@@ -143,6 +143,74 @@ TEST(Coverage, TopLeftFillRule) {
         }
 }
 
+// The exact rule, written out independently of the renderer: a sample is covered when, for
+// each edge a -> b of the triangle turned to positive area (y down), cross(b - a, p - a) > 0, or
+// = 0 on a top or left edge; in 128-bit integers of 1/256 pixel, so nothing can overflow.
+std::vector<int> reference_coverage(const std::array<Vec2, 3>& tri, int w, int h, int spp) {
+    std::vector<int> counts(static_cast<std::size_t>(w) * h * spp, 0);
+    using I = __int128;
+    I x[3], y[3];
+    for (int k = 0; k < 3; ++k) {
+        x[k] = std::llround(static_cast<double>(tri[k].x) * 256);
+        y[k] = std::llround(static_cast<double>(tri[k].y) * 256);
+    }
+    const I area = (x[1] - x[0]) * (y[2] - y[0]) - (y[1] - y[0]) * (x[2] - x[0]);
+    if (area == 0) return counts;
+    if (area < 0) std::swap(x[1], x[2]), std::swap(y[1], y[2]);
+    const std::vector<Vec2> pattern = sample_pattern(spp);
+    for (int py = 0; py < h; ++py)
+        for (int px = 0; px < w; ++px)
+            for (int s = 0; s < spp; ++s) {
+                const I sx = I{px} * 256 + std::lround(pattern[s].x * 256),
+                        sy = I{py} * 256 + std::lround(pattern[s].y * 256);
+                bool inside = true;
+                for (int k = 0; k < 3 && inside; ++k) {
+                    const int j = (k + 1) % 3;
+                    const I dx = x[j] - x[k], dy = y[j] - y[k];
+                    const I e = dx * (sy - y[k]) - dy * (sx - x[k]);
+                    const bool top_left = dy < 0 || (dy == 0 && dx > 0);
+                    inside = e > 0 || (e == 0 && top_left);
+                }
+                if (inside) counts[(static_cast<std::size_t>(py) * w + px) * spp + s] = 1;
+            }
+    return counts;
+}
+
+TEST(Coverage, BlockEvaluationMatchesTheExactRuleOnRandomTriangles) {
+    // Tiny, medium, large (edges of ~1000 px: 32-bit blocks crossed by long edges), huge
+    // (vertices 30000 px away: blocks in 64-bit lanes) and degenerate triangles (repeated
+    // vertices, collinear, needles), with vertices on the 1/256 grid and often on sample
+    // positions, so the fill rule decides; an image of partial tiles; several sample patterns.
+    std::mt19937 rng(9);
+    const int w = 150, h = 90;
+    auto coord = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng) / 256.0f; };
+    auto on_sample = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng) + 0.5f; };
+    for (int spp : {1, 2, 3, 4, 5, 16}) {
+        std::vector<std::array<Vec2, 3>> tris;
+        for (int i = 0; i < 16; ++i) {
+            const Vec2 c{coord(0, w * 256), coord(0, h * 256)};
+            auto near = [&](int r) { return Vec2{c.x + coord(-r, r), c.y + coord(-r, r)}; };
+            tris.push_back({near(600), near(600), near(600)});          // tiny
+            tris.push_back({near(12000), near(12000), near(12000)});    // medium
+            tris.push_back({near(300000), near(300000), near(300000)}); // large
+            tris.push_back({Vec2{coord(-7680000, 7680000), coord(-7680000, 7680000)},
+                            Vec2{coord(-7680000, 7680000), coord(-7680000, 7680000)},
+                            Vec2{coord(-7680000, 7680000), coord(-7680000, 7680000)}}); // huge
+            const Vec2 a{on_sample(-5, w + 5), on_sample(-5, h + 5)}, b{on_sample(-5, w + 5), on_sample(-5, h + 5)};
+            tris.push_back({a, b, Vec2{on_sample(-5, w + 5), on_sample(-5, h + 5)}}); // edges through samples
+            tris.push_back({a, a, b});                                                // two vertices equal
+            tris.push_back({a, b, Vec2{2 * b.x - a.x, 2 * b.y - a.y}});               // collinear
+            tris.push_back({a, b, Vec2{b.x + 1.0f / 256, b.y}});                      // needle
+        }
+        for (const auto& tri : tris) {
+            const auto got = coverage_counts(std::span(&tri, 1), w, h, spp);
+            const auto want = reference_coverage(tri, w, h, spp);
+            ASSERT_EQ(got, want) << "spp " << spp << ": (" << tri[0].x << "," << tri[0].y << ") (" << tri[1].x << ","
+                                 << tri[1].y << ") (" << tri[2].x << "," << tri[2].y << ")";
+        }
+    }
+}
+
 TEST(Coverage, SamplePattern) {
     const auto one = sample_pattern(1);
     ASSERT_EQ(one.size(), 1u);

@@ -12,6 +12,7 @@
 // any thread count. The Rasterizer keeps every buffer from frame to frame.
 #include <atomic>
 #include <cstdint>
+#include <cstring>
 #include <mutex>
 
 #include <tbb/blocked_range.h>
@@ -19,6 +20,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "math/simd.h"
 #include "shade/raster.h"
 
 namespace shade {
@@ -53,6 +55,7 @@ struct RasterTri {
     std::int16_t px0, py0, px1, py1; // pixel bounding box of its samples, inclusive
     std::uint8_t swapped;            // raster vertices 1 and 2 are the source's 2 and 1
     std::uint8_t back;               // back-facing
+    std::uint8_t small;              // bounding box at most 16 x 16 pixels: see cover_tile
     float uv_per_pixel;              // texture-coordinate area per pixel of screen area (for mip levels)
 };
 
@@ -74,12 +77,20 @@ Edge make_edge(std::int32_t ax, std::int32_t ay, std::int32_t bx, std::int32_t b
 struct SampleOffsets {
     std::vector<std::int32_t> x, y; // fixed point, [0, kSub)
     std::int32_t min_x = kSub, max_x = 0, min_y = kSub, max_y = 0;
+    // Per entry e of a tile row (pixel e / spp, sample e % spp): the sample's offset from the
+    // row's first pixel corner, for e < kTile * spp + 8 (a vector may reach past the row).
+    std::vector<std::int32_t> lane_x, lane_y;
     explicit SampleOffsets(int spp) {
         for (Vec2 s : sample_pattern(spp)) {
             x.push_back(snap(s.x));
             y.push_back(snap(s.y));
             min_x = std::min(min_x, x.back()), max_x = std::max(max_x, x.back());
             min_y = std::min(min_y, y.back()), max_y = std::max(max_y, y.back());
+        }
+        const int n = count();
+        for (int e = 0; e < kTile * n + 8; ++e) {
+            lane_x.push_back(e / n * kSub + x[e % n]);
+            lane_y.push_back(y[e % n]);
         }
     }
     int count() const { return static_cast<int>(x.size()); }
@@ -107,37 +118,144 @@ bool finish_setup(RasterTri& t, int width, int height, const SampleOffsets& so) 
     const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - so.max_y, kSub));
     const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_div(maxy - so.min_y, kSub));
     if (px0 > px1 || py0 > py1) return false;
+    t.small = maxx - minx <= 16 * kSub && maxy - miny <= 16 * kSub;
     t.px0 = static_cast<std::int16_t>(px0), t.px1 = static_cast<std::int16_t>(px1);
     t.py0 = static_cast<std::int16_t>(py0), t.py1 = static_cast<std::int16_t>(py1);
     return true;
 }
 
-// Visit every sample of `t` inside the pixel rectangle [x0, x1) x [y0, y1):
-// visit(px, py, sample, e1, e2), with e1, e2 the edge functions of edges 1 and 2 (the
-// unnormalised barycentrics of vertices 1 and 2).
-template <class Visit>
-void raster_triangle(const RasterTri& t, int x0, int y0, int x1, int y1, const SampleOffsets& so, Visit&& visit) {
-    const int bx0 = std::max<int>(x0, t.px0), bx1 = std::min<int>(x1 - 1, t.px1);
-    const int by0 = std::max<int>(y0, t.py0), by1 = std::min<int>(y1 - 1, t.py1);
-    if (bx0 > bx1 || by0 > by1) return;
-    const Edge e0 = make_edge(t.x[1], t.y[1], t.x[2], t.y[2]);
-    const Edge e1 = make_edge(t.x[2], t.y[2], t.x[0], t.y[0]);
-    const Edge e2 = make_edge(t.x[0], t.y[0], t.x[1], t.y[1]);
-    for (int s = 0; s < so.count(); ++s) {
-        const std::int64_t sx0 = static_cast<std::int64_t>(bx0) * kSub + so.x[s];
-        for (int py = by0; py <= by1; ++py) {
-            const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so.y[s];
-            std::int64_t w0 = e0.a * sx0 + e0.b * sy + e0.c;
-            std::int64_t w1 = e1.a * sx0 + e1.b * sy + e1.c;
-            std::int64_t w2 = e2.a * sx0 + e2.b * sy + e2.c;
-            for (int px = bx0; px <= bx1; ++px) {
-                if ((w0 | w1 | w2) >= 0) visit(px, py, s, w1, w2);
-                w0 += e0.a * kSub;
-                w1 += e1.a * kSub;
-                w2 += e2.a * kSub;
-            }
-        }
+// ---- the edge-function core: which samples of a tile a triangle covers ---------------------
+// The samples of a tile are numbered row by row, each row's entries pixel by pixel and sample
+// by sample (entry e of a row: pixel e / spp, sample e % spp), as the tile buffers hold them. A
+// triangle is evaluated in 8 x 8-pixel blocks aligned to its tile, eight entries (one vector) at
+// a time. Each block is first bounded exactly in 64-bit integers: the edge functions are linear,
+// so their extremes over the block's box of sample positions are at its corners. A block that
+// some edge keeps wholly outside is skipped; one that every edge keeps wholly inside needs no
+// edge test at all; and when every edge function stays in [-2^31, 2^31) over the box, the block
+// is evaluated in 32-bit lanes (wrapping unsigned arithmetic gives E mod 2^32, which is E itself
+// inside that range), otherwise lane by lane in 64 bits. Every covered sample is the one the
+// exact rule E0, E1, E2 >= 0 gives (docs/rasterizer.md#fill-rule-and-watertightness).
+//
+// Why 32 bits is the common case: the lanes of a block lie within 8 pixels of the triangle's
+// bounding box, so |E| <= 2 (W + 9 px)(H + 9 px) in 1/256-pixel units for a bounding box of
+// W x H; every triangle under about 110 x 110 pixels (1 spp) fits, and so does every block that
+// an edge of under about 2000 pixels crosses. Blocks deep inside larger triangles, whose edge
+// values (twice the sub-triangle areas) pass 2^31, take the 64-bit lanes.
+
+using simd::f32x8;
+using simd::i32x8;
+using simd::u32x8;
+
+[[gnu::always_inline]] inline i32x8 lane_index() { return i32x8{0, 1, 2, 3, 4, 5, 6, 7}; }
+
+// What a covering triangle gives its visitor for one vector of a tile row: the row `py`, the
+// row entry `e0` of lane 0 (a multiple of 8), the lanes it covers, and the screen-space
+// barycentrics l1 = E1 / area2, l2 = E2 / area2 of raster vertices 1 and 2 in every lane.
+// visit(py, e0, mask, l1, l2).
+template <bool kSmall, class Visit>
+[[gnu::always_inline]] inline void cover_block(const RasterTri& t, const Edge (&e)[3], int tx0, int xlo, int xhi,
+                                               int ylo, int yhi, const SampleOffsets& so, Visit&& visit) {
+    const int spp = so.count();
+    const int ebeg = (xlo - tx0) * spp, eend = (xhi - tx0 + 1) * spp;
+    const int g0 = ebeg & ~(simd::kLanes - 1), gend = (eend + simd::kLanes - 1) & ~(simd::kLanes - 1);
+    // The box of every lane's sample position (lanes past eend included).
+    const std::int64_t X0 = static_cast<std::int64_t>(tx0 + g0 / spp) * kSub + so.min_x;
+    const std::int64_t X1 = static_cast<std::int64_t>(tx0 + (gend - 1) / spp) * kSub + so.max_x;
+    const std::int64_t Y0 = static_cast<std::int64_t>(ylo) * kSub + so.min_y;
+    const std::int64_t Y1 = static_cast<std::int64_t>(yhi) * kSub + so.max_y;
+    bool full = !kSmall, fits = true;
+    for (const Edge& k : e) {
+        if constexpr (kSmall) break;
+        const std::int64_t at = k.a * X0 + k.b * Y0 + k.c, da = k.a * (X1 - X0), db = k.b * (Y1 - Y0);
+        const std::int64_t lo = at + std::min<std::int64_t>(da, 0) + std::min<std::int64_t>(db, 0);
+        const std::int64_t hi = at + std::max<std::int64_t>(da, 0) + std::max<std::int64_t>(db, 0);
+        if (hi < 0) return; // outside this edge everywhere in the block
+        full &= lo >= 0;
+        fits &= lo >= INT32_MIN && hi <= INT32_MAX;
     }
+    const f32x8 inv_area = simd::splat(t.inv_area);
+    const std::int32_t* lx = so.lane_x.data();
+    const std::int32_t* ly = so.lane_y.data();
+    if (fits) {
+        u32x8 a[3], b[3];
+        std::uint32_t row[3]; // E at (tile x0, py) in 1/256 pixels, modulo 2^32
+        for (int k = 0; k < 3; ++k) {
+            a[k] = __builtin_convertvector(simd::splat_i(static_cast<std::int32_t>(e[k].a)), u32x8);
+            b[k] = __builtin_convertvector(simd::splat_i(static_cast<std::int32_t>(e[k].b)), u32x8);
+            row[k] = static_cast<std::uint32_t>(e[k].a * (static_cast<std::int64_t>(tx0) * kSub) +
+                                                e[k].b * (static_cast<std::int64_t>(ylo) * kSub) + e[k].c);
+        }
+        for (int py = ylo; py <= yhi; ++py) {
+            for (int e0 = g0; e0 < eend; e0 += simd::kLanes) {
+                const u32x8 x = __builtin_convertvector(simd::load(lx + e0), u32x8);
+                const u32x8 y = __builtin_convertvector(simd::load(ly + e0), u32x8);
+                const i32x8 idx = lane_index() + e0;
+                i32x8 mask = (idx >= ebeg) & (idx < eend);
+                const i32x8 w1 = __builtin_convertvector(row[1] + a[1] * x + b[1] * y, i32x8);
+                const i32x8 w2 = __builtin_convertvector(row[2] + a[2] * x + b[2] * y, i32x8);
+                if (!full) {
+                    const i32x8 w0 = __builtin_convertvector(row[0] + a[0] * x + b[0] * y, i32x8);
+                    mask &= (w0 | w1 | w2) >= 0;
+                    if (!simd::any(mask)) continue;
+                }
+                visit(py, e0, mask, __builtin_convertvector(w1, f32x8) * inv_area,
+                      __builtin_convertvector(w2, f32x8) * inv_area);
+            }
+            for (int k = 0; k < 3; ++k) row[k] += static_cast<std::uint32_t>(e[k].b * kSub);
+        }
+        return;
+    }
+    // 64-bit lanes, one at a time: the definition itself.
+    for (int py = ylo; py <= yhi; ++py)
+        for (int e0 = g0; e0 < eend; e0 += simd::kLanes) {
+            i32x8 mask{};
+            f32x8 l1{}, l2{};
+            for (int l = 0; l < simd::kLanes; ++l) {
+                const int en = e0 + l;
+                if (en < ebeg || en >= eend) continue;
+                const std::int64_t sx = static_cast<std::int64_t>(tx0) * kSub + lx[en];
+                const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + ly[en];
+                const std::int64_t w0 = e[0].a * sx + e[0].b * sy + e[0].c;
+                const std::int64_t w1 = e[1].a * sx + e[1].b * sy + e[1].c;
+                const std::int64_t w2 = e[2].a * sx + e[2].b * sy + e[2].c;
+                if ((w0 | w1 | w2) < 0) continue;
+                mask[l] = -1;
+                l1[l] = static_cast<float>(w1) * t.inv_area;
+                l2[l] = static_cast<float>(w2) * t.inv_area;
+            }
+            if (simd::any(mask)) visit(py, e0, mask, l1, l2);
+        }
+}
+
+// Every sample of `t` inside the tile [tx0, tx1) x [ty0, ty1) (tx0, ty0 multiples of 8), block
+// by block; see cover_block for the visitor.
+template <class Visit>
+[[gnu::always_inline]] inline void cover_tile(const RasterTri& t, int tx0, int ty0, int tx1, int ty1,
+                                              const SampleOffsets& so, Visit&& visit) {
+    const int bx0 = std::max<int>(tx0, t.px0), bx1 = std::min<int>(tx1 - 1, t.px1);
+    const int by0 = std::max<int>(ty0, t.py0), by1 = std::min<int>(ty1 - 1, t.py1);
+    if (bx0 > bx1 || by0 > by1) return;
+    const Edge e[3] = {make_edge(t.x[1], t.y[1], t.x[2], t.y[2]), make_edge(t.x[2], t.y[2], t.x[0], t.y[0]),
+                       make_edge(t.x[0], t.y[0], t.x[1], t.y[1])};
+    // A small triangle is one block, known to fit 32 bits: its lanes lie within 8 pixels of its
+    // bounding box of W, H <= 16 pixels, so |E| <= H (W + 8 px) + W (H + 1 px) + 1 < 2^26.
+    if (t.small) return cover_block<true>(t, e, tx0, bx0, bx1, by0, by1, so, visit);
+    constexpr int kBlock = 8;
+    for (int y = by0; y <= by1; y = (y | (kBlock - 1)) + 1) {
+        const int yhi = std::min(by1, y | (kBlock - 1));
+        for (int x = bx0; x <= bx1; x = (x | (kBlock - 1)) + 1)
+            cover_block<false>(t, e, tx0, x, std::min(bx1, x | (kBlock - 1)), y, yhi, so, visit);
+    }
+}
+
+// Loads and stores of the eight entries at p, of which only n < 8 may exist (the end of a buffer).
+template <class V, class T> [[gnu::always_inline]] inline V load_n(const T* p, std::size_t n) {
+    V v{};
+    std::memcpy(&v, p, std::min<std::size_t>(n, simd::kLanes) * sizeof(T));
+    return v;
+}
+template <class V, class T> [[gnu::always_inline]] inline void store_n(T* p, std::size_t n, V v) {
+    std::memcpy(p, &v, std::min<std::size_t>(n, simd::kLanes) * sizeof(T));
 }
 
 struct ClipVert {
@@ -233,7 +351,7 @@ ScreenVert to_screen(const Vec4& p, int width, int height) {
 // piece of a clipped triangle with its vertices' barycentrics in the source triangle.
 bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
           const std::uint32_t (&vi)[3], bool back, float uv_area, int width, int height, const SampleOffsets& so) {
-    RasterTri t{};
+    RasterTri& t = chunk.tris.emplace_back(); // in place; dropped again below when it covers nothing
     std::copy(vi, vi + 3, t.v);
     for (int k = 0; k < 3; ++k) {
         t.x[k] = sv[k].x;
@@ -244,7 +362,11 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
     t.prim = prim;
     t.back = back;
     t.clip = kNone;
-    if (!finish_setup(t, width, height, so)) return false;
+    t.swapped = 0;
+    if (!finish_setup(t, width, height, so)) {
+        chunk.tris.pop_back();
+        return false;
+    }
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
     const ClipVert* v = clipped;
     const float piece =
@@ -257,7 +379,6 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
         if (t.swapped) std::swap(b[1], b[2]);
         chunk.clip_bary.push_back(b);
     }
-    chunk.tris.push_back(t);
     return true;
 }
 
@@ -293,6 +414,23 @@ std::vector<Vec2> sample_pattern(int spp) {
     return s;
 }
 
+namespace {
+// The counting of coverage_counts over one tile, as a kernel like the renderer's visibility.
+SHADE_SIMD_KERNEL void count_tile(const RasterTri* t, const int* rect, const SampleOffsets* so, int width,
+                                  int* counts) {
+    const int spp = so->count();
+    cover_tile(
+        *t, rect[0], rect[1], rect[2], rect[3],
+        *so, [&](int py, int e0, i32x8 mask, f32x8, f32x8) __attribute__((always_inline)) {
+            for (int l = 0; l < simd::kLanes; ++l)
+                if (mask[l]) {
+                    const int px = rect[0] + (e0 + l) / spp, s = (e0 + l) % spp;
+                    ++counts[(static_cast<std::size_t>(py) * width + px) * spp + s];
+                }
+        });
+}
+} // namespace
+
 std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles, int width, int height, int spp) {
     const SampleOffsets so(spp);
     std::vector<int> counts(static_cast<std::size_t>(width) * height * so.count(), 0);
@@ -303,9 +441,13 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
             t.y[k] = snap(tri[k].y);
         }
         if (!finish_setup(t, width, height, so)) continue;
-        raster_triangle(t, 0, 0, width, height, so, [&](int px, int py, int s, std::int64_t, std::int64_t) {
-            ++counts[(static_cast<std::size_t>(py) * width + px) * so.count() + s];
-        });
+        // Tile by tile, as the renderer.
+        for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
+            for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) {
+                const int rect[4] = {tx * kTile, ty * kTile, std::min(width, (tx + 1) * kTile),
+                                     std::min(height, (ty + 1) * kTile)};
+                count_tile(&t, rect, &so, width, counts.data());
+            }
     }
     return counts;
 }
@@ -360,6 +502,18 @@ class Frame {
         resolve(r, buf);
     }
     int tiles() const { return ntiles_; }
+    // For the visibility kernel: whether `chunk`'s material has an alpha mask, and whether that
+    // mask makes a hole at the sample of `t` with screen-space barycentrics l1, l2 (out of line:
+    // compiled once, for the baseline target, so its result is the same on every CPU).
+    bool alpha_masked(const Chunk& chunk) const { return material_of(chunk).alpha_mask; }
+    [[gnu::noinline]] bool alpha_hole(const Chunk& chunk, const RasterTri& t, float l1, float l2) const {
+        const Material& mat = material_of(chunk);
+        const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
+        const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
+        return material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp_))) < mat.alpha_cutoff;
+    }
+    const Rasterizer::State& state() const { return st_; }
+    const SampleOffsets& samples() const { return so_; }
 
   private:
     struct Rect {
@@ -400,6 +554,13 @@ class Frame {
     }
     Vec2 uv_at(std::uint32_t v) const { return vd_.uv.empty() ? Vec2{0, 0} : vd_.uv[v]; }
     Vec4 tangent_at(std::uint32_t v) const { return vd_.tangent.empty() ? Vec4{} : vd_.tangent[v]; }
+    // Every tile that the pixel bounding box of `t` touches: f(tile), row by row.
+    template <class F> void for_tiles(const RasterTri& t, F&& f) const {
+        const int tx0 = t.px0 / kTile, tx1 = t.px1 / kTile, ty0 = t.py0 / kTile, ty1 = t.py1 / kTile;
+        if (tx0 == tx1 && ty0 == ty1) return f(ty0 * tiles_x_ + tx0); // most triangles
+        for (int ty = ty0; ty <= ty1; ++ty)
+            for (int tx = tx0; tx <= tx1; ++tx) f(ty * tiles_x_ + tx);
+    }
     const Material& material_of(const Chunk& c) const { return scene_.materials[scene_.objects[c.object].material]; }
 
     const Scene& scene_;
@@ -513,7 +674,8 @@ RasterStats Frame::setup_and_bin() {
             const std::size_t first = chunk.tris.size();
             const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
             const float uv_area =
-                0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
+                vd_.uv.empty() ? 0.0f
+                               : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
             const int mask = oc0 | oc1 | oc2;
             if (mask == 0) {
                 const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
@@ -543,11 +705,8 @@ RasterStats Frame::setup_and_bin() {
                         shade_at_uv(scene_.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
                 }
             }
-            for (std::size_t i = first; i < chunk.tris.size(); ++i) {
-                const RasterTri& t = chunk.tris[i];
-                for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
-                    for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) ++chunk.tile_counts[ty * tiles_x_ + tx];
-            }
+            for (std::size_t i = first; i < chunk.tris.size(); ++i)
+                for_tiles(chunk.tris[i], [&](int tile) { ++chunk.tile_counts[tile]; });
         }
     });
     // Bins in tile-major, then chunk, then submission order (compressed rows).
@@ -568,45 +727,72 @@ RasterStats Frame::setup_and_bin() {
     tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
         std::uint32_t* off = &st_.offset[static_cast<std::size_t>(c) * ntiles_];
         const auto& tris = st_.chunks[c].tris;
-        for (std::uint32_t i = 0; i < tris.size(); ++i) {
-            const RasterTri& t = tris[i];
-            for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
-                for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx)
-                    st_.bins[off[ty * tiles_x_ + tx]++] = (c << 16) | i;
-        }
+        for (std::uint32_t i = 0; i < tris.size(); ++i)
+            for_tiles(tris[i], [&](int tile) { st_.bins[off[tile]++] = (c << 16) | i; });
     });
     return stats;
 }
 
 // ---- 3. per-tile visibility: the nearest triangle at every sample, in submission order -------
+// The depth test of a tile's bins, eight samples at a time. Depth is interpolated with the same
+// float operations in the same order as one sample at a time (no contraction into FMA, which the
+// AVX2 clone would otherwise do), so the nearest triangle is the same on every CPU.
+struct VisibilityJob {
+    const Frame* frame;
+    std::uint32_t begin, end; // the tile's range of bins
+    int x0, y0, x1, y1;       // the tile's pixels
+    float* depth;
+    std::uint32_t* visible;
+    std::size_t nsamples;
+};
+
+SHADE_SIMD_KERNEL __attribute__((optimize("fp-contract=off"))) void visibility_kernel(const VisibilityJob* job) {
+    const Frame& frame = *job->frame;
+    const Rasterizer::State& st = frame.state();
+    const SampleOffsets& so = frame.samples();
+    const std::size_t rowlen = static_cast<std::size_t>(job->x1 - job->x0) * so.count();
+    float* const depth = job->depth;
+    std::uint32_t* const visible = job->visible;
+    const std::size_t nsamples = job->nsamples;
+    const int y0 = job->y0;
+    for (std::uint32_t b = job->begin; b < job->end; ++b) {
+        const std::uint32_t id = st.bins[b];
+        const Chunk& chunk = st.chunks[id >> 16];
+        const RasterTri& t = chunk.tris[id & 0xFFFF];
+        const bool alpha = frame.alpha_masked(chunk);
+        const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
+        const f32x8 z0 = simd::splat(t.depth[0]), vdz1 = simd::splat(dz1), vdz2 = simd::splat(dz2);
+        const i32x8 vid = simd::splat_i(static_cast<std::int32_t>(id));
+        cover_tile(
+            t, job->x0, y0, job->x1, job->y1,
+            so, [&](int py, int e0, i32x8 mask, f32x8 l1, f32x8 l2) __attribute__((always_inline)) {
+                const f32x8 z = z0 + vdz1 * l1 + vdz2 * l2;
+                const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0, n = nsamples - i;
+                const f32x8 d = n >= 8 ? simd::load(depth + i) : load_n<f32x8>(depth + i, n);
+                mask &= z < d;
+                if (!simd::any(mask)) return;
+                if (alpha) // a hole where the material's alpha is below its cut-off
+                    for (int l = 0; l < simd::kLanes; ++l)
+                        if (mask[l] && frame.alpha_hole(chunk, t, l1[l], l2[l])) mask[l] = 0;
+                const i32x8 v = n >= 8 ? load_n<i32x8>(visible + i, 8) : load_n<i32x8>(visible + i, n);
+                if (n >= 8) {
+                    simd::store(depth + i, simd::select(mask, z, d));
+                    store_n(visible + i, 8, simd::select(mask, vid, v));
+                } else {
+                    store_n(depth + i, n, simd::select(mask, z, d));
+                    store_n(visible + i, n, simd::select(mask, vid, v));
+                }
+            });
+    }
+}
+
 void Frame::visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) const {
     const std::size_t nsamples = static_cast<std::size_t>(r.width()) * (r.y1 - r.y0) * spp_;
     buf.depth.assign(nsamples, INFINITY);
     buf.visible.assign(nsamples, kNone);
-    for (std::uint32_t b = st_.tile_begin[tile]; b < st_.tile_begin[tile + 1]; ++b) {
-        const std::uint32_t id = st_.bins[b];
-        const Chunk& chunk = st_.chunks[id >> 16];
-        const RasterTri& t = chunk.tris[id & 0xFFFF];
-        const Material& mat = material_of(chunk);
-        const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
-        raster_triangle(t, r.x0, r.y0, r.x1, r.y1, so_, [&](int px, int py, int s, std::int64_t w1, std::int64_t w2) {
-            const float l1 = static_cast<float>(w1) * t.inv_area, l2 = static_cast<float>(w2) * t.inv_area;
-            const float z = t.depth[0] + dz1 * l1 + dz2 * l2;
-            const std::size_t i = sample_index(r, px, py, s);
-            if (z < buf.depth[i] && mat.alpha_mask) {
-                // Alpha mask: a hole where the material's alpha is below its cut-off.
-                const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
-                const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
-                if (material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp_))) <
-                    mat.alpha_cutoff)
-                    return;
-            }
-            if (z < buf.depth[i]) {
-                buf.depth[i] = z;
-                buf.visible[i] = id;
-            }
-        });
-    }
+    const VisibilityJob job{this, st_.tile_begin[tile], st_.tile_begin[tile + 1], r.x0,    r.y0, r.x1,
+                            r.y1, buf.depth.data(),     buf.visible.data(),       nsamples};
+    visibility_kernel(&job);
 }
 
 // The radiance of the visible triangle `t` at the sample (sx, sy) (fixed point).
@@ -698,9 +884,14 @@ const Film& Rasterizer::render(const Scene& scene, const RenderOptions& opt, con
     State& st = *state_;
     Film& film = st.film;
     film.width = opt.width, film.height = opt.height;
-    // Every pixel of this process's tiles is written; the others are black (another process's part).
-    film.pixels.assign(static_cast<std::size_t>(opt.width) * opt.height, Rgb{0, 0, 0});
-    film.alpha.assign(film.pixels.size(), 0.0f);
+    // Every pixel of this process's tiles is written; the others are black (another process's
+    // part). So a film of the same size is cleared only when this process renders a part (the
+    // clear costs about as much as a tenth of a million-triangle frame, and its page faults more).
+    const std::size_t npixels = static_cast<std::size_t>(opt.width) * opt.height;
+    if (film.pixels.size() != npixels || opt.tile_stride > 1) {
+        film.pixels.assign(npixels, Rgb{0, 0, 0});
+        film.alpha.assign(npixels, 0.0f);
+    }
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
         Frame frame(scene, opt, st);
