@@ -61,4 +61,15 @@ using u32x8 = std::uint32_t __attribute__((vector_size(32)));
     return r == -1;
 }
 
+// any(m) in fewer steps: the two halves ORed, then the two 64-bit words (GCC's loop over the
+// eight lanes in any() becomes eight extracts).
+[[gnu::always_inline]] inline bool any_lane(i32x8 m) {
+    using u64x4 = std::uint64_t __attribute__((vector_size(32)));
+    using u64x2 = std::uint64_t __attribute__((vector_size(16)));
+    u64x4 v;
+    std::memcpy(&v, &m, sizeof v);
+    const u64x2 o = u64x2{v[0], v[1]} | u64x2{v[2], v[3]};
+    return (o[0] | o[1]) != 0;
+}
+
 } // namespace shade::simd

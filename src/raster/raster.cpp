@@ -196,7 +196,7 @@ template <bool kSmall, class Visit>
                 if (!full) {
                     const i32x8 w0 = __builtin_convertvector(row[0] + a[0] * x + b[0] * y, i32x8);
                     mask &= (w0 | w1 | w2) >= 0;
-                    if (!simd::any(mask)) continue;
+                    if (!simd::any_lane(mask)) continue;
                 }
                 visit(py, e0, mask, __builtin_convertvector(w1, f32x8) * inv_area,
                       __builtin_convertvector(w2, f32x8) * inv_area);
@@ -223,7 +223,7 @@ template <bool kSmall, class Visit>
                 l1[l] = static_cast<float>(w1) * t.inv_area;
                 l2[l] = static_cast<float>(w2) * t.inv_area;
             }
-            if (simd::any(mask)) visit(py, e0, mask, l1, l2);
+            if (simd::any_lane(mask)) visit(py, e0, mask, l1, l2);
         }
 }
 
@@ -351,9 +351,12 @@ ScreenVert to_screen(const Vec4& p, int width, int height) {
 // piece of a clipped triangle with its vertices' barycentrics in the source triangle.
 bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
           const std::uint32_t (&vi)[3], bool back, float uv_area, int width, int height, const SampleOffsets& so) {
-    RasterTri& t = chunk.tris.emplace_back(); // in place; dropped again below when it covers nothing
-    std::copy(vi, vi + 3, t.v);
+    // Every field is set below (no zeroing of the whole struct first), and the slot a few
+    // triangles on is fetched for writing now: the array outgrows the caches.
+    if (chunk.tris.size() + 4 < chunk.tris.capacity()) __builtin_prefetch(chunk.tris.data() + chunk.tris.size() + 4, 1);
+    RasterTri t;
     for (int k = 0; k < 3; ++k) {
+        t.v[k] = vi[k];
         t.x[k] = sv[k].x;
         t.y[k] = sv[k].y;
         t.depth[k] = sv[k].depth;
@@ -363,10 +366,7 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
     t.back = back;
     t.clip = kNone;
     t.swapped = 0;
-    if (!finish_setup(t, width, height, so)) {
-        chunk.tris.pop_back();
-        return false;
-    }
+    if (!finish_setup(t, width, height, so)) return false;
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
     const ClipVert* v = clipped;
     const float piece =
@@ -379,6 +379,7 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
         if (t.swapped) std::swap(b[1], b[2]);
         chunk.clip_bary.push_back(b);
     }
+    chunk.tris.push_back(t);
     return true;
 }
 
@@ -666,7 +667,9 @@ RasterStats Frame::setup_and_bin() {
                                          vb + indices[3 * local + 2]};
             const int oc0 = vd_.outcode[vi[0]], oc1 = vd_.outcode[vi[1]], oc2 = vd_.outcode[vi[2]];
             if (oc0 & oc1 & oc2) continue; // entirely outside one plane
-            const Vec3 p0 = vd_.position[vi[0]], p1 = vd_.position[vi[1]], p2 = vd_.position[vi[2]];
+            // By reference: copies of the 12-byte Vec3s go through the stack in pieces that the
+            // loads after them cannot forward (a stall per vertex).
+            const Vec3 &p0 = vd_.position[vi[0]], &p1 = vd_.position[vi[1]], &p2 = vd_.position[vi[2]];
             const Vec3 ng = cross(p1 - p0, p2 - p0);
             if (!(dot(ng, ng) > 0)) continue;
             const bool back = dot(ng, perspective_ ? eye - p0 : -cam_.forward) < 0;
@@ -755,7 +758,12 @@ SHADE_SIMD_KERNEL __attribute__((optimize("fp-contract=off"))) void visibility_k
     std::uint32_t* const visible = job->visible;
     const std::size_t nsamples = job->nsamples;
     const int y0 = job->y0;
+    constexpr std::uint32_t kAhead = 4; // triangles prefetched ahead (bins are sparse in the chunks)
     for (std::uint32_t b = job->begin; b < job->end; ++b) {
+        if (b + kAhead < job->end) {
+            const std::uint32_t next = st.bins[b + kAhead];
+            __builtin_prefetch(st.chunks[next >> 16].tris.data() + (next & 0xFFFF));
+        }
         const std::uint32_t id = st.bins[b];
         const Chunk& chunk = st.chunks[id >> 16];
         const RasterTri& t = chunk.tris[id & 0xFFFF];
@@ -770,7 +778,7 @@ SHADE_SIMD_KERNEL __attribute__((optimize("fp-contract=off"))) void visibility_k
                 const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0, n = nsamples - i;
                 const f32x8 d = n >= 8 ? simd::load(depth + i) : load_n<f32x8>(depth + i, n);
                 mask &= z < d;
-                if (!simd::any(mask)) return;
+                if (!simd::any_lane(mask)) return;
                 if (alpha) // a hole where the material's alpha is below its cut-off
                     for (int l = 0; l < simd::kLanes; ++l)
                         if (mask[l] && frame.alpha_hole(chunk, t, l1[l], l2[l])) mask[l] = 0;
