@@ -470,6 +470,10 @@ struct Rasterizer::State {
     };
     tbb::enumerable_thread_specific<Tile> tiles;
     Film film;
+    // The arena of the last frame, kept for the next one of the same thread count (a new arena
+    // each frame starts and parks its workers again).
+    std::unique_ptr<tbb::task_arena> arena;
+    int arena_threads = -1;
 };
 
 namespace {
@@ -759,6 +763,8 @@ SHADE_SIMD_KERNEL __attribute__((optimize("fp-contract=off"))) void visibility_k
     const std::size_t nsamples = job->nsamples;
     const int y0 = job->y0;
     constexpr std::uint32_t kAhead = 4; // triangles prefetched ahead (bins are sparse in the chunks)
+    const Chunk* alpha_chunk = nullptr; // the chunk whose material `alpha` is (bins run chunk by chunk)
+    bool alpha = false;
     for (std::uint32_t b = job->begin; b < job->end; ++b) {
         if (b + kAhead < job->end) {
             const std::uint32_t next = st.bins[b + kAhead];
@@ -767,7 +773,7 @@ SHADE_SIMD_KERNEL __attribute__((optimize("fp-contract=off"))) void visibility_k
         const std::uint32_t id = st.bins[b];
         const Chunk& chunk = st.chunks[id >> 16];
         const RasterTri& t = chunk.tris[id & 0xFFFF];
-        const bool alpha = frame.alpha_masked(chunk);
+        if (&chunk != alpha_chunk) alpha_chunk = &chunk, alpha = frame.alpha_masked(chunk);
         const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
         const f32x8 z0 = simd::splat(t.depth[0]), vdz1 = simd::splat(dz1), vdz2 = simd::splat(dz2);
         const i32x8 vid = simd::splat_i(static_cast<std::int32_t>(id));
@@ -900,8 +906,12 @@ const Film& Rasterizer::render(const Scene& scene, const RenderOptions& opt, con
         film.pixels.assign(npixels, Rgb{0, 0, 0});
         film.alpha.assign(npixels, 0.0f);
     }
-    tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
-    arena.execute([&] {
+    if (!st.arena || st.arena_threads != opt.threads) {
+        const int threads = opt.threads > 0 ? opt.threads : static_cast<int>(tbb::task_arena::automatic);
+        st.arena = std::make_unique<tbb::task_arena>(threads);
+        st.arena_threads = opt.threads;
+    }
+    st.arena->execute([&] {
         Frame frame(scene, opt, st);
         frame.vertex_stage();
         const RasterStats s = frame.setup_and_bin();
