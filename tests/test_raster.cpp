@@ -180,12 +180,23 @@ TEST(Coverage, BlockEvaluationMatchesTheExactRuleOnRandomTriangles) {
     // Tiny, medium, large (edges of ~1000 px: 32-bit blocks crossed by long edges), huge
     // (vertices 30000 px away: blocks in 64-bit lanes) and degenerate triangles (repeated
     // vertices, collinear, needles), with vertices on the 1/256 grid and often on sample
-    // positions, so the fill rule decides; an image of partial tiles; several sample patterns.
+    // positions, and right triangles whose legs run along sample columns and rows, so the fill
+    // rule decides, also for whole blocks; an image of partial tiles; several sample patterns.
     std::mt19937 rng(9);
     const int w = 150, h = 90;
     auto coord = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng) / 256.0f; };
     auto on_sample = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng) + 0.5f; };
     for (int spp : {1, 2, 3, 4, 5, 16}) {
+        const std::vector<Vec2> pattern = sample_pattern(spp);
+        // A coordinate on a sample column (row): a pixel plus a sample's offset on the 1/256 grid.
+        auto sample_x = [&](int lo, int hi) {
+            const int s = std::uniform_int_distribution<int>(0, spp - 1)(rng);
+            return std::uniform_int_distribution<int>(lo, hi)(rng) + std::lround(pattern[s].x * 256) / 256.0f;
+        };
+        auto sample_y = [&](int lo, int hi) {
+            const int s = std::uniform_int_distribution<int>(0, spp - 1)(rng);
+            return std::uniform_int_distribution<int>(lo, hi)(rng) + std::lround(pattern[s].y * 256) / 256.0f;
+        };
         std::vector<std::array<Vec2, 3>> tris;
         for (int i = 0; i < 16; ++i) {
             const Vec2 c{coord(0, w * 256), coord(0, h * 256)};
@@ -201,6 +212,13 @@ TEST(Coverage, BlockEvaluationMatchesTheExactRuleOnRandomTriangles) {
             tris.push_back({a, a, b});                                                // two vertices equal
             tris.push_back({a, b, Vec2{2 * b.x - a.x, 2 * b.y - a.y}});               // collinear
             tris.push_back({a, b, Vec2{b.x + 1.0f / 256, b.y}});                      // needle
+            // Right triangles with legs along sample columns and rows, long enough that whole
+            // blocks lie against them: a right or bottom leg must leave its samples out.
+            for (int k = 0; k < 4; ++k) {
+                const float x0 = sample_x(-5, w + 5), x1 = sample_x(-5, w + 5);
+                const float y0 = sample_y(-5, h + 5), y1 = sample_y(-5, h + 5);
+                tris.push_back({Vec2{x0, y0}, Vec2{x1, y0}, k % 2 ? Vec2{x1, y1} : Vec2{x0, y1}});
+            }
         }
         for (const auto& tri : tris) {
             const auto got = coverage_counts(std::span(&tri, 1), w, h, spp);
