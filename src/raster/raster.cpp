@@ -34,8 +34,9 @@ constexpr std::uint32_t kChunk = 8192; // triangles per setup chunk
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
 constexpr float kGuardPixels = 32768; // guard band beyond the image centre, pixels
 
-std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
-std::int64_t ceil_div(std::int64_t a, std::int64_t b) { return -floor_div(-a, b); }
+// Floor and ceiling of a / kSub (C++20's >> of a negative number is the arithmetic shift, the floor).
+std::int64_t floor_sub(std::int64_t a) { return a >> kSubBits; }
+std::int64_t ceil_sub(std::int64_t a) { return -((-a) >> kSubBits); }
 
 // Round to the nearest 1/256 pixel (half away from zero). Inputs are inside the guard band.
 std::int32_t snap(float pixels) {
@@ -96,8 +97,18 @@ struct SampleOffsets {
     int count() const { return static_cast<int>(x.size()); }
 };
 
-// Orient, bound and reject: fills `t` from snapped vertices; false when it covers no sample.
+// Bound, reject and orient: fills `t` from snapped vertices; false when it covers no sample.
+// The bounding-box test comes first: it drops most of a million-triangle mesh at 1080p, before
+// the area's orientation and its reciprocal are needed.
 bool finish_setup(RasterTri& t, int width, int height, const SampleOffsets& so) {
+    const std::int64_t minx = std::min({t.x[0], t.x[1], t.x[2]}), maxx = std::max({t.x[0], t.x[1], t.x[2]});
+    const std::int64_t miny = std::min({t.y[0], t.y[1], t.y[2]}), maxy = std::max({t.y[0], t.y[1], t.y[2]});
+    // Pixels whose samples can fall inside the bounding box.
+    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_sub(minx - so.max_x));
+    const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_sub(maxx - so.min_x));
+    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_sub(miny - so.max_y));
+    const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_sub(maxy - so.min_y));
+    if (px0 > px1 || py0 > py1) return false;
     const std::int64_t area =
         (static_cast<std::int64_t>(t.x[1]) - t.x[0]) * (static_cast<std::int64_t>(t.y[2]) - t.y[0]) -
         (static_cast<std::int64_t>(t.y[1]) - t.y[0]) * (static_cast<std::int64_t>(t.x[2]) - t.x[0]);
@@ -110,14 +121,6 @@ bool finish_setup(RasterTri& t, int width, int height, const SampleOffsets& so) 
         t.swapped = 1;
     }
     t.inv_area = 1.0f / static_cast<float>(area < 0 ? -area : area);
-    const std::int64_t minx = std::min({t.x[0], t.x[1], t.x[2]}), maxx = std::max({t.x[0], t.x[1], t.x[2]});
-    const std::int64_t miny = std::min({t.y[0], t.y[1], t.y[2]}), maxy = std::max({t.y[0], t.y[1], t.y[2]});
-    // Pixels whose samples can fall inside the bounding box.
-    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_div(minx - so.max_x, kSub));
-    const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_div(maxx - so.min_x, kSub));
-    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_div(miny - so.max_y, kSub));
-    const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_div(maxy - so.min_y, kSub));
-    if (px0 > px1 || py0 > py1) return false;
     t.small = maxx - minx <= 16 * kSub && maxy - miny <= 16 * kSub;
     t.px0 = static_cast<std::int16_t>(px0), t.px1 = static_cast<std::int16_t>(px1);
     t.py0 = static_cast<std::int16_t>(py0), t.py1 = static_cast<std::int16_t>(py1);
