@@ -756,7 +756,15 @@ struct VisibilityJob {
     std::size_t nsamples;
 };
 
-SHADE_SIMD_KERNEL __attribute__((optimize("fp-contract=off"))) void visibility_kernel(const VisibilityJob* job) {
+#if defined(__GNUC__) && !defined(__clang__)
+#define SHADE_NO_FP_CONTRACT __attribute__((optimize("fp-contract=off")))
+#else
+#define SHADE_NO_FP_CONTRACT
+#endif
+SHADE_SIMD_KERNEL SHADE_NO_FP_CONTRACT void visibility_kernel(const VisibilityJob* job) {
+#ifdef __clang__
+#pragma clang fp contract(off)
+#endif
     const Frame& frame = *job->frame;
     const Rasterizer::State& st = frame.state();
     const SampleOffsets& so = frame.samples();
