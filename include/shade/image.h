@@ -28,7 +28,7 @@ struct Film {
 /// Plain values per pixel that are not radiance: the value debug views (normals, depth, n.l,
 /// ...) and the path tracer's variance. A separate type from `Film`, so the compiler refuses to
 /// develop one with the sensor or to write one as radiance; they leave it raw (EXR/PFM/HDR,
-/// `write_value_image`, `write_exr_layers`) or made showable (`aov_display_image`).
+/// `encode_value_image`, `write_exr_layers`) or made showable (`aov_display_image`).
 struct ValueImage {
     int width = 0, height = 0;
     /// What each channel holds, in order ({"x", "y", "z"} of a normal, {"depth"}, ...): 1 or 3

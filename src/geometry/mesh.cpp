@@ -307,9 +307,20 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
     std::vector<Part> parts(nparts);
     tbb::parallel_for(std::size_t{0}, nparts, [&](std::size_t k) {
         Part& part = parts[k];
-        part.table = VertexTable(lo, range, has_uvs);
         const std::size_t t0 = tris * k / nparts, t1 = tris * (k + 1) / nparts;
-        const std::size_t expect = std::min(range, 3 * (t1 - t0));
+        // Part 0 gathers the others, so its table spans every position the mesh uses; the
+        // others look up only the positions of their own corners (a narrow range in a coherent
+        // file), and drop their tables when done, so the memory held stays about one table per
+        // thread, not one whole-mesh table per part.
+        std::uint32_t plo = lo, phi = hi;
+        if (k > 0) {
+            plo = 0xFFFFFFFFu, phi = 0;
+            for (std::size_t i = 3 * t0; i < 3 * t1; ++i)
+                plo = std::min(plo, corners[i].position), phi = std::max(phi, corners[i].position);
+        }
+        const std::size_t prange = t1 > t0 ? std::size_t{phi} - plo + 1 : 0;
+        part.table = VertexTable(plo, prange, has_uvs);
+        const std::size_t expect = std::min(prange, 3 * (t1 - t0));
         detail::reserve_huge(part.mesh.indices, 3 * (k == 0 ? tris : t1 - t0)); // part 0 gathers them all
         part.reserve(expect);
         for (std::size_t t = t0; t < t1; ++t) {
@@ -326,6 +337,10 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
                     return v;
                 }));
             }
+        }
+        if (k > 0) { // the merge needs the parts' source and position only
+            part.table.first = {};
+            part.table.others = {};
         }
     });
     Part& whole = parts[0];

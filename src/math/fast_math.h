@@ -65,8 +65,8 @@ template <class F> [[gnu::always_inline]] inline F log2(F x) {
 
 /// 2^t: t = k + r with k the nearest integer and |r| <= 1/2, 2^r by its Taylor series
 /// sum (r ln 2)^j / j! to j = 7 (remainder below 4e-9 relative), 2^k added to the exponent.
-/// t < -126 gives 0 (the result would be denormal: absolute error below 2^-126); t >= 128 gives
-/// infinity for t > 127 (where it should be finite below 128); NaN gives unspecified values.
+/// t < -126 gives 0 (the result would be denormal: absolute error below 2^-126); t > 127 gives
+/// infinity; NaN gives unspecified values.
 template <class F> [[gnu::always_inline]] inline F exp2(F t) {
     const auto under = t<-126.0f, over = t> 127.0f;
     t = min(max(t, F{} - 126.0f), F{} + 127.0f);
@@ -82,7 +82,7 @@ template <class F> [[gnu::always_inline]] inline F exp2(F t) {
 
 /// x^y for finite x >= 0 and finite y >= 0 (the bases and exponents of shading: cosines and
 /// shininess or spot exponents), as exp2(y log2 x) with 0^0 = 1, 0^y = 0 and x^0 = 1 exactly.
-/// Relative error below 2e-7 (1 + |y log2 x|) where the result is >= 2^-126; results below that
+/// Relative error below 3e-7 (1 + |y log2 x|) where the result is >= 2^-126; results below that
 /// may be 0 (docs/theory.md#fast-math). Negative x or y give unspecified values.
 template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
     const F r = exp2(y * log2(x)); // log2(0) is finite (-151) and unused
@@ -90,7 +90,7 @@ template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
 }
 
 /// 1 / sqrt(x) for finite x > 0 (normal floats): the classic bit-level first guess (exponent
-/// halved and negated) and three Newton steps y <- y (3/2 - x/2 y^2). Relative error below 4e-7
+/// halved and negated) and three Newton steps y <- y (3/2 - x/2 y^2). Relative error below 2e-7
 /// (docs/theory.md#fast-math). x = 0 gives a huge finite value, not infinity.
 template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
     F y = from_bits(0x5f375a86 - (bits(x) >> 1));
@@ -103,7 +103,7 @@ template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
 
 /// The sRGB encoding (IEC 61966-2-1): 12.92 x up to 0.0031308, 1.055 x^(1/2.4) - 0.055 above,
 /// with the pow above; the input is clamped to [0, 1] and NaN gives 0, as shade::srgb_encode.
-/// Absolute error below 2e-6 (a thirtieth of a 16-bit step; docs/theory.md#fast-math).
+/// Absolute error below 2e-6 (an eighth of a 16-bit step; docs/theory.md#fast-math).
 template <class F> [[gnu::always_inline]] inline F srgb_encode(F x) {
     x = min(max(x, F{}), F{} + 1.0f); // max first: NaN > 0 is false, so NaN becomes 0
     const F curve = 1.055f * pow(x, F{} + 1.0f / 2.4f) - 0.055f;

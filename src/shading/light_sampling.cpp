@@ -31,7 +31,7 @@ Vec3 sample_sphere_light_point(Vec3 c, float r, Vec3 p, Vec2 u) {
     return p + dir * s;
 }
 
-LightSample sample_light(const Light& light, Vec3 p, Vec2 u) {
+LightSample sample_light(const Light& light, Vec3 p, Vec2 u, MathMode math) {
     LightSample s;
     s.delta = true;
     s.pdf = 1;
@@ -39,9 +39,9 @@ LightSample sample_light(const Light& light, Vec3 p, Vec2 u) {
     LightIncidence inc;
     if (radius > 0) {
         s.point = sample_sphere_light_point(light_position(light), radius, p, u);
-        inc = light_incidence(light, p, s.point);
+        inc = light_incidence(light, p, s.point, math);
     } else {
-        inc = light_incidence(light, p);
+        inc = light_incidence(light, p, math);
         if (std::isfinite(inc.distance)) s.point = p + inc.l * inc.distance; // none for a directional light
     }
     s.wi = inc.l;

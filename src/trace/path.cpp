@@ -204,7 +204,7 @@ struct PathTracer::Impl {
         Rgb chosen_c{0, 0, 0};
         LightSample chosen;
         for (const Light& light : lights->delta_lights()) {
-            const LightSample ls = sample_light(light, h.p, sampler.next2());
+            const LightSample ls = sample_light(light, h.p, sampler.next2(), opt.math);
             if (max_component(ls.radiance) <= 0) continue;
             const Rgb c = bsdf.eval(ls.wi) * ls.radiance * std::abs(dot(sp.n, ls.wi));
             const float w = c.x + c.y + c.z;
