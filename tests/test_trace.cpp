@@ -471,6 +471,67 @@ Scene packet_scene() {
 }
 } // namespace
 
+TEST(TracePackets, BatchedLightsAsTheScalarLightLoop) {
+    // With point-like lights only and fast math, packets light their hits with the SIMD kernels
+    // (material by material, the other materials lane by lane); single rays take the scalar light
+    // loop. Both give the same picture up to float rounding, for every classic model, ambient light
+    // parts, a spot light with a fade, both lighting equations, and the materials the kernels do
+    // not take (pbr, a Fresnel-weighted highlight, a texture) mixed into the same packets.
+    Scene s = packet_scene();
+    std::get<PointLight>(s.lights[2]).radius = 0; // no spherical light: the batched path
+    SpotLight spot;
+    spot.position = {0, 3, 2};
+    spot.direction = normalize(Vec3{0, -1, -0.5f});
+    spot.cutoff = radians(35);
+    spot.inner_cutoff = radians(20);
+    spot.exponent = 8;
+    spot.attenuation = {1, 0.1f, 0.02f};
+    spot.color.ambient = {0.1f, 0.05f, 0.02f};
+    s.lights.push_back(spot);
+    Material& shiny = s.materials[s.objects[2].material];
+    shiny.model = ReflectionModel::blinn_phong;
+    shiny.ambient = {0.3f, 0.2f, 0.1f};
+    Material phong = lambert(0.5f);
+    phong.model = ReflectionModel::phong;
+    phong.specular = {0.4f, 0.4f, 0.4f};
+    phong.shininess = 30;
+    phong.normalized = true;
+    Material pbr;
+    pbr.model = ReflectionModel::pbr;
+    pbr.base_color = {0.8f, 0.3f, 0.2f};
+    pbr.roughness = 0.4f;
+    Material fresnel_highlight = phong;
+    fresnel_highlight.model = ReflectionModel::blinn_phong;
+    fresnel_highlight.fresnel_specular = true;
+    fresnel_highlight.fresnel = FresnelMode::schlick;
+    add_object(s, make_sphere(0.3f, 8), add_material(s, phong), translate({-0.4f, 0.3f, 1.2f}), 0.3f);
+    add_object(s, make_sphere(0.3f, 8), add_material(s, pbr), translate({0.3f, 0.3f, 1.3f}), 0.3f);
+    add_object(s, make_sphere(0.25f, 8), add_material(s, fresnel_highlight), translate({0.9f, 0.25f, 1.4f}),
+               0.25f);
+    const TraceScene accel(s);
+    for (const LightingEquation eq : {LightingEquation::lecture, LightingEquation::opengl}) {
+        RenderOptions o = opts(61, 43);
+        o.lighting = eq;
+        o.math = MathMode::fast;
+        o.max_depth = 3;
+        TraceStats single_stats, packet_stats;
+        const Film single = detail::render_whitted(accel, s, o, {}, &single_stats, false);
+        const Film packets = detail::render_whitted(accel, s, o, {}, &packet_stats, true);
+        EXPECT_EQ(single_stats.rays, packet_stats.rays);
+        int differ = 0;
+        float worst = 0;
+        for (std::size_t i = 0; i < single.pixels.size(); ++i) {
+            const float d = max_component(detail::abs(single.pixels[i] - packets.pixels[i]));
+            worst = std::max(worst, d);
+            differ += d > 1e-4f;
+        }
+        EXPECT_EQ(differ, 0) << "worst " << worst;
+        float lo = INFINITY, hi = 0;
+        for (const Rgb& p : single.pixels) lo = std::min(lo, luminance(p)), hi = std::max(hi, luminance(p));
+        EXPECT_GT(hi - lo, 0.3f);
+    }
+}
+
 TEST(TracePackets, SameHitsAsOneRayAtATime) {
     // Random rays through the scene, in random subsets of lanes: intersect_packet and occluded_packet answer
     // what intersect and occluded answer ray by ray.

@@ -8,11 +8,13 @@
 #include <bit>
 #include <memory>
 #include <mutex>
+#include <span>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include "shade/light_sampling.h"
+#include "shading/batch_shading.h"
 
 namespace shade {
 
@@ -26,6 +28,75 @@ constexpr int kTile = 16;
 // depth; past either, one ray at a time.
 constexpr int kMinBatchLanes = 2;
 constexpr int kMaxBatchDepth = 4;
+
+// The lights of a packet's hits with the shared equations (lighting_kernel.h) on eight lanes at
+// a time: the hits in structure of arrays, one light's incidence at every lane, and the terms of
+// one material with each light's shadow test folded into its scale (0: blocked or unlit).
+constexpr int kLanes = TraceScene::kPacket;
+static_assert(kLanes % simd::kLanes == 0);
+struct HitLanes {
+    alignas(32) float px[kLanes], py[kLanes], pz[kLanes];
+    alignas(32) float nx[kLanes], ny[kLanes], nz[kLanes]; // unit shading normals on the ray's side
+    alignas(32) float vx[kLanes], vy[kLanes], vz[kLanes]; // unit, towards the viewer
+};
+struct IncidenceLanes {
+    alignas(32) float lx[kLanes], ly[kLanes], lz[kLanes], distance[kLanes], attenuation[kLanes], spot[kLanes];
+    alignas(32) float scale[kLanes]; // attenuation x spot where the light reaches the hit, else 0
+};
+// The terms a light batch writes: ambient, diffuse, specular, by colour channel.
+struct TermLanes {
+    alignas(32) float a[3][kLanes], d[3][kLanes], s[3][kLanes];
+};
+
+SHADE_SIMD_KERNEL void incidence_lanes(const kernel::LightParams& lp, const HitLanes& b, IncidenceLanes& out) {
+    using F = simd::f32x8;
+    for (int i = 0; i < kLanes; i += simd::kLanes) {
+        const kernel::V3<F> p{simd::load(b.px + i), simd::load(b.py + i), simd::load(b.pz + i)};
+        const kernel::Incidence<F> inc = kernel::incidence<F>(lp, p, MathMode::fast);
+        simd::store(out.lx + i, inc.l.x);
+        simd::store(out.ly + i, inc.l.y);
+        simd::store(out.lz + i, inc.l.z);
+        simd::store(out.distance + i, inc.distance);
+        simd::store(out.attenuation + i, inc.attenuation);
+        simd::store(out.spot + i, inc.spot);
+    }
+}
+
+// The ambient, diffuse and specular terms of material `m` (accepted by BatchShader) from every
+// light, in the eight-lane halves set in `halves`: add_light_ambient and add_light_direct with
+// the scale of `inc`, light by light in the scalar path's order.
+SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightParams* lights, const IncidenceLanes* inc,
+                                      std::size_t nlights, const Rgb& global_ambient, LightingEquation eq,
+                                      const HitLanes& b, unsigned halves, TermLanes& out) {
+    using F = simd::f32x8;
+    using kernel::V3;
+    for (int i = 0, half = 0; i < kLanes; i += simd::kLanes, ++half) {
+        if (!((halves >> half) & 1)) continue;
+        const V3<F> n{simd::load(b.nx + i), simd::load(b.ny + i), simd::load(b.nz + i)};
+        const V3<F> v{simd::load(b.vx + i), simd::load(b.vy + i), simd::load(b.vz + i)};
+        V3<F> ambient = kernel::splat3<F>(m.ambient * global_ambient), diffuse{F{}, F{}, F{}}, specular{F{}, F{}, F{}};
+        for (std::size_t k = 0; k < nlights; ++k) {
+            const kernel::LightParams& lp = lights[k];
+            const IncidenceLanes& c = inc[k];
+            const LightColor& col = lp.color;
+            if (col.ambient.x != 0 || col.ambient.y != 0 || col.ambient.z != 0)
+                kernel::ambient(ambient, m, col, simd::load(c.attenuation + i), simd::load(c.spot + i), eq);
+            const V3<F> l{simd::load(c.lx + i), simd::load(c.ly + i), simd::load(c.lz + i)};
+            const kernel::Direct<F> d = kernel::direct<F>(m, col, l, simd::load(c.scale + i), n, v, MathMode::fast);
+            diffuse = diffuse + d.diffuse;
+            specular = specular + d.specular;
+        }
+        simd::store(out.a[0] + i, ambient.x);
+        simd::store(out.a[1] + i, ambient.y);
+        simd::store(out.a[2] + i, ambient.z);
+        simd::store(out.d[0] + i, diffuse.x);
+        simd::store(out.d[1] + i, diffuse.y);
+        simd::store(out.d[2] + i, diffuse.z);
+        simd::store(out.s[0] + i, specular.x);
+        simd::store(out.s[1] + i, specular.y);
+        simd::store(out.s[2] + i, specular.z);
+    }
+}
 
 } // namespace
 
@@ -169,7 +240,10 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
         rays += static_cast<unsigned>(std::popcount(lanes));
         occluded<N>(shadow, distance, lanes, blocked);
     };
-    for (const Light& light : m_scene.lights) {
+    // Packets with point-like lights and fast math: the SIMD kernels; the rest light by light here.
+    const bool batched = N == kLanes && m_batch_lights;
+    if (batched) batch_lights(h, sp, active, origin, rays, t);
+    for (const Light& light : batched ? std::span<const Light>{} : std::span<const Light>(m_scene.lights)) {
         const LightColor& c = light_color(light);
         const float radius = light_radius(light);
         // Most lights have no ambient part: then it adds nothing, and is not evaluated.
@@ -237,6 +311,79 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
                 add_light_direct(t[k], sp[k].material(), LightColor{{0, 0, 0}, l[k], l[k]}, env, sp[k].n, sp[k].v,
                                  1 / (kPi * pdf[k] * static_cast<float>(count)), m_opt.math);
             }
+        }
+    }
+}
+
+void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePoint* sp, unsigned active,
+                                     const Vec3* origin, std::uint64_t& rays, ShadingTerms* t) const {
+    constexpr int N = kLanes;
+    HitLanes b;
+    for (int k = 0; k < N; ++k) {
+        const bool on = (active >> k) & 1;
+        const Vec3 p = on ? h[k]->p : Vec3{}, n = on ? sp[k].n : Vec3{}, v = on ? sp[k].v : Vec3{};
+        b.px[k] = p.x, b.py[k] = p.y, b.pz[k] = p.z;
+        b.nx[k] = n.x, b.ny[k] = n.y, b.nz[k] = n.z;
+        b.vx[k] = v.x, b.vy[k] = v.y, b.vz[k] = v.z;
+    }
+    // Per light: its incidence at every lane, the shadow rays of the lanes it lights, cast together.
+    const std::size_t nlights = m_light_params.size();
+    IncidenceLanes inc[kMaxBatchLights];
+    Ray shadow[N];
+    float distance[N]{};
+    bool blocked[N];
+    for (std::size_t i = 0; i < nlights; ++i) {
+        IncidenceLanes& c = inc[i];
+        incidence_lanes(m_light_params[i], b, c);
+        unsigned lanes = 0;
+        for (int k = 0; k < N; ++k) {
+            c.scale[k] = 0;
+            if (!((active >> k) & 1)) continue;
+            const Vec3 l{c.lx[k], c.ly[k], c.lz[k]};
+            if (lambert(sp[k].n, l) <= 0 || c.attenuation[k] * c.spot[k] == 0) continue;
+            shadow[k] = {origin[k], l};
+            distance[k] = c.distance[k];
+            lanes |= 1u << k;
+        }
+        rays += static_cast<unsigned>(std::popcount(lanes));
+        occluded<N>(shadow, distance, lanes, blocked);
+        SHADE_FOR_LANES(k, lanes) if (!blocked[k]) c.scale[k] = c.attenuation[k] * c.spot[k];
+    }
+    // Then the terms, material by material: the lanes of one the kernel takes eight at a time, the
+    // rest (textured, pbr, Fresnel-weighted highlights) lane by lane through the scalar functions.
+    unsigned todo = active;
+    while (todo) {
+        const auto k0 = static_cast<unsigned>(std::countr_zero(todo));
+        const Material* base = sp[k0].base;
+        if (sp[k0].with_textures || !BatchShader::accepts(*base)) {
+            todo &= todo - 1;
+            const Material& m = sp[k0].material();
+            for (std::size_t i = 0; i < nlights; ++i) {
+                const IncidenceLanes& c = inc[i];
+                const LightColor& col = m_light_params[i].color;
+                LightIncidence li;
+                li.l = {c.lx[k0], c.ly[k0], c.lz[k0]};
+                li.distance = c.distance[k0];
+                li.attenuation = c.attenuation[k0];
+                li.spot = c.spot[k0];
+                if (col.ambient.x != 0 || col.ambient.y != 0 || col.ambient.z != 0)
+                    add_light_ambient(t[k0], m, col, li, m_opt.lighting);
+                if (c.scale[k0] != 0) add_light_direct(t[k0], m, col, li, sp[k0].n, sp[k0].v, 1.0f, m_opt.math);
+            }
+            continue;
+        }
+        unsigned group = 0;
+        SHADE_FOR_LANES(k, todo) if (sp[k].base == base && !sp[k].with_textures) group |= 1u << k;
+        todo &= ~group;
+        unsigned halves = 0;
+        for (int half = 0; half < N / simd::kLanes; ++half)
+            if ((group >> (half * simd::kLanes)) & ((1u << simd::kLanes) - 1)) halves |= 1u << half;
+        TermLanes out;
+        material_lanes(*base, m_light_params.data(), inc, nlights, m_scene.ambient, m_opt.lighting, b, halves, out);
+        SHADE_FOR_LANES(k, group) {
+            t[k].ambient = {out.a[0][k], out.a[1][k], out.a[2][k]};
+            t[k].diffuse = {out.d[0][k], out.d[1][k], out.d[2][k]};
+            t[k].specular = {out.s[0][k], out.s[1][k], out.s[2][k]};
         }
     }
 }

@@ -5,8 +5,11 @@
 // render_trace and the shadowed debug views use it.
 #pragma once
 
+#include <vector>
+
 #include "lights.h"
 #include "sampling.h"
+#include "shading/lighting_kernel.h"
 #include "surface.h"
 
 namespace shade::detail {
@@ -17,6 +20,13 @@ class WhittedIntegrator {
         : m_scene(scene), m_accel(accel), m_opt(opt), m_footprint(scene.camera, opt.height, opt.spp),
           m_env_light(lights_surfaces(scene.environment)) {
         if (m_env_light) m_env = EnvironmentLight(scene.environment);
+        // The packets' lights take the SIMD kernels (lighting_kernel.h) with fast math, point-like
+        // lights only (a spherical light's samples draw random numbers lane by lane).
+        m_batch_lights = opt.math == MathMode::fast && scene.lights.size() <= kMaxBatchLights;
+        for (const Light& l : scene.lights) {
+            m_light_params.push_back(kernel::light_params(l));
+            if (light_radius(l) > 0) m_batch_lights = false;
+        }
     }
 
     /// Radiance arriving along `ray` (towards its origin), `depth` bounces after the primary
@@ -47,6 +57,7 @@ class WhittedIntegrator {
     float footprint(float distance) const { return m_footprint.side(distance); }
 
   private:
+    static constexpr std::size_t kMaxBatchLights = 8;
     template <int N> void occluded(const Ray* ray, const float* t_max, unsigned active, bool* blocked) const;
 
     const Scene& m_scene;
@@ -54,7 +65,13 @@ class WhittedIntegrator {
     const RenderOptions& m_opt;
     Footprint m_footprint;
     bool m_env_light;
-    EnvironmentLight m_env; // the path tracer's environment sampling, when m_env_light
+    EnvironmentLight m_env;                          // the path tracer's environment sampling, when m_env_light
+    std::vector<kernel::LightParams> m_light_params; // scene.lights flattened once
+    bool m_batch_lights = false;                     // packets light their hits with the SIMD kernels
+    // local<kPacket>'s lights when m_batch_lights: each lane's ambient, diffuse and specular
+    // terms as the scalar light loop gives them (up to float rounding), `origin` its shadow rays'.
+    void batch_lights(const SurfaceHit* const* h, const SurfacePoint* sp, unsigned active, const Vec3* origin,
+                      std::uint64_t& rays, ShadingTerms* t) const;
 };
 
 /// The Whitted frame over `accel`: with `packets`, blocks of 4x4 pixels traced as Embree ray
