@@ -506,8 +506,7 @@ TEST(TracePackets, BatchedLightsAsTheScalarLightLoop) {
     fresnel_highlight.fresnel = FresnelMode::schlick;
     add_object(s, make_sphere(0.3f, 8), add_material(s, phong), translate({-0.4f, 0.3f, 1.2f}), 0.3f);
     add_object(s, make_sphere(0.3f, 8), add_material(s, pbr), translate({0.3f, 0.3f, 1.3f}), 0.3f);
-    add_object(s, make_sphere(0.25f, 8), add_material(s, fresnel_highlight), translate({0.9f, 0.25f, 1.4f}),
-               0.25f);
+    add_object(s, make_sphere(0.25f, 8), add_material(s, fresnel_highlight), translate({0.9f, 0.25f, 1.4f}), 0.25f);
     const TraceScene accel(s);
     for (const LightingEquation eq : {LightingEquation::lecture, LightingEquation::opengl}) {
         RenderOptions o = opts(61, 43);
