@@ -570,7 +570,7 @@ class Frame {
     // Eight samples' inputs of the interpolation (interpolate_kernel): the screen-space
     // barycentrics, the triangle's 1/w and the attributes of its source vertices, lane by lane.
     struct Gather {
-        static constexpr int kAttrs = 6; // per-pixel: position and normal; Gouraud: the colour
+        static constexpr int kAttrs = 6; // position and normal
         alignas(32) float l1[simd::kLanes], l2[simd::kLanes], inv_w[3][simd::kLanes];
         alignas(32) std::int32_t swapped[simd::kLanes], flip[simd::kLanes];
         alignas(32) float attr[3][kAttrs][simd::kLanes]; // source vertex, attribute, lane
@@ -585,8 +585,6 @@ class Frame {
     // Shades a full batch of `count` lanes of material `mat` from the gathered samples, radiance
     // into out[index[k]].
     void flush(std::uint32_t mat, ShadeBatch& batch, Gather& g, const std::size_t* index, int count, Rgb* out) const;
-    // Gouraud: the colours of `count` gathered samples, into out[index[k]].
-    void flush_gouraud(Gather& g, const std::size_t* index, int count, Rgb* out) const;
 
     Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
     // The local model plus the environment's light and its mirror reflection, at one point of a
@@ -1008,16 +1006,12 @@ void Frame::flush(std::uint32_t mat, ShadeBatch& batch, Gather& g, const std::si
     for (int k = 0; k < count; ++k) out[index[k]] = {batch.r[k], batch.g[k], batch.b[k]};
 }
 
-void Frame::flush_gouraud(Gather& g, const std::size_t* index, int count, Rgb* out) const {
-    g.interpolate(3, count);
-    for (int k = 0; k < count; ++k) out[index[k]] = {g.out[0][k], g.out[1][k], g.out[2][k]};
-}
-
 // ---- 4. shading: every sample once (deferred), the environment behind uncovered ones ---------
 // Samples whose material the batch kernel takes (per-pixel shading, fast math) are gathered,
 // eight of one material at a time, into a structure of arrays, interpolated together and shaded
-// together; Gouraud samples are gathered and interpolated eight at a time; the others take the
-// scalar path (shade_sample), which computes the same equations.
+// together; the others take the scalar path (shade_sample), which computes the same equations.
+// Gouraud samples interpolate the vertex colours one at a time (a batch's gathering costs more
+// than those nine products).
 void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     buf.radiance.resize(buf.visible.size());
     buf.covered.resize(buf.visible.size());
@@ -1037,7 +1031,7 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
         std::int32_t flip = 0;
         const Vec3* p[3] = {};
         const Vec3* n[3] = {};
-        const Rgb* c[3] = {}; // Gouraud: the vertex colours of the side seen
+        std::array<Rgb, 3> c; // Gouraud: the vertex colours of the side seen
         std::optional<BaryEdges> edges;
     } vis;
     for (int py = r.y0; py < r.y1; ++py)
@@ -1066,7 +1060,7 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
                     if (gouraud_run) {
                         vis.edges.emplace(*vis.t);
                         const auto& col = vis.t->back ? vd_.color_back : vd_.color_front;
-                        for (int k = 0; k < 3; ++k) vis.c[k] = &col[vis.t->v[k]];
+                        for (int k = 0; k < 3; ++k) vis.c[k] = col[vis.t->v[k]];
                     }
                     if (vis.batched) {
                         vis.edges.emplace(*vis.t);
@@ -1077,52 +1071,39 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
                         }
                     }
                 }
-                if (!gouraud_run && !vis.batched) {
-                    const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
-                    const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
+                const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
+                const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
+                if (gouraud_run) {
+                    buf.radiance[i] = gouraud(vis.c, sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy));
+                    continue;
+                }
+                if (!vis.batched) {
                     buf.radiance[i] = shade_sample(*vis.chunk, *vis.t, sx, sy);
                     continue;
                 }
-                if (vis.batched && count > 0 && vis.mat != batch_mat) {
+                if (count > 0 && vis.mat != batch_mat) {
                     flush(batch_mat, batch, g, index, count, buf.radiance.data());
                     count = 0;
                 }
                 batch_mat = vis.mat;
-                const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
-                const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
                 const RasterTri& t = *vis.t;
                 const BaryEdges& e = *vis.edges;
                 g.set(count, *vis.chunk, t, static_cast<float>(e.e1.a * sx + e.e1.b * sy + e.e1.c) * t.inv_area,
                       static_cast<float>(e.e2.a * sx + e.e2.b * sy + e.e2.c) * t.inv_area);
-                if (gouraud_run) {
-                    for (int k = 0; k < 3; ++k) {
-                        const Rgb& c = *vis.c[k];
-                        g.attr[k][0][count] = c.x, g.attr[k][1][count] = c.y, g.attr[k][2][count] = c.z;
-                    }
-                } else {
-                    for (int k = 0; k < 3; ++k) {
-                        const Vec3 &p = *vis.p[k], &n = *vis.n[k];
-                        g.attr[k][0][count] = p.x, g.attr[k][1][count] = p.y, g.attr[k][2][count] = p.z;
-                        g.attr[k][3][count] = n.x, g.attr[k][4][count] = n.y, g.attr[k][5][count] = n.z;
-                    }
-                    g.flip[count] = vis.flip ? -1 : 0;
-                    batch.front[count] = !t.back;
+                for (int k = 0; k < 3; ++k) {
+                    const Vec3 &p = *vis.p[k], &n = *vis.n[k];
+                    g.attr[k][0][count] = p.x, g.attr[k][1][count] = p.y, g.attr[k][2][count] = p.z;
+                    g.attr[k][3][count] = n.x, g.attr[k][4][count] = n.y, g.attr[k][5][count] = n.z;
                 }
+                g.flip[count] = vis.flip ? -1 : 0;
+                batch.front[count] = !t.back;
                 index[count++] = i;
                 if (count == ShadeBatch::kSize) {
-                    if (gouraud_run)
-                        flush_gouraud(g, index, count, buf.radiance.data());
-                    else
-                        flush(batch_mat, batch, g, index, count, buf.radiance.data());
+                    flush(batch_mat, batch, g, index, count, buf.radiance.data());
                     count = 0;
                 }
             }
-    if (count > 0) {
-        if (gouraud_run)
-            flush_gouraud(g, index, count, buf.radiance.data());
-        else
-            flush(batch_mat, batch, g, index, count, buf.radiance.data());
-    }
+    if (count > 0) flush(batch_mat, batch, g, index, count, buf.radiance.data());
 }
 
 // ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------
