@@ -11,7 +11,6 @@
 // Every per-pixel value depends only on the scene and the sample, so the film is identical for
 // any thread count. The Rasterizer keeps every buffer from frame to frame.
 #include <atomic>
-#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <mutex>
@@ -567,24 +566,8 @@ class Frame {
     };
     Vec3 sample_barycentrics(const Chunk& chunk, const RasterTri& t, const BaryEdges& e, std::int64_t sx,
                              std::int64_t sy) const;
-    // Eight samples' inputs of the interpolation (interpolate_kernel): the screen-space
-    // barycentrics, the triangle's 1/w and the attributes of its source vertices, lane by lane.
-    struct Gather {
-        static constexpr int kAttrs = 6; // position and normal
-        alignas(32) float l1[simd::kLanes], l2[simd::kLanes], inv_w[3][simd::kLanes];
-        alignas(32) std::int32_t swapped[simd::kLanes], flip[simd::kLanes];
-        alignas(32) float attr[3][kAttrs][simd::kLanes]; // source vertex, attribute, lane
-        alignas(32) float out[kAttrs][simd::kLanes];     // the interpolated attributes
-        std::uint32_t clipped = 0;                       // lanes of clipped triangles (bit mask)
-        Vec3 clip_b[simd::kLanes];                       // their source barycentrics
-        // Lane `k` of `t`: the barycentrics l1, l2 and the triangle's 1/w.
-        void set(int k, const Chunk& chunk, const RasterTri& t, float l1v, float l2v);
-        // Interpolates attributes [0, nattr) of the lanes [0, count) into out.
-        void interpolate(int nattr, int count);
-    };
-    // Shades a full batch of `count` lanes of material `mat` from the gathered samples, radiance
-    // into out[index[k]].
-    void flush(std::uint32_t mat, ShadeBatch& batch, Gather& g, const std::size_t* index, int count, Rgb* out) const;
+    // Shades a full batch of `count` lanes of material `mat`, radiance into out[index[k]].
+    void flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const;
 
     Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
     // The local model plus the environment's light and its mirror reflection, at one point of a
@@ -940,100 +923,35 @@ Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx,
     return shade_textured(m, p, n, !t.back, uv, lod, f);
 }
 
-// The perspective-correct interpolation of eight gathered samples: source_barycentrics and the
-// sums a0 b.x + a1 b.y + a2 b.z of shade_sample, with the same float operations in the same
-// order (no contraction into FMA), so the results are those of the scalar path bit for bit.
-// Lanes of clipped triangles are left to the caller.
-SHADE_SIMD_KERNEL SHADE_NO_FP_CONTRACT void interpolate_kernel(const float* l1p, const float* l2p, const float* inv_w,
-                                                               const std::int32_t* swapped, const float* attr,
-                                                               int stride, int nattr, float* out) {
-#ifdef __clang__
-#pragma clang fp contract(off)
-#endif
-    constexpr int L = simd::kLanes;
-    const f32x8 l1 = simd::load(l1p), l2 = simd::load(l2p);
-    const f32x8 q0 = (1.0f - l1 - l2) * simd::load(inv_w), q1 = l1 * simd::load(inv_w + L),
-                q2 = l2 * simd::load(inv_w + 2 * L);
-    const f32x8 qs = 1.0f / (q0 + q1 + q2);
-    const f32x8 b0 = q0 * qs, c1 = q1 * qs, c2 = q2 * qs;
-    const i32x8 sw = simd::load(swapped) != 0;
-    const f32x8 b1 = simd::select(sw, c2, c1), b2 = simd::select(sw, c1, c2);
-    for (int j = 0; j < nattr; ++j) {
-        const float* a = attr + j * L;
-        simd::store(out + j * L, simd::load(a) * b0 + simd::load(a + stride) * b1 + simd::load(a + 2 * stride) * b2);
-    }
-}
-
-void Frame::Gather::set(int k, const Chunk& chunk, const RasterTri& t, float l1v, float l2v) {
-    l1[k] = l1v, l2[k] = l2v;
-    for (int v = 0; v < 3; ++v) inv_w[v][k] = t.inv_w[v];
-    swapped[k] = t.swapped;
-    if (t.clip != kNone) {
-        clipped |= 1u << k;
-        clip_b[k] = source_barycentrics(chunk, t, l1v, l2v);
-    }
-}
-
-void Frame::Gather::interpolate(int nattr, int count) {
-    interpolate_kernel(l1, l2, inv_w[0], swapped, attr[0][0], kAttrs * simd::kLanes, nattr, out[0]);
-    for (std::uint32_t m = clipped; m; m &= m - 1) {
-        const int k = std::countr_zero(m);
-        if (k >= count) break;
-        const Vec3 b = clip_b[k];
-        for (int j = 0; j < nattr; ++j) out[j][k] = attr[0][j][k] * b.x + attr[1][j][k] * b.y + attr[2][j][k] * b.z;
-    }
-    clipped = 0;
-}
-
-void Frame::flush(std::uint32_t mat, ShadeBatch& batch, Gather& g, const std::size_t* index, int count,
-                  Rgb* out) const {
-    g.interpolate(6, count);
-    // What shade_sample gives shade_point: the interpolated position and normal (the kernel
-    // normalises it, and the view vector), the normal flipped on a lit back face.
-    const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
-    const float eyes[3] = {eye.x, eye.y, eye.z}, away[3] = {to_viewer.x, to_viewer.y, to_viewer.z};
-    float* const bp[3] = {batch.px, batch.py, batch.pz};
-    float* const bn[3] = {batch.nx, batch.ny, batch.nz};
-    float* const bv[3] = {batch.vx, batch.vy, batch.vz};
-    const i32x8 flip = simd::load(g.flip) != 0;
-    for (int c = 0; c < 3; ++c) {
-        const f32x8 p = simd::load(g.out[c]), n = simd::load(g.out[3 + c]);
-        simd::store(bp[c], p);
-        simd::store(bn[c], simd::select(flip, -n, n));
-        simd::store(bv[c], perspective_ ? simd::splat(eyes[c]) - p : simd::splat(away[c]));
-    }
+void Frame::flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const {
     batch_.shade(scene_.materials[mat], batch, count);
     for (int k = 0; k < count; ++k) out[index[k]] = {batch.r[k], batch.g[k], batch.b[k]};
 }
 
 // ---- 4. shading: every sample once (deferred), the environment behind uncovered ones ---------
 // Samples whose material the batch kernel takes (per-pixel shading, fast math) are gathered,
-// eight of one material at a time, into a structure of arrays, interpolated together and shaded
-// together; the others take the scalar path (shade_sample), which computes the same equations.
-// Gouraud samples interpolate the vertex colours one at a time (a batch's gathering costs more
-// than those nine products).
+// eight of one material at a time, into a structure of arrays and shaded together; the others
+// take the scalar path (shade_sample), which computes the same equations.
 void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     buf.radiance.resize(buf.visible.size());
     buf.covered.resize(buf.visible.size());
     const bool batching = opt_.shading == ShadingFrequency::phong;
-    const bool gouraud_run = opt_.shading == ShadingFrequency::gouraud;
     ShadeBatch batch{};
-    Gather g{};
     std::size_t index[ShadeBatch::kSize];
     int count = 0;
     std::uint32_t batch_mat = kNone;
+    const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
     // The visible triangle of the previous sample, set up once for the run of samples it covers.
     struct Visible {
         std::uint32_t id = kNone, mat = 0;
         const Chunk* chunk = nullptr;
         const RasterTri* t = nullptr;
-        bool batched = false;
-        std::int32_t flip = 0;
-        const Vec3* p[3] = {};
-        const Vec3* n[3] = {};
-        std::array<Rgb, 3> c; // Gouraud: the vertex colours of the side seen
+        bool batched = false, gouraud = false;
         std::optional<BaryEdges> edges;
+        Vec3 p[3], n[3];      // vertex positions and normals (flipped on a lit back face)
+        std::array<Rgb, 3> c; // Gouraud: the vertex colours of the side seen
     } vis;
+    const bool gouraud_run = opt_.shading == ShadingFrequency::gouraud;
     for (int py = r.y0; py < r.y1; ++py)
         for (int px = r.x0; px < r.x1; ++px)
             for (int s = 0; s < spp_; ++s) {
@@ -1057,23 +975,24 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
                     vis.t = &vis.chunk->tris[id & 0xFFFF];
                     vis.mat = scene_.objects[vis.chunk->object].material;
                     vis.batched = batching && batchable_[vis.mat];
-                    if (gouraud_run) {
+                    vis.gouraud = gouraud_run;
+                    if (vis.gouraud) {
                         vis.edges.emplace(*vis.t);
                         const auto& col = vis.t->back ? vd_.color_back : vd_.color_front;
                         for (int k = 0; k < 3; ++k) vis.c[k] = col[vis.t->v[k]];
                     }
                     if (vis.batched) {
                         vis.edges.emplace(*vis.t);
-                        vis.flip = vis.t->back && opt_.two_sided;
+                        const bool flip = vis.t->back && opt_.two_sided;
                         for (int k = 0; k < 3; ++k) {
-                            vis.p[k] = &vd_.position[vis.t->v[k]];
-                            vis.n[k] = &vd_.normal[vis.t->v[k]];
+                            vis.p[k] = vd_.position[vis.t->v[k]];
+                            vis.n[k] = flip ? -vd_.normal[vis.t->v[k]] : vd_.normal[vis.t->v[k]];
                         }
                     }
                 }
                 const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
                 const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
-                if (gouraud_run) {
+                if (vis.gouraud) {
                     buf.radiance[i] = gouraud(vis.c, sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy));
                     continue;
                 }
@@ -1082,28 +1001,27 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
                     continue;
                 }
                 if (count > 0 && vis.mat != batch_mat) {
-                    flush(batch_mat, batch, g, index, count, buf.radiance.data());
+                    flush(batch_mat, batch, index, count, buf.radiance.data());
                     count = 0;
                 }
                 batch_mat = vis.mat;
-                const RasterTri& t = *vis.t;
-                const BaryEdges& e = *vis.edges;
-                g.set(count, *vis.chunk, t, static_cast<float>(e.e1.a * sx + e.e1.b * sy + e.e1.c) * t.inv_area,
-                      static_cast<float>(e.e2.a * sx + e.e2.b * sy + e.e2.c) * t.inv_area);
-                for (int k = 0; k < 3; ++k) {
-                    const Vec3 &p = *vis.p[k], &n = *vis.n[k];
-                    g.attr[k][0][count] = p.x, g.attr[k][1][count] = p.y, g.attr[k][2][count] = p.z;
-                    g.attr[k][3][count] = n.x, g.attr[k][4][count] = n.y, g.attr[k][5][count] = n.z;
-                }
-                g.flip[count] = vis.flip ? -1 : 0;
-                batch.front[count] = !t.back;
+                // What shade_sample gives shade_point: the interpolated position and normal (the
+                // kernel normalises it, and the view vector), flipped on a lit back face.
+                const Vec3 b = sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy);
+                const Vec3 p = vis.p[0] * b.x + vis.p[1] * b.y + vis.p[2] * b.z;
+                const Vec3 n = vis.n[0] * b.x + vis.n[1] * b.y + vis.n[2] * b.z;
+                const Vec3 v = perspective_ ? eye - p : to_viewer;
+                batch.px[count] = p.x, batch.py[count] = p.y, batch.pz[count] = p.z;
+                batch.nx[count] = n.x, batch.ny[count] = n.y, batch.nz[count] = n.z;
+                batch.vx[count] = v.x, batch.vy[count] = v.y, batch.vz[count] = v.z;
+                batch.front[count] = !vis.t->back;
                 index[count++] = i;
                 if (count == ShadeBatch::kSize) {
-                    flush(batch_mat, batch, g, index, count, buf.radiance.data());
+                    flush(batch_mat, batch, index, count, buf.radiance.data());
                     count = 0;
                 }
             }
-    if (count > 0) flush(batch_mat, batch, g, index, count, buf.radiance.data());
+    if (count > 0) flush(batch_mat, batch, index, count, buf.radiance.data());
 }
 
 // ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------
