@@ -3,6 +3,7 @@
 // eight-lane version computes the same values as the scalar one.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -65,10 +66,18 @@ TEST(FastMath, RsqrtWithinItsDocumentedBound) {
     std::mt19937 g(3);
     std::uniform_real_distribution<float> u(1, 4);
     for (int i = 0; i < 2000000; ++i) {
-        const float x = std::ldexp(u(g), std::uniform_int_distribution<int>(-124, 124)(g));
+        // Every binade, the denormals included (down to 2^-149).
+        const float x = std::ldexp(u(g), std::uniform_int_distribution<int>(-150, 126)(g));
+        if (!(x > 0)) continue;
         const double exact = 1 / std::sqrt(static_cast<double>(x));
         ASSERT_LE(std::abs(fast::rsqrt(x) - exact), 2e-7 * exact) << x;
     }
+    for (const float x : {std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(),
+                          std::numeric_limits<float>::max()}) {
+        const double exact = 1 / std::sqrt(static_cast<double>(x));
+        EXPECT_LE(std::abs(fast::rsqrt(x) - exact), 2e-7 * exact) << x;
+    }
+    EXPECT_EQ(fast::rsqrt(INFINITY), 0.0f);
 }
 
 TEST(FastMath, SrgbEncodeWithinItsDocumentedBound) {

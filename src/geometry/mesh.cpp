@@ -298,7 +298,6 @@ Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normal
     // small part of its positions).
     std::uint32_t lo = 0xFFFFFFFFu, hi = 0;
     for (const IndexedCorner& c : corners) lo = std::min(lo, c.position), hi = std::max(hi, c.position);
-    const std::size_t range = corners.empty() ? 0 : std::size_t{hi} - lo + 1;
     // Large meshes are built in parts of kPartTriangles on their own threads, each with its own
     // vertices; the parts' vertices are then matched against the vertices before them in order,
     // which numbers them exactly as one pass over all corners does.

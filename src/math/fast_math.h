@@ -89,16 +89,21 @@ template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
     return select(x > 0.0f, r, select(y == 0.0f, F{} + 1.0f, F{}));
 }
 
-/// 1 / sqrt(x) for finite x > 0 (normal floats): the classic bit-level first guess (exponent
-/// halved and negated) and three Newton steps y <- y (3/2 - x/2 y^2). Relative error below 2e-7
-/// (docs/theory.md#fast-math). x = 0 gives a huge finite value, not infinity.
+/// 1 / sqrt(x) for x > 0: the classic bit-level first guess (exponent halved and negated) and
+/// three Newton steps y <- y (3/2 - x/2 y^2); a denormal x is scaled by 2^64 first (and the
+/// result by 2^32), so that the guess is close enough for three steps. Relative error below 2e-7
+/// for every positive float (docs/theory.md#fast-math); x = inf gives 0, x = 0 a huge finite
+/// value, not infinity.
 template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
-    F y = from_bits(0x5f375a86 - (bits(x) >> 1));
-    const F h = 0.5f * x;
+    const auto tiny = x < 1.17549435e-38f;
+    const F xs = select(tiny, x * 18446744073709551616.0f, x); // 2^64
+    F y = from_bits(0x5f375a86 - (bits(xs) >> 1));
+    const F h = 0.5f * xs;
     y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
-    return y;
+    y = select(tiny, y * 4294967296.0f, y); // 2^32
+    return select(x == INFINITY, F{}, y);
 }
 
 /// The sRGB encoding (IEC 61966-2-1): 12.92 x up to 0.0031308, 1.055 x^(1/2.4) - 0.055 above,

@@ -22,7 +22,9 @@ using f32x8 = float __attribute__((vector_size(32)));
 using i32x8 = std::int32_t __attribute__((vector_size(32)));
 using u32x8 = std::uint32_t __attribute__((vector_size(32)));
 
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+// Not under the sanitizers: an ifunc resolver runs before their runtime is set up.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) &&               \
+    !defined(__SANITIZE_THREAD__)
 #define SHADE_SIMD_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define SHADE_SIMD_KERNEL
@@ -50,26 +52,20 @@ using u32x8 = std::uint32_t __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline f32x8 min(f32x8 a, f32x8 b) { return a < b ? a : b; }
 [[gnu::always_inline]] inline f32x8 max(f32x8 a, f32x8 b) { return a > b ? a : b; }
 
+// Whether any lane of m is set: the two halves ORed, then the two 64-bit words (a loop over the
+// eight lanes becomes eight extracts in GCC).
 [[gnu::always_inline]] inline bool any(i32x8 m) {
-    std::int32_t r = 0;
-    for (int i = 0; i < kLanes; ++i) r |= m[i];
-    return r != 0;
-}
-[[gnu::always_inline]] inline bool all(i32x8 m) {
-    std::int32_t r = -1;
-    for (int i = 0; i < kLanes; ++i) r &= m[i];
-    return r == -1;
-}
-
-// any(m) in fewer steps: the two halves ORed, then the two 64-bit words (GCC's loop over the
-// eight lanes in any() becomes eight extracts).
-[[gnu::always_inline]] inline bool any_lane(i32x8 m) {
     using u64x4 = std::uint64_t __attribute__((vector_size(32)));
     using u64x2 = std::uint64_t __attribute__((vector_size(16)));
     u64x4 v;
     std::memcpy(&v, &m, sizeof v);
     const u64x2 o = u64x2{v[0], v[1]} | u64x2{v[2], v[3]};
     return (o[0] | o[1]) != 0;
+}
+[[gnu::always_inline]] inline bool all(i32x8 m) {
+    std::int32_t r = -1;
+    for (int i = 0; i < kLanes; ++i) r &= m[i];
+    return r == -1;
 }
 
 } // namespace shade::simd

@@ -201,7 +201,7 @@ template <bool kSmall, class Visit>
                 if (!full) {
                     const i32x8 w0 = __builtin_convertvector(row[0] + a[0] * x + b[0] * y, i32x8);
                     mask &= (w0 | w1 | w2) >= 0;
-                    if (!simd::any_lane(mask)) continue;
+                    if (!simd::any(mask)) continue;
                 }
                 visit(py, e0, mask, __builtin_convertvector(w1, f32x8) * inv_area,
                       __builtin_convertvector(w2, f32x8) * inv_area);
@@ -228,7 +228,7 @@ template <bool kSmall, class Visit>
                 l1[l] = static_cast<float>(w1) * t.inv_area;
                 l2[l] = static_cast<float>(w2) * t.inv_area;
             }
-            if (simd::any_lane(mask)) visit(py, e0, mask, l1, l2);
+            if (simd::any(mask)) visit(py, e0, mask, l1, l2);
         }
 }
 
@@ -824,15 +824,7 @@ struct VisibilityJob {
     std::size_t nsamples;
 };
 
-#if defined(__GNUC__) && !defined(__clang__)
-#define SHADE_NO_FP_CONTRACT __attribute__((optimize("fp-contract=off")))
-#else
-#define SHADE_NO_FP_CONTRACT
-#endif
-SHADE_SIMD_KERNEL SHADE_NO_FP_CONTRACT void visibility_kernel(const VisibilityJob* job) {
-#ifdef __clang__
-#pragma clang fp contract(off)
-#endif
+SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
     const Frame& frame = *job->frame;
     const Rasterizer::State& st = frame.state();
     const SampleOffsets& so = frame.samples();
@@ -863,7 +855,7 @@ SHADE_SIMD_KERNEL SHADE_NO_FP_CONTRACT void visibility_kernel(const VisibilityJo
                 const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0, n = nsamples - i;
                 const f32x8 d = n >= 8 ? simd::load(depth + i) : load_n<f32x8>(depth + i, n);
                 mask &= z < d;
-                if (!simd::any_lane(mask)) return;
+                if (!simd::any(mask)) return;
                 if (alpha) // a hole where the material's alpha is below its cut-off
                     for (int l = 0; l < simd::kLanes; ++l)
                         if (mask[l] && frame.alpha_hole(chunk, t, l1[l], l2[l])) mask[l] = 0;

@@ -163,7 +163,7 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
         const Vec3 h = normalize(inc.l + v);
         const float n_dot_v = std::max(dot(n, v), 1e-4f), n_dot_h = std::max(dot(n, h), 0.0f);
         const float v_dot_h = std::max(dot(v, h), 0.0f);
-        const float alpha = std::max(m.roughness * m.roughness, 1e-3f);
+        const float alpha = pbr_alpha(m);
         const float dielectric_f0 = pbr_dielectric_f0(m);
         const Rgb f0 = pbr_f0(m);
         const Rgb F{fresnel_schlick(v_dot_h, f0.x), fresnel_schlick(v_dot_h, f0.y), fresnel_schlick(v_dot_h, f0.z)};
