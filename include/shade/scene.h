@@ -74,6 +74,9 @@ struct CameraMatrices {
     Vec3 forward; ///< unit viewing direction in the world
 };
 CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& scene_bounds);
+/// The same for the scene's camera and an image of width x height; the scene's bounds (a pass
+/// over every vertex) are computed only when the camera leaves near or far to them.
+CameraMatrices camera_matrices(const Scene& scene, int width, int height);
 
 /// A ray: origin and unit direction.
 struct Ray {

@@ -492,8 +492,8 @@ class Frame {
     Frame(const Scene& scene, const RenderOptions& opt, Rasterizer::State& st)
         : scene_(scene), opt_(opt), st_(st), vd_(st.vd), width_(opt.width), height_(opt.height), so_(opt.spp),
           spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
-          cam_(camera_matrices(scene.camera, static_cast<float>(width_) / static_cast<float>(height_), scene.bounds())),
-          env_{scene.ambient, scene.lights, opt.lighting, opt.math}, batch_(st.batch), batchable_(st.batchable),
+          cam_(camera_matrices(scene, width_, height_)), env_{scene.ambient, scene.lights, opt.lighting, opt.math},
+          batch_(st.batch), batchable_(st.batchable),
           env_lighting_(lights_surfaces(scene.environment) ? std::optional<EnvironmentLighting>(scene.environment)
                                                            : std::nullopt),
           need_vertex_colors_(opt.shading == ShadingFrequency::gouraud ||

@@ -69,6 +69,12 @@ std::vector<Diagnostic> Scene::validate() const {
     return d;
 }
 
+CameraMatrices camera_matrices(const Scene& scene, int width, int height) {
+    const Camera& c = scene.camera;
+    return camera_matrices(c, static_cast<float>(width) / static_cast<float>(height),
+                           c.near > 0 && c.far > 0 ? Bounds3{} : scene.bounds());
+}
+
 CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& scene_bounds) {
     CameraMatrices r;
     r.world_from_camera = world_from_camera(c.position, c.look_at, c.up);

@@ -68,8 +68,7 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
             out.push_back(std::move(img));
         }
     }
-    const CameraMatrices cam =
-        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
+    const CameraMatrices cam = camera_matrices(scene, width, height);
     const bool shadowed = opt.renderer == Renderer::trace;
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {

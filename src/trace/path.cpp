@@ -58,8 +58,7 @@ struct PathTracer::Impl {
 
     Impl(const Scene& s, const RenderOptions& o)
         : scene(s), opt(o), arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic),
-          cam(camera_matrices(s.camera, static_cast<float>(o.width) / static_cast<float>(o.height), s.bounds())),
-          footprint(s.camera, o.height, 1) {
+          cam(camera_matrices(s, o.width, o.height)), footprint(s.camera, o.height, 1) {
         const auto t0 = std::chrono::steady_clock::now();
         arena.execute([&] {
             accel = std::make_unique<TraceScene>(scene);

@@ -452,8 +452,7 @@ Film render_whitted(const TraceScene& accel, const Scene& scene, const RenderOpt
     const int width = opt.width, height = opt.height;
     Film film(width, height);
     film.alpha.assign(film.pixels.size(), 0.0f);
-    const CameraMatrices cam =
-        camera_matrices(scene.camera, static_cast<float>(width) / static_cast<float>(height), scene.bounds());
+    const CameraMatrices cam = camera_matrices(scene, width, height);
     std::atomic<std::uint64_t> total_rays{0};
     tbb::task_arena arena(opt.threads > 0 ? opt.threads : tbb::task_arena::automatic);
     arena.execute([&] {
