@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <utility>
 
 #include "shade/raster.h"
 #include "shade/texture.h"
@@ -469,6 +470,26 @@ Scene packet_scene() {
     add_object(s, make_plane(8, 8, 1), add_material(s, lambert(0.2f)));
     return s;
 }
+
+// The single-ray and packet pictures of one scene, after checking that they cast the same rays
+// and that no pixel differs by more than 1e-4 (nor its coverage, when `alpha`).
+std::pair<Film, Film> single_and_packet_pictures(const TraceScene& accel, const Scene& s, const RenderOptions& o,
+                                                 bool alpha) {
+    TraceStats single_stats, packet_stats;
+    Film single = detail::render_whitted(accel, s, o, {}, &single_stats, false);
+    Film packets = detail::render_whitted(accel, s, o, {}, &packet_stats, true);
+    EXPECT_EQ(single_stats.rays, packet_stats.rays);
+    int differ = 0;
+    float worst = 0;
+    for (std::size_t i = 0; i < single.pixels.size(); ++i) {
+        const float d = max_component(detail::abs(single.pixels[i] - packets.pixels[i]));
+        worst = std::max(worst, d);
+        differ += d > 1e-4f;
+        if (alpha) EXPECT_EQ(single.alpha[i], packets.alpha[i]) << i;
+    }
+    EXPECT_EQ(differ, 0) << "worst " << worst;
+    return {std::move(single), std::move(packets)};
+}
 } // namespace
 
 TEST(TracePackets, BatchedLightsAsTheScalarLightLoop) {
@@ -513,18 +534,7 @@ TEST(TracePackets, BatchedLightsAsTheScalarLightLoop) {
         o.lighting = eq;
         o.math = MathMode::fast;
         o.max_depth = 3;
-        TraceStats single_stats, packet_stats;
-        const Film single = detail::render_whitted(accel, s, o, {}, &single_stats, false);
-        const Film packets = detail::render_whitted(accel, s, o, {}, &packet_stats, true);
-        EXPECT_EQ(single_stats.rays, packet_stats.rays);
-        int differ = 0;
-        float worst = 0;
-        for (std::size_t i = 0; i < single.pixels.size(); ++i) {
-            const float d = max_component(detail::abs(single.pixels[i] - packets.pixels[i]));
-            worst = std::max(worst, d);
-            differ += d > 1e-4f;
-        }
-        EXPECT_EQ(differ, 0) << "worst " << worst;
+        const Film single = single_and_packet_pictures(accel, s, o, false).first;
         float lo = INFINITY, hi = 0;
         for (const Rgb& p : single.pixels) lo = std::min(lo, luminance(p)), hi = std::max(hi, luminance(p));
         EXPECT_GT(hi - lo, 0.3f);
@@ -595,19 +605,7 @@ TEST(TracePackets, SamePictureAsOneRayAtATime) {
     o.light_samples = 2;
     o.max_depth = 5;
     const TraceScene accel(s);
-    TraceStats single_stats, packet_stats;
-    const Film single = detail::render_whitted(accel, s, o, {}, &single_stats, false);
-    const Film packets = detail::render_whitted(accel, s, o, {}, &packet_stats, true);
-    EXPECT_EQ(single_stats.rays, packet_stats.rays);
-    int differ = 0;
-    float worst = 0;
-    for (std::size_t i = 0; i < single.pixels.size(); ++i) {
-        const float d = max_component(detail::abs(single.pixels[i] - packets.pixels[i]));
-        worst = std::max(worst, d);
-        differ += d > 1e-4f;
-        EXPECT_EQ(single.alpha[i], packets.alpha[i]) << i;
-    }
-    EXPECT_EQ(differ, 0) << "worst " << worst;
+    const auto [single, packets] = single_and_packet_pictures(accel, s, o, true);
     // The picture is not trivial: lit and dark pixels, full and partial coverage.
     float lo = INFINITY, hi = 0;
     for (const Rgb& p : single.pixels) lo = std::min(lo, luminance(p)), hi = std::max(hi, luminance(p));

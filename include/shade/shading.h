@@ -364,43 +364,30 @@ Rgb fresnel_reflectance(const Material& m, float cos_i, bool entering);
 
 /// Distance attenuation f_dist(d) = 1 / (kc + kl d + kq d^2) (lecture, "Point Light").
 /// Returns 0 if the denominator is not positive (an invalid attenuation never adds light).
-inline float distance_attenuation(const Attenuation& a, float d) {
-    const float denom = a.constant + a.linear * d + a.quadratic * d * d;
-    return denom > 0 ? 1.0f / denom : 0.0f;
-}
+/// These scalar forms (for plots, the BSDF and tests) evaluate the renderers' own equations
+/// (src/shading/lighting_kernel.h) with the C library's functions.
+float distance_attenuation(const Attenuation& a, float d);
 
 /// Spotlight factor (lecture, "Spotlight"): (cos theta_s)^alpha inside the cone, 0 outside,
 /// where cos theta_s is the cosine between the cone axis and the direction from the light to
 /// the point. A point exactly on the cut-off is inside (theta_s <= theta_u).
-inline float spot_factor(float cos_theta_s, float cos_cutoff, float exponent) {
-    if (cos_theta_s < cos_cutoff) return 0.0f;
-    return std::pow(std::max(cos_theta_s, 0.0f), exponent);
-}
+float spot_factor(float cos_theta_s, float cos_cutoff, float exponent);
 
 /// KHR_lights_punctual's angular attenuation between the inner and the outer cone, as the
 /// extension's reference implementation defines it: t = clamp((cos theta_s - cos_outer) /
 /// max(0.001, cos_inner - cos_outer), 0, 1), fade = t^2 (1 inside the inner cone, 0 outside the
 /// outer one; theory.md#spot-cone-fade).
-inline float spot_cone_fade(float cos_theta_s, float cos_inner, float cos_outer) {
-    const float t = std::clamp((cos_theta_s - cos_outer) / std::max(0.001f, cos_inner - cos_outer), 0.0f, 1.0f);
-    return t * t;
-}
+float spot_cone_fade(float cos_theta_s, float cos_inner, float cos_outer);
 
 /// Lambert's cosine law: max(n.l, 0) (lecture, "Lambertian Diffuse Model"). Unit vectors.
 inline float lambert(Vec3 n, Vec3 l) { return std::max(dot(n, l), 0.0f); }
 
 /// Phong specular lobe max(r.v, 0)^alpha with r the mirror of l about n (Phong 1975).
-inline float phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha) {
-    return std::pow(std::max(dot(reflect(l, n), v), 0.0f), alpha);
-}
+float phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha);
 
 /// Blinn-Phong specular lobe max(n.h, 0)^alpha, h = (l + v) / |l + v| (Blinn 1977). When l and
 /// v are opposite, h is undefined and the lobe is 0.
-inline float blinn_phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha) {
-    const Vec3 h = normalize(l + v);
-    if (dot(h, h) == 0) return 0.0f;
-    return std::pow(std::max(dot(n, h), 0.0f), alpha);
-}
+float blinn_phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha);
 
 /// GGX (Trowbridge-Reitz) normal distribution D(h) = alpha^2 / (pi ((n.h)^2 (alpha^2 - 1) + 1)^2)
 /// (Walter et al. 2007, "Microfacet models for refraction through rough surfaces"); alpha > 0.

@@ -80,6 +80,34 @@ struct LightParams {
 };
 LightParams light_params(const Light& light);
 
+/// distance_attenuation: 1 / (kc + kl d + kq d^2), 0 where the denominator is not positive.
+template <class F> [[gnu::always_inline]] inline F distance_attenuation(const Attenuation& a, F d) {
+    const F denom = a.constant + a.linear * d + a.quadratic * d * d;
+    return select(denom > 0.0f, 1.0f / select(denom > 0.0f, denom, F{} + 1.0f), F{});
+}
+/// spot_factor inside the cone: (cos theta_s)^alpha (the caller tests the cut-off).
+template <class F> [[gnu::always_inline]] inline F spot_power(F cos_s, float exponent, MathMode m) {
+    return pow(fast::max(cos_s, F{}), F{} + exponent, m);
+}
+/// spot_cone_fade: t^2, t = clamp((cos_s - cos_outer) / max(0.001, cos_inner - cos_outer), 0, 1).
+template <class F> [[gnu::always_inline]] inline F spot_cone_fade(F cos_s, float cos_inner, float cos_outer) {
+    const F t = fast::min(fast::max((cos_s - cos_outer) / std::max(0.001f, cos_inner - cos_outer), F{}), F{} + 1.0f);
+    return t * t;
+}
+/// Phong's lobe max(r.v, 0)^alpha, r = 2 (n.l) n - l the mirror of l about n.
+template <class F>
+[[gnu::always_inline]] inline F phong_lobe(V3<F> n, V3<F> l, V3<F> v, F n_dot_l, float alpha, MathMode m) {
+    const V3<F> r = n * (2.0f * n_dot_l) - l;
+    return pow(fast::max(dot(r, v), F{}), F{} + alpha, m);
+}
+/// Blinn-Phong's lobe max(n.h, 0)^alpha, h = (l + v) / |l + v|; 0 where l = -v (no half vector).
+template <class F>
+[[gnu::always_inline]] inline F blinn_phong_lobe(V3<F> n, V3<F> l, V3<F> v, float alpha, MathMode m) {
+    const V3<F> hv = l + v;
+    const auto defined = dot(hv, hv) > 0.0f;
+    return select(defined, pow(fast::max(dot(n, normalize(hv, m)), F{}), F{} + alpha, m), F{});
+}
+
 template <class F> struct Incidence {
     V3<F> l;       // unit, towards the light
     F distance;    // infinite for directional lights
@@ -104,10 +132,7 @@ template <class F> [[gnu::always_inline]] inline Incidence<F> incidence(const Li
     sqrt_and_inverse(select(ok, d2, F{} + 1.0f), m, d, inv_d);
     inc.distance = select(ok, d, F{});
     inc.l = select3(ok, to_light * inv_d, V3<F>{F{}, F{}, F{}});
-    // distance_attenuation: 1 / (kc + kl d + kq d^2), 0 where the denominator is not positive.
-    const Attenuation& a = lp.attenuation;
-    const F denom = a.constant + a.linear * inc.distance + a.quadratic * inc.distance * inc.distance;
-    inc.attenuation = select(denom > 0.0f, 1.0f / select(denom > 0.0f, denom, F{} + 1.0f), F{});
+    inc.attenuation = distance_attenuation(lp.attenuation, inc.distance);
     inc.spot = F{} + 1.0f;
     if (lp.type == LightParams::spot) {
         // spot_factor: (cos theta_s)^alpha inside the cone (on the cut-off included), 0 outside.
@@ -117,13 +142,8 @@ template <class F> [[gnu::always_inline]] inline Incidence<F> incidence(const Li
             inc.spot = F{};
             return inc;
         }
-        inc.spot = select(inside, pow(fast::max(cos_s, F{}), F{} + lp.exponent, m), F{});
-        if (lp.fade) {
-            // spot_cone_fade: t^2, t = clamp((cos_s - cos_outer) / max(0.001, cos_inner - cos_outer), 0, 1).
-            const F t = fast::min(
-                fast::max((cos_s - lp.cos_outer) / std::max(0.001f, lp.cos_inner - lp.cos_outer), F{}), F{} + 1.0f);
-            inc.spot = inc.spot * (t * t);
-        }
+        inc.spot = select(inside, spot_power(cos_s, lp.exponent, m), F{});
+        if (lp.fade) inc.spot = inc.spot * spot_cone_fade(cos_s, lp.cos_inner, lp.cos_outer);
     }
     return inc;
 }
@@ -155,15 +175,8 @@ template <class F>
     if (!fast::any(lit)) return d; // every lane unlit: nothing to add
     add_scaled(d.diffuse, mat.diffuse * c.diffuse, select(lit, scale * n_dot_l, F{}));
     if (mat.model != ReflectionModel::phong && mat.model != ReflectionModel::blinn_phong) return d;
-    F lobe;
-    if (mat.model == ReflectionModel::phong) {
-        const V3<F> r = n * (2.0f * n_dot_l) - l; // reflect(l, n)
-        lobe = pow(fast::max(dot(r, v), F{}), F{} + mat.shininess, m);
-    } else {
-        const V3<F> hv = l + v;
-        const auto defined = dot(hv, hv) > 0.0f; // l = -v: no half vector, no lobe
-        lobe = select(defined, pow(fast::max(dot(n, normalize(hv, m)), F{}), F{} + mat.shininess, m), F{});
-    }
+    F lobe = mat.model == ReflectionModel::phong ? phong_lobe(n, l, v, n_dot_l, mat.shininess, m)
+                                                 : blinn_phong_lobe(n, l, v, mat.shininess, m);
     if (mat.normalized) lobe = lobe * (kPi * specular_normalization(mat.model, mat.shininess) * n_dot_l);
     add_scaled(d.specular, mat.specular * c.specular, select(lit, scale * lobe, F{}));
     return d;

@@ -107,6 +107,21 @@ LightParams light_params(const Light& light) {
 }
 } // namespace kernel
 
+float distance_attenuation(const Attenuation& a, float d) { return kernel::distance_attenuation(a, d); }
+float spot_factor(float cos_theta_s, float cos_cutoff, float exponent) {
+    return cos_theta_s >= cos_cutoff ? kernel::spot_power(cos_theta_s, exponent, MathMode::exact) : 0.0f;
+}
+float spot_cone_fade(float cos_theta_s, float cos_inner, float cos_outer) {
+    return kernel::spot_cone_fade(cos_theta_s, cos_inner, cos_outer);
+}
+float phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha) {
+    return kernel::phong_lobe<float>({n.x, n.y, n.z}, {l.x, l.y, l.z}, {v.x, v.y, v.z}, dot(n, l), alpha,
+                                     MathMode::exact);
+}
+float blinn_phong_lobe(Vec3 n, Vec3 l, Vec3 v, float alpha) {
+    return kernel::blinn_phong_lobe<float>({n.x, n.y, n.z}, {l.x, l.y, l.z}, {v.x, v.y, v.z}, alpha, MathMode::exact);
+}
+
 namespace {
 LightIncidence incidence_of(const kernel::LightParams& lp, Vec3 p, MathMode math) {
     const kernel::Incidence<float> k = kernel::incidence<float>(lp, {p.x, p.y, p.z}, math);

@@ -269,8 +269,8 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
             lanes = 0;
             SHADE_FOR_LANES(k, active) {
                 const Vec2 u = stratified(s, count, rng[k].uniform(), rng[k].uniform());
-                const LightSample ls = sample_light(light, h[k]->p, u, m_opt.math);
-                inc[k] = light_incidence(light, h[k]->p, ls.point, m_opt.math);
+                const Vec3 point = sample_sphere_light_point(light_position(light), radius, h[k]->p, u);
+                inc[k] = light_incidence(light, h[k]->p, point, m_opt.math);
                 if (lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
                 shadow[k] = {origin[k], inc[k].l};
                 distance[k] = inc[k].distance;
