@@ -90,29 +90,33 @@ TEST(BatchShading, EqualsTheScalarPathOnRandomInputs) {
         LightingEnvironment env{random_color(g, 0.2f), lights, eq, MathMode::fast};
         LightingEnvironment exact_env = env;
         exact_env.math = MathMode::exact;
-        const BatchShader shader(env);
         const Material m = random_material(g);
         ASSERT_TRUE(BatchShader::accepts(m));
         for (int b = 0; b < 8; ++b) {
+            // A perspective viewer at a random point, or an orthographic one along a random direction.
+            Viewer viewer;
+            viewer.perspective = b % 4 != 3;
+            viewer.eye = Vec3{u(g), u(g), u(g)} * 3.0f;
+            viewer.to_viewer = random_unit(g) * (0.5f + std::abs(u(g))); // the kernel normalises it
+            const BatchShader shader(env, viewer);
             ShadeBatch batch{};
             const int count = 1 + b % ShadeBatch::kSize;
             Vec3 p[ShadeBatch::kSize], n[ShadeBatch::kSize], v[ShadeBatch::kSize];
             for (int k = 0; k < count; ++k) {
                 p[k] = Vec3{u(g), u(g), u(g)} * 0.7f;
-                n[k] = random_unit(g);
-                // Mostly on the normal's side, sometimes grazing or (l = -v) degenerate.
-                v[k] = normalize(n[k] * (0.05f + std::abs(u(g))) + random_unit(g) * 0.8f);
+                v[k] = normalize(viewer.perspective ? viewer.eye - p[k] : viewer.to_viewer);
+                // Mostly facing the viewer, sometimes grazing or turned away.
+                n[k] = normalize(v[k] * (0.05f + std::abs(u(g))) + random_unit(g) * 0.8f);
                 const float len = 0.5f + std::abs(u(g)); // the kernel normalises its inputs
                 batch.px[k] = p[k].x, batch.py[k] = p[k].y, batch.pz[k] = p[k].z;
                 batch.nx[k] = n[k].x * len, batch.ny[k] = n[k].y * len, batch.nz[k] = n[k].z * len;
-                batch.vx[k] = v[k].x * len, batch.vy[k] = v[k].y * len, batch.vz[k] = v[k].z * len;
-                batch.front[k] = k % 3 != 0;
+                batch.back[k] = k % 3 == 0 ? -1 : 0;
             }
-            shader.shade(m, batch, count);
+            shader.shade(m, batch.lanes());
             for (int k = 0; k < count; ++k) {
                 ShadingTerms t = shade_terms(m, p[k], n[k], v[k], env);
                 ShadingTerms te = shade_terms(m, p[k], n[k], v[k], exact_env);
-                if (!batch.front[k] && !m.two_sided_emission) t.emission = te.emission = {0, 0, 0};
+                if (batch.back[k] && !m.two_sided_emission) t.emission = te.emission = {0, 0, 0};
                 const Rgb got{batch.r[k], batch.g[k], batch.b[k]};
                 const float err = relative_error(got, t.total()), err_exact = relative_error(got, te.total());
                 worst = std::max<double>(worst, err);

@@ -62,10 +62,6 @@ using u32x8 = std::uint32_t __attribute__((vector_size(32)));
     const u64x2 o = u64x2{v[0], v[1]} | u64x2{v[2], v[3]};
     return (o[0] | o[1]) != 0;
 }
-[[gnu::always_inline]] inline bool all(i32x8 m) {
-    std::int32_t r = -1;
-    for (int i = 0; i < kLanes; ++i) r &= m[i];
-    return r == -1;
-}
+[[gnu::always_inline]] inline bool all(i32x8 m) { return !any(~m); }
 
 } // namespace shade::simd

@@ -11,6 +11,7 @@
 // Every per-pixel value depends only on the scene and the sample, so the film is identical for
 // any thread count. The Rasterizer keeps every buffer from frame to frame.
 #include <atomic>
+#include <bit>
 #include <cstdint>
 #include <cstring>
 #include <mutex>
@@ -21,6 +22,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "geometry/huge_pages.h"
 #include "math/simd.h"
 #include "shade/raster.h"
 #include "shading/batch_shading.h"
@@ -34,6 +36,10 @@ constexpr int kSub = 1 << kSubBits;
 constexpr int kTile = 64;              // tile edge in pixels
 constexpr std::uint32_t kChunk = 8192; // triangles per setup chunk
 constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+// A sample's tag in the tile buffers, when not a material index: covered, shaded by the scalar path
+// from its visible triangle; covered, radiance written by the visibility stage; uncovered, black;
+// uncovered, the environment seen through it.
+constexpr std::int32_t kScalar = -1, kDone = -2, kEmpty = -3, kBackground = -4;
 constexpr float kGuardPixels = 32768; // guard band beyond the image centre, pixels
 
 // Floor and ceiling of a / kSub (C++20's >> of a negative number is the arithmetic shift, the floor).
@@ -253,16 +259,6 @@ template <class Visit>
     }
 }
 
-// Loads and stores of the eight entries at p, of which only n < 8 may exist (the end of a buffer).
-template <class V, class T> [[gnu::always_inline]] inline V load_n(const T* p, std::size_t n) {
-    V v{};
-    std::memcpy(&v, p, std::min<std::size_t>(n, simd::kLanes) * sizeof(T));
-    return v;
-}
-template <class V, class T> [[gnu::always_inline]] inline void store_n(T* p, std::size_t n, V v) {
-    std::memcpy(p, &v, std::min<std::size_t>(n, simd::kLanes) * sizeof(T));
-}
-
 struct ClipVert {
     Vec4 p;
     Vec3 b; // barycentrics with respect to the source triangle
@@ -325,19 +321,27 @@ struct Chunk {
     std::vector<std::uint32_t> tile_counts;
 };
 
-// The perspective-correct barycentrics, in the source triangle, of the sample whose screen-space
-// barycentrics of raster vertices 1 and 2 are l1, l2.
-Vec3 source_barycentrics(const Chunk& chunk, const RasterTri& t, float l1, float l2) {
-    const float q0 = (1 - l1 - l2) * t.inv_w[0], q1 = l1 * t.inv_w[1], q2 = l2 * t.inv_w[2];
-    const float qs = 1.0f / (q0 + q1 + q2);
-    Vec3 b{q0 * qs, q1 * qs, q2 * qs};
+// The perspective-correct barycentrics, in the source triangle, of the samples whose screen-space
+// barycentrics of raster vertices 1 and 2 are l1, l2 (one sample for float, eight for f32x8,
+// with the same float operations in the same order). Always inlined: a kernel's AVX2 clone and
+// an out-of-line baseline copy would pass the eight-lane vectors differently.
+template <class F>
+[[gnu::always_inline]] inline kernel::V3<F> source_barycentrics(const Chunk& chunk, const RasterTri& t, F l1, F l2) {
+    const F q0 = (1.0f - l1 - l2) * t.inv_w[0], q1 = l1 * t.inv_w[1], q2 = l2 * t.inv_w[2];
+    const F qs = 1.0f / (q0 + q1 + q2);
+    kernel::V3<F> b{q0 * qs, q1 * qs, q2 * qs};
     if (t.clip != kNone) {
         const auto& cb = chunk.clip_bary[t.clip];
-        b = cb[0] * b.x + cb[1] * b.y + cb[2] * b.z;
+        b = {cb[0].x * b.x + cb[1].x * b.y + cb[2].x * b.z, cb[0].y * b.x + cb[1].y * b.y + cb[2].y * b.z,
+             cb[0].z * b.x + cb[1].z * b.y + cb[2].z * b.z};
     } else if (t.swapped) {
         std::swap(b.y, b.z);
     }
     return b;
+}
+Vec3 source_barycentrics(const Chunk& chunk, const RasterTri& t, float l1, float l2) {
+    const kernel::V3<float> b = source_barycentrics<float>(chunk, t, l1, l2);
+    return {b.x, b.y, b.z};
 }
 
 // A vertex in screen space: position snapped to fixed point, NDC depth mapped to [0, 1], 1/w.
@@ -390,9 +394,8 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
 
 // Flattened scene: all objects' vertices and triangles in world space.
 struct VertexData {
-    std::vector<Vec4> clip;
-    std::vector<std::uint8_t> outcode;
-    std::vector<ScreenVert> screen; // for vertices inside every clip plane (outcode 0), once per vertex
+    std::vector<std::uint8_t> outcode; // of the clip-space position (which setup recomputes where it clips)
+    std::vector<ScreenVert> screen;    // for vertices inside every clip plane (outcode 0), once per vertex
     std::vector<Vec3> position, normal;
     std::vector<Vec2> uv;                     // (0, 0) for meshes without texture coordinates
     std::vector<Vec4> tangent;                // world tangent and bitangent sign (zero without texture coordinates)
@@ -467,11 +470,18 @@ struct Rasterizer::State {
     std::size_t nchunks = 0; // chunks in use this frame (the vector keeps the others' buffers)
     std::vector<Rgb> flat_color;
     std::vector<std::uint32_t> offset, tile_begin, bins;
-    struct Tile { // one thread's tile buffers: nearest depth, visible triangle and radiance per sample
+    // One thread's tile buffers, per sample (`stride` entries per plane, padded so that any vector
+    // of eight that starts at a sample stays inside): the nearest depth and visible triangle, what
+    // the shading stage does (`tag`, below), and what the visibility stage interpolated for it.
+    struct Tile {
+        std::size_t stride = 0;
         std::vector<float> depth;
-        std::vector<std::uint32_t> visible;
-        std::vector<Rgb> radiance;
-        std::vector<std::uint8_t> covered;
+        std::vector<std::uint32_t> visible; // meaningful where covered (tag >= kDone)
+        std::vector<std::int32_t> tag;  // a material index (batch-shaded from `attr`), or one of kScalar...kBackground
+        std::vector<std::int32_t> back; // batch-shaded: -1 where the triangle is seen from behind
+        std::vector<float> attr;        // batch-shaded: 6 planes, world position x, y, z and normal x, y, z
+        std::vector<float> rgb;         // 3 planes: the sample's radiance
+        float* plane(std::vector<float>& v, int k) { return v.data() + k * stride; }
     };
     tbb::enumerable_thread_specific<Tile> tiles;
     BatchShader batch;                   // the shading stage's lights, flattened per frame
@@ -506,7 +516,7 @@ class Frame {
         // The batch kernel takes a material when it computes all of shade_point for it: no
         // environment light, no environment reflection, and fast math (exact renders are the
         // scalar path's, with the C library's functions).
-        batch_.reset(env_);
+        batch_.reset(env_, Viewer{perspective_, scene.camera.position, -cam_.forward});
         batchable_.clear();
         for (const Material& m : scene.materials)
             batchable_.push_back(opt.math == MathMode::fast && !env_lighting_ && BatchShader::accepts(m) &&
@@ -538,6 +548,37 @@ class Frame {
     }
     const Rasterizer::State& state() const { return st_; }
     const SampleOffsets& samples() const { return so_; }
+    // What the visibility stage writes where a triangle wins a sample, besides its depth and id:
+    // nothing more (the scalar path shades it later); for the batch kernel, the interpolated
+    // position and normal; for Gouraud, the interpolated vertex colour; for flat, the face's colour.
+    struct Fill {
+        enum Kind { scalar, batch, interpolate, constant } kind = scalar;
+        std::int32_t tag = kScalar; // batch: the material index
+        std::int32_t back = 0;      // batch: -1 where seen from behind
+        Vec3 a[3], n[3];            // batch: vertex positions, normals (flipped on a lit back face); else colours
+    };
+    Fill fill_of(const Chunk& chunk, const RasterTri& t) const {
+        Fill f;
+        if (opt_.shading == ShadingFrequency::flat) {
+            f.kind = Fill::constant, f.tag = kDone, f.a[0] = st_.flat_color[t.prim];
+            return f;
+        }
+        if (opt_.shading == ShadingFrequency::gouraud) {
+            f.kind = Fill::interpolate, f.tag = kDone;
+            const auto& col = t.back ? vd_.color_back : vd_.color_front;
+            for (int k = 0; k < 3; ++k) f.a[k] = col[t.v[k]];
+            return f;
+        }
+        const std::uint32_t mat = scene_.objects[chunk.object].material;
+        if (!batchable_[mat]) return f;
+        f.kind = Fill::batch, f.tag = static_cast<std::int32_t>(mat), f.back = t.back ? -1 : 0;
+        const bool flip = t.back && opt_.two_sided;
+        for (int k = 0; k < 3; ++k) {
+            f.a[k] = vd_.position[t.v[k]];
+            f.n[k] = flip ? -vd_.normal[t.v[k]] : vd_.normal[t.v[k]];
+        }
+        return f;
+    }
 
   private:
     struct Rect {
@@ -566,8 +607,8 @@ class Frame {
     };
     Vec3 sample_barycentrics(const Chunk& chunk, const RasterTri& t, const BaryEdges& e, std::int64_t sx,
                              std::int64_t sy) const;
-    // Shades a full batch of `count` lanes of material `mat`, radiance into out[index[k]].
-    void flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const;
+    // The samples [i, i + 8) of a tile whose tags are not all one material or kDone, lane by lane.
+    void shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t i, std::size_t n) const;
 
     Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
     // The local model plus the environment's light and its mirror reflection, at one point of a
@@ -637,18 +678,19 @@ void Frame::vertex_stage() {
         }
     }
     const std::uint32_t nverts = st_.vbase.back();
-    vd_.clip.resize(nverts);
-    vd_.outcode.resize(nverts);
-    vd_.screen.resize(nverts);
-    vd_.position.resize(nverts);
-    vd_.normal.resize(nverts);
+    detail::resize_huge(vd_.outcode, nverts);
+    detail::resize_huge(vd_.screen, nverts);
+    detail::resize_huge(vd_.position, nverts);
+    detail::resize_huge(vd_.normal, nverts);
     // Texture coordinates and tangents only when some mesh has them (kept off the common path).
     bool any_uvs = false;
     for (const Object& obj : scene_.objects) any_uvs |= !scene_.meshes[obj.mesh].uvs.empty();
+    detail::reserve_huge(vd_.uv, any_uvs ? nverts : 0);
     vd_.uv.assign(any_uvs ? nverts : 0, Vec2{0, 0});
+    detail::reserve_huge(vd_.tangent, any_uvs ? nverts : 0);
     vd_.tangent.assign(any_uvs ? nverts : 0, Vec4{});
-    vd_.color_front.resize(need_vertex_colors_ ? nverts : 0);
-    vd_.color_back.resize(need_back_colors_ ? nverts : 0);
+    detail::resize_huge(vd_.color_front, need_vertex_colors_ ? nverts : 0);
+    detail::resize_huge(vd_.color_back, need_back_colors_ ? nverts : 0);
     for (std::size_t o = 0; o < nobjects; ++o) {
         const Object& obj = scene_.objects[o];
         const Mesh& m = scene_.meshes[obj.mesh];
@@ -672,9 +714,9 @@ void Frame::vertex_stage() {
                         const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
                         vd_.tangent[g] = {tw.x, tw.y, tw.z, t.w * handedness}; // a mirroring transform flips it
                     }
-                    vd_.clip[g] = transform_homogeneous(cam_.clip_from_world, p);
-                    vd_.outcode[g] = static_cast<std::uint8_t>(outcode(vd_.clip[g], gx_, gy_));
-                    if (vd_.outcode[g] == 0) vd_.screen[g] = to_screen(vd_.clip[g], width_, height_);
+                    const Vec4 clip = transform_homogeneous(cam_.clip_from_world, p);
+                    vd_.outcode[g] = static_cast<std::uint8_t>(outcode(clip, gx_, gy_));
+                    if (vd_.outcode[g] == 0) vd_.screen[g] = to_screen(clip, width_, height_);
                     if (need_vertex_colors_ && !batch_colors) {
                         vd_.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
                         // Seen from behind: lit with the flipped normal when two-sided, no emission.
@@ -693,19 +735,16 @@ void Frame::vertex_stage() {
 void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1) {
     const Material& m = scene_.materials[mat];
     const bool same_back = !opt_.two_sided && (m.two_sided_emission || max_component(m.emission) <= 0);
-    const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
     ShadeBatch batch{};
     for (std::uint32_t first = g0; first < g1; first += ShadeBatch::kSize) {
         const int count = static_cast<int>(std::min<std::uint32_t>(ShadeBatch::kSize, g1 - first));
         for (int k = 0; k < count; ++k) {
             const Vec3 p = vd_.position[first + k], n = vd_.normal[first + k];
-            const Vec3 v = perspective_ ? eye - p : to_viewer;
             batch.px[k] = p.x, batch.py[k] = p.y, batch.pz[k] = p.z;
             batch.nx[k] = n.x, batch.ny[k] = n.y, batch.nz[k] = n.z;
-            batch.vx[k] = v.x, batch.vy[k] = v.y, batch.vz[k] = v.z;
-            batch.front[k] = 1;
+            batch.back[k] = 0;
         }
-        batch_.shade(m, batch, count);
+        batch_.shade(m, batch.lanes());
         for (int k = 0; k < count; ++k) vd_.color_front[first + k] = {batch.r[k], batch.g[k], batch.b[k]};
         if (!need_back_colors_) continue;
         if (same_back) {
@@ -714,9 +753,9 @@ void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1
         }
         for (int k = 0; k < count; ++k) {
             if (opt_.two_sided) batch.nx[k] = -batch.nx[k], batch.ny[k] = -batch.ny[k], batch.nz[k] = -batch.nz[k];
-            batch.front[k] = 0;
+            batch.back[k] = -1;
         }
-        batch_.shade(m, batch, count);
+        batch_.shade(m, batch.lanes());
         for (int k = 0; k < count; ++k) vd_.color_back[first + k] = {batch.r[k], batch.g[k], batch.b[k]};
     }
 }
@@ -725,13 +764,13 @@ void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1
 RasterStats Frame::setup_and_bin() {
     const auto nchunks = static_cast<std::uint32_t>(st_.nchunks);
     const std::uint32_t nprims = st_.pbase.back();
-    st_.flat_color.resize(opt_.shading == ShadingFrequency::flat ? nprims : 0);
+    detail::resize_huge(st_.flat_color, opt_.shading == ShadingFrequency::flat ? nprims : 0);
     tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
         Chunk& chunk = st_.chunks[c];
         chunk.tile_counts.assign(ntiles_, 0);
         chunk.tris.clear();
         chunk.clip_bary.clear();
-        chunk.tris.reserve(chunk.end - chunk.first);
+        detail::reserve_huge(chunk.tris, chunk.end - chunk.first);
         const Object& obj = scene_.objects[chunk.object];
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
@@ -759,8 +798,10 @@ RasterStats Frame::setup_and_bin() {
                 const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
                 emit(chunk, sv, nullptr, prim, vi, back, uv_area, width_, height_, so_);
             } else {
-                ClipVert poly[9] = {
-                    {vd_.clip[vi[0]], {1, 0, 0}}, {vd_.clip[vi[1]], {0, 1, 0}}, {vd_.clip[vi[2]], {0, 0, 1}}};
+                const Mat4& cfw = cam_.clip_from_world;
+                ClipVert poly[9] = {{transform_homogeneous(cfw, p0), {1, 0, 0}},
+                                    {transform_homogeneous(cfw, p1), {0, 1, 0}},
+                                    {transform_homogeneous(cfw, p2), {0, 0, 1}}};
                 const int n = clip_polygon(poly, 3, mask, gx_, gy_);
                 for (int k = 1; k + 1 < n; ++k) {
                     const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
@@ -801,7 +842,7 @@ RasterStats Frame::setup_and_bin() {
     }
     st_.tile_begin[ntiles_] = running;
     for (std::uint32_t c = 0; c < nchunks; ++c) stats.raster_triangles += st_.chunks[c].tris.size();
-    st_.bins.resize(running);
+    detail::resize_huge(st_.bins, running);
     tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
         std::uint32_t* off = &st_.offset[static_cast<std::size_t>(c) * ntiles_];
         const auto& tris = st_.chunks[c].tris;
@@ -819,9 +860,7 @@ struct VisibilityJob {
     const Frame* frame;
     std::uint32_t begin, end; // the tile's range of bins
     int x0, y0, x1, y1;       // the tile's pixels
-    float* depth;
-    std::uint32_t* visible;
-    std::size_t nsamples;
+    Rasterizer::State::Tile* buf;
 };
 
 SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
@@ -829,9 +868,14 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
     const Rasterizer::State& st = frame.state();
     const SampleOffsets& so = frame.samples();
     const std::size_t rowlen = static_cast<std::size_t>(job->x1 - job->x0) * so.count();
-    float* const depth = job->depth;
-    std::uint32_t* const visible = job->visible;
-    const std::size_t nsamples = job->nsamples;
+    Rasterizer::State::Tile& buf = *job->buf;
+    float* const depth = buf.depth.data();
+    auto* const visible = reinterpret_cast<std::int32_t*>(buf.visible.data());
+    std::int32_t* const tag = buf.tag.data();
+    std::int32_t* const back = buf.back.data();
+    float* const attr[6] = {buf.plane(buf.attr, 0), buf.plane(buf.attr, 1), buf.plane(buf.attr, 2),
+                            buf.plane(buf.attr, 3), buf.plane(buf.attr, 4), buf.plane(buf.attr, 5)};
+    float* const rgb[3] = {buf.plane(buf.rgb, 0), buf.plane(buf.rgb, 1), buf.plane(buf.rgb, 2)};
     const int y0 = job->y0;
     constexpr std::uint32_t kAhead = 4; // triangles prefetched ahead (bins are sparse in the chunks)
     const Chunk* alpha_chunk = nullptr; // the chunk whose material `alpha` is (bins run chunk by chunk)
@@ -848,35 +892,68 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
         const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
         const f32x8 z0 = simd::splat(t.depth[0]), vdz1 = simd::splat(dz1), vdz2 = simd::splat(dz2);
         const i32x8 vid = simd::splat_i(static_cast<std::int32_t>(id));
+        Frame::Fill fill; // set up at the first sample the triangle wins
+        bool have_fill = false;
         cover_tile(
             t, job->x0, y0, job->x1, job->y1,
             so, [&](int py, int e0, i32x8 mask, f32x8 l1, f32x8 l2) __attribute__((always_inline)) {
                 const f32x8 z = z0 + vdz1 * l1 + vdz2 * l2;
-                const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0, n = nsamples - i;
-                const f32x8 d = n >= 8 ? simd::load(depth + i) : load_n<f32x8>(depth + i, n);
+                const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0;
+                const f32x8 d = simd::load(depth + i);
                 mask &= z < d;
                 if (!simd::any(mask)) return;
                 if (alpha) // a hole where the material's alpha is below its cut-off
                     for (int l = 0; l < simd::kLanes; ++l)
                         if (mask[l] && frame.alpha_hole(chunk, t, l1[l], l2[l])) mask[l] = 0;
-                const i32x8 v = n >= 8 ? load_n<i32x8>(visible + i, 8) : load_n<i32x8>(visible + i, n);
-                if (n >= 8) {
-                    simd::store(depth + i, simd::select(mask, z, d));
-                    store_n(visible + i, 8, simd::select(mask, vid, v));
-                } else {
-                    store_n(depth + i, n, simd::select(mask, z, d));
-                    store_n(visible + i, n, simd::select(mask, vid, v));
+                const auto blend = [&](auto* p, auto v) __attribute__((always_inline)) {
+                    simd::store(p + i, simd::select(mask, v, simd::load(p + i)));
+                };
+                simd::store(depth + i, simd::select(mask, z, d));
+                blend(visible, vid);
+                if (!have_fill) fill = frame.fill_of(chunk, t), have_fill = true;
+                blend(tag, simd::splat_i(fill.tag));
+                if (fill.kind == Frame::Fill::scalar) return;
+                if (fill.kind == Frame::Fill::constant) {
+                    blend(rgb[0], simd::splat(fill.a[0].x));
+                    blend(rgb[1], simd::splat(fill.a[0].y));
+                    blend(rgb[2], simd::splat(fill.a[0].z));
+                    return;
                 }
+                // The interpolation of shade_sample: the same float operations in the same order.
+                const kernel::V3<f32x8> bc = source_barycentrics(chunk, t, l1, l2);
+                const auto lerp3 = [&](const Vec3(&v)[3], float Vec3::*c) __attribute__((always_inline)) {
+                    return v[0].*c * bc.x + v[1].*c * bc.y + v[2].*c * bc.z;
+                };
+                if (fill.kind == Frame::Fill::interpolate) {
+                    blend(rgb[0], lerp3(fill.a, &Vec3::x));
+                    blend(rgb[1], lerp3(fill.a, &Vec3::y));
+                    blend(rgb[2], lerp3(fill.a, &Vec3::z));
+                    return;
+                }
+                blend(attr[0], lerp3(fill.a, &Vec3::x));
+                blend(attr[1], lerp3(fill.a, &Vec3::y));
+                blend(attr[2], lerp3(fill.a, &Vec3::z));
+                blend(attr[3], lerp3(fill.n, &Vec3::x));
+                blend(attr[4], lerp3(fill.n, &Vec3::y));
+                blend(attr[5], lerp3(fill.n, &Vec3::z));
+                blend(back, simd::splat_i(fill.back));
             });
     }
 }
 
 void Frame::visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) const {
     const std::size_t nsamples = static_cast<std::size_t>(r.width()) * (r.y1 - r.y0) * spp_;
-    buf.depth.assign(nsamples, INFINITY);
-    buf.visible.assign(nsamples, kNone);
-    const VisibilityJob job{this, st_.tile_begin[tile], st_.tile_begin[tile + 1], r.x0,    r.y0, r.x1,
-                            r.y1, buf.depth.data(),     buf.visible.data(),       nsamples};
+    // Room for a vector of eight starting at any sample (rows need not be multiples of eight).
+    buf.stride = (nsamples + 2 * simd::kLanes - 1) & ~static_cast<std::size_t>(simd::kLanes - 1);
+    buf.depth.assign(buf.stride, INFINITY);
+    buf.tag.assign(buf.stride, background_ ? kBackground : kEmpty); // until covered
+    buf.visible.resize(buf.stride);
+    buf.rgb.resize(3 * buf.stride);
+    if (opt_.shading == ShadingFrequency::phong) {
+        buf.back.resize(buf.stride);
+        buf.attr.resize(6 * buf.stride);
+    }
+    const VisibilityJob job{this, st_.tile_begin[tile], st_.tile_begin[tile + 1], r.x0, r.y0, r.x1, r.y1, &buf};
     visibility_kernel(&job);
 }
 
@@ -915,118 +992,88 @@ Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx,
     return shade_textured(m, p, n, !t.back, uv, lod, f);
 }
 
-void Frame::flush(std::uint32_t mat, ShadeBatch& batch, const std::size_t* index, int count, Rgb* out) const {
-    batch_.shade(scene_.materials[mat], batch, count);
-    for (int k = 0; k < count; ++k) out[index[k]] = {batch.r[k], batch.g[k], batch.b[k]};
+// ---- 4. shading: every sample once (deferred), the environment behind uncovered ones ---------
+// The visibility stage left each sample's tag: samples of a material the batch kernel takes
+// (per-pixel shading, fast math) have their interpolated position and normal in the tile's
+// planes and are shaded eight at a time straight from them; the others take the scalar path
+// (shade_sample), which computes the same equations. Gouraud and flat samples are done already.
+void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
+    const std::size_t n = static_cast<std::size_t>(r.width()) * (r.y1 - r.y0) * spp_;
+    const std::size_t stride = buf.stride;
+    for (std::size_t i = 0; i < n; i += simd::kLanes) {
+        const i32x8 tag = simd::load(buf.tag.data() + i);
+        const i32x8 empty = tag == kEmpty;
+        if (simd::any(empty)) // black
+            for (int k = 0; k < 3; ++k) {
+                float* c = buf.plane(buf.rgb, k) + i;
+                simd::store(c, simd::select(empty, f32x8{}, simd::load(c)));
+            }
+        if (simd::all((tag == kDone) | empty)) continue;
+        const std::int32_t mat = tag[0];
+        if (mat >= 0 && simd::all(tag == mat)) { // (padding lanes keep their kDone or kBackground)
+            const float* a = buf.attr.data() + i;
+            float* c = buf.rgb.data() + i;
+            batch_.shade(scene_.materials[mat], {a, a + stride, a + 2 * stride, a + 3 * stride, a + 4 * stride,
+                                                 a + 5 * stride, buf.back.data() + i, c, c + stride, c + 2 * stride});
+            continue;
+        }
+        shade_mixed(r, buf, i, n);
+    }
 }
 
-// ---- 4. shading: every sample once (deferred), the environment behind uncovered ones ---------
-// Samples whose material the batch kernel takes (per-pixel shading, fast math) are gathered,
-// eight of one material at a time, into a structure of arrays and shaded together; the others
-// take the scalar path (shade_sample), which computes the same equations.
-void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
-    buf.radiance.resize(buf.visible.size());
-    buf.covered.resize(buf.visible.size());
-    const bool batching = opt_.shading == ShadingFrequency::phong;
-    ShadeBatch batch{};
-    std::size_t index[ShadeBatch::kSize];
-    int count = 0;
-    std::uint32_t batch_mat = kNone;
-    const Vec3 eye = scene_.camera.position, to_viewer = -cam_.forward;
-    // The visible triangle of the previous sample, set up once for the run of samples it covers.
-    struct Visible {
-        std::uint32_t id = kNone, mat = 0;
-        const Chunk* chunk = nullptr;
-        const RasterTri* t = nullptr;
-        bool batched = false, gouraud = false;
-        std::optional<BaryEdges> edges;
-        Vec3 p[3], n[3];      // vertex positions and normals (flipped on a lit back face)
-        std::array<Rgb, 3> c; // Gouraud: the vertex colours of the side seen
-    } vis;
-    const bool gouraud_run = opt_.shading == ShadingFrequency::gouraud;
-    for (int py = r.y0; py < r.y1; ++py)
-        for (int px = r.x0; px < r.x1; ++px)
-            for (int s = 0; s < spp_; ++s) {
-                const std::size_t i = sample_index(r, px, py, s);
-                const std::uint32_t id = buf.visible[i];
-                buf.covered[i] = id != kNone;
-                if (id == kNone) {
-                    // Uncovered: the environment seen through this sample (black without one).
-                    buf.radiance[i] = {0, 0, 0};
-                    if (background_) {
-                        const Ray ray =
-                            camera_ray(scene_.camera, cam_, static_cast<float>(px) + so_.x[s] * (1.0f / kSub),
+void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t i, std::size_t n) const {
+    const std::size_t stride = buf.stride, rowlen = static_cast<std::size_t>(r.width()) * spp_;
+    float* const rgb[3] = {buf.plane(buf.rgb, 0) + i, buf.plane(buf.rgb, 1) + i, buf.plane(buf.rgb, 2) + i};
+    const std::int32_t* tag = buf.tag.data() + i;
+    const auto put = [&](int l, Rgb c) { rgb[0][l] = c.x, rgb[1][l] = c.y, rgb[2][l] = c.z; };
+    unsigned batched = 0; // lanes for the batch kernel, by material below
+    for (int l = 0; l < simd::kLanes && i + l < n; ++l) {
+        if (tag[l] >= 0) {
+            batched |= 1u << l;
+            continue;
+        }
+        if (tag[l] == kDone || tag[l] == kEmpty) continue;
+        const std::size_t e = (i + l) % rowlen;
+        const int px = r.x0 + static_cast<int>(e / spp_), py = r.y0 + static_cast<int>((i + l) / rowlen);
+        const int s = static_cast<int>(e % spp_);
+        if (tag[l] == kBackground) {
+            const Ray ray = camera_ray(scene_.camera, cam_, static_cast<float>(px) + so_.x[s] * (1.0f / kSub),
                                        static_cast<float>(py) + so_.y[s] * (1.0f / kSub), width_, height_);
-                        buf.radiance[i] = environment_radiance(scene_.environment, ray.direction);
-                    }
-                    continue;
-                }
-                if (id != vis.id) {
-                    vis.id = id;
-                    vis.chunk = &st_.chunks[id >> 16];
-                    vis.t = &vis.chunk->tris[id & 0xFFFF];
-                    vis.mat = scene_.objects[vis.chunk->object].material;
-                    vis.batched = batching && batchable_[vis.mat];
-                    vis.gouraud = gouraud_run;
-                    if (vis.gouraud) {
-                        vis.edges.emplace(*vis.t);
-                        const auto& col = vis.t->back ? vd_.color_back : vd_.color_front;
-                        for (int k = 0; k < 3; ++k) vis.c[k] = col[vis.t->v[k]];
-                    }
-                    if (vis.batched) {
-                        vis.edges.emplace(*vis.t);
-                        const bool flip = vis.t->back && opt_.two_sided;
-                        for (int k = 0; k < 3; ++k) {
-                            vis.p[k] = vd_.position[vis.t->v[k]];
-                            vis.n[k] = flip ? -vd_.normal[vis.t->v[k]] : vd_.normal[vis.t->v[k]];
-                        }
-                    }
-                }
-                const std::int64_t sx = static_cast<std::int64_t>(px) * kSub + so_.x[s];
-                const std::int64_t sy = static_cast<std::int64_t>(py) * kSub + so_.y[s];
-                if (vis.gouraud) {
-                    buf.radiance[i] = gouraud(vis.c, sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy));
-                    continue;
-                }
-                if (!vis.batched) {
-                    buf.radiance[i] = shade_sample(*vis.chunk, *vis.t, sx, sy);
-                    continue;
-                }
-                if (count > 0 && vis.mat != batch_mat) {
-                    flush(batch_mat, batch, index, count, buf.radiance.data());
-                    count = 0;
-                }
-                batch_mat = vis.mat;
-                // What shade_sample gives shade_point: the interpolated position and normal (the
-                // kernel normalises it, and the view vector), flipped on a lit back face.
-                const Vec3 b = sample_barycentrics(*vis.chunk, *vis.t, *vis.edges, sx, sy);
-                const Vec3 p = vis.p[0] * b.x + vis.p[1] * b.y + vis.p[2] * b.z;
-                const Vec3 n = vis.n[0] * b.x + vis.n[1] * b.y + vis.n[2] * b.z;
-                const Vec3 v = perspective_ ? eye - p : to_viewer;
-                batch.px[count] = p.x, batch.py[count] = p.y, batch.pz[count] = p.z;
-                batch.nx[count] = n.x, batch.ny[count] = n.y, batch.nz[count] = n.z;
-                batch.vx[count] = v.x, batch.vy[count] = v.y, batch.vz[count] = v.z;
-                batch.front[count] = !vis.t->back;
-                index[count++] = i;
-                if (count == ShadeBatch::kSize) {
-                    flush(batch_mat, batch, index, count, buf.radiance.data());
-                    count = 0;
-                }
+            put(l, environment_radiance(scene_.environment, ray.direction));
+            continue;
+        }
+        const std::uint32_t id = buf.visible[i + l];
+        const Chunk& chunk = st_.chunks[id >> 16];
+        put(l, shade_sample(chunk, chunk.tris[id & 0xFFFF], static_cast<std::int64_t>(px) * kSub + so_.x[s],
+                            static_cast<std::int64_t>(py) * kSub + so_.y[s]));
+    }
+    // The batched lanes, one material at a time: all eight lanes shaded, the material's kept.
+    while (batched) {
+        const std::int32_t mat = tag[std::countr_zero(batched)];
+        const float* a = buf.attr.data() + i;
+        ShadeBatch out;
+        batch_.shade(scene_.materials[mat], {a, a + stride, a + 2 * stride, a + 3 * stride, a + 4 * stride,
+                                             a + 5 * stride, buf.back.data() + i, out.r, out.g, out.b});
+        for (int l = 0; l < simd::kLanes; ++l)
+            if ((batched >> l & 1) && tag[l] == mat) {
+                put(l, {out.r[l], out.g[l], out.b[l]});
+                batched &= ~(1u << l);
             }
-    if (count > 0) flush(batch_mat, batch, index, count, buf.radiance.data());
+    }
 }
 
 // ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------
 void Frame::resolve(const Rect& r, const Rasterizer::State::Tile& buf) const {
     Film& film = st_.film;
+    const float* rgb[3] = {buf.rgb.data(), buf.rgb.data() + buf.stride, buf.rgb.data() + 2 * buf.stride};
     for (int py = r.y0; py < r.y1; ++py)
         for (int px = r.x0; px < r.x1; ++px) {
             Rgb sum{0, 0, 0};
             int covered = 0;
             for (int s = 0; s < spp_; ++s) {
                 const std::size_t i = sample_index(r, px, py, s);
-                sum += buf.radiance[i];
-                covered += buf.covered[i];
+                sum += Rgb{rgb[0][i], rgb[1][i], rgb[2][i]};
+                covered += buf.tag[i] >= kDone;
             }
             film.at(px, py) = sum / static_cast<float>(spp_);
             film.alpha[static_cast<std::size_t>(py) * width_ + px] =
@@ -1051,7 +1098,9 @@ const Film& Rasterizer::render(const Scene& scene, const RenderOptions& opt, con
     // clear costs about as much as a tenth of a million-triangle frame, and its page faults more).
     const std::size_t npixels = static_cast<std::size_t>(opt.width) * opt.height;
     if (film.pixels.size() != npixels || opt.tile_stride > 1) {
+        detail::reserve_huge(film.pixels, npixels);
         film.pixels.assign(npixels, Rgb{0, 0, 0});
+        detail::reserve_huge(film.alpha, npixels);
         film.alpha.assign(npixels, 0.0f);
     }
     if (!st.arena || st.arena_threads != opt.threads) {

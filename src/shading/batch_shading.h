@@ -1,6 +1,6 @@
 // The local reflection model for eight points at a time (structure of arrays, compiler vectors):
 // the rasterizer's per-pixel shading of covered samples and its per-vertex (Gouraud) shading
-// batch the points whose material the kernel takes and call shade() once per eight. The
+// hand the kernel eight points of one material at a time, one array per coordinate. The
 // equations are those of the scalar path (lighting_kernel.h, shared), with MathMode::fast.
 #pragma once
 
@@ -11,36 +11,54 @@
 
 namespace shade {
 
-/// Up to eight points to shade: inputs and the radiance that comes out, one array per coordinate.
-struct ShadeBatch {
-    static constexpr int kSize = simd::kLanes;
-    alignas(32) float px[kSize], py[kSize], pz[kSize]; ///< world positions
-    alignas(32) float nx[kSize], ny[kSize], nz[kSize]; ///< shading normals, any non-zero length (normalised here)
-    alignas(32) float vx[kSize], vy[kSize], vz[kSize]; ///< towards the viewer, any non-zero length (normalised here)
-    alignas(32) std::int32_t front[kSize];             ///< non-zero: seen from the front (the emission leaves)
-    alignas(32) float r[kSize], g[kSize], b[kSize];    ///< out: the surface colour (linear radiance)
+/// Eight points to shade, one array of eight per coordinate, and where their radiance goes.
+struct ShadeLanes {
+    const float *px, *py, *pz; ///< world positions
+    const float *nx, *ny, *nz; ///< shading normals, any non-zero length (normalised here)
+    const std::int32_t* back;  ///< non-zero: seen from behind (the emission leaves the front only)
+    float *r, *g, *b;          ///< out: the surface colour (linear radiance)
 };
 
-/// The lighting of one frame (global ambient, lights flattened once, the equation), applied to batches.
+/// Storage for one batch: the arrays a ShadeLanes points into.
+struct ShadeBatch {
+    static constexpr int kSize = simd::kLanes;
+    alignas(32) float px[kSize], py[kSize], pz[kSize];
+    alignas(32) float nx[kSize], ny[kSize], nz[kSize];
+    alignas(32) std::int32_t back[kSize];
+    alignas(32) float r[kSize], g[kSize], b[kSize];
+    ShadeLanes lanes() { return {px, py, pz, nx, ny, nz, back, r, g, b}; }
+};
+
+/// Where the viewer is: the direction towards it at a point p is eye - p for a perspective
+/// camera, `to_viewer` everywhere for an orthographic one (normalised by the kernel).
+struct Viewer {
+    bool perspective = true;
+    Vec3 eye{0, 0, 0}, to_viewer{0, 0, 1};
+};
+
+/// The lighting of one frame (global ambient, lights flattened once, the equation, the viewer),
+/// applied to batches.
 class BatchShader {
   public:
     BatchShader() = default;
-    explicit BatchShader(const LightingEnvironment& env) { reset(env); }
+    BatchShader(const LightingEnvironment& env, const Viewer& viewer) { reset(env, viewer); }
     /// Takes the lighting of `env` (keeping its buffer: no allocation for as many lights as before).
-    void reset(const LightingEnvironment& env);
+    void reset(const LightingEnvironment& env, const Viewer& viewer);
     /// Whether shade() computes `m` as shade_terms does: the lambert, Phong and Blinn-Phong models
     /// without textures and without the Fresnel-weighted highlight. Everything else takes the
     /// scalar path.
     static bool accepts(const Material& m);
-    /// For the lanes [0, count): shade_terms(m, p, normalize(n), normalize(v), env).total() with
-    /// MathMode::fast, the emission only where `front` or the material emits from both sides.
-    /// `m` must be accepted; the other lanes' outputs are unspecified.
-    void shade(const Material& m, ShadeBatch& batch, int count) const;
+    /// For all eight lanes: shade_terms(m, p, normalize(n), normalize(v), env).total() with
+    /// MathMode::fast and v towards the viewer, the emission only where not `back` or where the
+    /// material emits from both sides. `m` must be accepted. Lanes the caller does not use may
+    /// hold anything (their outputs are then unspecified, but still written).
+    void shade(const Material& m, const ShadeLanes& lanes) const;
 
   private:
     std::vector<kernel::LightParams> m_lights;
     Rgb m_ambient{0, 0, 0};
     LightingEquation m_equation = LightingEquation::lecture;
+    Viewer m_viewer;
 };
 
 } // namespace shade
