@@ -5,8 +5,12 @@
 // alone, 2 MB pages take a few milliseconds (docs/models.md#obj).
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <memory_resource>
+#include <mutex>
+#include <new>
 #include <vector>
 
 #include <sys/mman.h>
@@ -41,5 +45,87 @@ template <class T> void resize_huge(std::vector<T>& v, std::size_t n) {
     reserve_huge(v, n);
     v.resize(n);
 }
+
+// 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages.
+inline std::byte* map_huge(std::size_t size) {
+    constexpr std::size_t kHuge = std::size_t{2} << 20;
+    void* p = ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (p == MAP_FAILED) throw std::bad_alloc();
+    // Keep the aligned `size` bytes inside the mapping, unmap the rest.
+    auto* raw = static_cast<std::byte*>(p);
+    auto* base = reinterpret_cast<std::byte*>((reinterpret_cast<std::uintptr_t>(raw) + kHuge - 1) & ~(kHuge - 1));
+    if (base > raw) ::munmap(raw, static_cast<std::size_t>(base - raw));
+    if (raw + size + kHuge > base + size)
+        ::munmap(base + size, static_cast<std::size_t>(raw + size + kHuge - (base + size)));
+    ::madvise(base, size, MADV_HUGEPAGE);
+    return base;
+}
+
+/// An allocator for large arrays that are filled right after they are allocated (a frame's
+/// buffers): from 1 MB on, 2 MB-aligned memory advised for huge pages (the whole array, not only
+/// the aligned pages inside it as with reserve_huge), given back to the system when freed;
+/// smaller arrays come from the ordinary allocator.
+template <class T> struct HugePageAllocator {
+    using value_type = T;
+    HugePageAllocator() = default;
+    template <class U> HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
+    static std::size_t mapped(std::size_t n) {
+        constexpr std::size_t kHuge = std::size_t{2} << 20;
+        const std::size_t bytes = n * sizeof(T);
+        return bytes < (std::size_t{1} << 20) ? 0 : (bytes + kHuge - 1) & ~(kHuge - 1);
+    }
+    T* allocate(std::size_t n) {
+        if (n > std::size_t(-1) / 2 / sizeof(T)) throw std::bad_alloc();
+        const std::size_t size = mapped(n);
+        return size ? reinterpret_cast<T*>(map_huge(size)) : std::allocator<T>{}.allocate(n);
+    }
+    void deallocate(T* p, std::size_t n) noexcept {
+        if (const std::size_t size = mapped(n))
+            ::munmap(p, size);
+        else
+            std::allocator<T>{}.deallocate(p, n);
+    }
+    template <class U> bool operator==(const HugePageAllocator<U>&) const noexcept { return true; }
+};
+template <class T> using HugeVector = std::vector<T, HugePageAllocator<T>>;
+
+/// Memory for many buffers of a few hundred KB (the rasterizer's per-chunk triangle arrays, kept
+/// from frame to frame): bump allocation from blocks of at least 64 MB from map_huge, so a first
+/// frame takes one page fault per 2 MB instead of one per 4 KB, and small buffers share huge
+/// pages. Thread-safe. Deallocation gives nothing back before the resource is destroyed (a buffer
+/// that grows leaves its old storage behind, so use it for buffers whose size settles).
+class HugePageArena final : public std::pmr::memory_resource {
+  public:
+    HugePageArena() = default;
+    HugePageArena(const HugePageArena&) = delete;
+    HugePageArena& operator=(const HugePageArena&) = delete;
+    ~HugePageArena() override {
+        for (const Block& b : blocks_) ::munmap(b.base, b.size);
+    }
+
+  private:
+    static constexpr std::size_t kHuge = std::size_t{2} << 20, kBlock = std::size_t{64} << 20;
+    struct Block {
+        std::byte* base;
+        std::size_t size;
+    };
+    void* do_allocate(std::size_t bytes, std::size_t align) override {
+        const std::lock_guard lock(mutex_);
+        std::size_t at = (used_ + align - 1) & ~(align - 1);
+        if (blocks_.empty() || at + bytes > blocks_.back().size) {
+            const std::size_t size = std::max(kBlock, (bytes + kHuge - 1) & ~(kHuge - 1));
+            blocks_.push_back({map_huge(size), size});
+            at = 0;
+        }
+        used_ = at + bytes;
+        return blocks_.back().base + at;
+    }
+    void do_deallocate(void*, std::size_t, std::size_t) override {}
+    bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override { return this == &other; }
+
+    std::mutex mutex_;
+    std::vector<Block> blocks_;
+    std::size_t used_ = 0; // bytes taken from the newest block
+};
 
 } // namespace shade::detail

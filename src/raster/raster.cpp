@@ -315,8 +315,9 @@ int clip_polygon(ClipVert (&poly)[9], int n, int mask, float gx, float gy) {
 
 // A run of up to kChunk consecutive triangles of one object.
 struct Chunk {
+    explicit Chunk(std::pmr::memory_resource* arena) : tris(arena) {}
     std::uint32_t object = 0, first = 0, end = 0; // object and its local triangle range
-    std::vector<RasterTri> tris;
+    std::pmr::vector<RasterTri> tris;             // from the State's huge-page arena
     std::vector<std::array<Vec3, 3>> clip_bary;
     std::vector<std::uint32_t> tile_counts;
 };
@@ -394,12 +395,12 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
 
 // Flattened scene: all objects' vertices and triangles in world space.
 struct VertexData {
-    std::vector<std::uint8_t> outcode; // of the clip-space position (which setup recomputes where it clips)
-    std::vector<ScreenVert> screen;    // for vertices inside every clip plane (outcode 0), once per vertex
-    std::vector<Vec3> position, normal;
-    std::vector<Vec2> uv;                     // (0, 0) for meshes without texture coordinates
-    std::vector<Vec4> tangent;                // world tangent and bitangent sign (zero without texture coordinates)
-    std::vector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
+    detail::HugeVector<std::uint8_t> outcode; // of the clip-space position (which setup recomputes where it clips)
+    detail::HugeVector<ScreenVert> screen;    // for vertices inside every clip plane (outcode 0), once per vertex
+    detail::HugeVector<Vec3> position, normal;
+    detail::HugeVector<Vec2> uv;      // (0, 0) for meshes without texture coordinates
+    detail::HugeVector<Vec4> tangent; // world tangent and bitangent sign (zero without texture coordinates)
+    detail::HugeVector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
 };
 
 } // namespace
@@ -466,10 +467,12 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
 struct Rasterizer::State {
     VertexData vd;
     std::vector<std::uint32_t> vbase, pbase; // first vertex and triangle of each object
+    detail::HugePageArena arena_tris;        // the chunks' triangles (declared first: it outlives them)
     std::vector<Chunk> chunks;
     std::size_t nchunks = 0; // chunks in use this frame (the vector keeps the others' buffers)
-    std::vector<Rgb> flat_color;
-    std::vector<std::uint32_t> offset, tile_begin, bins;
+    detail::HugeVector<Rgb> flat_color;
+    std::vector<std::uint32_t> offset, tile_begin;
+    detail::HugeVector<std::uint32_t> bins;
     // One thread's tile buffers, per sample (`stride` entries per plane, padded so that any vector
     // of eight that starts at a sample stays inside): the nearest depth and visible triangle, what
     // the shading stage does (`tag`, below), and what the visibility stage interpolated for it.
@@ -672,25 +675,23 @@ void Frame::vertex_stage() {
         st_.vbase[o + 1] = st_.vbase[o] + static_cast<std::uint32_t>(m.positions.size());
         st_.pbase[o + 1] = st_.pbase[o] + tris;
         for (std::uint32_t first = 0; first < tris; first += kChunk) {
-            if (st_.nchunks == st_.chunks.size()) st_.chunks.emplace_back();
+            if (st_.nchunks == st_.chunks.size()) st_.chunks.emplace_back(&st_.arena_tris);
             Chunk& c = st_.chunks[st_.nchunks++];
             c.object = o, c.first = first, c.end = std::min(first + kChunk, tris);
         }
     }
     const std::uint32_t nverts = st_.vbase.back();
-    detail::resize_huge(vd_.outcode, nverts);
-    detail::resize_huge(vd_.screen, nverts);
-    detail::resize_huge(vd_.position, nverts);
-    detail::resize_huge(vd_.normal, nverts);
+    vd_.outcode.resize(nverts);
+    vd_.screen.resize(nverts);
+    vd_.position.resize(nverts);
+    vd_.normal.resize(nverts);
     // Texture coordinates and tangents only when some mesh has them (kept off the common path).
     bool any_uvs = false;
     for (const Object& obj : scene_.objects) any_uvs |= !scene_.meshes[obj.mesh].uvs.empty();
-    detail::reserve_huge(vd_.uv, any_uvs ? nverts : 0);
     vd_.uv.assign(any_uvs ? nverts : 0, Vec2{0, 0});
-    detail::reserve_huge(vd_.tangent, any_uvs ? nverts : 0);
     vd_.tangent.assign(any_uvs ? nverts : 0, Vec4{});
-    detail::resize_huge(vd_.color_front, need_vertex_colors_ ? nverts : 0);
-    detail::resize_huge(vd_.color_back, need_back_colors_ ? nverts : 0);
+    vd_.color_front.resize(need_vertex_colors_ ? nverts : 0);
+    vd_.color_back.resize(need_back_colors_ ? nverts : 0);
     for (std::size_t o = 0; o < nobjects; ++o) {
         const Object& obj = scene_.objects[o];
         const Mesh& m = scene_.meshes[obj.mesh];
@@ -764,13 +765,13 @@ void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1
 RasterStats Frame::setup_and_bin() {
     const auto nchunks = static_cast<std::uint32_t>(st_.nchunks);
     const std::uint32_t nprims = st_.pbase.back();
-    detail::resize_huge(st_.flat_color, opt_.shading == ShadingFrequency::flat ? nprims : 0);
+    st_.flat_color.resize(opt_.shading == ShadingFrequency::flat ? nprims : 0);
     tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
         Chunk& chunk = st_.chunks[c];
         chunk.tile_counts.assign(ntiles_, 0);
         chunk.tris.clear();
         chunk.clip_bary.clear();
-        detail::reserve_huge(chunk.tris, chunk.end - chunk.first);
+        chunk.tris.reserve(chunk.end - chunk.first);
         const Object& obj = scene_.objects[chunk.object];
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
@@ -842,7 +843,7 @@ RasterStats Frame::setup_and_bin() {
     }
     st_.tile_begin[ntiles_] = running;
     for (std::uint32_t c = 0; c < nchunks; ++c) stats.raster_triangles += st_.chunks[c].tris.size();
-    detail::resize_huge(st_.bins, running);
+    st_.bins.resize(running);
     tbb::parallel_for(std::uint32_t{0}, nchunks, [&](std::uint32_t c) {
         std::uint32_t* off = &st_.offset[static_cast<std::size_t>(c) * ntiles_];
         const auto& tris = st_.chunks[c].tris;
