@@ -103,6 +103,9 @@ struct SampleOffsets {
         }
     }
     int count() const { return static_cast<int>(x.size()); }
+    // Whether every vector of a row (entries e0..e0+7, e0 a multiple of 8) sees the same sample
+    // pattern, shifted by whole pixels: spp divides 8 (1, 2, 4, 8).
+    bool uniform() const { return simd::kLanes % count() == 0; }
 };
 
 // Bound, reject and orient: fills `t` from snapped vertices; false when it covers no sample.
@@ -187,6 +190,42 @@ template <bool kSmall, class Visit>
     const f32x8 inv_area = simd::splat(t.inv_area);
     const std::int32_t* lx = so.lane_x.data();
     const std::int32_t* ly = so.lane_y.data();
+    if (fits && so.uniform()) {
+        // The lanes' positions are lane 0's pixel corner plus the first vector's offsets, so E
+        // is a per-triangle vector of lane offsets plus one scalar per vector: no multiplies in
+        // the loop. Modulo 2^32, as below.
+        const int px_step = simd::kLanes / spp; // pixels from one vector of a row to the next
+        u32x8 lanes[3];
+        std::uint32_t row[3], step[3]; // E at (tx0 + g0 / spp, py) in 1/256 pixels; its change per vector
+        const u32x8 x = __builtin_convertvector(simd::load(lx), u32x8);
+        const u32x8 y = __builtin_convertvector(simd::load(ly), u32x8);
+        for (int k = 0; k < 3; ++k) {
+            const auto a = static_cast<std::uint32_t>(e[k].a), b = static_cast<std::uint32_t>(e[k].b);
+            lanes[k] = a * x + b * y;
+            row[k] = static_cast<std::uint32_t>(e[k].a * (static_cast<std::int64_t>(tx0 + g0 / spp) * kSub) +
+                                                e[k].b * (static_cast<std::int64_t>(ylo) * kSub) + e[k].c);
+            step[k] = a * static_cast<std::uint32_t>(px_step * kSub);
+        }
+        for (int py = ylo; py <= yhi; ++py) {
+            std::uint32_t at[3] = {row[0], row[1], row[2]};
+            for (int e0 = g0; e0 < eend; e0 += simd::kLanes) {
+                const i32x8 idx = lane_index() + e0;
+                i32x8 mask = (idx >= ebeg) & (idx < eend);
+                const i32x8 w1 = __builtin_convertvector(lanes[1] + at[1], i32x8);
+                const i32x8 w2 = __builtin_convertvector(lanes[2] + at[2], i32x8);
+                for (int k = 0; k < 3; ++k) at[k] += step[k];
+                if (!full) {
+                    const i32x8 w0 = __builtin_convertvector(lanes[0] + (at[0] - step[0]), i32x8);
+                    mask &= (w0 | w1 | w2) >= 0;
+                    if (!simd::any(mask)) continue;
+                }
+                visit(py, e0, mask, __builtin_convertvector(w1, f32x8) * inv_area,
+                      __builtin_convertvector(w2, f32x8) * inv_area);
+            }
+            for (int k = 0; k < 3; ++k) row[k] += static_cast<std::uint32_t>(e[k].b * kSub);
+        }
+        return;
+    }
     if (fits) {
         u32x8 a[3], b[3];
         std::uint32_t row[3]; // E at (tile x0, py) in 1/256 pixels, modulo 2^32
