@@ -574,7 +574,9 @@ class Frame {
         Rasterizer::State::Tile& buf = st_.tiles.local();
         const Rect r = rect(tile);
         visibility(tile, r, buf);
-        shade_samples(r, buf);
+        // Gouraud and flat samples are done in the visibility stage; uncovered ones are black
+        // unless there is an environment to see.
+        if (opt_.shading == ShadingFrequency::phong || background_) shade_samples(r, buf);
         resolve(r, buf);
     }
     int tiles() const { return ntiles_; }
@@ -1042,13 +1044,7 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     const std::size_t stride = buf.stride;
     for (std::size_t i = 0; i < n; i += simd::kLanes) {
         const i32x8 tag = simd::load(buf.tag.data() + i);
-        const i32x8 empty = tag == kEmpty;
-        if (simd::any(empty)) // black
-            for (int k = 0; k < 3; ++k) {
-                float* c = buf.plane(buf.rgb, k) + i;
-                simd::store(c, simd::select(empty, f32x8{}, simd::load(c)));
-            }
-        if (simd::all((tag == kDone) | empty)) continue;
+        if (simd::all((tag <= kDone) & (tag >= kEmpty))) continue; // done, or black (resolve's)
         const std::int32_t mat = tag[0];
         if (mat >= 0 && simd::all(tag == mat)) { // (padding lanes keep their kDone or kBackground)
             const float* a = buf.attr.data() + i;
@@ -1072,7 +1068,7 @@ void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t
             batched |= 1u << l;
             continue;
         }
-        if (tag[l] == kDone || tag[l] == kEmpty) continue;
+        if (tag[l] == kDone || tag[l] == kEmpty) continue; // (resolve takes kEmpty as black)
         const std::size_t e = (i + l) % rowlen;
         const int px = r.x0 + static_cast<int>(e / spp_), py = r.y0 + static_cast<int>((i + l) / rowlen);
         const int s = static_cast<int>(e % spp_);
@@ -1112,6 +1108,7 @@ void Frame::resolve(const Rect& r, const Rasterizer::State::Tile& buf) const {
             int covered = 0;
             for (int s = 0; s < spp_; ++s) {
                 const std::size_t i = sample_index(r, px, py, s);
+                if (buf.tag[i] == kEmpty) continue; // black
                 sum += Rgb{rgb[0][i], rgb[1][i], rgb[2][i]};
                 covered += buf.tag[i] >= kDone;
             }
