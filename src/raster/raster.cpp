@@ -518,9 +518,9 @@ struct Rasterizer::State {
     struct Tile {
         std::size_t stride = 0;
         std::vector<float> depth;
-        std::vector<std::uint32_t> visible; // meaningful where covered (tag >= kDone)
+        std::vector<std::uint32_t> visible; // meaningful where the tag is kScalar
         std::vector<std::int32_t> tag;  // a material index (batch-shaded from `attr`), or one of kScalar...kBackground
-        std::vector<std::int32_t> back; // batch-shaded: -1 where the triangle is seen from behind
+        std::vector<std::int32_t> back; // batch-shaded, emissive: -1 where the triangle is seen from behind
         std::vector<float> attr;        // batch-shaded: 6 planes, world position x, y, z and normal x, y, z
         std::vector<float> rgb;         // 3 planes: the sample's radiance
         float* plane(std::vector<float>& v, int k) { return v.data() + k * stride; }
@@ -599,6 +599,7 @@ class Frame {
         enum Kind { scalar, batch, interpolate, constant } kind = scalar;
         std::int32_t tag = kScalar; // batch: the material index
         std::int32_t back = 0;      // batch: -1 where seen from behind
+        bool emits = false;         // batch: the material emits (so `back` matters to the kernel)
         Vec3 a[3], n[3];            // batch: vertex positions, normals (flipped on a lit back face); else colours
     };
     Fill fill_of(const Chunk& chunk, const RasterTri& t) const {
@@ -616,6 +617,7 @@ class Frame {
         const std::uint32_t mat = scene_.objects[chunk.object].material;
         if (!batchable_[mat]) return f;
         f.kind = Fill::batch, f.tag = static_cast<std::int32_t>(mat), f.back = t.back ? -1 : 0;
+        f.emits = max_component(scene_.materials[mat].emission) > 0;
         const bool flip = t.back && opt_.two_sided;
         for (int k = 0; k < 3; ++k) {
             f.a[k] = vd_.position[t.v[k]];
@@ -951,10 +953,9 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                     simd::store(p + i, simd::select(mask, v, simd::load(p + i)));
                 };
                 simd::store(depth + i, simd::select(mask, z, d));
-                blend(visible, vid);
                 if (!have_fill) fill = frame.fill_of(chunk, t), have_fill = true;
                 blend(tag, simd::splat_i(fill.tag));
-                if (fill.kind == Frame::Fill::scalar) return;
+                if (fill.kind == Frame::Fill::scalar) return blend(visible, vid);
                 if (fill.kind == Frame::Fill::constant) {
                     blend(rgb[0], simd::splat(fill.a[0].x));
                     blend(rgb[1], simd::splat(fill.a[0].y));
@@ -978,7 +979,7 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                 blend(attr[3], lerp3(fill.n, &Vec3::x));
                 blend(attr[4], lerp3(fill.n, &Vec3::y));
                 blend(attr[5], lerp3(fill.n, &Vec3::z));
-                blend(back, simd::splat_i(fill.back));
+                if (fill.emits) blend(back, simd::splat_i(fill.back));
             });
     }
 }

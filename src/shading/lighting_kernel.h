@@ -82,6 +82,8 @@ LightParams light_params(const Light& light);
 
 /// distance_attenuation: 1 / (kc + kl d + kq d^2), 0 where the denominator is not positive.
 template <class F> [[gnu::always_inline]] inline F distance_attenuation(const Attenuation& a, F d) {
+    if (a.linear == 0 && a.quadratic == 0) // (kc + 0 d + 0 d^2 is kc exactly for finite d)
+        return F{} + (a.constant > 0 ? 1.0f / a.constant : 0.0f);
     const F denom = a.constant + a.linear * d + a.quadratic * d * d;
     return select(denom > 0.0f, 1.0f / select(denom > 0.0f, denom, F{} + 1.0f), F{});
 }
@@ -153,6 +155,7 @@ template <class F>
 [[gnu::always_inline]] inline void ambient(V3<F>& acc, const Material& mat, const LightColor& c, F attenuation, F spot,
                                            LightingEquation eq) {
     const Rgb ka_la = mat.ambient * c.ambient;
+    if (ka_la.x == 0 && ka_la.y == 0 && ka_la.z == 0) return; // (adds +0 to a sum that is not -0)
     if (eq == LightingEquation::opengl)
         add_scaled(acc, ka_la, attenuation * spot);
     else
