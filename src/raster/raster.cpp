@@ -440,6 +440,7 @@ struct VertexData {
     detail::HugeVector<Vec2> uv;      // (0, 0) for meshes without texture coordinates
     detail::HugeVector<Vec4> tangent; // world tangent and bitangent sign (zero without texture coordinates)
     detail::HugeVector<Rgb> color_front, color_back; // Gouraud (and OpenGL flat) vertex colours
+    std::vector<std::uint8_t> used;                  // Gouraud: a triangle that setup kept uses the vertex
 };
 
 } // namespace
@@ -567,7 +568,9 @@ class Frame {
 
     void vertex_stage();
     // The vertex colours of vertices [g0, g1) of one object with the batch kernel.
-    void shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1);
+    void shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t count);
+    // The vertex colours of every vertex (all), or of those a kept triangle uses, in parallel.
+    void vertex_colors(bool all);
     RasterStats setup_and_bin();
     // Per tile: visibility, shading of the visible samples, resolve into the film.
     void tile(int tile) {
@@ -739,10 +742,8 @@ void Frame::vertex_stage() {
         const Object& obj = scene_.objects[o];
         const Mesh& m = scene_.meshes[obj.mesh];
         const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
-        const Material& mat = scene_.materials[obj.material];
         const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
         const std::uint32_t base = st_.vbase[o];
-        const bool batch_colors = need_vertex_colors_ && batchable_[obj.material];
         tbb::parallel_for(
             tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
             [&](const auto& r) {
@@ -761,38 +762,57 @@ void Frame::vertex_stage() {
                     const Vec4 clip = transform_homogeneous(cam_.clip_from_world, p);
                     vd_.outcode[g] = static_cast<std::uint8_t>(outcode(clip, gx_, gy_));
                     if (vd_.outcode[g] == 0) vd_.screen[g] = to_screen(clip, width_, height_);
-                    if (need_vertex_colors_ && !batch_colors) {
-                        vd_.color_front[g] = shade_at_uv(mat, p, n, true, uv_at(g));
-                        // Seen from behind: lit with the flipped normal when two-sided, no emission.
-                        if (need_back_colors_)
-                            vd_.color_back[g] = shade_at_uv(mat, p, opt_.two_sided ? -n : n, false, uv_at(g));
-                    }
                 }
-                if (batch_colors) shade_vertices(obj.material, base + r.begin(), base + r.end());
             });
+    }
+    // OpenGL flat shading takes the provoking vertex's colour in setup; Gouraud shades only the
+    // vertices that setup keeps a triangle of (setup_and_bin).
+    if (need_vertex_colors_ && opt_.shading == ShadingFrequency::flat) vertex_colors(true);
+    vd_.used.assign(opt_.shading == ShadingFrequency::gouraud ? nverts : 0, 0);
+}
+
+void Frame::vertex_colors(bool all) {
+    for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
+        const std::uint32_t mat = scene_.objects[o].material;
+        const Material& m = scene_.materials[mat];
+        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(st_.vbase[o], st_.vbase[o + 1], 4096), [&](const auto& r) {
+            std::uint32_t list[4096];
+            std::size_t count = 0;
+            for (std::uint32_t g = r.begin(); g < r.end(); ++g)
+                if (all || vd_.used[g]) list[count++] = g;
+            if (batchable_[mat]) return shade_vertices(mat, list, count);
+            for (std::size_t k = 0; k < count; ++k) {
+                const std::uint32_t g = list[k];
+                const Vec3 p = vd_.position[g], n = vd_.normal[g];
+                vd_.color_front[g] = shade_at_uv(m, p, n, true, uv_at(g));
+                // Seen from behind: lit with the flipped normal when two-sided, no emission.
+                if (need_back_colors_) vd_.color_back[g] = shade_at_uv(m, p, opt_.two_sided ? -n : n, false, uv_at(g));
+            }
+        });
     }
 }
 
 // Gouraud (and OpenGL flat) vertex colours, eight vertices at a time: shade_point at the vertex
 // seen from the front and, when back faces are drawn, from behind (the flipped normal when
 // two-sided, no emission). One-sided without emission, the two are the same colour.
-void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1) {
+void Frame::shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t n_list) {
     const Material& m = scene_.materials[mat];
     const bool same_back = !opt_.two_sided && (m.two_sided_emission || max_component(m.emission) <= 0);
     ShadeBatch batch{};
-    for (std::uint32_t first = g0; first < g1; first += ShadeBatch::kSize) {
-        const int count = static_cast<int>(std::min<std::uint32_t>(ShadeBatch::kSize, g1 - first));
+    for (std::size_t first = 0; first < n_list; first += ShadeBatch::kSize) {
+        const int count = static_cast<int>(std::min<std::size_t>(ShadeBatch::kSize, n_list - first));
+        const std::uint32_t* g = list + first;
         for (int k = 0; k < count; ++k) {
-            const Vec3 p = vd_.position[first + k], n = vd_.normal[first + k];
+            const Vec3 p = vd_.position[g[k]], n = vd_.normal[g[k]];
             batch.px[k] = p.x, batch.py[k] = p.y, batch.pz[k] = p.z;
             batch.nx[k] = n.x, batch.ny[k] = n.y, batch.nz[k] = n.z;
             batch.back[k] = 0;
         }
         batch_.shade(m, batch.lanes());
-        for (int k = 0; k < count; ++k) vd_.color_front[first + k] = {batch.r[k], batch.g[k], batch.b[k]};
+        for (int k = 0; k < count; ++k) vd_.color_front[g[k]] = {batch.r[k], batch.g[k], batch.b[k]};
         if (!need_back_colors_) continue;
         if (same_back) {
-            std::copy_n(vd_.color_front.begin() + first, count, vd_.color_back.begin() + first);
+            for (int k = 0; k < count; ++k) vd_.color_back[g[k]] = vd_.color_front[g[k]];
             continue;
         }
         for (int k = 0; k < count; ++k) {
@@ -800,7 +820,7 @@ void Frame::shade_vertices(std::uint32_t mat, std::uint32_t g0, std::uint32_t g1
             batch.back[k] = -1;
         }
         batch_.shade(m, batch.lanes());
-        for (int k = 0; k < count; ++k) vd_.color_back[first + k] = {batch.r[k], batch.g[k], batch.b[k]};
+        for (int k = 0; k < count; ++k) vd_.color_back[g[k]] = {batch.r[k], batch.g[k], batch.b[k]};
     }
 }
 
@@ -856,6 +876,9 @@ RasterStats Frame::setup_and_bin() {
                 }
             }
             if (chunk.tris.size() == first) continue;
+            if (!vd_.used.empty()) // (chunks share vertices: the same byte may be set from two threads)
+                for (const std::uint32_t v : vi)
+                    std::atomic_ref<std::uint8_t>(vd_.used[v]).store(1, std::memory_order_relaxed);
             if (!st_.flat_color.empty()) {
                 if (opt_.lighting == LightingEquation::opengl) {
                     // OpenGL flat shading: the provoking (last) vertex's colour.
@@ -893,6 +916,7 @@ RasterStats Frame::setup_and_bin() {
         for (std::uint32_t i = 0; i < tris.size(); ++i)
             for_tiles(tris[i], [&](int tile) { st_.bins[off[tile]++] = (c << 16) | i; });
     });
+    if (!vd_.used.empty()) vertex_colors(false);
     return stats;
 }
 
