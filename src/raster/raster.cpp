@@ -1127,6 +1127,20 @@ void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t
 void Frame::resolve(const Rect& r, const Rasterizer::State::Tile& buf) const {
     Film& film = st_.film;
     const float* rgb[3] = {buf.rgb.data(), buf.rgb.data() + buf.stride, buf.rgb.data() + 2 * buf.stride};
+    if (spp_ == 1) { // the sample itself (0 + c: the sum below, which turns -0 into +0)
+        for (int py = r.y0; py < r.y1; ++py) {
+            const std::size_t row = static_cast<std::size_t>(py - r.y0) * r.width();
+            Rgb* out = &film.at(r.x0, py);
+            float* alpha = film.alpha.data() + static_cast<std::size_t>(py) * width_ + r.x0;
+            for (int x = 0; x < r.width(); ++x) {
+                const std::size_t i = row + x;
+                const std::int32_t tag = buf.tag[i];
+                out[x] = tag == kEmpty ? Rgb{0, 0, 0} : Rgb{0.0f + rgb[0][i], 0.0f + rgb[1][i], 0.0f + rgb[2][i]};
+                alpha[x] = tag >= kDone ? 1.0f : 0.0f;
+            }
+        }
+        return;
+    }
     for (int py = r.y0; py < r.y1; ++py)
         for (int px = r.x0; px < r.x1; ++px) {
             Rgb sum{0, 0, 0};
