@@ -54,13 +54,15 @@ using simd::i32x8;
 /// series' remainder is below 2e-10 relative). x <= 0, inf and NaN give unspecified values.
 template <class F> [[gnu::always_inline]] inline F log2(F x) {
     const auto tiny = x < 1.17549435e-38f; // denormal: scale into the normal range first
-    x = select(tiny, x * 16777216.0f, x);  // 2^24
+    const bool any_tiny = any(tiny);
+    if (any_tiny) x = select(tiny, x * 16777216.0f, x); // 2^24
     const auto i = bits(x);
     const auto e = (i - 0x3f3504f3) >> 23; // exponent with the mantissa in [sqrt(1/2), sqrt(2))
     const F m = from_bits(i - (e << 23));
     const F s = (m - 1.0f) / (m + 1.0f), s2 = s * s;
     const F series = 1.0f + s2 * (1.0f / 3 + s2 * (1.0f / 5 + s2 * (1.0f / 7 + s2 * (1.0f / 9 + s2 * (1.0f / 11)))));
-    return to_float(e) - select(tiny, F{} + 24.0f, F{}) + s * series * 2.88539008f; // 2 / ln 2
+    const F whole = any_tiny ? to_float(e) - select(tiny, F{} + 24.0f, F{}) : to_float(e);
+    return whole + s * series * 2.88539008f; // 2 / ln 2
 }
 
 /// 2^t: t = k + r with k the nearest integer and |r| <= 1/2, 2^r by its Taylor series
@@ -96,6 +98,13 @@ template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
 /// value, not infinity.
 template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
     const auto tiny = x < 1.17549435e-38f;
+    if (!any(tiny | (x == INFINITY))) { // the common case: the same steps without the rescaling
+        F y = from_bits(0x5f375a86 - (bits(x) >> 1));
+        const F h = 0.5f * x;
+        y = y * (1.5f - h * y * y);
+        y = y * (1.5f - h * y * y);
+        return y * (1.5f - h * y * y);
+    }
     const F xs = select(tiny, x * 18446744073709551616.0f, x); // 2^64
     F y = from_bits(0x5f375a86 - (bits(xs) >> 1));
     const F h = 0.5f * xs;
