@@ -97,6 +97,8 @@ struct SampleOffsets {
             min_y = std::min(min_y, y.back()), max_y = std::max(max_y, y.back());
         }
         const int n = count();
+        for (int k = 0; k <= 3; ++k)
+            if (n == 1 << k) shift = k;
         for (int e = 0; e < kTile * n + 8; ++e) {
             lane_x.push_back(e / n * kSub + x[e % n]);
             lane_y.push_back(y[e % n]);
@@ -104,8 +106,11 @@ struct SampleOffsets {
     }
     int count() const { return static_cast<int>(x.size()); }
     // Whether every vector of a row (entries e0..e0+7, e0 a multiple of 8) sees the same sample
-    // pattern, shifted by whole pixels: spp divides 8 (1, 2, 4, 8).
-    bool uniform() const { return simd::kLanes % count() == 0; }
+    // pattern, shifted by whole pixels: spp divides 8 (1, 2, 4, 8), with log2(spp) in `shift`.
+    int shift = -1;
+    bool uniform() const { return shift >= 0; }
+    // The pixel of row entry e (a shift, not a division, in the common case).
+    int pixel(int e) const { return shift >= 0 ? e >> shift : e / count(); }
 };
 
 // Bound, reject and orient: fills `t` from snapped vertices; false when it covers no sample.
@@ -173,8 +178,8 @@ template <bool kSmall, class Visit>
     const int ebeg = (xlo - tx0) * spp, eend = (xhi - tx0 + 1) * spp;
     const int g0 = ebeg & ~(simd::kLanes - 1), gend = (eend + simd::kLanes - 1) & ~(simd::kLanes - 1);
     // The box of every lane's sample position (lanes past eend included).
-    const std::int64_t X0 = static_cast<std::int64_t>(tx0 + g0 / spp) * kSub + so.min_x;
-    const std::int64_t X1 = static_cast<std::int64_t>(tx0 + (gend - 1) / spp) * kSub + so.max_x;
+    const std::int64_t X0 = static_cast<std::int64_t>(tx0 + so.pixel(g0)) * kSub + so.min_x;
+    const std::int64_t X1 = static_cast<std::int64_t>(tx0 + so.pixel(gend - 1)) * kSub + so.max_x;
     const std::int64_t Y0 = static_cast<std::int64_t>(ylo) * kSub + so.min_y;
     const std::int64_t Y1 = static_cast<std::int64_t>(yhi) * kSub + so.max_y;
     bool full = !kSmall, fits = true;
@@ -194,7 +199,7 @@ template <bool kSmall, class Visit>
         // The lanes' positions are lane 0's pixel corner plus the first vector's offsets, so E
         // is a per-triangle vector of lane offsets plus one scalar per vector: no multiplies in
         // the loop. Modulo 2^32, as below.
-        const int px_step = simd::kLanes / spp; // pixels from one vector of a row to the next
+        const int px_step = simd::kLanes >> so.shift; // pixels from one vector of a row to the next
         u32x8 lanes[3];
         std::uint32_t row[3], step[3]; // E at (tx0 + g0 / spp, py) in 1/256 pixels; its change per vector
         const u32x8 x = __builtin_convertvector(simd::load(lx), u32x8);
@@ -202,7 +207,7 @@ template <bool kSmall, class Visit>
         for (int k = 0; k < 3; ++k) {
             const auto a = static_cast<std::uint32_t>(e[k].a), b = static_cast<std::uint32_t>(e[k].b);
             lanes[k] = a * x + b * y;
-            row[k] = static_cast<std::uint32_t>(e[k].a * (static_cast<std::int64_t>(tx0 + g0 / spp) * kSub) +
+            row[k] = static_cast<std::uint32_t>(e[k].a * (static_cast<std::int64_t>(tx0 + so.pixel(g0)) * kSub) +
                                                 e[k].b * (static_cast<std::int64_t>(ylo) * kSub) + e[k].c);
             step[k] = a * static_cast<std::uint32_t>(px_step * kSub);
         }
