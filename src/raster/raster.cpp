@@ -46,11 +46,9 @@ constexpr float kGuardPixels = 32768; // guard band beyond the image centre, pix
 std::int64_t floor_sub(std::int64_t a) { return a >> kSubBits; }
 std::int64_t ceil_sub(std::int64_t a) { return -((-a) >> kSubBits); }
 
-// Round to the nearest 1/256 pixel (half away from zero). Inputs are inside the guard band.
-std::int32_t snap(float pixels) {
-    const float f = pixels * kSub;
-    return static_cast<std::int32_t>(f + (f >= 0 ? 0.5f : -0.5f));
-}
+// Round to the nearest 1/256 pixel (half away from zero), one value or eight. Inputs are inside
+// the guard band.
+template <class F> [[gnu::always_inline]] inline auto snap(F pixels) { return fast::round_int(pixels * kSub); }
 
 // A triangle after setup: screen fixed-point vertices, oriented so that its area is positive.
 struct RasterTri {
@@ -308,27 +306,31 @@ struct ClipVert {
     Vec3 b; // barycentrics with respect to the source triangle
 };
 
-float plane_distance(const Vec4& p, int plane, float gx, float gy) {
-    switch (plane) {
+// The signed distance of the clip-space point (x, y, z, w) to clip plane k: near, far, then the
+// guard band's left, right, bottom, top (gx, gy in clip units); one point or eight.
+template <class F> [[gnu::always_inline]] inline F plane_distance(F x, F y, F z, F w, int k, float gx, float gy) {
+    switch (k) {
     case 0:
-        return p.z + p.w; // near
+        return z + w; // near
     case 1:
-        return p.w - p.z; // far
+        return w - z; // far
     case 2:
-        return p.x + gx * p.w;
+        return x + gx * w;
     case 3:
-        return gx * p.w - p.x;
+        return gx * w - x;
     case 4:
-        return p.y + gy * p.w;
+        return y + gy * w;
     default:
-        return gy * p.w - p.y;
+        return gy * w - y;
     }
 }
+float plane_distance(const Vec4& p, int k, float gx, float gy) { return plane_distance(p.x, p.y, p.z, p.w, k, gx, gy); }
 
-int outcode(const Vec4& p, float gx, float gy) {
-    int code = 0;
+// Bit k set where the point is outside plane k.
+template <class F> [[gnu::always_inline]] inline auto outcode(F x, F y, F z, F w, float gx, float gy) {
+    decltype(fast::bits(x)) code{};
     for (int k = 0; k < 6; ++k)
-        if (plane_distance(p, k, gx, gy) < 0) code |= 1 << k;
+        code |= fast::select(plane_distance(x, y, z, w, k, gx, gy) < 0.0f, code - code + (1 << k), code - code);
     return code;
 }
 
@@ -394,11 +396,75 @@ struct ScreenVert {
     std::int32_t x, y;
     float depth, inv_w;
 };
+// The screen position (fixed point), depth and 1/w of clip-space points, one or eight.
+template <class F, class I>
+[[gnu::always_inline]] inline void to_screen(F x, F y, F z, F w, int width, int height, I& sx, I& sy, F& depth,
+                                             F& inv_w) {
+    inv_w = 1.0f / w;
+    sx = snap((x * inv_w * 0.5f + 0.5f) * static_cast<float>(width));
+    sy = snap((0.5f - y * inv_w * 0.5f) * static_cast<float>(height));
+    depth = z * inv_w * 0.5f + 0.5f;
+}
 ScreenVert to_screen(const Vec4& p, int width, int height) {
-    const float iw = 1.0f / p.w;
-    const float sx = (p.x * iw * 0.5f + 0.5f) * static_cast<float>(width);
-    const float sy = (0.5f - p.y * iw * 0.5f) * static_cast<float>(height);
-    return {snap(sx), snap(sy), p.z * iw * 0.5f + 0.5f, iw};
+    ScreenVert v;
+    to_screen(p.x, p.y, p.z, p.w, width, height, v.x, v.y, v.depth, v.inv_w);
+    return v;
+}
+
+// ---- the vertex stage's kernel: eight vertices of one object at a time ----------------------
+struct VertexJob {
+    const Vec3 *positions, *normals; // the object's, [begin, end)
+    std::uint32_t begin, end;
+    const Mat4 *world_from_object, *normal_from_object, *clip_from_world;
+    Vec3 *position, *normal; // out, indexed as the object's vertices (the caller offsets them)
+    std::uint8_t* outcode;
+    ScreenVert* screen; // set where the outcode is 0
+    float gx, gy;
+    int width, height;
+};
+
+// transform_point, transform_vector, normalize and transform_homogeneous (math.h) for eight
+// lanes: the same float operations in the same order, so the same bits.
+using V3x8 = kernel::V3<f32x8>;
+[[gnu::always_inline]] inline f32x8 row_dot(const Mat4& a, int r, const V3x8& p) {
+    return a.m[r][0] * p.x + a.m[r][1] * p.y + a.m[r][2] * p.z;
+}
+
+SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
+    const Mat4 &wfo = *job->world_from_object, &nfo = *job->normal_from_object, &cfw = *job->clip_from_world;
+    for (std::uint32_t first = job->begin; first < job->end; first += simd::kLanes) {
+        const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - first));
+        V3x8 po{}, no{};
+        for (int l = 0; l < n; ++l) {
+            const Vec3 &a = job->positions[first + l], &b = job->normals[first + l];
+            po.x[l] = a.x, po.y[l] = a.y, po.z[l] = a.z;
+            no.x[l] = b.x, no.y[l] = b.y, no.z[l] = b.z;
+        }
+        V3x8 p{row_dot(wfo, 0, po) + wfo.m[0][3], row_dot(wfo, 1, po) + wfo.m[1][3], row_dot(wfo, 2, po) + wfo.m[2][3]};
+        const f32x8 w = row_dot(wfo, 3, po) + wfo.m[3][3];
+        if (!simd::all(w == 1.0f)) {
+            const f32x8 iw = 1.0f / w;
+            const auto one = w == 1.0f;
+            p = kernel::select3(one, p, V3x8{p.x * iw, p.y * iw, p.z * iw});
+        }
+        V3x8 nw{row_dot(nfo, 0, no), row_dot(nfo, 1, no), row_dot(nfo, 2, no)};
+        const f32x8 len2 = kernel::dot(nw, nw);
+        const f32x8 inv = 1.0f / simd::sqrt_exact(len2);
+        nw = kernel::select3(len2 > 0.0f, V3x8{nw.x * inv, nw.y * inv, nw.z * inv}, V3x8{f32x8{}, f32x8{}, f32x8{}});
+        const f32x8 cx = row_dot(cfw, 0, p) + cfw.m[0][3], cy = row_dot(cfw, 1, p) + cfw.m[1][3];
+        const f32x8 cz = row_dot(cfw, 2, p) + cfw.m[2][3], cw = row_dot(cfw, 3, p) + cfw.m[3][3];
+        const i32x8 code = outcode(cx, cy, cz, cw, job->gx, job->gy);
+        i32x8 sx, sy;
+        f32x8 depth, inv_w;
+        to_screen(cx, cy, cz, cw, job->width, job->height, sx, sy, depth, inv_w);
+        for (int l = 0; l < n; ++l) {
+            const std::uint32_t i = first + l;
+            job->position[i] = {p.x[l], p.y[l], p.z[l]};
+            job->normal[i] = {nw.x[l], nw.y[l], nw.z[l]};
+            job->outcode[i] = static_cast<std::uint8_t>(code[l]);
+            if (code[l] == 0) job->screen[i] = {sx[l], sy[l], depth[l], inv_w[l]};
+        }
+    }
 }
 
 // Screen-space setup of one triangle into `chunk`; true when it was kept. `clipped` gives a
@@ -749,25 +815,34 @@ void Frame::vertex_stage() {
         const Mat4 normal_from_object = transpose(inverse(obj.world_from_object));
         const float handedness = determinant(obj.world_from_object) < 0 ? -1.0f : 1.0f;
         const std::uint32_t base = st_.vbase[o];
+        const Mat4& cfw = cam_.clip_from_world;
         tbb::parallel_for(
             tbb::blocked_range<std::uint32_t>(0, static_cast<std::uint32_t>(m.positions.size()), 4096),
             [&](const auto& r) {
-                for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
-                    const std::uint32_t g = base + i;
-                    const Vec3 p = transform_point(obj.world_from_object, m.positions[i]);
-                    const Vec3 n = normalize(transform_vector(normal_from_object, m.normals[i]));
-                    vd_.position[g] = p;
-                    vd_.normal[g] = n;
-                    if (!m.uvs.empty()) vd_.uv[g] = m.uvs[i];
-                    if (!m.tangents.empty()) {
+                const VertexJob job{m.positions.data(),
+                                    m.normals.data(),
+                                    r.begin(),
+                                    r.end(),
+                                    &obj.world_from_object,
+                                    &normal_from_object,
+                                    &cfw,
+                                    vd_.position.data() + base,
+                                    vd_.normal.data() + base,
+                                    vd_.outcode.data() + base,
+                                    vd_.screen.data() + base,
+                                    gx_,
+                                    gy_,
+                                    width_,
+                                    height_};
+                vertex_kernel(&job);
+                if (!m.uvs.empty())
+                    std::copy(m.uvs.begin() + r.begin(), m.uvs.begin() + r.end(), vd_.uv.begin() + base + r.begin());
+                if (!m.tangents.empty())
+                    for (std::uint32_t i = r.begin(); i < r.end(); ++i) {
                         const Vec4 t = m.tangents[i];
                         const Vec3 tw = normalize(transform_vector(obj.world_from_object, {t.x, t.y, t.z}));
-                        vd_.tangent[g] = {tw.x, tw.y, tw.z, t.w * handedness}; // a mirroring transform flips it
+                        vd_.tangent[base + i] = {tw.x, tw.y, tw.z, t.w * handedness}; // a mirroring transform flips it
                     }
-                    const Vec4 clip = transform_homogeneous(cam_.clip_from_world, p);
-                    vd_.outcode[g] = static_cast<std::uint8_t>(outcode(clip, gx_, gy_));
-                    if (vd_.outcode[g] == 0) vd_.screen[g] = to_screen(clip, width_, height_);
-                }
             });
     }
     // OpenGL flat shading takes the provoking vertex's colour in setup; Gouraud shades only the
