@@ -467,6 +467,48 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
     }
 }
 
+// ---- setup's first step: facing and trivial rejection, eight triangles at a time -------------
+struct CullJob {
+    const std::uint32_t* indices; // the object's, three per triangle
+    std::uint32_t first, end;     // its triangles [first, end)
+    std::uint32_t vb;             // its first vertex, numbered over all objects
+    const std::uint8_t* outcode;
+    const Vec3* position;
+    Vec3 view; // the eye (perspective), or the direction towards the viewer (orthographic)
+    bool perspective, cull_back;
+    std::uint32_t* kept; // out: each kept triangle, | 1 << 31 where it faces away
+};
+
+// The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
+// area, and facing the viewer unless back faces are drawn (the same float operations as one
+// triangle at a time: cross(p1 - p0, p2 - p0) and its dot with the view vector). Returns how many.
+SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
+    std::uint32_t count = 0;
+    for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
+        const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - base));
+        i32x8 o0{}, o1{}, o2{};
+        V3x8 a{}, b{}, c{};
+        for (int l = 0; l < n; ++l) {
+            const std::uint32_t* t = job->indices + 3 * (base + l);
+            const std::uint32_t v0 = job->vb + t[0], v1 = job->vb + t[1], v2 = job->vb + t[2];
+            o0[l] = job->outcode[v0], o1[l] = job->outcode[v1], o2[l] = job->outcode[v2];
+            const Vec3 &p0 = job->position[v0], &p1 = job->position[v1], &p2 = job->position[v2];
+            a.x[l] = p0.x, a.y[l] = p0.y, a.z[l] = p0.z;
+            b.x[l] = p1.x, b.y[l] = p1.y, b.z[l] = p1.z;
+            c.x[l] = p2.x, c.y[l] = p2.y, c.z[l] = p2.z;
+        }
+        const V3x8 e1 = b - a, e2 = c - a;
+        const V3x8 ng{e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x};
+        const V3x8 to_view = job->perspective ? kernel::splat3<f32x8>(job->view) - a : kernel::splat3<f32x8>(job->view);
+        const i32x8 back = kernel::dot(ng, to_view) < 0.0f;
+        i32x8 keep = ((o0 & o1 & o2) == 0) & (kernel::dot(ng, ng) > 0.0f);
+        if (job->cull_back) keep &= ~back;
+        for (int l = 0; l < n; ++l)
+            if (keep[l]) job->kept[count++] = (base + l) | (back[l] ? 1u << 31 : 0u);
+    }
+    return count;
+}
+
 // Screen-space setup of one triangle into `chunk`; true when it was kept. `clipped` gives a
 // piece of a clipped triangle with its vertices' barycentrics in the source triangle.
 bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
@@ -918,20 +960,28 @@ RasterStats Frame::setup_and_bin() {
         const Object& obj = scene_.objects[chunk.object];
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
-        const Vec3 eye = scene_.camera.position;
-        for (std::uint32_t local = chunk.first; local < chunk.end; ++local) {
+        std::uint32_t kept[kChunk];
+        const CullJob job{indices,
+                          chunk.first,
+                          chunk.end,
+                          vb,
+                          vd_.outcode.data(),
+                          vd_.position.data(),
+                          perspective_ ? scene_.camera.position : -cam_.forward,
+                          perspective_,
+                          opt_.cull == CullMode::back,
+                          kept};
+        const std::uint32_t nkept = cull_kernel(&job);
+        for (std::uint32_t j = 0; j < nkept; ++j) {
+            const std::uint32_t local = kept[j] & 0x7FFFFFFFu;
+            const bool back = kept[j] >> 31;
             const std::uint32_t prim = st_.pbase[chunk.object] + local;
             const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
                                          vb + indices[3 * local + 2]};
             const int oc0 = vd_.outcode[vi[0]], oc1 = vd_.outcode[vi[1]], oc2 = vd_.outcode[vi[2]];
-            if (oc0 & oc1 & oc2) continue; // entirely outside one plane
             // By reference: copies of the 12-byte Vec3s go through the stack in pieces that the
             // loads after them cannot forward (a stall per vertex).
             const Vec3 &p0 = vd_.position[vi[0]], &p1 = vd_.position[vi[1]], &p2 = vd_.position[vi[2]];
-            const Vec3 ng = cross(p1 - p0, p2 - p0);
-            if (!(dot(ng, ng) > 0)) continue;
-            const bool back = dot(ng, perspective_ ? eye - p0 : -cam_.forward) < 0;
-            if (back && opt_.cull == CullMode::back) continue;
             const std::size_t first = chunk.tris.size();
             const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
             const float uv_area =
@@ -966,6 +1016,7 @@ RasterStats Frame::setup_and_bin() {
                 } else {
                     // Once per triangle: the face normal at the centroid.
                     const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
+                    const Vec3 ng = cross(p1 - p0, p2 - p0);
                     const Vec3 n = normalize(back && opt_.two_sided ? -ng : ng);
                     st_.flat_color[prim] =
                         shade_at_uv(scene_.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
