@@ -4,6 +4,8 @@
 // geometry through a slab, and thread-count independence.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <bit>
 #include <cstring>
 #include <utility>
 
@@ -571,7 +573,19 @@ TEST(TracePackets, SameHitsAsOneRayAtATime) {
         bool blocked[TraceScene::kPacket];
         accel.intersect_packet(rays, active, h);
         accel.occluded_packet(rays, t_max, active, blocked);
+        // The same shadow queries in lanes; inactive lanes hold garbage (NaN), which must not matter.
+        TraceScene::RayLanes lanes;
         for (int k = 0; k < TraceScene::kPacket; ++k) {
+            const bool on = (active >> k) & 1;
+            const Ray r = on ? rays[k] : Ray{{NAN, NAN, NAN}, {NAN, NAN, NAN}};
+            lanes.ox[k] = r.origin.x, lanes.oy[k] = r.origin.y, lanes.oz[k] = r.origin.z;
+            lanes.dx[k] = r.direction.x, lanes.dy[k] = r.direction.y, lanes.dz[k] = r.direction.z;
+            lanes.t_max[k] = on ? t_max[k] : NAN;
+        }
+        bool blocked_lanes[TraceScene::kPacket];
+        accel.occluded_packet(lanes, active, blocked_lanes);
+        for (int k = 0; k < TraceScene::kPacket; ++k) {
+            EXPECT_EQ(blocked[k], blocked_lanes[k]) << batch << " " << k;
             if (!((active >> k) & 1)) {
                 EXPECT_FALSE(h[k]);
                 EXPECT_FALSE(blocked[k]);
@@ -594,6 +608,69 @@ TEST(TracePackets, SameHitsAsOneRayAtATime) {
     EXPECT_GT(hits, 500);
     EXPECT_GT(blocked_count, 200);
     EXPECT_LT(blocked_count, 2500);
+}
+
+TEST(TracePackets, PacketHitsAreTheSingleRayHitsBitForBit) {
+    // intersect_packet builds the hits of its mesh lanes eight at a time (structure of arrays);
+    // intersect builds one at a time. Where Embree reports the same distance and barycentrics for
+    // a ray both ways, every field of the hit must be the same float, bit for bit: point, error
+    // bound, normals, shadow-terminator points, texture coordinates.
+    const Scene s = packet_scene();
+    const TraceScene accel(s);
+    std::uint64_t state = 777;
+    const auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<float>(state >> 40) * 0x1p-24f;
+    };
+    const auto same = [](Vec3 a, Vec3 b) {
+        return std::bit_cast<std::array<std::uint32_t, 3>>(a) == std::bit_cast<std::array<std::uint32_t, 3>>(b);
+    };
+    int compared = 0, on_mesh = 0, on_sphere = 0, with_uv = 0, mesh_hits = 0;
+    for (int batch = 0; batch < 300; ++batch) {
+        Ray rays[TraceScene::kPacket];
+        const Vec3 eye{uniform() * 6 - 3, uniform() * 3, uniform() * 6 - 3};
+        const Vec3 centre = normalize(Vec3{uniform() - 0.5f, uniform() - 0.7f, uniform() - 0.5f});
+        for (auto& r : rays) {
+            const Vec3 jitter{uniform() - 0.5f, uniform() - 0.5f, uniform() - 0.5f};
+            r = {batch % 3 ? eye : Vec3{uniform() * 6 - 3, uniform() * 3, uniform() * 6 - 3},
+                 normalize(batch % 3 ? centre + jitter * 0.2f : jitter)};
+        }
+        const unsigned all = (1u << TraceScene::kPacket) - 1;
+        const unsigned active = batch % 4 ? all : static_cast<unsigned>(uniform() * static_cast<float>(all + 1));
+        std::optional<SurfaceHit> h[TraceScene::kPacket];
+        accel.intersect_packet(rays, active, h);
+        for (int k = 0; k < TraceScene::kPacket; ++k) {
+            if (!h[k]) continue;
+            const bool sphere = s.objects[h[k]->object].sphere_radius > 0;
+            mesh_hits += !sphere;
+            const auto one = accel.intersect(rays[k]);
+            ASSERT_TRUE(one);
+            if (std::bit_cast<std::uint32_t>(one->t) != std::bit_cast<std::uint32_t>(h[k]->t) ||
+                !same(one->barycentric, h[k]->barycentric) || one->primitive != h[k]->primitive ||
+                one->object != h[k]->object)
+                continue; // Embree's packet and single-ray kernels rounded differently
+            ++compared;
+            sphere ? ++on_sphere : ++on_mesh;
+            with_uv += !s.meshes[s.objects[h[k]->object].mesh].uvs.empty() && !sphere;
+            EXPECT_TRUE(same(one->p, h[k]->p)) << batch << " " << k;
+            EXPECT_TRUE(same(one->p_error, h[k]->p_error)) << batch << " " << k;
+            EXPECT_TRUE(same(one->ng, h[k]->ng)) << batch << " " << k;
+            EXPECT_TRUE(same(one->n, h[k]->n)) << batch << " " << k;
+            EXPECT_TRUE(same(one->p_smooth[0], h[k]->p_smooth[0])) << batch << " " << k;
+            EXPECT_TRUE(same(one->p_smooth[1], h[k]->p_smooth[1])) << batch << " " << k;
+            EXPECT_EQ(one->uv.x, h[k]->uv.x);
+            EXPECT_EQ(one->uv.y, h[k]->uv.y);
+            EXPECT_EQ(one->uv_per_area, h[k]->uv_per_area);
+            EXPECT_TRUE(same(one->frame.tangent, h[k]->frame.tangent));
+            EXPECT_EQ(one->frame.sign, h[k]->frame.sign);
+        }
+    }
+    // Most rays get the same distance and barycentrics both ways, on meshes (the teapot, the
+    // floors, the textured quad) and on the exact spheres.
+    EXPECT_GT(on_mesh, mesh_hits / 2);
+    EXPECT_GT(on_mesh, 1000);
+    EXPECT_GT(on_sphere, 100);
+    EXPECT_GT(with_uv, 20);
 }
 
 TEST(TracePackets, SamePictureAsOneRayAtATime) {

@@ -66,6 +66,16 @@ class TraceScene {
     static constexpr int kPacket = 16;
     void intersect_packet(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const;
     void occluded_packet(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const;
+    /// A packet of rays in structure of arrays: lane k starts at (ox[k], oy[k], oz[k]), goes along
+    /// the unit (dx[k], dy[k], dz[k]) and ends at t_max[k] (in (0, infinity]).
+    struct RayLanes {
+        alignas(64) float ox[kPacket], oy[kPacket], oz[kPacket];
+        alignas(64) float dx[kPacket], dy[kPacket], dz[kPacket];
+        alignas(64) float t_max[kPacket];
+    };
+    /// occluded_packet for rays already in lanes (the shadow rays of a batch of hits towards one
+    /// light): the same answers, without a copy per ray. Inactive lanes may hold anything.
+    void occluded_packet(const RayLanes& rays, unsigned active, bool* blocked) const;
 
     struct Impl;
 

@@ -108,12 +108,12 @@ CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& sce
 }
 
 Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height, Vec2 lens) {
-    // Unproject the image position on the near and far planes (OpenGL NDC z = -1 and 1).
+    // Unproject the image position: on the far plane (NDC z = 1) for the direction from a
+    // pinhole, on the near plane (z = -1) for an orthographic ray's origin.
     const float nx = 2 * x / static_cast<float>(width) - 1, ny = 1 - 2 * y / static_cast<float>(height);
-    const Vec3 near_cam = transform_point(m.camera_from_clip, {nx, ny, -1});
-    const Vec3 far_cam = transform_point(m.camera_from_clip, {nx, ny, 1});
     Ray r;
     if (c.type == Camera::Type::perspective) {
+        const Vec3 far_cam = transform_point(m.camera_from_clip, {nx, ny, 1});
         r.origin = c.position;
         r.direction = normalize(transform_vector(m.world_from_camera, far_cam));
         if (c.aperture > 0) {
@@ -126,6 +126,7 @@ Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int w
             r.direction = normalize(focal_point - r.origin);
         }
     } else {
+        const Vec3 near_cam = transform_point(m.camera_from_clip, {nx, ny, -1});
         r.origin = transform_point(m.world_from_camera, near_cam);
         r.direction = m.forward;
     }

@@ -8,7 +8,9 @@
 
 #include <embree3/rtcore.h>
 
+#include "math/simd.h"
 #include "shade/trace.h"
+#include "shading/lighting_kernel.h"
 #include "surface.h"
 
 namespace shade {
@@ -204,8 +206,15 @@ struct TraceScene::Impl {
         }
     }
 
-    // The hit Embree found along `ray` (distance t, geometry, primitive, barycentrics u, v).
-    SurfaceHit hit_from(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v) const;
+    // The hit Embree found along `ray` (distance t, geometry, primitive, barycentrics u, v),
+    // written into `h` (value-initialised).
+    void hit_from(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v, SurfaceHit& h) const;
+    // The hits of a packet's valid lanes, as hit_from gives them lane by lane (the same bits).
+    void packet_hits(const Ray* rays, const RTCRayHit16& rh, const int* valid, std::optional<SurfaceHit>* hits) const;
+    // hit_from's parts: a mesh hit's texture coordinates and tangent frame (meshes with uvs,
+    // after the barycentrics), and the whole hit on an exact sphere (after t).
+    static void mesh_uv(const MeshGeom& g, SurfaceHit& h);
+    static void sphere_hit(const SphereGeom& s, const Ray& ray, SurfaceHit& h);
 };
 
 TraceScene::TraceScene(const Scene& scene) : m_impl(std::make_unique<Impl>(scene)) {}
@@ -229,9 +238,119 @@ RTCRay to_rtc(const Ray& ray, float t_max) {
 }
 } // namespace
 
-SurfaceHit TraceScene::Impl::hit_from(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u,
-                                      float v) const {
-    SurfaceHit h;
+namespace {
+using kernel::V3;
+
+// The lane helpers the triangle hit needs, for one lane (float) or eight (simd::f32x8).
+[[gnu::always_inline]] inline float root(float x) { return std::sqrt(x); }
+[[gnu::always_inline]] inline simd::f32x8 root(simd::f32x8 x) {
+    for (int i = 0; i < simd::kLanes; ++i) x[i] = std::sqrt(x[i]); // std::sqrt's rounding, lane by lane
+    return x;
+}
+[[gnu::always_inline]] inline float magnitude(float x) { return std::abs(x); }
+[[gnu::always_inline]] inline simd::f32x8 magnitude(simd::f32x8 x) {
+    return fast::from_bits(fast::bits(x) & 0x7fffffff); // std::abs: the sign bit cleared
+}
+template <class F> [[gnu::always_inline]] inline V3<F> magnitude(V3<F> a) {
+    return {magnitude(a.x), magnitude(a.y), magnitude(a.z)};
+}
+template <class F> [[gnu::always_inline]] inline V3<F> cross(V3<F> a, V3<F> b) {
+    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+// shade::normalize: a zero vector stays zero.
+template <class F> [[gnu::always_inline]] inline V3<F> unit(V3<F> a) {
+    const F len2 = kernel::dot(a, a);
+    const auto ok = len2 > 0.0f;
+    return kernel::select3(ok, a * (1.0f / root(fast::select(ok, len2, F{} + 1.0f))), V3<F>{F{}, F{}, F{}});
+}
+
+// What a hit on a triangle gives, for one lane or eight.
+template <class F> struct TriangleHit { V3<F> p, p_error, ng, n, p_smooth[2]; };
+
+// The hit at barycentrics (1 - u - v, u, v) of the triangle with vertices `vp` and vertex normals
+// `vn`: written once for the single-ray hit_from (F = float) and the packets' (F = f32x8), so
+// both give the same bits.
+template <class F>
+[[gnu::always_inline]] inline TriangleHit<F> triangle_hit(const V3<F> (&vp)[3], const V3<F> (&vn)[3], F u, F v) {
+    TriangleHit<F> h;
+    const F w = 1.0f - u - v;
+    const F b[3] = {w, u, v};
+    // The hit from barycentrics, with its error bound (PBR 4th ed., 6.8.4).
+    h.p = vp[0] * w + vp[1] * u + vp[2] * v;
+    h.p_error = (magnitude(vp[0] * w) + magnitude(vp[1] * u) + magnitude(vp[2] * v)) * (F{} + gamma_bound(7));
+    h.ng = unit(cross(vp[1] - vp[0], vp[2] - vp[0]));
+    const V3<F> n = unit(vn[0] * w + vn[1] * u + vn[2] * v);
+    h.n = kernel::select3(kernel::dot(n, n) == 0.0f, h.ng, n);
+    h.ng = kernel::select3(kernel::dot(h.ng, h.n) < 0.0f, -h.ng, h.ng); // trust the mesh's normals over its winding
+    // Hanika 2021, "Hacking the shadow terminator" (Ray Tracing Gems II, ch. 4): project p onto
+    // the tangent plane of each vertex it lies below, and blend with the barycentrics. Done for
+    // both sides, for rays leaving the front (vertex normals) or the back (their negation).
+    h.p_smooth[0] = h.p_smooth[1] = h.p;
+    for (int k = 0; k < 3; ++k) {
+        const F d = kernel::dot(h.p - vp[k], vn[k]);
+        h.p_smooth[0] = h.p_smooth[0] - vn[k] * (b[k] * fast::select(d < 0.0f, d, F{})); // std::min(0, d)
+        h.p_smooth[1] = h.p_smooth[1] - vn[k] * (b[k] * fast::select(0.0f < d, d, F{})); // std::max(0, d)
+    }
+    return h;
+}
+
+constexpr int kPacket = TraceScene::kPacket;
+static_assert(kPacket % simd::kLanes == 0);
+// A packet's triangle hits in structure of arrays: [vertex][axis][lane] in, [axis][lane] out.
+struct TriangleLanes {
+    alignas(32) float p[3][3][kPacket], n[3][3][kPacket], u[kPacket], v[kPacket];
+};
+struct TriangleHitLanes {
+    alignas(32) float p[3][kPacket], p_error[3][kPacket], ng[3][kPacket], n[3][kPacket], p_smooth[2][3][kPacket];
+};
+
+SHADE_SIMD_KERNEL void triangle_hit_lanes(const TriangleLanes& in, TriangleHitLanes& out) {
+    using F = simd::f32x8;
+    const auto load3 = [](const float(&a)[3][kPacket], int i) {
+        return V3<F>{simd::load(a[0] + i), simd::load(a[1] + i), simd::load(a[2] + i)};
+    };
+    const auto store3 = [](float(&a)[3][kPacket], int i, V3<F> x) {
+        simd::store(a[0] + i, x.x);
+        simd::store(a[1] + i, x.y);
+        simd::store(a[2] + i, x.z);
+    };
+    for (int i = 0; i < kPacket; i += simd::kLanes) {
+        const V3<F> vp[3] = {load3(in.p[0], i), load3(in.p[1], i), load3(in.p[2], i)};
+        const V3<F> vn[3] = {load3(in.n[0], i), load3(in.n[1], i), load3(in.n[2], i)};
+        const TriangleHit<F> h = triangle_hit(vp, vn, simd::load(in.u + i), simd::load(in.v + i));
+        store3(out.p, i, h.p);
+        store3(out.p_error, i, h.p_error);
+        store3(out.ng, i, h.ng);
+        store3(out.n, i, h.n);
+        store3(out.p_smooth[0], i, h.p_smooth[0]);
+        store3(out.p_smooth[1], i, h.p_smooth[1]);
+    }
+}
+
+V3<float> v3(Vec3 a) { return {a.x, a.y, a.z}; }
+Vec3 vec3(V3<float> a) { return {a.x, a.y, a.z}; }
+} // namespace
+
+void TraceScene::Impl::mesh_uv(const MeshGeom& g, SurfaceHit& h) {
+    const std::uint32_t* i = &(*g.indices)[3 * h.primitive];
+    const float w = h.barycentric.x, u = h.barycentric.y, v = h.barycentric.z;
+    const Vec3 p0 = g.position[i[0]], p1 = g.position[i[1]], p2 = g.position[i[2]];
+    const Vec2 t0 = (*g.uvs)[i[0]], t1 = (*g.uvs)[i[1]], t2 = (*g.uvs)[i[2]];
+    h.uv = t0 * w + t1 * u + t2 * v;
+    const float uv_area = 0.5f * std::abs((t1.x - t0.x) * (t2.y - t0.y) - (t2.x - t0.x) * (t1.y - t0.y));
+    const float area = 0.5f * length(cross(p1 - p0, p2 - p0));
+    h.uv_per_area = area > 0 ? uv_area / area : 0;
+    if (!g.tangent.empty()) {
+        const Vec4 a = g.tangent[i[0]], b = g.tangent[i[1]], c = g.tangent[i[2]];
+        h.frame = {normalize(Vec3{a.x, a.y, a.z} * w + Vec3{b.x, b.y, b.z} * u + Vec3{c.x, c.y, c.z} * v),
+                   a.w < 0 ? -1.0f : 1.0f};
+    } else {
+        h.frame = triangle_tangent(p0, p1, p2, t0, t1, t2);
+    }
+}
+
+void TraceScene::Impl::hit_from(const Ray& ray, float t, unsigned geom_id, unsigned prim_id, float u, float v,
+                                SurfaceHit& h) const {
     h.t = t;
     h.primitive = prim_id;
     const GeomRef ref = geoms[geom_id];
@@ -239,57 +358,90 @@ SurfaceHit TraceScene::Impl::hit_from(const Ray& ray, float t, unsigned geom_id,
         const MeshGeom& g = meshes[ref.index];
         h.object = g.object;
         const std::uint32_t* i = &(*g.indices)[3 * h.primitive];
-        const float w = 1 - u - v;
-        h.barycentric = {w, u, v};
-        const Vec3 p0 = g.position[i[0]], p1 = g.position[i[1]], p2 = g.position[i[2]];
-        // The hit from barycentrics, with its error bound (PBR 4th ed., 6.8.4).
-        h.p = p0 * w + p1 * u + p2 * v;
-        h.p_error = (abs(p0 * w) + abs(p1 * u) + abs(p2 * v)) * gamma_bound(7);
-        h.ng = normalize(cross(p1 - p0, p2 - p0));
-        h.n = normalize(g.normal[i[0]] * w + g.normal[i[1]] * u + g.normal[i[2]] * v);
-        if (dot(h.n, h.n) == 0) h.n = h.ng;
-        if (dot(h.ng, h.n) < 0) h.ng = -h.ng; // trust the mesh's normals over its winding
-        // Hanika 2021, "Hacking the shadow terminator" (Ray Tracing Gems II, ch. 4): project p onto
-        // the tangent plane of each vertex it lies below, and blend with the barycentrics. Done for
-        // both sides, for rays leaving the front (vertex normals) or the back (their negation).
-        const Vec3 vn[3] = {g.normal[i[0]], g.normal[i[1]], g.normal[i[2]]};
-        const Vec3 vp[3] = {p0, p1, p2};
-        h.p_smooth[0] = h.p_smooth[1] = h.p;
-        for (int k = 0; k < 3; ++k) {
-            const float d = dot(h.p - vp[k], vn[k]);
-            h.p_smooth[0] -= vn[k] * (h.barycentric[k] * std::min(0.0f, d));
-            h.p_smooth[1] -= vn[k] * (h.barycentric[k] * std::max(0.0f, d));
-        }
-        if (!g.uvs->empty()) {
-            const Vec2 t0 = (*g.uvs)[i[0]], t1 = (*g.uvs)[i[1]], t2 = (*g.uvs)[i[2]];
-            h.uv = t0 * w + t1 * u + t2 * v;
-            const float uv_area = 0.5f * std::abs((t1.x - t0.x) * (t2.y - t0.y) - (t2.x - t0.x) * (t1.y - t0.y));
-            const float area = 0.5f * length(cross(p1 - p0, p2 - p0));
-            h.uv_per_area = area > 0 ? uv_area / area : 0;
-            if (!g.tangent.empty()) {
-                const Vec4 a = g.tangent[i[0]], b = g.tangent[i[1]], c = g.tangent[i[2]];
-                h.frame = {normalize(Vec3{a.x, a.y, a.z} * w + Vec3{b.x, b.y, b.z} * u + Vec3{c.x, c.y, c.z} * v),
-                           a.w < 0 ? -1.0f : 1.0f};
-            } else {
-                h.frame = triangle_tangent(p0, p1, p2, t0, t1, t2);
-            }
-        }
+        const V3<float> vp[3] = {v3(g.position[i[0]]), v3(g.position[i[1]]), v3(g.position[i[2]])};
+        const V3<float> vn[3] = {v3(g.normal[i[0]]), v3(g.normal[i[1]]), v3(g.normal[i[2]])};
+        const TriangleHit<float> th = triangle_hit(vp, vn, u, v);
+        h.barycentric = {1 - u - v, u, v};
+        h.p = vec3(th.p);
+        h.p_error = vec3(th.p_error);
+        h.ng = vec3(th.ng);
+        h.n = vec3(th.n);
+        h.p_smooth[0] = vec3(th.p_smooth[0]);
+        h.p_smooth[1] = vec3(th.p_smooth[1]);
+        if (!g.uvs->empty()) mesh_uv(g, h);
     } else {
-        const SphereGeom& s = spheres[ref.index];
-        h.object = s.object;
-        // Reproject the hit onto the exact sphere in object space (PBR 4th ed., 6.8.5).
-        Vec3 po = transform_point(s.object_from_world, ray.origin + ray.direction * h.t);
-        po = po * (s.radius / length(po));
-        const Vec3 po_error = abs(po) * gamma_bound(5);
-        h.p = transform_point(s.world_from_object, po);
-        const Vec3 translation{s.world_from_object.m[0][3], s.world_from_object.m[1][3], s.world_from_object.m[2][3]};
-        h.p_error = abs_transform(s.world_from_object, po_error) +
-                    (abs_transform(s.world_from_object, abs(po)) + abs(translation)) * gamma_bound(3);
-        h.ng = h.n = normalize(transform_vector(s.normal_from_object, po));
-        h.barycentric = {1, 0, 0};
-        h.p_smooth[0] = h.p_smooth[1] = h.p; // exact normals: no terminator problem
+        sphere_hit(spheres[ref.index], ray, h);
     }
-    return h;
+}
+
+void TraceScene::Impl::sphere_hit(const SphereGeom& s, const Ray& ray, SurfaceHit& h) {
+    h.object = s.object;
+    // Reproject the hit onto the exact sphere in object space (PBR 4th ed., 6.8.5).
+    Vec3 po = transform_point(s.object_from_world, ray.origin + ray.direction * h.t);
+    po = po * (s.radius / length(po));
+    const Vec3 po_error = abs(po) * gamma_bound(5);
+    h.p = transform_point(s.world_from_object, po);
+    const Vec3 translation{s.world_from_object.m[0][3], s.world_from_object.m[1][3], s.world_from_object.m[2][3]};
+    h.p_error = abs_transform(s.world_from_object, po_error) +
+                (abs_transform(s.world_from_object, abs(po)) + abs(translation)) * gamma_bound(3);
+    h.ng = h.n = normalize(transform_vector(s.normal_from_object, po));
+    h.barycentric = {1, 0, 0};
+    h.p_smooth[0] = h.p_smooth[1] = h.p; // exact normals: no terminator problem
+}
+
+void TraceScene::Impl::packet_hits(const Ray* rays, const RTCRayHit16& rh, const int* valid,
+                                   std::optional<SurfaceHit>* hits) const {
+    // The lanes on meshes: their vertices gathered, then every hit's point, error bound, normals
+    // and shadow-terminator points eight lanes at a time; the lanes on spheres one by one.
+    TriangleLanes in;
+    unsigned on_mesh = 0;
+    for (int k = 0; k < kPacket; ++k) {
+        const unsigned geom_id = rh.hit.geomID[k];
+        if (!valid[k] || geom_id == RTC_INVALID_GEOMETRY_ID) {
+            hits[k].reset();
+            in.u[k] = in.v[k] = 0;
+            for (int j = 0; j < 3; ++j)
+                for (int a = 0; a < 3; ++a) in.p[j][a][k] = in.n[j][a][k] = 0;
+            continue;
+        }
+        SurfaceHit& h = hits[k].emplace();
+        h.t = rh.ray.tfar[k];
+        h.primitive = rh.hit.primID[k];
+        const GeomRef ref = geoms[geom_id];
+        if (ref.kind != Kind::mesh) {
+            sphere_hit(spheres[ref.index], rays[k], h);
+            continue;
+        }
+        on_mesh |= 1u << k;
+        const MeshGeom& g = meshes[ref.index];
+        h.object = g.object;
+        const float u = rh.hit.u[k], v = rh.hit.v[k];
+        h.barycentric = {1 - u - v, u, v};
+        in.u[k] = u;
+        in.v[k] = v;
+        const std::uint32_t* i = &(*g.indices)[3 * h.primitive];
+        for (int j = 0; j < 3; ++j) {
+            const Vec3 p = g.position[i[j]], n = g.normal[i[j]];
+            in.p[j][0][k] = p.x, in.p[j][1][k] = p.y, in.p[j][2][k] = p.z;
+            in.n[j][0][k] = n.x, in.n[j][1][k] = n.y, in.n[j][2][k] = n.z;
+        }
+    }
+    if (!on_mesh) return;
+    TriangleHitLanes out;
+    triangle_hit_lanes(in, out);
+    const auto get = [](const float(&a)[3][kPacket], unsigned k) { return Vec3{a[0][k], a[1][k], a[2][k]}; };
+    for (unsigned m = on_mesh; m; m &= m - 1) {
+        const auto k = static_cast<unsigned>(std::countr_zero(m));
+        SurfaceHit& h = *hits[k];
+        h.p = get(out.p, k);
+        h.p_error = get(out.p_error, k);
+        h.ng = get(out.ng, k);
+        h.n = get(out.n, k);
+        h.p_smooth[0] = get(out.p_smooth[0], k);
+        h.p_smooth[1] = get(out.p_smooth[1], k);
+        const MeshGeom& g = meshes[geoms[rh.hit.geomID[k]].index];
+        if (!g.uvs->empty()) mesh_uv(g, h);
+    }
 }
 
 std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) const {
@@ -300,7 +452,9 @@ std::optional<SurfaceHit> TraceScene::intersect(const Ray& ray, float t_max) con
     rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(m_impl->rtc, &ctx, &rh);
     if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-    return m_impl->hit_from(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v);
+    std::optional<SurfaceHit> h(std::in_place);
+    m_impl->hit_from(ray, rh.ray.tfar, rh.hit.geomID, rh.hit.primID, rh.hit.u, rh.hit.v, *h);
+    return h;
 }
 
 bool TraceScene::occluded(const Ray& ray, float t_max) const {
@@ -351,11 +505,7 @@ void TraceScene::intersect_packet(const Ray* rays, unsigned active, std::optiona
     to_rtc_packet(rays, nullptr, active, rh.ray, valid);
     for (int k = 0; k < kPacket; ++k) rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect16(valid, m_impl->rtc, &ctx, &rh);
-    for (int k = 0; k < kPacket; ++k)
-        hits[k] = valid[k] && rh.hit.geomID[k] != RTC_INVALID_GEOMETRY_ID
-                      ? std::optional<SurfaceHit>(m_impl->hit_from(rays[k], rh.ray.tfar[k], rh.hit.geomID[k],
-                                                                   rh.hit.primID[k], rh.hit.u[k], rh.hit.v[k]))
-                      : std::nullopt;
+    m_impl->packet_hits(rays, rh, valid, hits);
 }
 
 void TraceScene::occluded_packet(const Ray* rays, const float* t_max, unsigned active, bool* blocked) const {
@@ -369,6 +519,45 @@ void TraceScene::occluded_packet(const Ray* rays, const float* t_max, unsigned a
     alignas(64) RTCRay16 r;
     alignas(64) int valid[kPacket];
     to_rtc_packet(rays, t_max, active, r, valid);
+    rtcOccluded16(valid, m_impl->rtc, &ctx, &r);
+    for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
+}
+
+void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* blocked) const {
+    const auto ray = [&](int k) {
+        return Ray{{rays.ox[k], rays.oy[k], rays.oz[k]}, {rays.dx[k], rays.dy[k], rays.dz[k]}};
+    };
+    if (std::popcount(active) < kMinPacketLanes) {
+        for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(ray(k), rays.t_max[k]);
+        return;
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    alignas(64) RTCRay16 r;
+    alignas(64) int valid[kPacket];
+    constexpr std::size_t lanes = sizeof(float) * kPacket;
+    std::memcpy(r.org_x, rays.ox, lanes);
+    std::memcpy(r.org_y, rays.oy, lanes);
+    std::memcpy(r.org_z, rays.oz, lanes);
+    std::memcpy(r.dir_x, rays.dx, lanes);
+    std::memcpy(r.dir_y, rays.dy, lanes);
+    std::memcpy(r.dir_z, rays.dz, lanes);
+    std::memcpy(r.tfar, rays.t_max, lanes);
+    const auto first = static_cast<unsigned>(std::countr_zero(active));
+    for (int k = 0; k < kPacket; ++k) {
+        valid[k] = (active >> k) & 1 ? -1 : 0;
+        r.tnear[k] = 0;
+        r.time[k] = 0;
+        r.mask[k] = 0xFFFFFFFFu;
+        r.id[k] = 0;
+        r.flags[k] = 0;
+        if (!valid[k]) { // inactive lanes: a copy of an active one (whatever the caller left there)
+            r.org_x[k] = rays.ox[first], r.org_y[k] = rays.oy[first], r.org_z[k] = rays.oz[first];
+            r.dir_x[k] = rays.dx[first], r.dir_y[k] = rays.dy[first], r.dir_z[k] = rays.dz[first];
+            r.tfar[k] = rays.t_max[first];
+        }
+    }
     rtcOccluded16(valid, m_impl->rtc, &ctx, &r);
     for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
 }

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <bit>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -326,11 +327,14 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
         b.nx[k] = n.x, b.ny[k] = n.y, b.nz[k] = n.z;
         b.vx[k] = v.x, b.vy[k] = v.y, b.vz[k] = v.z;
     }
-    // Per light: its incidence at every lane, the shadow rays of the lanes it lights, cast together.
+    // Per light: its incidence at every lane, the shadow rays of the lanes it lights, cast together
+    // as lanes (every hit's one origin, the light's directions and distances as incidence_lanes
+    // wrote them).
     const std::size_t nlights = m_light_params.size();
     IncidenceLanes inc[kMaxBatchLights];
-    Ray shadow[N];
-    float distance[N]{};
+    TraceScene::RayLanes shadow;
+    for (int k = 0; k < N; ++k) shadow.ox[k] = origin[k].x, shadow.oy[k] = origin[k].y, shadow.oz[k] = origin[k].z;
+    constexpr std::size_t lanes_size = sizeof(float) * N;
     bool blocked[N];
     for (std::size_t i = 0; i < nlights; ++i) {
         IncidenceLanes& c = inc[i];
@@ -341,12 +345,15 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
             if (!((active >> k) & 1)) continue;
             const Vec3 l{c.lx[k], c.ly[k], c.lz[k]};
             if (lambert(sp[k].n, l) <= 0 || c.attenuation[k] * c.spot[k] == 0) continue;
-            shadow[k] = {origin[k], l};
-            distance[k] = c.distance[k];
             lanes |= 1u << k;
         }
+        if (!lanes) continue;
+        std::memcpy(shadow.dx, c.lx, lanes_size);
+        std::memcpy(shadow.dy, c.ly, lanes_size);
+        std::memcpy(shadow.dz, c.lz, lanes_size);
+        std::memcpy(shadow.t_max, c.distance, lanes_size);
         rays += static_cast<unsigned>(std::popcount(lanes));
-        occluded<N>(shadow, distance, lanes, blocked);
+        m_accel.occluded_packet(shadow, lanes, blocked);
         SHADE_FOR_LANES(k, lanes) if (!blocked[k]) c.scale[k] = c.attenuation[k] * c.spot[k];
     }
     // Then the terms, material by material: the lanes of one the kernel takes eight at a time, the
