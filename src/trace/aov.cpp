@@ -89,7 +89,8 @@ std::vector<AovImage> render_aovs(const Scene& scene, const RenderOptions& opt, 
                     const std::optional<SurfaceHit> hit = accel.intersect(ray);
                     if (!hit) continue;
                     detail::SurfacePoint sp;
-                    detail::surface_point(scene, *hit, ray.direction, 0, sp);
+                    std::optional<Material> textured;
+                    detail::surface_point(scene, *hit, ray.direction, 0, sp, textured);
                     const Material& m = sp.material();
                     const Vec3 n = sp.n, v = sp.v;
                     const bool front = sp.front;

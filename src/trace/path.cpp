@@ -137,6 +137,7 @@ struct PathTracer::Impl {
         Vec3 prev_p{};
         float travelled = 0;
         detail::SurfacePoint sp;
+        std::optional<Material> textured;
         for (int depth = 0;; ++depth) {
             ++n_rays;
             const std::optional<SurfaceHit> hit = accel->intersect(ray);
@@ -149,7 +150,7 @@ struct PathTracer::Impl {
                 break;
             }
             travelled += hit->t;
-            detail::surface_point(scene, *hit, ray.direction, footprint.side(travelled), sp);
+            detail::surface_point(scene, *hit, ray.direction, footprint.side(travelled), sp, textured);
             const Material& m = sp.material();
             // The segment just travelled was inside this object's medium: Beer-Lambert.
             if (!sp.front && max_component(m.absorption) > 0) beta *= detail::exp(m.absorption * -hit->t);

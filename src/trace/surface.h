@@ -39,24 +39,39 @@ struct SurfacePoint {
     bool front = true; ///< the ray arrives on the side the surface's normal faces
     Vec3 ng, n, v;     ///< geometric and shading normals on the ray's side; v = -ray direction
     const Material* base = nullptr;
-    std::optional<Material> with_textures; // the base with its textures looked up, when it has any
+    /// the base with its textures looked up (in storage the caller keeps), when it has any
+    const Material* with_textures = nullptr;
     const Material& material() const { return with_textures ? *with_textures : *base; }
 };
 
-/// The surface point of `hit` for a ray along `dir`; `footprint` is the world-space side of the
-/// sample's footprint at the hit (0: the finest mip level).
-inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, float footprint, SurfacePoint& sp) {
+/// The surface point of `hit` for a ray along `dir` without its textures: sides, normals, base
+/// material. Then, where needs_textures(sp, hit) says so, add_textures.
+inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, SurfacePoint& sp) {
     sp.v = -dir;
     sp.front = dot(hit.ng, sp.v) >= 0;
     sp.ng = sp.front ? hit.ng : -hit.ng;
     sp.n = sp.front ? hit.n : -hit.n;
     sp.base = &scene.materials[scene.objects[hit.object].material];
-    sp.with_textures.reset();
-    if (has_textures(*sp.base) && hit.uv_per_area > 0) {
-        const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
-        sp.with_textures = textured(*sp.base, hit.uv, lod);
-        sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);
-    }
+    sp.with_textures = nullptr;
+}
+/// Whether the hit's material has textures to look up.
+inline bool needs_textures(const SurfacePoint& sp, const SurfaceHit& hit) {
+    return has_textures(*sp.base) && hit.uv_per_area > 0;
+}
+/// The textures of sp's material at the hit, into `storage` (which must outlive sp's use), and
+/// the normal map; `footprint` is the world-space side of the sample's footprint at the hit (0:
+/// the finest mip level).
+inline void add_textures(const SurfaceHit& hit, float footprint, SurfacePoint& sp, std::optional<Material>& storage) {
+    const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
+    storage = textured(*sp.base, hit.uv, lod);
+    sp.with_textures = &*storage;
+    sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);
+}
+/// Both: the whole surface point, its textured material (if any) in `storage`.
+inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, float footprint, SurfacePoint& sp,
+                          std::optional<Material>& storage) {
+    surface_point(scene, hit, dir, sp);
+    if (needs_textures(sp, hit)) add_textures(hit, footprint, sp, storage);
 }
 
 /// Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe

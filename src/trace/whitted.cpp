@@ -101,6 +101,43 @@ SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightPara
 
 } // namespace
 
+// N elements of T left uninitialised: a batch's per-lane values, each written (lane by lane, as
+// the masks say) before it is read. Zeroing them (Vec3's default) cost about 2% of a frame.
+template <class T, int N> class Scratch {
+  public:
+    Scratch() {}
+    operator T*() { return m_v; }
+    operator const T*() const { return m_v; }
+
+  private:
+    union {
+        T m_v[N];
+    };
+};
+
+// Storage for the materials of a batch's lanes, each constructed when first asked for (the lanes
+// with textures; most hits have none, and a Material is 500 bytes).
+template <int N> class LaneMaterials {
+  public:
+    LaneMaterials() {}
+    ~LaneMaterials() {
+        for (unsigned m = m_made; m; m &= m - 1) std::destroy_at(&m_v[std::countr_zero(m)]);
+    }
+    LaneMaterials(const LaneMaterials&) = delete;
+    LaneMaterials& operator=(const LaneMaterials&) = delete;
+    std::optional<Material>& operator[](unsigned k) {
+        if (!((m_made >> k) & 1)) std::construct_at(&m_v[k]);
+        m_made |= 1u << k;
+        return m_v[k];
+    }
+
+  private:
+    unsigned m_made = 0;
+    union {
+        std::optional<Material> m_v[N];
+    };
+};
+
 // The set lanes of a batch, lowest first.
 #define SHADE_FOR_LANES(k, mask)                                                                                       \
     for (unsigned k##_m = (mask), k = 0; k##_m; k##_m &= k##_m - 1)                                                    \
@@ -133,7 +170,8 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         hit[0] = m_accel.intersect(ray[0]);
     else
         m_accel.intersect_packet(ray, active, hit);
-    SurfacePoint sp[N];
+    Scratch<SurfacePoint, N> sp;
+    LaneMaterials<N> textured; // the textured materials of the lanes that have any
     const SurfaceHit* h[N];
     unsigned lit = 0; // the lanes that hit a surface
     SHADE_FOR_LANES(k, active) {
@@ -144,9 +182,11 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         }
         lit |= 1u << k;
         h[k] = &*hit[k];
-        surface_point(m_scene, *hit[k], ray[k].direction, footprint(travelled[k] + hit[k]->t), sp[k]);
+        surface_point(m_scene, *hit[k], ray[k].direction, sp[k]);
+        if (needs_textures(sp[k], *hit[k]))
+            add_textures(*hit[k], footprint(travelled[k] + hit[k]->t), sp[k], textured[k]);
     }
-    ShadingTerms terms[N];
+    Scratch<ShadingTerms, N> terms;
     local<N>(h, sp, lit, rng, rays, terms);
     SHADE_FOR_LANES(k, lit) out[k] = terms[k].total();
 
@@ -154,8 +194,8 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         // The mirror and refraction rays of every lane, then each set traced as a batch: every
         // lane still meets its random numbers in the order a single ray would (its local model,
         // its reflection's subtree, its refraction's subtree).
-        Ray reflected[N], refracted[N];
-        Rgb w_reflect[N], w_transmit[N], w_path[N];
+        Scratch<Ray, N> reflected, refracted;
+        Scratch<Rgb, N> w_reflect, w_transmit, w_path;
         float next_travelled[N];
         unsigned reflect_lanes = 0, refract_lanes = 0;
         SHADE_FOR_LANES(k, lit) {
@@ -187,7 +227,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         }
         const auto trace = [&](const Ray* next, unsigned lanes, const Rgb* w) {
             if (!lanes) return;
-            Rgb got[N];
+            Scratch<Rgb, N> got;
             SHADE_FOR_LANES(k, lanes) w_path[k] = weight[k] * w[k];
             if constexpr (N > 1) {
                 // A batch goes on while enough lanes follow and the recursion is shallow (its
@@ -231,11 +271,11 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
     }
     if (!active) return;
     // Per light (or light sample): each lane's shadow ray, then all of them cast together.
-    Ray shadow[N];
+    Scratch<Ray, N> shadow;
     float distance[N]{};
     bool blocked[N];
-    LightIncidence inc[N];
-    Vec3 origin[N]; // one shadow-ray origin per hit serves every light (surface.h)
+    Scratch<LightIncidence, N> inc;
+    Scratch<Vec3, N> origin; // one shadow-ray origin per hit serves every light (surface.h)
     SHADE_FOR_LANES(k, active) origin[k] = shadow_origin(*h[k], sp[k].ng, sp[k].front);
     const auto cast = [&](unsigned lanes) {
         rays += static_cast<unsigned>(std::popcount(lanes));
@@ -289,7 +329,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
         // by its radiance, stratified; each unblocked one adds f L cos / pdf, which in the lecture's
         // units is add_light_direct with colour L and weight 1 / (pi pdf count).
         const int count = m_opt.light_samples;
-        Rgb l[N];
+        Scratch<Rgb, N> l;
         float pdf[N];
         for (int s = 0; s < count; ++s) {
             unsigned lanes = 0;
@@ -333,7 +373,10 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
     const std::size_t nlights = m_light_params.size();
     IncidenceLanes inc[kMaxBatchLights];
     TraceScene::RayLanes shadow;
-    for (int k = 0; k < N; ++k) shadow.ox[k] = origin[k].x, shadow.oy[k] = origin[k].y, shadow.oz[k] = origin[k].z;
+    for (int k = 0; k < N; ++k) {
+        const Vec3 o = (active >> k) & 1 ? origin[k] : Vec3{};
+        shadow.ox[k] = o.x, shadow.oy[k] = o.y, shadow.oz[k] = o.z;
+    }
     constexpr std::size_t lanes_size = sizeof(float) * N;
     bool blocked[N];
     for (std::size_t i = 0; i < nlights; ++i) {
@@ -412,7 +455,7 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
         for (int bx = x0; bx < x1; bx += bw) {
             unsigned active = 0;
             std::uint64_t pixel[N];
-            Rgb sum[N], weight[N];
+            Scratch<Rgb, N> sum, weight;
             int covered[N];
             float travelled[N];
             for (int k = 0; k < N; ++k) {
@@ -426,8 +469,8 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
             }
             for (int s = 0; s < opt.spp; ++s) {
                 Rng rng[N];
-                Ray ray[N];
-                Rgb l[N];
+                Scratch<Ray, N> ray;
+                Scratch<Rgb, N> l;
                 bool hit[N];
                 SHADE_FOR_LANES(k, active) {
                     rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
