@@ -611,10 +611,10 @@ TEST(TracePackets, SameHitsAsOneRayAtATime) {
 }
 
 TEST(TracePackets, PacketHitsAreTheSingleRayHitsBitForBit) {
-    // intersect_packet builds the hits of its mesh lanes eight at a time (structure of arrays);
-    // intersect builds one at a time. Where Embree reports the same distance and barycentrics for
-    // a ray both ways, every field of the hit must be the same float, bit for bit: point, error
-    // bound, normals, shadow-terminator points, texture coordinates.
+    // intersect_packet builds the hits of its mesh lanes eight at a time (structure of arrays) and
+    // finds the roots of the exact spheres four lanes at a time; intersect does both one at a time. Where Embree
+    // reports the same distance and barycentrics for a ray both ways, every field of the hit must be the same float,
+    // bit for bit: point, error bound, normals, shadow-terminator points, texture coordinates.
     const Scene s = packet_scene();
     const TraceScene accel(s);
     std::uint64_t state = 777;
@@ -645,6 +645,10 @@ TEST(TracePackets, PacketHitsAreTheSingleRayHitsBitForBit) {
             mesh_hits += !sphere;
             const auto one = accel.intersect(rays[k]);
             ASSERT_TRUE(one);
+            // The roots of the exact spheres are ours both ways (four lanes at a time in a packet).
+            if (sphere && one->object == h[k]->object)
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(one->t), std::bit_cast<std::uint32_t>(h[k]->t))
+                    << batch << " " << k;
             if (std::bit_cast<std::uint32_t>(one->t) != std::bit_cast<std::uint32_t>(h[k]->t) ||
                 !same(one->barycentric, h[k]->barycentric) || one->primitive != h[k]->primitive ||
                 one->object != h[k]->object)

@@ -27,6 +27,80 @@ Vec3 abs_transform(const Mat4& m, Vec3 v) {
 }
 } // namespace
 
+// The nearest root of |o + t d|^2 = r^2 in object space, in (t_near, t_far), in double
+// precision; t is shared with the world ray since the transform is affine. Written once over
+// lanes: F and D are float and double for one ray, or four of each (the lanes of a packet, the
+// same bits); the result is a mask in D's lanes, t the root where it is set.
+using f32x4 = float __attribute__((vector_size(16)));
+using f64x4 = double __attribute__((vector_size(32)));
+[[gnu::always_inline]] inline double widen(float x) { return x; }
+[[gnu::always_inline]] inline f64x4 widen(f32x4 x) { return __builtin_convertvector(x, f64x4); }
+[[gnu::always_inline]] inline float narrow(double x) { return static_cast<float>(x); }
+[[gnu::always_inline]] inline f32x4 narrow(f64x4 x) { return __builtin_convertvector(x, f32x4); }
+[[gnu::always_inline]] inline double square_root(double x) { return std::sqrt(x); }
+[[gnu::always_inline]] inline f64x4 square_root(f64x4 x) {
+    for (int i = 0; i < 4; ++i) x[i] = std::sqrt(x[i]);
+    return x;
+}
+// Lane-wise m ? a : b (for vectors GCC's ?: is lane-wise).
+template <class M, class T> [[gnu::always_inline]] inline T pick(M m, T a, T b) { return m ? a : b; }
+
+template <class F, class D>
+[[gnu::always_inline]] inline auto sphere_root(const Mat4& mat, float radius, const F (&o_world)[3],
+                                               const F (&d_world)[3], F t_near, F t_far, F& t) {
+    const auto& m = mat.m;
+    // transform_point and transform_vector of shade/math.h.
+    F o[3], d[3];
+    for (int i = 0; i < 3; ++i) {
+        o[i] = m[i][0] * o_world[0] + m[i][1] * o_world[1] + m[i][2] * o_world[2] + m[i][3];
+        d[i] = m[i][0] * d_world[0] + m[i][1] * d_world[1] + m[i][2] * d_world[2];
+    }
+    const F w = m[3][0] * o_world[0] + m[3][1] * o_world[1] + m[3][2] * o_world[2] + m[3][3];
+    const F inv_w = 1.0f / w;
+    for (F& x : o) x = pick(w == 1.0f, x, x * inv_w);
+    const D ox = widen(o[0]), oy = widen(o[1]), oz = widen(o[2]);
+    const D dx = widen(d[0]), dy = widen(d[1]), dz = widen(d[2]);
+    const D a = dx * dx + dy * dy + dz * dz;
+    const D b = ox * dx + oy * dy + oz * dz;
+    const D c = ox * ox + oy * oy + oz * oz - double(radius) * radius;
+    const D disc = b * b - a * c;
+    const auto real = (disc < 0.0) == 0; // NaN goes on, as in a scalar `if (disc < 0) return`
+    const D sq = square_root(pick(disc < 0.0, D{} + 0.0, disc));
+    // Numerically stable roots (Press et al., "Numerical Recipes", 5.6).
+    const D q = pick(b < 0.0, -b + sq, -b - sq);
+    const D t0 = q / a, t1 = pick(q != 0.0, c / q, t0);
+    const auto swap = t0 > t1;
+    const D lo = pick(swap, t1, t0), hi = pick(swap, t0, t1);
+    const D near = widen(t_near), far = widen(t_far);
+    const auto in_lo = (lo > near) & (lo < far), in_hi = (hi > near) & (hi < far);
+    t = narrow(pick(in_lo, lo, hi));
+    return real & (in_lo | in_hi);
+}
+
+// The roots of the lanes of an Embree ray packet (RTCRayN: org_x[n], org_y[n], ...) set in
+// `lanes`, n a multiple of 4 and at most 16, four at a time (skipping fours with none set): bit k
+// of the result set where lane k has one, t[k] then.
+constexpr unsigned kMaxLanes = 16;
+SHADE_SIMD_KERNEL unsigned sphere_root_lanes(const Mat4& m, float radius, const float* ray, unsigned n, unsigned lanes,
+                                             float* t) {
+    unsigned found = 0;
+    for (unsigned i = 0; i < n; i += 4) {
+        if (!((lanes >> i) & 0xF)) continue;
+        const auto get = [&](unsigned field) {
+            f32x4 v;
+            std::memcpy(&v, ray + field * n + i, sizeof v);
+            return v;
+        };
+        // RTCRayN's fields: org_x, org_y, org_z, tnear, dir_x, dir_y, dir_z, time, tfar, ...
+        const f32x4 o[3] = {get(0), get(1), get(2)}, d[3] = {get(4), get(5), get(6)};
+        f32x4 root;
+        const auto hit = sphere_root<f32x4, f64x4>(m, radius, o, d, get(3), get(8), root);
+        std::memcpy(t + i, &root, sizeof root);
+        for (unsigned k = 0; k < 4; ++k) found |= hit[k] ? 1u << (i + k) : 0u;
+    }
+    return found & lanes;
+}
+
 struct TraceScene::Impl {
     struct MeshGeom {
         std::uint32_t object;
@@ -122,29 +196,6 @@ struct TraceScene::Impl {
         geoms[id] = {kind, static_cast<std::uint32_t>(index)};
     }
 
-    // The nearest root of |o + t d|^2 = r^2 in object space, in (t_near, t_far), in double
-    // precision; t is shared with the world ray since the transform is affine.
-    static bool sphere_root(const SphereGeom& s, Vec3 o_world, Vec3 d_world, float t_near, float t_far, float& t) {
-        const Vec3 o = transform_point(s.object_from_world, o_world);
-        const Vec3 d = transform_vector(s.object_from_world, d_world);
-        const double a = double(d.x) * d.x + double(d.y) * d.y + double(d.z) * d.z;
-        const double b = double(o.x) * d.x + double(o.y) * d.y + double(o.z) * d.z;
-        const double c = double(o.x) * o.x + double(o.y) * o.y + double(o.z) * o.z - double(s.radius) * s.radius;
-        const double disc = b * b - a * c;
-        if (disc < 0) return false;
-        const double sq = std::sqrt(disc);
-        // Numerically stable roots (Press et al., "Numerical Recipes", 5.6).
-        const double q = b < 0 ? -b + sq : -b - sq;
-        double t0 = q / a, t1 = q != 0 ? c / q : t0;
-        if (t0 > t1) std::swap(t0, t1);
-        for (double cand : {t0, t1})
-            if (cand > t_near && cand < t_far) {
-                t = static_cast<float>(cand);
-                return true;
-            }
-        return false;
-    }
-
     // A hit on an alpha-masked mesh counts only where the material's alpha reaches its cut-off.
     // Embree asks for one ray or for a packet's lanes (args->N), those where valid[i] is set.
     static void alpha_filter(const RTCFilterFunctionNArguments* args) {
@@ -159,6 +210,27 @@ struct TraceScene::Impl {
         }
     }
 
+    // The lanes of `ray` (Embree's n lanes, those where valid[k] is set) that meet the sphere
+    // in (tnear, tfar), as a bit mask, and their roots in t.
+    static unsigned sphere_roots(const SphereGeom& s, RTCRayN* ray, unsigned n, const int* valid, float* t) {
+        unsigned lanes = 0, found = 0;
+        for (unsigned k = 0; k < n; ++k)
+            if (valid[k]) lanes |= 1u << k;
+        if (n % 4 == 0 && n <= kMaxLanes && std::popcount(lanes) > 1) {
+            found = sphere_root_lanes(s.object_from_world, s.radius, reinterpret_cast<const float*>(ray), n, lanes, t);
+        } else {
+            for (unsigned m = lanes; m; m &= m - 1) {
+                const auto k = static_cast<unsigned>(std::countr_zero(m));
+                const float o[3] = {RTCRayN_org_x(ray, n, k), RTCRayN_org_y(ray, n, k), RTCRayN_org_z(ray, n, k)};
+                const float d[3] = {RTCRayN_dir_x(ray, n, k), RTCRayN_dir_y(ray, n, k), RTCRayN_dir_z(ray, n, k)};
+                if (sphere_root<float, double>(s.object_from_world, s.radius, o, d, RTCRayN_tnear(ray, n, k),
+                                               RTCRayN_tfar(ray, n, k), t[k]))
+                    found |= 1u << k;
+            }
+        }
+        return found;
+    }
+
     static void sphere_bounds(const RTCBoundsFunctionArguments* args) {
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
         Bounds3 b;
@@ -169,20 +241,18 @@ struct TraceScene::Impl {
         *args->bounds_o = {b.lo.x, b.lo.y, b.lo.z, 0, b.hi.x, b.hi.y, b.hi.z, 0};
     }
 
-    // Intersect and occluded callbacks: one ray, or the valid lanes of a packet (args->N).
+    // Intersect and occluded callbacks: one ray, or the valid lanes of a packet (args->N), whose
+    // roots sphere_roots finds four at a time.
     static void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
         const unsigned n = args->N;
         RTCRayN* ray = RTCRayHitN_RayN(args->rayhit, n);
         RTCHitN* hit = RTCRayHitN_HitN(args->rayhit, n);
-        for (unsigned k = 0; k < n; ++k) {
-            if (!args->valid[k]) continue;
-            float t;
-            if (!sphere_root(s, {RTCRayN_org_x(ray, n, k), RTCRayN_org_y(ray, n, k), RTCRayN_org_z(ray, n, k)},
-                             {RTCRayN_dir_x(ray, n, k), RTCRayN_dir_y(ray, n, k), RTCRayN_dir_z(ray, n, k)},
-                             RTCRayN_tnear(ray, n, k), RTCRayN_tfar(ray, n, k), t))
-                continue;
-            RTCRayN_tfar(ray, n, k) = t;
+        alignas(32) float t[kMaxLanes];
+        const unsigned found = sphere_roots(s, ray, n, args->valid, t);
+        for (unsigned m = found; m; m &= m - 1) {
+            const auto k = static_cast<unsigned>(std::countr_zero(m));
+            RTCRayN_tfar(ray, n, k) = t[k];
             RTCHitN_u(hit, n, k) = RTCHitN_v(hit, n, k) = 0;
             // The normal is computed exactly in `hit_from`.
             RTCHitN_Ng_x(hit, n, k) = RTCHitN_Ng_y(hit, n, k) = RTCHitN_Ng_z(hit, n, k) = 0;
@@ -195,15 +265,10 @@ struct TraceScene::Impl {
     static void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
         const auto& s = *static_cast<const SphereGeom*>(args->geometryUserPtr);
         const unsigned n = args->N;
-        RTCRayN* ray = args->ray;
-        for (unsigned k = 0; k < n; ++k) {
-            if (!args->valid[k]) continue;
-            float t;
-            if (sphere_root(s, {RTCRayN_org_x(ray, n, k), RTCRayN_org_y(ray, n, k), RTCRayN_org_z(ray, n, k)},
-                            {RTCRayN_dir_x(ray, n, k), RTCRayN_dir_y(ray, n, k), RTCRayN_dir_z(ray, n, k)},
-                            RTCRayN_tnear(ray, n, k), RTCRayN_tfar(ray, n, k), t))
-                RTCRayN_tfar(ray, n, k) = -INFINITY; // Embree's "occluded" marker
-        }
+        alignas(32) float t[kMaxLanes];
+        const unsigned found = sphere_roots(s, args->ray, n, args->valid, t);
+        for (unsigned m = found; m; m &= m - 1)
+            RTCRayN_tfar(args->ray, n, std::countr_zero(m)) = -INFINITY; // Embree's "occluded" marker
     }
 
     // The hit Embree found along `ray` (distance t, geometry, primitive, barycentrics u, v),
