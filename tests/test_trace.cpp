@@ -9,6 +9,7 @@
 #include <cstring>
 #include <utility>
 
+#include "scene/camera_lanes.h"
 #include "shade/raster.h"
 #include "shade/texture.h"
 #include "shade/trace.h"
@@ -675,6 +676,40 @@ TEST(TracePackets, PacketHitsAreTheSingleRayHitsBitForBit) {
     EXPECT_GT(on_mesh, 1000);
     EXPECT_GT(on_sphere, 100);
     EXPECT_GT(with_uv, 20);
+}
+
+TEST(TracePackets, PinholeLanesAreCameraRaysBitForBit) {
+    // A block's camera rays are generated eight lanes at a time (pinhole_direction over f32x8);
+    // camera_ray gives one. Same directions, bit for bit, over random cameras and positions.
+    std::uint64_t state = 99;
+    const auto uniform = [&] {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<float>(state >> 40) * 0x1p-24f;
+    };
+    for (int cam_index = 0; cam_index < 50; ++cam_index) {
+        Scene s;
+        s.camera.position = {uniform() * 20 - 10, uniform() * 10, uniform() * 20 - 10};
+        s.camera.look_at = {uniform() * 2 - 1, uniform(), uniform() * 2 - 1};
+        s.camera.fov = radians(10 + 150 * uniform());
+        const int width = 1 + static_cast<int>(uniform() * 2000), height = 1 + static_cast<int>(uniform() * 2000);
+        const CameraMatrices cm = camera_matrices(s, width, height);
+        for (int batch = 0; batch < 20; ++batch) {
+            alignas(32) float x[simd::kLanes], y[simd::kLanes];
+            for (int k = 0; k < simd::kLanes; ++k) {
+                x[k] = static_cast<float>(static_cast<int>(uniform() * static_cast<float>(width))) + 0.5f;
+                y[k] = uniform() * static_cast<float>(height);
+            }
+            simd::f32x8 dx, dy, dz;
+            detail::pinhole_direction(cm, simd::load(x), simd::load(y), width, height, dx, dy, dz);
+            for (int k = 0; k < simd::kLanes; ++k) {
+                const Ray r = camera_ray(s.camera, cm, x[k], y[k], width, height);
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(r.direction.x), std::bit_cast<std::uint32_t>(dx[k]));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(r.direction.y), std::bit_cast<std::uint32_t>(dy[k]));
+                EXPECT_EQ(std::bit_cast<std::uint32_t>(r.direction.z), std::bit_cast<std::uint32_t>(dz[k]));
+                EXPECT_NEAR(length(r.direction), 1.0f, 1e-6f);
+            }
+        }
+    }
 }
 
 TEST(TracePackets, SamePictureAsOneRayAtATime) {

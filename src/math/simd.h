@@ -8,6 +8,7 @@
 // through pointers, never vector values, so the two clones share one calling convention.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -66,6 +67,14 @@ using u32x8 = std::uint32_t __attribute__((vector_size(32)));
     std::int32_t r = -1;
     for (int i = 0; i < kLanes; ++i) r &= m[i];
     return r == -1;
+}
+
+// std::sqrt, for one lane or lane by lane: correctly rounded, so a kernel that must give the
+// scalar path's bits can use it (a vector square root would need intrinsics).
+[[gnu::always_inline]] inline float sqrt_exact(float x) { return std::sqrt(x); }
+[[gnu::always_inline]] inline f32x8 sqrt_exact(f32x8 x) {
+    for (int i = 0; i < kLanes; ++i) x[i] = std::sqrt(x[i]);
+    return x;
 }
 
 } // namespace shade::simd

@@ -1,5 +1,7 @@
 // Scene queries, validation and the camera's matrices.
 #include "shade/scene.h"
+
+#include "scene/camera_lanes.h"
 #include "shade/sampling.h"
 
 #include <cmath>
@@ -108,14 +110,10 @@ CameraMatrices camera_matrices(const Camera& c, float aspect, const Bounds3& sce
 }
 
 Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int width, int height, Vec2 lens) {
-    // Unproject the image position: on the far plane (NDC z = 1) for the direction from a
-    // pinhole, on the near plane (z = -1) for an orthographic ray's origin.
-    const float nx = 2 * x / static_cast<float>(width) - 1, ny = 1 - 2 * y / static_cast<float>(height);
     Ray r;
     if (c.type == Camera::Type::perspective) {
-        const Vec3 far_cam = transform_point(m.camera_from_clip, {nx, ny, 1});
         r.origin = c.position;
-        r.direction = normalize(transform_vector(m.world_from_camera, far_cam));
+        detail::pinhole_direction(m, x, y, width, height, r.direction.x, r.direction.y, r.direction.z);
         if (c.aperture > 0) {
             // Thin lens: from a point on the lens through where the pinhole ray meets the plane
             // of focus (PBR 4th ed., 5.2.3).
@@ -126,6 +124,8 @@ Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int w
             r.direction = normalize(focal_point - r.origin);
         }
     } else {
+        // The image position unprojected onto the near plane (OpenGL NDC z = -1).
+        const float nx = 2 * x / static_cast<float>(width) - 1, ny = 1 - 2 * y / static_cast<float>(height);
         const Vec3 near_cam = transform_point(m.camera_from_clip, {nx, ny, -1});
         r.origin = transform_point(m.world_from_camera, near_cam);
         r.direction = m.forward;

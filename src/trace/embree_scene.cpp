@@ -307,11 +307,6 @@ namespace {
 using kernel::V3;
 
 // The lane helpers the triangle hit needs, for one lane (float) or eight (simd::f32x8).
-[[gnu::always_inline]] inline float root(float x) { return std::sqrt(x); }
-[[gnu::always_inline]] inline simd::f32x8 root(simd::f32x8 x) {
-    for (int i = 0; i < simd::kLanes; ++i) x[i] = std::sqrt(x[i]); // std::sqrt's rounding, lane by lane
-    return x;
-}
 [[gnu::always_inline]] inline float magnitude(float x) { return std::abs(x); }
 [[gnu::always_inline]] inline simd::f32x8 magnitude(simd::f32x8 x) {
     return fast::from_bits(fast::bits(x) & 0x7fffffff); // std::abs: the sign bit cleared
@@ -326,7 +321,7 @@ template <class F> [[gnu::always_inline]] inline V3<F> cross(V3<F> a, V3<F> b) {
 template <class F> [[gnu::always_inline]] inline V3<F> unit(V3<F> a) {
     const F len2 = kernel::dot(a, a);
     const auto ok = len2 > 0.0f;
-    return kernel::select3(ok, a * (1.0f / root(fast::select(ok, len2, F{} + 1.0f))), V3<F>{F{}, F{}, F{}});
+    return kernel::select3(ok, a * (1.0f / simd::sqrt_exact(fast::select(ok, len2, F{} + 1.0f))), V3<F>{F{}, F{}, F{}});
 }
 
 // What a hit on a triangle gives, for one lane or eight.

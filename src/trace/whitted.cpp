@@ -14,6 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "scene/camera_lanes.h"
 #include "shade/light_sampling.h"
 #include "shading/batch_shading.h"
 
@@ -443,6 +444,21 @@ template void WhittedIntegrator::radiance<TraceScene::kPacket>(const Ray*, unsig
 
 namespace {
 
+// The directions of a block's pinhole camera rays through image positions (x, y), eight lanes at
+// a time: camera_ray's (pinhole_direction), bit for bit.
+struct CameraLanes {
+    alignas(32) float x[kLanes], y[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
+};
+SHADE_SIMD_KERNEL void pinhole_lanes(const CameraMatrices& cam, int width, int height, CameraLanes& c) {
+    for (int i = 0; i < kLanes; i += simd::kLanes) {
+        simd::f32x8 dx, dy, dz;
+        pinhole_direction(cam, simd::load(c.x + i), simd::load(c.y + i), width, height, dx, dy, dz);
+        simd::store(c.dx + i, dx);
+        simd::store(c.dy + i, dy);
+        simd::store(c.dz + i, dz);
+    }
+}
+
 // The pixels of one tile, in blocks of N (1x1, or 4x4 for packets) traced together.
 template <int N>
 void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const CameraMatrices& cam,
@@ -451,6 +467,7 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
     static_assert(kTile % bw == 0 && kTile % bh == 0);
     const int width = opt.width, height = opt.height;
     const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+    const bool pinhole = opt.spp == 1 && scene.camera.type == Camera::Type::perspective && !(scene.camera.aperture > 0);
     for (int by = y0; by < y1; by += bh)
         for (int bx = x0; bx < x1; bx += bw) {
             unsigned active = 0;
@@ -472,15 +489,30 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
                 Scratch<Ray, N> ray;
                 Scratch<Rgb, N> l;
                 bool hit[N];
-                SHADE_FOR_LANES(k, active) {
-                    rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
-                    // One sample: the pixel centre. More: stratified jittered over the pixel (box filter).
-                    const Vec2 u =
-                        opt.spp == 1 ? Vec2{0.5f, 0.5f} : stratified(s, opt.spp, rng[k].uniform(), rng[k].uniform());
-                    const Vec2 lens =
-                        scene.camera.aperture > 0 ? Vec2{rng[k].uniform(), rng[k].uniform()} : Vec2{0.5f, 0.5f};
-                    ray[k] = camera_ray(scene.camera, cam, static_cast<float>(bx + static_cast<int>(k) % bw) + u.x,
-                                        static_cast<float>(by + static_cast<int>(k) / bw) + u.y, width, height, lens);
+                if (N == kLanes && pinhole) {
+                    // One sample through each pixel centre of a pinhole: the block's directions at once.
+                    CameraLanes c;
+                    for (int k = 0; k < N; ++k) {
+                        c.x[k] = static_cast<float>(bx + k % bw) + 0.5f;
+                        c.y[k] = static_cast<float>(by + k / bw) + 0.5f;
+                    }
+                    pinhole_lanes(cam, width, height, c);
+                    SHADE_FOR_LANES(k, active) {
+                        rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
+                        ray[k] = {scene.camera.position, {c.dx[k], c.dy[k], c.dz[k]}};
+                    }
+                } else {
+                    SHADE_FOR_LANES(k, active) {
+                        rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
+                        // One sample: the pixel centre. More: stratified jittered over the pixel (box filter).
+                        const Vec2 u = opt.spp == 1 ? Vec2{0.5f, 0.5f}
+                                                    : stratified(s, opt.spp, rng[k].uniform(), rng[k].uniform());
+                        const Vec2 lens =
+                            scene.camera.aperture > 0 ? Vec2{rng[k].uniform(), rng[k].uniform()} : Vec2{0.5f, 0.5f};
+                        ray[k] =
+                            camera_ray(scene.camera, cam, static_cast<float>(bx + static_cast<int>(k) % bw) + u.x,
+                                       static_cast<float>(by + static_cast<int>(k) / bw) + u.y, width, height, lens);
+                    }
                 }
                 integrator.radiance<N>(ray, active, 0, weight, rng, rays, l, hit, travelled);
                 SHADE_FOR_LANES(k, active) {
