@@ -451,56 +451,69 @@ void TraceScene::Impl::sphere_hit(const SphereGeom& s, const Ray& ray, SurfaceHi
 
 void TraceScene::Impl::packet_hits(const Ray* rays, const RTCRayHit16& rh, const int* valid,
                                    std::optional<SurfaceHit>* hits) const {
-    // The lanes on meshes: their vertices gathered, then every hit's point, error bound, normals
-    // and shadow-terminator points eight lanes at a time; the lanes on spheres one by one.
-    TriangleLanes in;
-    unsigned on_mesh = 0;
+    // The lanes on meshes: their triangles' indices loaded for all lanes, then their vertices
+    // (many loads in flight at once), then every hit's point, error bound, normals and
+    // shadow-terminator points eight lanes at a time; then each hit written in one piece (the
+    // lanes on spheres built one by one).
+    TriangleLanes in{};
+    const MeshGeom* mesh[kPacket];
+    const std::uint32_t* index[kPacket];
+    unsigned hit_lanes = 0, on_mesh = 0;
     for (int k = 0; k < kPacket; ++k) {
         const unsigned geom_id = rh.hit.geomID[k];
-        if (!valid[k] || geom_id == RTC_INVALID_GEOMETRY_ID) {
-            hits[k].reset();
-            in.u[k] = in.v[k] = 0;
-            for (int j = 0; j < 3; ++j)
-                for (int a = 0; a < 3; ++a) in.p[j][a][k] = in.n[j][a][k] = 0;
-            continue;
-        }
-        SurfaceHit& h = hits[k].emplace();
-        h.t = rh.ray.tfar[k];
-        h.primitive = rh.hit.primID[k];
+        if (!valid[k] || geom_id == RTC_INVALID_GEOMETRY_ID) continue;
+        hit_lanes |= 1u << k;
         const GeomRef ref = geoms[geom_id];
-        if (ref.kind != Kind::mesh) {
-            sphere_hit(spheres[ref.index], rays[k], h);
-            continue;
-        }
+        if (ref.kind != Kind::mesh) continue;
         on_mesh |= 1u << k;
-        const MeshGeom& g = meshes[ref.index];
-        h.object = g.object;
-        const float u = rh.hit.u[k], v = rh.hit.v[k];
-        h.barycentric = {1 - u - v, u, v};
-        in.u[k] = u;
-        in.v[k] = v;
-        const std::uint32_t* i = &(*g.indices)[3 * h.primitive];
+        mesh[k] = &meshes[ref.index];
+        index[k] = &(*mesh[k]->indices)[3 * rh.hit.primID[k]];
+    }
+    std::uint32_t vertex[3][kPacket];
+    for (unsigned m = on_mesh; m; m &= m - 1) {
+        const auto k = static_cast<unsigned>(std::countr_zero(m));
+        for (int j = 0; j < 3; ++j) vertex[j][k] = index[k][j];
+    }
+    for (unsigned m = on_mesh; m; m &= m - 1) {
+        const auto k = static_cast<unsigned>(std::countr_zero(m));
+        in.u[k] = rh.hit.u[k];
+        in.v[k] = rh.hit.v[k];
         for (int j = 0; j < 3; ++j) {
-            const Vec3 p = g.position[i[j]], n = g.normal[i[j]];
+            const Vec3 p = mesh[k]->position[vertex[j][k]], n = mesh[k]->normal[vertex[j][k]];
             in.p[j][0][k] = p.x, in.p[j][1][k] = p.y, in.p[j][2][k] = p.z;
             in.n[j][0][k] = n.x, in.n[j][1][k] = n.y, in.n[j][2][k] = n.z;
         }
     }
-    if (!on_mesh) return;
     TriangleHitLanes out;
-    triangle_hit_lanes(in, out);
-    const auto get = [](const float(&a)[3][kPacket], unsigned k) { return Vec3{a[0][k], a[1][k], a[2][k]}; };
-    for (unsigned m = on_mesh; m; m &= m - 1) {
-        const auto k = static_cast<unsigned>(std::countr_zero(m));
-        SurfaceHit& h = *hits[k];
-        h.p = get(out.p, k);
-        h.p_error = get(out.p_error, k);
-        h.ng = get(out.ng, k);
-        h.n = get(out.n, k);
-        h.p_smooth[0] = get(out.p_smooth[0], k);
-        h.p_smooth[1] = get(out.p_smooth[1], k);
-        const MeshGeom& g = meshes[geoms[rh.hit.geomID[k]].index];
-        if (!g.uvs->empty()) mesh_uv(g, h);
+    if (on_mesh) triangle_hit_lanes(in, out);
+    const auto get = [](const float(&a)[3][kPacket], int k) { return Vec3{a[0][k], a[1][k], a[2][k]}; };
+    for (int k = 0; k < kPacket; ++k) {
+        if (!((hit_lanes >> k) & 1)) {
+            hits[k].reset();
+            continue;
+        }
+        if ((on_mesh >> k) & 1) {
+            // Every field given (no zeroing first), the texture ones their defaults until mesh_uv.
+            const float u = rh.hit.u[k], v = rh.hit.v[k];
+            SurfaceHit& h = hits[k].emplace(SurfaceHit{rh.ray.tfar[k],
+                                                       get(out.p, k),
+                                                       get(out.p_error, k),
+                                                       get(out.ng, k),
+                                                       get(out.n, k),
+                                                       mesh[k]->object,
+                                                       rh.hit.primID[k],
+                                                       {1 - u - v, u, v},
+                                                       {},
+                                                       0,
+                                                       {},
+                                                       {get(out.p_smooth[0], k), get(out.p_smooth[1], k)}});
+            if (!mesh[k]->uvs->empty()) mesh_uv(*mesh[k], h);
+        } else {
+            SurfaceHit& h = hits[k].emplace();
+            h.t = rh.ray.tfar[k];
+            h.primitive = rh.hit.primID[k];
+            sphere_hit(spheres[geoms[rh.hit.geomID[k]].index], rays[k], h);
+        }
     }
 }
 
