@@ -730,4 +730,8 @@ TEST(TracePackets, SamePictureAsOneRayAtATime) {
     EXPECT_EQ(std::memcmp(render_trace(accel, s, o).pixels.data(), packets.pixels.data(),
                           packets.pixels.size() * sizeof(Rgb)),
               0);
+    // One sample through each pixel centre: the packets' camera rays come from pinhole lanes and
+    // the soft light and the environment still draw their random numbers.
+    o.spp = 1;
+    single_and_packet_pictures(accel, s, o, true);
 }

@@ -498,7 +498,9 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
                     }
                     pinhole_lanes(cam, width, height, c);
                     SHADE_FOR_LANES(k, active) {
-                        rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
+                        // The camera draws none here: the random numbers are the lights' alone.
+                        if (integrator.draws_random_numbers())
+                            rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
                         ray[k] = {scene.camera.position, {c.dx[k], c.dy[k], c.dz[k]}};
                     }
                 } else {

@@ -23,11 +23,16 @@ class WhittedIntegrator {
         // The packets' lights take the SIMD kernels (lighting_kernel.h) with fast math, point-like
         // lights only (a spherical light's samples draw random numbers lane by lane).
         m_batch_lights = opt.math == MathMode::fast && scene.lights.size() <= kMaxBatchLights;
+        m_draws = m_env_light;
         for (const Light& l : scene.lights) {
             m_light_params.push_back(kernel::light_params(l));
-            if (light_radius(l) > 0) m_batch_lights = false;
+            if (light_radius(l) > 0) m_batch_lights = false, m_draws = true;
         }
     }
+
+    /// Whether the local model draws random numbers (samples of spherical lights or of the
+    /// environment); when not, and the camera draws none, a sample's Rng is never read.
+    bool draws_random_numbers() const { return m_draws; }
 
     /// Radiance arriving along `ray` (towards its origin), `depth` bounces after the primary
     /// hit. `hit_geometry`, when given, tells whether the ray hit anything (the film's coverage).
@@ -68,6 +73,7 @@ class WhittedIntegrator {
     EnvironmentLight m_env;                          // the path tracer's environment sampling, when m_env_light
     std::vector<kernel::LightParams> m_light_params; // scene.lights flattened once
     bool m_batch_lights = false;                     // packets light their hits with the SIMD kernels
+    bool m_draws = false;                            // draws_random_numbers()
     // local<kPacket>'s lights when m_batch_lights: each lane's ambient, diffuse and specular
     // terms as the scalar light loop gives them (up to float rounding), `origin` its shadow rays'.
     void batch_lights(const SurfaceHit* const* h, const SurfacePoint* sp, unsigned active, const Vec3* origin,
