@@ -44,6 +44,9 @@ struct HitLanes {
 struct IncidenceLanes {
     alignas(32) float lx[kLanes], ly[kLanes], lz[kLanes], distance[kLanes], attenuation[kLanes], spot[kLanes];
     alignas(32) float scale[kLanes]; // attenuation x spot where the light reaches the hit, else 0
+    // -1 where the light faces the hit's shading normal (n.l > 0, lambert's test) with a
+    // non-zero attenuation x spot: the lanes that cast a shadow ray
+    alignas(32) std::int32_t lit[kLanes];
 };
 // The terms a light batch writes: ambient, diffuse, specular, by colour channel.
 struct TermLanes {
@@ -61,6 +64,11 @@ SHADE_SIMD_KERNEL void incidence_lanes(const kernel::LightParams& lp, const HitL
         simd::store(out.distance + i, inc.distance);
         simd::store(out.attenuation + i, inc.attenuation);
         simd::store(out.spot + i, inc.spot);
+        // lambert(n, l) <= 0 is n.l <= 0 (NaN included: it casts, as in the scalar loop).
+        const kernel::V3<F> n{simd::load(b.nx + i), simd::load(b.ny + i), simd::load(b.nz + i)};
+        const F scale = inc.attenuation * inc.spot;
+        simd::store(out.scale + i, scale);
+        simd::store(out.lit + i, ((kernel::dot(n, inc.l) <= 0.0f) == 0) & (scale != 0.0f));
     }
 }
 
@@ -384,21 +392,19 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
         IncidenceLanes& c = inc[i];
         incidence_lanes(m_light_params[i], b, c);
         unsigned lanes = 0;
-        for (int k = 0; k < N; ++k) {
-            c.scale[k] = 0;
-            if (!((active >> k) & 1)) continue;
-            const Vec3 l{c.lx[k], c.ly[k], c.lz[k]};
-            if (lambert(sp[k].n, l) <= 0 || c.attenuation[k] * c.spot[k] == 0) continue;
-            lanes |= 1u << k;
+        for (int k = 0; k < N; ++k) lanes |= (static_cast<unsigned>(c.lit[k]) & 1u) << k;
+        lanes &= active;
+        if (!lanes) {
+            std::memset(c.scale, 0, sizeof c.scale);
+            continue;
         }
-        if (!lanes) continue;
         std::memcpy(shadow.dx, c.lx, lanes_size);
         std::memcpy(shadow.dy, c.ly, lanes_size);
         std::memcpy(shadow.dz, c.lz, lanes_size);
         std::memcpy(shadow.t_max, c.distance, lanes_size);
         rays += static_cast<unsigned>(std::popcount(lanes));
         m_accel.occluded_packet(shadow, lanes, blocked);
-        SHADE_FOR_LANES(k, lanes) if (!blocked[k]) c.scale[k] = c.attenuation[k] * c.spot[k];
+        for (int k = 0; k < N; ++k) c.scale[k] = (lanes >> k) & 1 && !blocked[k] ? c.scale[k] : 0.0f;
     }
     // Then the terms, material by material: the lanes of one the kernel takes eight at a time, the
     // rest (textured, pbr, Fresnel-weighted highlights) lane by lane through the scalar functions.
