@@ -635,24 +635,6 @@ void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* bl
     for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
 }
 
-Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) {
-    const Vec3 n = dot(w, ng) < 0 ? -ng : ng;
-    // 1. Past the hit point's own error bound (PBR 4th ed., 6.8.6).
-    Vec3 po = p + n * dot(abs(ng), p_error);
-    // 2. Past the intersector's rounding: 256 ulps along the normal, or 2^-16 near the origin
-    // where ulps vanish (Wachter & Binder 2019, "A fast and robust method for avoiding
-    // self-intersection", Ray Tracing Gems ch. 6). Both scale with the floating-point numbers,
-    // not with the scene.
-    for (int i = 0; i < 3; ++i) {
-        const auto of = static_cast<std::int32_t>(256.0f * n[i]);
-        std::int32_t bits;
-        std::memcpy(&bits, &po[i], sizeof bits);
-        bits += po[i] < 0 ? -of : of;
-        float moved;
-        std::memcpy(&moved, &bits, sizeof moved);
-        po[i] = std::abs(po[i]) < 1.0f / 32 ? po[i] + (1.0f / 65536) * n[i] : moved;
-    }
-    return po;
-}
+Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) { return detail::offset_origin(p, p_error, ng, w); }
 
 } // namespace shade

@@ -3,7 +3,9 @@
 // and shadow-ray origins (internal to the trace module).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
@@ -74,6 +76,27 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
     if (needs_textures(sp, hit)) add_textures(hit, footprint, sp, storage);
 }
 
+/// offset_ray_origin (shade/trace.h) with the side chosen: p moved along n, which is ng or -ng
+/// (inline for the tracers' hits; the public function chooses n from the ray's direction).
+inline Vec3 offset_along(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 n) {
+    // 1. Past the hit point's own error bound (PBR 4th ed., 6.8.6).
+    Vec3 po = p + n * dot(abs(ng), p_error);
+    // 2. Past the intersector's rounding: 256 ulps along the normal, or 2^-16 near the origin
+    // where ulps vanish (Wachter & Binder 2019, "A fast and robust method for avoiding
+    // self-intersection", Ray Tracing Gems ch. 6). Both scale with the floating-point numbers,
+    // not with the scene.
+    const auto move = [](float x, float ni) {
+        const auto of = static_cast<std::int32_t>(256.0f * ni);
+        const auto bits = std::bit_cast<std::int32_t>(x) + (x < 0 ? -of : of);
+        return std::abs(x) < 1.0f / 32 ? x + (1.0f / 65536) * ni : std::bit_cast<float>(bits);
+    };
+    return {move(po.x, n.x), move(po.y, n.y), move(po.z, n.z)};
+}
+/// offset_ray_origin inline, for the tracers' mirror and refraction rays.
+inline Vec3 offset_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) {
+    return offset_along(p, p_error, ng, dot(w, ng) < 0 ? -ng : ng);
+}
+
 /// Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe
 /// (SurfaceHit::p_smooth), then offset past its error bound to the side `ng` faces (the side the
 /// ray arrives on). It is the same point for every shadow ray leaving the hit: towards a light on
@@ -81,7 +104,8 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
 /// shadow ray through its own surface is blocked). One per hit serves all its lights.
 inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, bool front) {
     const Vec3 p = h.p_smooth[front ? 0 : 1];
-    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, ng);
+    // offset_ray_origin towards ng itself: the side is ng's (dot(ng, ng) is never negative)
+    return offset_along(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, ng);
 }
 /// The same, for a shadow ray towards `l` (which does not move it).
 inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {

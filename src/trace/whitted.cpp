@@ -218,7 +218,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
             w_reflect[k] = m.reflection * f;
             if (max_component(w_reflect[k] * weight[k]) > kMinPathWeight) {
                 const Vec3 r = normalize(reflect(sp[k].v, nv));
-                reflected[k] = {offset_ray_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, r), r};
+                reflected[k] = {offset_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, r), r};
                 reflect_lanes |= 1u << k;
             }
             const bool conductor = m.fresnel == FresnelMode::conductor || m.fresnel == FresnelMode::conductor_approx;
@@ -228,7 +228,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
                     w_transmit[k] =
                         m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
                     if (max_component(w_transmit[k] * weight[k]) > kMinPathWeight) {
-                        refracted[k] = {offset_ray_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, *t), *t};
+                        refracted[k] = {offset_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, *t), *t};
                         refract_lanes |= 1u << k;
                     }
                 }
