@@ -25,7 +25,6 @@ Vec3 abs_transform(const Mat4& m, Vec3 v) {
         r[i] = std::abs(m.m[i][0]) * v.x + std::abs(m.m[i][1]) * v.y + std::abs(m.m[i][2]) * v.z;
     return r;
 }
-} // namespace
 
 // The nearest root of |o + t d|^2 = r^2 in object space, in (t_near, t_far), in double
 // precision; t is shared with the world ray since the transform is affine. Written once over
@@ -77,29 +76,34 @@ template <class F, class D>
     return real & (in_lo | in_hi);
 }
 
-// The roots of the lanes of an Embree ray packet (RTCRayN: org_x[n], org_y[n], ...) set in
-// `lanes`, n a multiple of 4 and at most 16, four at a time (skipping fours with none set): bit k
-// of the result set where lane k has one, t[k] then.
+// The fields of an Embree ray packet's n lanes (RTCRayN) that the roots need.
+struct RayFields {
+    const float *o[3], *d[3], *t_near, *t_far;
+};
+
+// The roots of the lanes set in `lanes` of n (a multiple of 4, at most 16), four at a time
+// (skipping fours with none set): bit k of the result set where lane k has one, t[k] then.
 constexpr unsigned kMaxLanes = 16;
-SHADE_SIMD_KERNEL unsigned sphere_root_lanes(const Mat4& m, float radius, const float* ray, unsigned n, unsigned lanes,
-                                             float* t) {
+SHADE_SIMD_KERNEL unsigned sphere_root_lanes(const Mat4& m, float radius, const RayFields& ray, unsigned n,
+                                             unsigned lanes, float* t) {
     unsigned found = 0;
     for (unsigned i = 0; i < n; i += 4) {
         if (!((lanes >> i) & 0xF)) continue;
-        const auto get = [&](unsigned field) {
+        const auto get = [&](const float* field) {
             f32x4 v;
-            std::memcpy(&v, ray + field * n + i, sizeof v);
+            std::memcpy(&v, field + i, sizeof v);
             return v;
         };
-        // RTCRayN's fields: org_x, org_y, org_z, tnear, dir_x, dir_y, dir_z, time, tfar, ...
-        const f32x4 o[3] = {get(0), get(1), get(2)}, d[3] = {get(4), get(5), get(6)};
+        const f32x4 o[3] = {get(ray.o[0]), get(ray.o[1]), get(ray.o[2])};
+        const f32x4 d[3] = {get(ray.d[0]), get(ray.d[1]), get(ray.d[2])};
         f32x4 root;
-        const auto hit = sphere_root<f32x4, f64x4>(m, radius, o, d, get(3), get(8), root);
+        const auto hit = sphere_root<f32x4, f64x4>(m, radius, o, d, get(ray.t_near), get(ray.t_far), root);
         std::memcpy(t + i, &root, sizeof root);
         for (unsigned k = 0; k < 4; ++k) found |= hit[k] ? 1u << (i + k) : 0u;
     }
     return found & lanes;
 }
+} // namespace
 
 struct TraceScene::Impl {
     struct MeshGeom {
@@ -217,7 +221,11 @@ struct TraceScene::Impl {
         for (unsigned k = 0; k < n; ++k)
             if (valid[k]) lanes |= 1u << k;
         if (n % 4 == 0 && n <= kMaxLanes && std::popcount(lanes) > 1) {
-            found = sphere_root_lanes(s.object_from_world, s.radius, reinterpret_cast<const float*>(ray), n, lanes, t);
+            const RayFields f{{&RTCRayN_org_x(ray, n, 0), &RTCRayN_org_y(ray, n, 0), &RTCRayN_org_z(ray, n, 0)},
+                              {&RTCRayN_dir_x(ray, n, 0), &RTCRayN_dir_y(ray, n, 0), &RTCRayN_dir_z(ray, n, 0)},
+                              &RTCRayN_tnear(ray, n, 0),
+                              &RTCRayN_tfar(ray, n, 0)};
+            found = sphere_root_lanes(s.object_from_world, s.radius, f, n, lanes, t);
         } else {
             for (unsigned m = lanes; m; m &= m - 1) {
                 const auto k = static_cast<unsigned>(std::countr_zero(m));
