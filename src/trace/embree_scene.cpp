@@ -19,12 +19,6 @@ using detail::abs;
 using detail::gamma_bound;
 
 namespace {
-Vec3 abs_transform(const Mat4& m, Vec3 v) {
-    Vec3 r;
-    for (int i = 0; i < 3; ++i)
-        r[i] = std::abs(m.m[i][0]) * v.x + std::abs(m.m[i][1]) * v.y + std::abs(m.m[i][2]) * v.z;
-    return r;
-}
 
 // The nearest root of |o + t d|^2 = r^2 in object space, in (t_near, t_far), in double
 // precision; t is shared with the world ray since the transform is affine. Written once over
@@ -395,6 +389,76 @@ SHADE_SIMD_KERNEL void triangle_hit_lanes(const TriangleLanes& in, TriangleHitLa
     }
 }
 
+// transform_point, transform_vector and abs_transform, for one lane or eight.
+template <class F> [[gnu::always_inline]] inline V3<F> point_to(const Mat4& a, V3<F> p) {
+    const auto& m = a.m;
+    const V3<F> r{m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
+                  m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
+                  m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
+    const F w = m[3][0] * p.x + m[3][1] * p.y + m[3][2] * p.z + m[3][3];
+    return kernel::select3(w == 1.0f, r, r * (1.0f / w));
+}
+template <class F> [[gnu::always_inline]] inline V3<F> vector_to(const Mat4& a, V3<F> v) {
+    const auto& m = a.m;
+    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
+            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
+}
+template <class F> [[gnu::always_inline]] inline V3<F> abs_to(const Mat4& a, V3<F> v) {
+    const auto& m = a.m;
+    V3<F> r;
+    F* c[3] = {&r.x, &r.y, &r.z};
+    for (int i = 0; i < 3; ++i) *c[i] = std::abs(m[i][0]) * v.x + std::abs(m[i][1]) * v.y + std::abs(m[i][2]) * v.z;
+    return r;
+}
+
+// What a hit on an exact sphere gives, for one lane or eight.
+template <class F> struct SphereHit { V3<F> p, p_error, n; };
+// The hit at distance t along o + t d (world space) reprojected onto the exact sphere in object
+// space (PBR 4th ed., 6.8.5), with its error bound and normal: written once for the single ray
+// and the packets' lanes.
+template <class F>
+[[gnu::always_inline]] inline SphereHit<F> sphere_hit_at(const Mat4& object_from_world, const Mat4& world_from_object,
+                                                         const Mat4& normal_from_object, float radius, V3<F> o, V3<F> d,
+                                                         F t) {
+    V3<F> po = point_to(object_from_world, o + d * t);
+    po = po * (radius / simd::sqrt_exact(kernel::dot(po, po)));
+    const V3<F> po_error = magnitude(po) * (F{} + gamma_bound(5));
+    SphereHit<F> h;
+    h.p = point_to(world_from_object, po);
+    const auto& w = world_from_object.m;
+    const V3<F> translation = kernel::splat3<F>({std::abs(w[0][3]), std::abs(w[1][3]), std::abs(w[2][3])});
+    h.p_error = abs_to(world_from_object, po_error) +
+                (abs_to(world_from_object, magnitude(po)) + translation) * (F{} + gamma_bound(3));
+    h.n = unit(vector_to(normal_from_object, po));
+    return h;
+}
+
+// A packet's lanes on one sphere in structure of arrays: rays and distances in, hits out.
+struct SphereLanes {
+    alignas(32) float o[3][kPacket], d[3][kPacket], t[kPacket];
+    alignas(32) float p[3][kPacket], p_error[3][kPacket], n[3][kPacket];
+};
+SHADE_SIMD_KERNEL void sphere_hit_lanes(const Mat4& object_from_world, const Mat4& world_from_object,
+                                        const Mat4& normal_from_object, float radius, unsigned lanes, SphereLanes& s) {
+    using F = simd::f32x8;
+    const auto load3 = [](const float(&a)[3][kPacket], int i) {
+        return V3<F>{simd::load(a[0] + i), simd::load(a[1] + i), simd::load(a[2] + i)};
+    };
+    const auto store3 = [](float(&a)[3][kPacket], int i, V3<F> x) {
+        simd::store(a[0] + i, x.x);
+        simd::store(a[1] + i, x.y);
+        simd::store(a[2] + i, x.z);
+    };
+    for (int i = 0; i < kPacket; i += simd::kLanes) {
+        if (!((lanes >> i) & ((1u << simd::kLanes) - 1))) continue;
+        const SphereHit<F> h = sphere_hit_at(object_from_world, world_from_object, normal_from_object, radius,
+                                             load3(s.o, i), load3(s.d, i), simd::load(s.t + i));
+        store3(s.p, i, h.p);
+        store3(s.p_error, i, h.p_error);
+        store3(s.n, i, h.n);
+    }
+}
+
 V3<float> v3(Vec3 a) { return {a.x, a.y, a.z}; }
 Vec3 vec3(V3<float> a) { return {a.x, a.y, a.z}; }
 } // namespace
@@ -444,15 +508,11 @@ void TraceScene::Impl::hit_from(const Ray& ray, float t, unsigned geom_id, unsig
 
 void TraceScene::Impl::sphere_hit(const SphereGeom& s, const Ray& ray, SurfaceHit& h) {
     h.object = s.object;
-    // Reproject the hit onto the exact sphere in object space (PBR 4th ed., 6.8.5).
-    Vec3 po = transform_point(s.object_from_world, ray.origin + ray.direction * h.t);
-    po = po * (s.radius / length(po));
-    const Vec3 po_error = abs(po) * gamma_bound(5);
-    h.p = transform_point(s.world_from_object, po);
-    const Vec3 translation{s.world_from_object.m[0][3], s.world_from_object.m[1][3], s.world_from_object.m[2][3]};
-    h.p_error = abs_transform(s.world_from_object, po_error) +
-                (abs_transform(s.world_from_object, abs(po)) + abs(translation)) * gamma_bound(3);
-    h.ng = h.n = normalize(transform_vector(s.normal_from_object, po));
+    const SphereHit<float> sh = sphere_hit_at(s.object_from_world, s.world_from_object, s.normal_from_object, s.radius,
+                                              v3(ray.origin), v3(ray.direction), h.t);
+    h.p = vec3(sh.p);
+    h.p_error = vec3(sh.p_error);
+    h.ng = h.n = vec3(sh.n);
     h.barycentric = {1, 0, 0};
     h.p_smooth[0] = h.p_smooth[1] = h.p; // exact normals: no terminator problem
 }
@@ -494,6 +554,32 @@ void TraceScene::Impl::packet_hits(const Ray* rays, const RTCRayHit16& rh, const
     }
     TriangleHitLanes out;
     if (on_mesh) triangle_hit_lanes(in, out);
+    // The lanes on spheres, sphere by sphere, eight lanes at a time; their hits into `on`.
+    SphereLanes sphere_in{}, on;
+    for (unsigned todo = hit_lanes & ~on_mesh; todo;) {
+        const auto k0 = static_cast<unsigned>(std::countr_zero(todo));
+        const std::uint32_t sphere = geoms[rh.hit.geomID[k0]].index;
+        unsigned group = 0;
+        for (unsigned m = todo; m; m &= m - 1) {
+            const auto k = static_cast<unsigned>(std::countr_zero(m));
+            if (geoms[rh.hit.geomID[k]].index != sphere) continue;
+            group |= 1u << k;
+            const Ray& r = rays[k];
+            for (int a = 0; a < 3; ++a) sphere_in.o[a][k] = r.origin[a], sphere_in.d[a][k] = r.direction[a];
+            sphere_in.t[k] = rh.ray.tfar[k];
+        }
+        todo &= ~group;
+        const SphereGeom& g = spheres[sphere];
+        sphere_hit_lanes(g.object_from_world, g.world_from_object, g.normal_from_object, g.radius, group, sphere_in);
+        for (unsigned m = group; m; m &= m - 1) {
+            const auto k = static_cast<unsigned>(std::countr_zero(m));
+            for (int a = 0; a < 3; ++a) {
+                on.p[a][k] = sphere_in.p[a][k];
+                on.p_error[a][k] = sphere_in.p_error[a][k];
+                on.n[a][k] = sphere_in.n[a][k];
+            }
+        }
+    }
     const auto get = [](const float(&a)[3][kPacket], int k) { return Vec3{a[0][k], a[1][k], a[2][k]}; };
     for (int k = 0; k < kPacket; ++k) {
         if (!((hit_lanes >> k) & 1)) {
@@ -517,10 +603,19 @@ void TraceScene::Impl::packet_hits(const Ray* rays, const RTCRayHit16& rh, const
                                                        {get(out.p_smooth[0], k), get(out.p_smooth[1], k)}});
             if (!mesh[k]->uvs->empty()) mesh_uv(*mesh[k], h);
         } else {
-            SurfaceHit& h = hits[k].emplace();
-            h.t = rh.ray.tfar[k];
-            h.primitive = rh.hit.primID[k];
-            sphere_hit(spheres[geoms[rh.hit.geomID[k]].index], rays[k], h);
+            const Vec3 p = get(on.p, k), n = get(on.n, k);
+            hits[k].emplace(SurfaceHit{rh.ray.tfar[k],
+                                       p,
+                                       get(on.p_error, k),
+                                       n,
+                                       n,
+                                       spheres[geoms[rh.hit.geomID[k]].index].object,
+                                       rh.hit.primID[k],
+                                       {1, 0, 0},
+                                       {},
+                                       0,
+                                       {},
+                                       {p, p}}); // exact normals: no terminator problem
         }
     }
 }
