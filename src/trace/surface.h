@@ -3,7 +3,9 @@
 // and shadow-ray origins (internal to the trace module).
 #pragma once
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <optional>
 
@@ -39,24 +41,60 @@ struct SurfacePoint {
     bool front = true; ///< the ray arrives on the side the surface's normal faces
     Vec3 ng, n, v;     ///< geometric and shading normals on the ray's side; v = -ray direction
     const Material* base = nullptr;
-    std::optional<Material> with_textures; // the base with its textures looked up, when it has any
+    /// the base with its textures looked up (in storage the caller keeps), when it has any
+    const Material* with_textures = nullptr;
     const Material& material() const { return with_textures ? *with_textures : *base; }
 };
 
-/// The surface point of `hit` for a ray along `dir`; `footprint` is the world-space side of the
-/// sample's footprint at the hit (0: the finest mip level).
-inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, float footprint, SurfacePoint& sp) {
+/// The surface point of `hit` for a ray along `dir` without its textures: sides, normals, base
+/// material. Then, where needs_textures(sp, hit) says so, add_textures.
+inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, SurfacePoint& sp) {
     sp.v = -dir;
     sp.front = dot(hit.ng, sp.v) >= 0;
     sp.ng = sp.front ? hit.ng : -hit.ng;
     sp.n = sp.front ? hit.n : -hit.n;
     sp.base = &scene.materials[scene.objects[hit.object].material];
-    sp.with_textures.reset();
-    if (has_textures(*sp.base) && hit.uv_per_area > 0) {
-        const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
-        sp.with_textures = textured(*sp.base, hit.uv, lod);
-        sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);
-    }
+    sp.with_textures = nullptr;
+}
+/// Whether the hit's material has textures to look up.
+inline bool needs_textures(const SurfacePoint& sp, const SurfaceHit& hit) {
+    return has_textures(*sp.base) && hit.uv_per_area > 0;
+}
+/// The textures of sp's material at the hit, into `storage` (which must outlive sp's use), and
+/// the normal map; `footprint` is the world-space side of the sample's footprint at the hit (0:
+/// the finest mip level).
+inline void add_textures(const SurfaceHit& hit, float footprint, SurfacePoint& sp, std::optional<Material>& storage) {
+    const float lod = texture_lod(*sp.base, hit.uv_per_area * footprint * footprint);
+    storage = textured(*sp.base, hit.uv, lod);
+    sp.with_textures = &*storage;
+    sp.n = perturb_normal(*sp.base, hit.uv, lod, sp.n, hit.frame);
+}
+/// Both: the whole surface point, its textured material (if any) in `storage`.
+inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, float footprint, SurfacePoint& sp,
+                          std::optional<Material>& storage) {
+    surface_point(scene, hit, dir, sp);
+    if (needs_textures(sp, hit)) add_textures(hit, footprint, sp, storage);
+}
+
+/// offset_ray_origin (shade/trace.h) with the side chosen: p moved along n, which is ng or -ng
+/// (inline for the tracers' hits; the public function chooses n from the ray's direction).
+inline Vec3 offset_along(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 n) {
+    // 1. Past the hit point's own error bound (PBR 4th ed., 6.8.6).
+    Vec3 po = p + n * dot(abs(ng), p_error);
+    // 2. Past the intersector's rounding: 256 ulps along the normal, or 2^-16 near the origin
+    // where ulps vanish (Wachter & Binder 2019, "A fast and robust method for avoiding
+    // self-intersection", Ray Tracing Gems ch. 6). Both scale with the floating-point numbers,
+    // not with the scene.
+    const auto move = [](float x, float ni) {
+        const auto of = static_cast<std::int32_t>(256.0f * ni);
+        const auto bits = std::bit_cast<std::int32_t>(x) + (x < 0 ? -of : of);
+        return std::abs(x) < 1.0f / 32 ? x + (1.0f / 65536) * ni : std::bit_cast<float>(bits);
+    };
+    return {move(po.x, n.x), move(po.y, n.y), move(po.z, n.z)};
+}
+/// offset_ray_origin inline, for the tracers' mirror and refraction rays.
+inline Vec3 offset_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) {
+    return offset_along(p, p_error, ng, dot(w, ng) < 0 ? -ng : ng);
 }
 
 /// Shadow-ray origin: the hit lifted onto the smooth surface its vertex normals describe
@@ -66,7 +104,8 @@ inline void surface_point(const Scene& scene, const SurfaceHit& hit, Vec3 dir, f
 /// shadow ray through its own surface is blocked). One per hit serves all its lights.
 inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, bool front) {
     const Vec3 p = h.p_smooth[front ? 0 : 1];
-    return offset_ray_origin(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, ng);
+    // offset_ray_origin towards ng itself: the side is ng's (dot(ng, ng) is never negative)
+    return offset_along(p, h.p_error + abs(p - h.p) * gamma_bound(3), ng, ng);
 }
 /// The same, for a shadow ray towards `l` (which does not move it).
 inline Vec3 shadow_origin(const SurfaceHit& h, Vec3 ng, Vec3 l, bool front) {

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <bit>
+#include <cstring>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -13,6 +14,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include "scene/camera_lanes.h"
 #include "shade/light_sampling.h"
 #include "shading/batch_shading.h"
 
@@ -42,6 +44,9 @@ struct HitLanes {
 struct IncidenceLanes {
     alignas(32) float lx[kLanes], ly[kLanes], lz[kLanes], distance[kLanes], attenuation[kLanes], spot[kLanes];
     alignas(32) float scale[kLanes]; // attenuation x spot where the light reaches the hit, else 0
+    // -1 where the light faces the hit's shading normal (n.l > 0, lambert's test) with a
+    // non-zero attenuation x spot: the lanes that cast a shadow ray
+    alignas(32) std::int32_t lit[kLanes];
 };
 // The terms a light batch writes: ambient, diffuse, specular, by colour channel.
 struct TermLanes {
@@ -59,6 +64,11 @@ SHADE_SIMD_KERNEL void incidence_lanes(const kernel::LightParams& lp, const HitL
         simd::store(out.distance + i, inc.distance);
         simd::store(out.attenuation + i, inc.attenuation);
         simd::store(out.spot + i, inc.spot);
+        // lambert(n, l) <= 0 is n.l <= 0 (NaN included: it casts, as in the scalar loop).
+        const kernel::V3<F> n{simd::load(b.nx + i), simd::load(b.ny + i), simd::load(b.nz + i)};
+        const F scale = inc.attenuation * inc.spot;
+        simd::store(out.scale + i, scale);
+        simd::store(out.lit + i, ((kernel::dot(n, inc.l) <= 0.0f) == 0) & (scale != 0.0f));
     }
 }
 
@@ -100,6 +110,43 @@ SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightPara
 
 } // namespace
 
+// N elements of T left uninitialised: a batch's per-lane values, each written (lane by lane, as
+// the masks say) before it is read. Zeroing them (Vec3's default) cost about 2% of a frame.
+template <class T, int N> class Scratch {
+  public:
+    Scratch() {}
+    operator T*() { return m_v; }
+    operator const T*() const { return m_v; }
+
+  private:
+    union {
+        T m_v[N];
+    };
+};
+
+// Storage for the materials of a batch's lanes, each constructed when first asked for (the lanes
+// with textures; most hits have none, and a Material is 500 bytes).
+template <int N> class LaneMaterials {
+  public:
+    LaneMaterials() {}
+    ~LaneMaterials() {
+        for (unsigned m = m_made; m; m &= m - 1) std::destroy_at(&m_v[std::countr_zero(m)]);
+    }
+    LaneMaterials(const LaneMaterials&) = delete;
+    LaneMaterials& operator=(const LaneMaterials&) = delete;
+    std::optional<Material>& operator[](unsigned k) {
+        if (!((m_made >> k) & 1)) std::construct_at(&m_v[k]);
+        m_made |= 1u << k;
+        return m_v[k];
+    }
+
+  private:
+    unsigned m_made = 0;
+    union {
+        std::optional<Material> m_v[N];
+    };
+};
+
 // The set lanes of a batch, lowest first.
 #define SHADE_FOR_LANES(k, mask)                                                                                       \
     for (unsigned k##_m = (mask), k = 0; k##_m; k##_m &= k##_m - 1)                                                    \
@@ -132,7 +179,8 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         hit[0] = m_accel.intersect(ray[0]);
     else
         m_accel.intersect_packet(ray, active, hit);
-    SurfacePoint sp[N];
+    Scratch<SurfacePoint, N> sp;
+    LaneMaterials<N> textured; // the textured materials of the lanes that have any
     const SurfaceHit* h[N];
     unsigned lit = 0; // the lanes that hit a surface
     SHADE_FOR_LANES(k, active) {
@@ -143,9 +191,11 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         }
         lit |= 1u << k;
         h[k] = &*hit[k];
-        surface_point(m_scene, *hit[k], ray[k].direction, footprint(travelled[k] + hit[k]->t), sp[k]);
+        surface_point(m_scene, *hit[k], ray[k].direction, sp[k]);
+        if (needs_textures(sp[k], *hit[k]))
+            add_textures(*hit[k], footprint(travelled[k] + hit[k]->t), sp[k], textured[k]);
     }
-    ShadingTerms terms[N];
+    Scratch<ShadingTerms, N> terms;
     local<N>(h, sp, lit, rng, rays, terms);
     SHADE_FOR_LANES(k, lit) out[k] = terms[k].total();
 
@@ -153,8 +203,8 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         // The mirror and refraction rays of every lane, then each set traced as a batch: every
         // lane still meets its random numbers in the order a single ray would (its local model,
         // its reflection's subtree, its refraction's subtree).
-        Ray reflected[N], refracted[N];
-        Rgb w_reflect[N], w_transmit[N], w_path[N];
+        Scratch<Ray, N> reflected, refracted;
+        Scratch<Rgb, N> w_reflect, w_transmit, w_path;
         float next_travelled[N];
         unsigned reflect_lanes = 0, refract_lanes = 0;
         SHADE_FOR_LANES(k, lit) {
@@ -168,7 +218,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
             w_reflect[k] = m.reflection * f;
             if (max_component(w_reflect[k] * weight[k]) > kMinPathWeight) {
                 const Vec3 r = normalize(reflect(sp[k].v, nv));
-                reflected[k] = {offset_ray_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, r), r};
+                reflected[k] = {offset_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, r), r};
                 reflect_lanes |= 1u << k;
             }
             const bool conductor = m.fresnel == FresnelMode::conductor || m.fresnel == FresnelMode::conductor_approx;
@@ -178,7 +228,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
                     w_transmit[k] =
                         m.fresnel == FresnelMode::none ? m.transmission : m.transmission * (Rgb{1, 1, 1} - f);
                     if (max_component(w_transmit[k] * weight[k]) > kMinPathWeight) {
-                        refracted[k] = {offset_ray_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, *t), *t};
+                        refracted[k] = {offset_origin(hit[k]->p, hit[k]->p_error, sp[k].ng, *t), *t};
                         refract_lanes |= 1u << k;
                     }
                 }
@@ -186,7 +236,7 @@ void WhittedIntegrator::radiance(const Ray* ray, unsigned active, int depth, con
         }
         const auto trace = [&](const Ray* next, unsigned lanes, const Rgb* w) {
             if (!lanes) return;
-            Rgb got[N];
+            Scratch<Rgb, N> got;
             SHADE_FOR_LANES(k, lanes) w_path[k] = weight[k] * w[k];
             if constexpr (N > 1) {
                 // A batch goes on while enough lanes follow and the recursion is shallow (its
@@ -230,11 +280,11 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
     }
     if (!active) return;
     // Per light (or light sample): each lane's shadow ray, then all of them cast together.
-    Ray shadow[N];
+    Scratch<Ray, N> shadow;
     float distance[N]{};
     bool blocked[N];
-    LightIncidence inc[N];
-    Vec3 origin[N]; // one shadow-ray origin per hit serves every light (surface.h)
+    Scratch<LightIncidence, N> inc;
+    Scratch<Vec3, N> origin; // one shadow-ray origin per hit serves every light (surface.h)
     SHADE_FOR_LANES(k, active) origin[k] = shadow_origin(*h[k], sp[k].ng, sp[k].front);
     const auto cast = [&](unsigned lanes) {
         rays += static_cast<unsigned>(std::popcount(lanes));
@@ -288,7 +338,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
         // by its radiance, stratified; each unblocked one adds f L cos / pdf, which in the lecture's
         // units is add_light_direct with colour L and weight 1 / (pi pdf count).
         const int count = m_opt.light_samples;
-        Rgb l[N];
+        Scratch<Rgb, N> l;
         float pdf[N];
         for (int s = 0; s < count; ++s) {
             unsigned lanes = 0;
@@ -326,28 +376,35 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
         b.nx[k] = n.x, b.ny[k] = n.y, b.nz[k] = n.z;
         b.vx[k] = v.x, b.vy[k] = v.y, b.vz[k] = v.z;
     }
-    // Per light: its incidence at every lane, the shadow rays of the lanes it lights, cast together.
+    // Per light: its incidence at every lane, the shadow rays of the lanes it lights, cast together
+    // as lanes (every hit's one origin, the light's directions and distances as incidence_lanes
+    // wrote them).
     const std::size_t nlights = m_light_params.size();
     IncidenceLanes inc[kMaxBatchLights];
-    Ray shadow[N];
-    float distance[N]{};
+    TraceScene::RayLanes shadow;
+    for (int k = 0; k < N; ++k) {
+        const Vec3 o = (active >> k) & 1 ? origin[k] : Vec3{};
+        shadow.ox[k] = o.x, shadow.oy[k] = o.y, shadow.oz[k] = o.z;
+    }
+    constexpr std::size_t lanes_size = sizeof(float) * N;
     bool blocked[N];
     for (std::size_t i = 0; i < nlights; ++i) {
         IncidenceLanes& c = inc[i];
         incidence_lanes(m_light_params[i], b, c);
         unsigned lanes = 0;
-        for (int k = 0; k < N; ++k) {
-            c.scale[k] = 0;
-            if (!((active >> k) & 1)) continue;
-            const Vec3 l{c.lx[k], c.ly[k], c.lz[k]};
-            if (lambert(sp[k].n, l) <= 0 || c.attenuation[k] * c.spot[k] == 0) continue;
-            shadow[k] = {origin[k], l};
-            distance[k] = c.distance[k];
-            lanes |= 1u << k;
+        for (int k = 0; k < N; ++k) lanes |= (static_cast<unsigned>(c.lit[k]) & 1u) << k;
+        lanes &= active;
+        if (!lanes) {
+            std::memset(c.scale, 0, sizeof c.scale);
+            continue;
         }
+        std::memcpy(shadow.dx, c.lx, lanes_size);
+        std::memcpy(shadow.dy, c.ly, lanes_size);
+        std::memcpy(shadow.dz, c.lz, lanes_size);
+        std::memcpy(shadow.t_max, c.distance, lanes_size);
         rays += static_cast<unsigned>(std::popcount(lanes));
-        occluded<N>(shadow, distance, lanes, blocked);
-        SHADE_FOR_LANES(k, lanes) if (!blocked[k]) c.scale[k] = c.attenuation[k] * c.spot[k];
+        m_accel.occluded_packet(shadow, lanes, blocked);
+        for (int k = 0; k < N; ++k) c.scale[k] = (lanes >> k) & 1 && !blocked[k] ? c.scale[k] : 0.0f;
     }
     // Then the terms, material by material: the lanes of one the kernel takes eight at a time, the
     // rest (textured, pbr, Fresnel-weighted highlights) lane by lane through the scalar functions.
@@ -393,6 +450,21 @@ template void WhittedIntegrator::radiance<TraceScene::kPacket>(const Ray*, unsig
 
 namespace {
 
+// The directions of a block's pinhole camera rays through image positions (x, y), eight lanes at
+// a time: camera_ray's (pinhole_direction), bit for bit.
+struct CameraLanes {
+    alignas(32) float x[kLanes], y[kLanes], dx[kLanes], dy[kLanes], dz[kLanes];
+};
+SHADE_SIMD_KERNEL void pinhole_lanes(const CameraMatrices& cam, int width, int height, CameraLanes& c) {
+    for (int i = 0; i < kLanes; i += simd::kLanes) {
+        simd::f32x8 dx, dy, dz;
+        pinhole_direction(cam, simd::load(c.x + i), simd::load(c.y + i), width, height, dx, dy, dz);
+        simd::store(c.dx + i, dx);
+        simd::store(c.dy + i, dy);
+        simd::store(c.dz + i, dz);
+    }
+}
+
 // The pixels of one tile, in blocks of N (1x1, or 4x4 for packets) traced together.
 template <int N>
 void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const CameraMatrices& cam,
@@ -401,11 +473,12 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
     static_assert(kTile % bw == 0 && kTile % bh == 0);
     const int width = opt.width, height = opt.height;
     const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+    const bool pinhole = opt.spp == 1 && scene.camera.type == Camera::Type::perspective && !(scene.camera.aperture > 0);
     for (int by = y0; by < y1; by += bh)
         for (int bx = x0; bx < x1; bx += bw) {
             unsigned active = 0;
             std::uint64_t pixel[N];
-            Rgb sum[N], weight[N];
+            Scratch<Rgb, N> sum, weight;
             int covered[N];
             float travelled[N];
             for (int k = 0; k < N; ++k) {
@@ -419,18 +492,35 @@ void trace_tile(const WhittedIntegrator& integrator, const Scene& scene, const C
             }
             for (int s = 0; s < opt.spp; ++s) {
                 Rng rng[N];
-                Ray ray[N];
-                Rgb l[N];
+                Scratch<Ray, N> ray;
+                Scratch<Rgb, N> l;
                 bool hit[N];
-                SHADE_FOR_LANES(k, active) {
-                    rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
-                    // One sample: the pixel centre. More: stratified jittered over the pixel (box filter).
-                    const Vec2 u =
-                        opt.spp == 1 ? Vec2{0.5f, 0.5f} : stratified(s, opt.spp, rng[k].uniform(), rng[k].uniform());
-                    const Vec2 lens =
-                        scene.camera.aperture > 0 ? Vec2{rng[k].uniform(), rng[k].uniform()} : Vec2{0.5f, 0.5f};
-                    ray[k] = camera_ray(scene.camera, cam, static_cast<float>(bx + static_cast<int>(k) % bw) + u.x,
-                                        static_cast<float>(by + static_cast<int>(k) / bw) + u.y, width, height, lens);
+                if (N == kLanes && pinhole) {
+                    // One sample through each pixel centre of a pinhole: the block's directions at once.
+                    CameraLanes c;
+                    for (int k = 0; k < N; ++k) {
+                        c.x[k] = static_cast<float>(bx + k % bw) + 0.5f;
+                        c.y[k] = static_cast<float>(by + k / bw) + 0.5f;
+                    }
+                    pinhole_lanes(cam, width, height, c);
+                    SHADE_FOR_LANES(k, active) {
+                        // The camera draws none here: the random numbers are the lights' alone.
+                        if (integrator.draws_random_numbers())
+                            rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
+                        ray[k] = {scene.camera.position, {c.dx[k], c.dy[k], c.dz[k]}};
+                    }
+                } else {
+                    SHADE_FOR_LANES(k, active) {
+                        rng[k] = Rng(pixel[k], static_cast<std::uint64_t>(s), opt.seed);
+                        // One sample: the pixel centre. More: stratified jittered over the pixel (box filter).
+                        const Vec2 u = opt.spp == 1 ? Vec2{0.5f, 0.5f}
+                                                    : stratified(s, opt.spp, rng[k].uniform(), rng[k].uniform());
+                        const Vec2 lens =
+                            scene.camera.aperture > 0 ? Vec2{rng[k].uniform(), rng[k].uniform()} : Vec2{0.5f, 0.5f};
+                        ray[k] =
+                            camera_ray(scene.camera, cam, static_cast<float>(bx + static_cast<int>(k) % bw) + u.x,
+                                       static_cast<float>(by + static_cast<int>(k) / bw) + u.y, width, height, lens);
+                    }
                 }
                 integrator.radiance<N>(ray, active, 0, weight, rng, rays, l, hit, travelled);
                 SHADE_FOR_LANES(k, active) {
