@@ -196,7 +196,8 @@ template <bool kSmall, class Visit>
     if (fits && so.uniform()) {
         // The lanes' positions are lane 0's pixel corner plus the first vector's offsets, so E
         // is a per-triangle vector of lane offsets plus one scalar per vector: no multiplies in
-        // the loop. Modulo 2^32, as below.
+        // the loop. Modulo 2^32, as below. (A loop of its own: folding it into the general loop
+        // below, even as a compile-time case, made a raster-1m Gouraud frame 4-10% slower.)
         const int px_step = simd::kLanes >> so.shift; // pixels from one vector of a row to the next
         u32x8 lanes[3];
         std::uint32_t row[3], step[3]; // E at (tx0 + g0 / spp, py) in 1/256 pixels; its change per vector
