@@ -1,8 +1,12 @@
 // Geometry: normal generation, built-in shapes and the Bezier teapot.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <map>
+#include <random>
+#include <thread>
 
+#include "geometry/huge_pages.h"
 #include "shade/geometry.h"
 
 using namespace shade;
@@ -145,4 +149,69 @@ TEST(BuildMesh, TangentsFollowTheTextureAndFlipWhenMirrored) {
         }
     }
     EXPECT_TRUE(build_mesh(p, {{0, {}, {}}, {1, {}, {}}, {2, {}, {}}}, 0).tangents.empty()); // no uvs, no tangents
+}
+
+// ---- the large-buffer allocators of src/geometry/huge_pages.h --------------------------------
+namespace {
+bool aligned_2mb(const void* p) { return reinterpret_cast<std::uintptr_t>(p) % (std::uintptr_t{2} << 20) == 0; }
+} // namespace
+
+TEST(HugePages, AllocatorGivesAlignedMemoryFromOneMegabyteAndOrdinaryMemoryBelow) {
+    detail::HugeVector<float> big(3'000'000); // 12 MB
+    EXPECT_TRUE(aligned_2mb(big.data()));
+    for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<float>(i);
+    detail::HugeVector<float> copy = big; // a second mapping, the same values
+    EXPECT_NE(copy.data(), big.data());
+    EXPECT_TRUE(aligned_2mb(copy.data()));
+    EXPECT_EQ(copy, big);
+    big.resize(5'000'000, -1.0f); // grows into a new mapping, keeping the values
+    EXPECT_TRUE(aligned_2mb(big.data()));
+    EXPECT_EQ(big[2'999'999], 2'999'999.0f);
+    EXPECT_EQ(big[4'999'999], -1.0f);
+    big.clear();
+    big.shrink_to_fit(); // unmapped
+    detail::HugeVector<int> small(100, 7);
+    EXPECT_EQ(small[99], 7);
+    EXPECT_EQ(detail::HugePageAllocator<int>::mapped(100), 0u);                         // the ordinary allocator
+    EXPECT_EQ(detail::HugePageAllocator<float>::mapped(262'144), std::size_t{2} << 20); // 1 MB -> one 2 MB page
+}
+
+TEST(HugePages, ArenaBlocksAreAlignedDisjointAndSafeFromManyThreads) {
+    detail::HugePageArena arena;
+    struct Block {
+        unsigned char* p;
+        std::size_t bytes;
+        unsigned char tag;
+    };
+    std::vector<std::vector<Block>> blocks(4);
+    std::vector<std::thread> threads;
+    for (int t = 0; t < 4; ++t)
+        threads.emplace_back([&, t] {
+            std::mt19937 g(static_cast<unsigned>(t));
+            for (int k = 0; k < 100; ++k) { // about 100 MB in all: two of the arena's 64 MB blocks
+                const std::size_t bytes = std::uniform_int_distribution<std::size_t>(1, 512 << 10)(g);
+                const std::size_t align = std::size_t{1} << std::uniform_int_distribution<int>(0, 6)(g);
+                auto* p = static_cast<unsigned char*>(arena.allocate(bytes, align));
+                EXPECT_EQ(reinterpret_cast<std::uintptr_t>(p) % align, 0u);
+                const auto tag = static_cast<unsigned char>(t * 64 + k % 64);
+                std::memset(p, tag, bytes);
+                blocks[t].push_back({p, bytes, tag});
+            }
+        });
+    for (auto& th : threads) th.join();
+    // Every block still holds its own pattern: no two overlap.
+    for (const auto& list : blocks)
+        for (const Block& b : list) {
+            ASSERT_EQ(b.p[0], b.tag);
+            ASSERT_EQ(b.p[b.bytes / 2], b.tag);
+            ASSERT_EQ(b.p[b.bytes - 1], b.tag);
+        }
+    // A request larger than a block gets a mapping of its own.
+    auto* huge = static_cast<unsigned char*>(arena.allocate(std::size_t{70} << 20, 64));
+    huge[(std::size_t{70} << 20) - 1] = 1;
+    EXPECT_TRUE(aligned_2mb(huge));
+    // A std::pmr::vector on the arena, as the rasterizer's chunks use it.
+    std::pmr::vector<double> v(&arena);
+    v.assign(1'000'000, 2.5);
+    EXPECT_EQ(v.back(), 2.5);
 }

@@ -186,7 +186,7 @@ TEST(Coverage, BlockEvaluationMatchesTheExactRuleOnRandomTriangles) {
     const int w = 150, h = 90;
     auto coord = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng) / 256.0f; };
     auto on_sample = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng) + 0.5f; };
-    for (int spp : {1, 2, 3, 4, 5, 16}) {
+    for (int spp : {1, 2, 3, 4, 5, 8, 16}) {
         const std::vector<Vec2> pattern = sample_pattern(spp);
         // A coordinate on a sample column (row): a pixel plus a sample's offset on the 1/256 grid.
         auto sample_x = [&](int lo, int hi) {
