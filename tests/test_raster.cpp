@@ -591,6 +591,36 @@ TEST(RasterImage, IdenticalForAnyThreadCount) {
     }
 }
 
+TEST(RasterImage, VertexColoursOfLargeMeshesOnOneThread) {
+    // One object of more than 300,000 vertices: with one thread TBB hands the vertex-colour pass
+    // ranges far longer than its grain size, which the pass must take block by block.
+    Scene s;
+    s.camera.position = {0, 0.5f, 3};
+    s.camera.look_at = {0, 0, 0};
+    s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -1, -1}), {}});
+    PointLight pl;
+    pl.position = {1, 2, 2};
+    s.lights.push_back(pl);
+    Material m;
+    m.specular = {0.5f, 0.5f, 0.5f};
+    m.emission = {0.02f, 0.0f, 0.0f}; // the back colours differ from the front ones
+    add_mesh(s, make_sphere(1, 800), add_material(s, m));
+    ASSERT_GT(s.meshes[0].positions.size(), 300'000u);
+    for (auto f : {ShadingFrequency::gouraud, ShadingFrequency::flat})
+        for (CullMode cull : {CullMode::back, CullMode::none}) {
+            RenderOptions o = options(160, 120, f);
+            o.lighting = LightingEquation::opengl; // flat: the provoking vertex's colour
+            o.cull = cull;
+            o.threads = 2;
+            const Film ref = render_raster(s, o);
+            o.threads = 1;
+            const Film one = render_raster(s, o);
+            EXPECT_EQ(std::memcmp(ref.pixels.data(), one.pixels.data(), ref.pixels.size() * sizeof(Rgb)), 0)
+                << static_cast<int>(f) << " " << static_cast<int>(cull);
+            EXPECT_GT(max_component(one.at(80, 60)), 0.05f); // the lit sphere fills the centre
+        }
+}
+
 TEST(RasterImage, ProgressReachesOne) {
     Scene s = top_down_scene(2);
     add_mesh(s, make_plane(1), add_material(s, lambert_white()));

@@ -114,6 +114,7 @@ class HugePageArena final : public std::pmr::memory_resource {
         std::size_t at = (used_ + align - 1) & ~(align - 1);
         if (blocks_.empty() || at + bytes > blocks_.back().size) {
             const std::size_t size = std::max(kBlock, (bytes + kHuge - 1) & ~(kHuge - 1));
+            blocks_.reserve(blocks_.size() + 1); // (so that the push cannot throw and lose the mapping)
             blocks_.push_back({map_huge(size), size});
             at = 0;
         }

@@ -424,12 +424,7 @@ struct VertexJob {
     int width, height;
 };
 
-// transform_point, transform_vector, normalize and transform_homogeneous (math.h) for eight
-// lanes: the same float operations in the same order, so the same bits.
 using V3x8 = kernel::V3<f32x8>;
-[[gnu::always_inline]] inline f32x8 row_dot(const Mat4& a, int r, const V3x8& p) {
-    return a.m[r][0] * p.x + a.m[r][1] * p.y + a.m[r][2] * p.z;
-}
 
 SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
     const Mat4 &wfo = *job->world_from_object, &nfo = *job->normal_from_object, &cfw = *job->clip_from_world;
@@ -441,23 +436,21 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
             po.x[l] = a.x, po.y[l] = a.y, po.z[l] = a.z;
             no.x[l] = b.x, no.y[l] = b.y, no.z[l] = b.z;
         }
-        V3x8 p{row_dot(wfo, 0, po) + wfo.m[0][3], row_dot(wfo, 1, po) + wfo.m[1][3], row_dot(wfo, 2, po) + wfo.m[2][3]};
-        const f32x8 w = row_dot(wfo, 3, po) + wfo.m[3][3];
-        if (!simd::all(w == 1.0f)) {
-            const f32x8 iw = 1.0f / w;
-            const auto one = w == 1.0f;
-            p = kernel::select3(one, p, V3x8{p.x * iw, p.y * iw, p.z * iw});
-        }
-        V3x8 nw{row_dot(nfo, 0, no), row_dot(nfo, 1, no), row_dot(nfo, 2, no)};
-        const f32x8 len2 = kernel::dot(nw, nw);
-        const f32x8 inv = 1.0f / simd::sqrt_exact(len2);
-        nw = kernel::select3(len2 > 0.0f, V3x8{nw.x * inv, nw.y * inv, nw.z * inv}, V3x8{f32x8{}, f32x8{}, f32x8{}});
-        const f32x8 cx = row_dot(cfw, 0, p) + cfw.m[0][3], cy = row_dot(cfw, 1, p) + cfw.m[1][3];
-        const f32x8 cz = row_dot(cfw, 2, p) + cfw.m[2][3], cw = row_dot(cfw, 3, p) + cfw.m[3][3];
+        // transform_point, normalize(transform_vector(...)) and transform_homogeneous, in lanes.
+        const V3x8 p = kernel::transform_point(wfo, po);
+        const V3x8 nw = kernel::normalize_exact(kernel::transform_vector(nfo, no));
+        f32x8 c[4];
+        kernel::transform_homogeneous(cfw, p, c);
+        const f32x8 cx = c[0], cy = c[1], cz = c[2], cw = c[3];
         const i32x8 code = outcode(cx, cy, cz, cw, job->gx, job->gy);
+        // Screen positions only of the vertices inside every plane (the others would overflow
+        // the conversion to fixed point): the rest take (0, 0, 0, 1), and are not stored.
+        const i32x8 inside = code == 0;
         i32x8 sx, sy;
         f32x8 depth, inv_w;
-        to_screen(cx, cy, cz, cw, job->width, job->height, sx, sy, depth, inv_w);
+        to_screen(simd::select(inside, cx, f32x8{}), simd::select(inside, cy, f32x8{}),
+                  simd::select(inside, cz, f32x8{}), simd::select(inside, cw, simd::splat(1.0f)), job->width,
+                  job->height, sx, sy, depth, inv_w);
         for (int l = 0; l < n; ++l) {
             const std::uint32_t i = first + l;
             job->position[i] = {p.x[l], p.y[l], p.z[l]};
@@ -475,8 +468,8 @@ struct CullJob {
     std::uint32_t vb;             // its first vertex, numbered over all objects
     const std::uint8_t* outcode;
     const Vec3* position;
-    Vec3 view; // the eye (perspective), or the direction towards the viewer (orthographic)
-    bool perspective, cull_back;
+    Viewer viewer;
+    bool cull_back;
     std::uint32_t* kept; // out: each kept triangle, | 1 << 31 where it faces away
 };
 
@@ -498,9 +491,9 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
             b.x[l] = p1.x, b.y[l] = p1.y, b.z[l] = p1.z;
             c.x[l] = p2.x, c.y[l] = p2.y, c.z[l] = p2.z;
         }
-        const V3x8 e1 = b - a, e2 = c - a;
-        const V3x8 ng{e1.y * e2.z - e1.z * e2.y, e1.z * e2.x - e1.x * e2.z, e1.x * e2.y - e1.y * e2.x};
-        const V3x8 to_view = job->perspective ? kernel::splat3<f32x8>(job->view) - a : kernel::splat3<f32x8>(job->view);
+        const V3x8 ng = kernel::cross(b - a, c - a);
+        const Viewer& v = job->viewer;
+        const V3x8 to_view = v.perspective ? kernel::splat3<f32x8>(v.eye) - a : kernel::splat3<f32x8>(v.to_viewer);
         const i32x8 back = kernel::dot(ng, to_view) < 0.0f;
         i32x8 keep = ((o0 & o1 & o2) == 0) & (kernel::dot(ng, ng) > 0.0f);
         if (job->cull_back) keep &= ~back;
@@ -635,10 +628,17 @@ struct Rasterizer::State {
         std::vector<float> depth;
         std::vector<std::uint32_t> visible; // meaningful where the tag is kScalar
         std::vector<std::int32_t> tag;  // a material index (batch-shaded from `attr`), or one of kScalar...kBackground
-        std::vector<std::int32_t> back; // batch-shaded, emissive: -1 where the triangle is seen from behind
+        std::vector<std::int32_t> back; // batch-shaded: -1 where seen from behind (written only where the material's
+                                        // emission depends on the side)
         std::vector<float> attr;        // batch-shaded: 6 planes, world position x, y, z and normal x, y, z
         std::vector<float> rgb;         // 3 planes: the sample's radiance
         float* plane(std::vector<float>& v, int k) { return v.data() + k * stride; }
+        // The batch kernel's inputs for samples [i, i + 8), its radiance into r, g, b.
+        ShadeLanes lanes(std::size_t i, float* r, float* g, float* b) const {
+            const float* a = attr.data() + i;
+            return {a, a + stride, a + 2 * stride, a + 3 * stride, a + 4 * stride, a + 5 * stride, back.data() + i, r,
+                    g, b};
+        }
     };
     tbb::enumerable_thread_specific<Tile> tiles;
     BatchShader batch;                   // the shading stage's lights, flattened per frame
@@ -658,9 +658,10 @@ class Frame {
   public:
     Frame(const Scene& scene, const RenderOptions& opt, Rasterizer::State& st)
         : scene_(scene), opt_(opt), st_(st), vd_(st.vd), width_(opt.width), height_(opt.height), so_(opt.spp),
-          spp_(so_.count()), perspective_(scene.camera.type == Camera::Type::perspective),
-          cam_(camera_matrices(scene, width_, height_)), env_{scene.ambient, scene.lights, opt.lighting, opt.math},
-          batch_(st.batch), batchable_(st.batchable),
+          spp_(so_.count()),
+          cam_(camera_matrices(scene, width_, height_)), viewer_{scene.camera.type == Camera::Type::perspective,
+                                                                 scene.camera.position, -cam_.forward},
+          env_{scene.ambient, scene.lights, opt.lighting, opt.math}, batch_(st.batch), batchable_(st.batchable),
           env_lighting_(lights_surfaces(scene.environment) ? std::optional<EnvironmentLighting>(scene.environment)
                                                            : std::nullopt),
           need_vertex_colors_(opt.shading == ShadingFrequency::gouraud ||
@@ -673,7 +674,7 @@ class Frame {
         // The batch kernel takes a material when it computes all of shade_point for it: no
         // environment light, no environment reflection, and fast math (exact renders are the
         // scalar path's, with the C library's functions).
-        batch_.reset(env_, Viewer{perspective_, scene.camera.position, -cam_.forward});
+        batch_.reset(env_, viewer_);
         batchable_.clear();
         for (const Material& m : scene.materials)
             batchable_.push_back(opt.math == MathMode::fast && !env_lighting_ && BatchShader::accepts(m) &&
@@ -681,7 +682,7 @@ class Frame {
     }
 
     void vertex_stage();
-    // The vertex colours of vertices [g0, g1) of one object with the batch kernel.
+    // The vertex colours of the vertices list[0, count) of one object with the batch kernel.
     void shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t count);
     // The vertex colours of every vertex (all), or of those a kept triangle uses, in parallel.
     void vertex_colors(bool all);
@@ -734,7 +735,7 @@ class Frame {
         const std::uint32_t mat = scene_.objects[chunk.object].material;
         if (!batchable_[mat]) return f;
         f.kind = Fill::batch, f.tag = static_cast<std::int32_t>(mat), f.back = t.back ? -1 : 0;
-        f.emits = max_component(scene_.materials[mat].emission) > 0;
+        f.emits = BatchShader::emission_depends_on_side(scene_.materials[mat]);
         const bool flip = t.back && opt_.two_sided;
         for (int k = 0; k < 3; ++k) {
             f.a[k] = vd_.position[t.v[k]];
@@ -773,7 +774,7 @@ class Frame {
     // The samples [i, i + 8) of a tile whose tags are not all one material or kDone, lane by lane.
     void shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t i, std::size_t n) const;
 
-    Vec3 view_dir(Vec3 p) const { return perspective_ ? normalize(scene_.camera.position - p) : -cam_.forward; }
+    Vec3 view_dir(Vec3 p) const { return viewer_.perspective ? normalize(viewer_.eye - p) : viewer_.to_viewer; }
     // The local model plus the environment's light and its mirror reflection, at one point of a
     // surface seen from its front (the side its geometric normal faces) or its back: emission
     // leaves the front only, unless the material emits from both sides (Material::two_sided_emission).
@@ -811,8 +812,8 @@ class Frame {
     const int width_, height_;
     const SampleOffsets so_;
     const int spp_;
-    const bool perspective_;
     const CameraMatrices cam_;
+    const Viewer viewer_; // where the view vector points (the batch kernel's and the scalar path's)
     const LightingEnvironment env_;
     BatchShader& batch_;                   // the lights flattened once for the batch kernel
     std::vector<std::uint8_t>& batchable_; // per material: shaded by the batch kernel
@@ -898,20 +899,29 @@ void Frame::vertex_colors(bool all) {
     for (std::size_t o = 0; o < scene_.objects.size(); ++o) {
         const std::uint32_t mat = scene_.objects[o].material;
         const Material& m = scene_.materials[mat];
-        tbb::parallel_for(tbb::blocked_range<std::uint32_t>(st_.vbase[o], st_.vbase[o + 1], 4096), [&](const auto& r) {
-            std::uint32_t list[4096];
-            std::size_t count = 0;
-            for (std::uint32_t g = r.begin(); g < r.end(); ++g)
-                if (all || vd_.used[g]) list[count++] = g;
-            if (batchable_[mat]) return shade_vertices(mat, list, count);
-            for (std::size_t k = 0; k < count; ++k) {
-                const std::uint32_t g = list[k];
-                const Vec3 p = vd_.position[g], n = vd_.normal[g];
-                vd_.color_front[g] = shade_at_uv(m, p, n, true, uv_at(g));
-                // Seen from behind: lit with the flipped normal when two-sided, no emission.
-                if (need_back_colors_) vd_.color_back[g] = shade_at_uv(m, p, opt_.two_sided ? -n : n, false, uv_at(g));
-            }
-        });
+        constexpr std::uint32_t kBlock = 4096;
+        tbb::parallel_for(
+            tbb::blocked_range<std::uint32_t>(st_.vbase[o], st_.vbase[o + 1], kBlock), [&](const auto& r) {
+                // (TBB's ranges may be longer than the grain size: the list is filled block by block.)
+                std::uint32_t list[kBlock];
+                for (std::uint32_t b = r.begin(); b < r.end(); b += kBlock) {
+                    std::size_t count = 0;
+                    for (std::uint32_t g = b; g < std::min(r.end(), b + kBlock); ++g)
+                        if (all || vd_.used[g]) list[count++] = g;
+                    if (batchable_[mat]) {
+                        shade_vertices(mat, list, count);
+                        continue;
+                    }
+                    for (std::size_t k = 0; k < count; ++k) {
+                        const std::uint32_t g = list[k];
+                        const Vec3 p = vd_.position[g], n = vd_.normal[g];
+                        vd_.color_front[g] = shade_at_uv(m, p, n, true, uv_at(g));
+                        // Seen from behind: lit with the flipped normal when two-sided, no emission.
+                        if (need_back_colors_)
+                            vd_.color_back[g] = shade_at_uv(m, p, opt_.two_sided ? -n : n, false, uv_at(g));
+                    }
+                }
+            });
     }
 }
 
@@ -920,7 +930,7 @@ void Frame::vertex_colors(bool all) {
 // two-sided, no emission). One-sided without emission, the two are the same colour.
 void Frame::shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t n_list) {
     const Material& m = scene_.materials[mat];
-    const bool same_back = !opt_.two_sided && (m.two_sided_emission || max_component(m.emission) <= 0);
+    const bool same_back = !opt_.two_sided && !BatchShader::emission_depends_on_side(m);
     ShadeBatch batch{};
     for (std::size_t first = 0; first < n_list; first += ShadeBatch::kSize) {
         const int count = static_cast<int>(std::min<std::size_t>(ShadeBatch::kSize, n_list - first));
@@ -968,8 +978,7 @@ RasterStats Frame::setup_and_bin() {
                           vb,
                           vd_.outcode.data(),
                           vd_.position.data(),
-                          perspective_ ? scene_.camera.position : -cam_.forward,
-                          perspective_,
+                          viewer_,
                           opt_.cull == CullMode::back,
                           kept};
         const std::uint32_t nkept = cull_kernel(&job);
@@ -1203,11 +1212,9 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
         const i32x8 tag = simd::load(buf.tag.data() + i);
         if (simd::all((tag <= kDone) & (tag >= kEmpty))) continue; // done, or black (resolve's)
         const std::int32_t mat = tag[0];
-        if (mat >= 0 && simd::all(tag == mat)) { // (padding lanes keep their kDone or kBackground)
-            const float* a = buf.attr.data() + i;
+        if (mat >= 0 && simd::all(tag == mat)) { // (padding lanes keep their kEmpty or kBackground)
             float* c = buf.rgb.data() + i;
-            batch_.shade(scene_.materials[mat], {a, a + stride, a + 2 * stride, a + 3 * stride, a + 4 * stride,
-                                                 a + 5 * stride, buf.back.data() + i, c, c + stride, c + 2 * stride});
+            batch_.shade(scene_.materials[mat], buf.lanes(i, c, c + stride, c + 2 * stride));
             continue;
         }
         shade_mixed(r, buf, i, n);
@@ -1215,7 +1222,7 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
 }
 
 void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t i, std::size_t n) const {
-    const std::size_t stride = buf.stride, rowlen = static_cast<std::size_t>(r.width()) * spp_;
+    const std::size_t rowlen = static_cast<std::size_t>(r.width()) * spp_;
     float* const rgb[3] = {buf.plane(buf.rgb, 0) + i, buf.plane(buf.rgb, 1) + i, buf.plane(buf.rgb, 2) + i};
     const std::int32_t* tag = buf.tag.data() + i;
     const auto put = [&](int l, Rgb c) { rgb[0][l] = c.x, rgb[1][l] = c.y, rgb[2][l] = c.z; };
@@ -1243,10 +1250,8 @@ void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t
     // The batched lanes, one material at a time: all eight lanes shaded, the material's kept.
     while (batched) {
         const std::int32_t mat = tag[std::countr_zero(batched)];
-        const float* a = buf.attr.data() + i;
         ShadeBatch out;
-        batch_.shade(scene_.materials[mat], {a, a + stride, a + 2 * stride, a + 3 * stride, a + 4 * stride,
-                                             a + 5 * stride, buf.back.data() + i, out.r, out.g, out.b});
+        batch_.shade(scene_.materials[mat], buf.lanes(i, out.r, out.g, out.b));
         for (int l = 0; l < simd::kLanes; ++l)
             if ((batched >> l & 1) && tag[l] == mat) {
                 put(l, {out.r[l], out.g[l], out.b[l]});

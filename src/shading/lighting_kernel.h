@@ -9,26 +9,12 @@
 #include <cmath>
 
 #include "math/fast_math.h"
+#include "math/lanes.h"
 #include "shade/shading.h"
 
 namespace shade::kernel {
 
 using fast::select;
-
-template <class F> struct V3 { F x, y, z; };
-template <class F> [[gnu::always_inline]] inline V3<F> splat3(Vec3 a) { return {F{} + a.x, F{} + a.y, F{} + a.z}; }
-template <class F> [[gnu::always_inline]] inline V3<F> operator+(V3<F> a, V3<F> b) {
-    return {a.x + b.x, a.y + b.y, a.z + b.z};
-}
-template <class F> [[gnu::always_inline]] inline V3<F> operator-(V3<F> a, V3<F> b) {
-    return {a.x - b.x, a.y - b.y, a.z - b.z};
-}
-template <class F> [[gnu::always_inline]] inline V3<F> operator-(V3<F> a) { return {-a.x, -a.y, -a.z}; }
-template <class F> [[gnu::always_inline]] inline V3<F> operator*(V3<F> a, F s) { return {a.x * s, a.y * s, a.z * s}; }
-template <class F> [[gnu::always_inline]] inline F dot(V3<F> a, V3<F> b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-template <class F, class M> [[gnu::always_inline]] inline V3<F> select3(M m, V3<F> a, V3<F> b) {
-    return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
-}
 // c (a constant colour) times s, added to `acc`.
 template <class F> [[gnu::always_inline]] inline void add_scaled(V3<F>& acc, Vec3 c, F s) {
     acc.x += c.x * s;
@@ -82,8 +68,9 @@ LightParams light_params(const Light& light);
 
 /// distance_attenuation: 1 / (kc + kl d + kq d^2), 0 where the denominator is not positive.
 template <class F> [[gnu::always_inline]] inline F distance_attenuation(const Attenuation& a, F d) {
-    if (a.linear == 0 && a.quadratic == 0) // (kc + 0 d + 0 d^2 is kc exactly for finite d)
-        return F{} + (a.constant > 0 ? 1.0f / a.constant : 0.0f);
+    // Constant only: kc + 0 d + 0 d^2 is kc exactly for finite d, and no fall-off at all is also
+    // the answer for an infinite (or NaN) distance, which the general form would make 0.
+    if (a.linear == 0 && a.quadratic == 0) return F{} + (a.constant > 0 ? 1.0f / a.constant : 0.0f);
     const F denom = a.constant + a.linear * d + a.quadratic * d * d;
     return select(denom > 0.0f, 1.0f / select(denom > 0.0f, denom, F{} + 1.0f), F{});
 }

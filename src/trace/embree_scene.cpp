@@ -316,15 +316,6 @@ using kernel::V3;
 template <class F> [[gnu::always_inline]] inline V3<F> magnitude(V3<F> a) {
     return {magnitude(a.x), magnitude(a.y), magnitude(a.z)};
 }
-template <class F> [[gnu::always_inline]] inline V3<F> cross(V3<F> a, V3<F> b) {
-    return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
-}
-// shade::normalize: a zero vector stays zero.
-template <class F> [[gnu::always_inline]] inline V3<F> unit(V3<F> a) {
-    const F len2 = kernel::dot(a, a);
-    const auto ok = len2 > 0.0f;
-    return kernel::select3(ok, a * (1.0f / simd::sqrt_exact(fast::select(ok, len2, F{} + 1.0f))), V3<F>{F{}, F{}, F{}});
-}
 
 // What a hit on a triangle gives, for one lane or eight.
 template <class F> struct TriangleHit { V3<F> p, p_error, ng, n, p_smooth[2]; };
@@ -340,8 +331,8 @@ template <class F>
     // The hit from barycentrics, with its error bound (PBR 4th ed., 6.8.4).
     h.p = vp[0] * w + vp[1] * u + vp[2] * v;
     h.p_error = (magnitude(vp[0] * w) + magnitude(vp[1] * u) + magnitude(vp[2] * v)) * (F{} + gamma_bound(7));
-    h.ng = unit(cross(vp[1] - vp[0], vp[2] - vp[0]));
-    const V3<F> n = unit(vn[0] * w + vn[1] * u + vn[2] * v);
+    h.ng = kernel::normalize_exact(kernel::cross(vp[1] - vp[0], vp[2] - vp[0]));
+    const V3<F> n = kernel::normalize_exact(vn[0] * w + vn[1] * u + vn[2] * v);
     h.n = kernel::select3(kernel::dot(n, n) == 0.0f, h.ng, n);
     h.ng = kernel::select3(kernel::dot(h.ng, h.n) < 0.0f, -h.ng, h.ng); // trust the mesh's normals over its winding
     // Hanika 2021, "Hacking the shadow terminator" (Ray Tracing Gems II, ch. 4): project p onto
@@ -366,16 +357,19 @@ struct TriangleHitLanes {
     alignas(32) float p[3][kPacket], p_error[3][kPacket], ng[3][kPacket], n[3][kPacket], p_smooth[2][3][kPacket];
 };
 
+// Eight lanes, from i, of a structure-of-arrays 3-vector (always inlined: they take and give
+// eight-lane vectors, which a kernel's AVX2 clone and baseline code pass differently).
+[[gnu::always_inline]] inline V3<simd::f32x8> load3(const float (&a)[3][kPacket], int i) {
+    return {simd::load(a[0] + i), simd::load(a[1] + i), simd::load(a[2] + i)};
+}
+[[gnu::always_inline]] inline void store3(float (&a)[3][kPacket], int i, const V3<simd::f32x8>& x) {
+    simd::store(a[0] + i, x.x);
+    simd::store(a[1] + i, x.y);
+    simd::store(a[2] + i, x.z);
+}
+
 SHADE_SIMD_KERNEL void triangle_hit_lanes(const TriangleLanes& in, TriangleHitLanes& out) {
     using F = simd::f32x8;
-    const auto load3 = [](const float(&a)[3][kPacket], int i) {
-        return V3<F>{simd::load(a[0] + i), simd::load(a[1] + i), simd::load(a[2] + i)};
-    };
-    const auto store3 = [](float(&a)[3][kPacket], int i, V3<F> x) {
-        simd::store(a[0] + i, x.x);
-        simd::store(a[1] + i, x.y);
-        simd::store(a[2] + i, x.z);
-    };
     for (int i = 0; i < kPacket; i += simd::kLanes) {
         const V3<F> vp[3] = {load3(in.p[0], i), load3(in.p[1], i), load3(in.p[2], i)};
         const V3<F> vn[3] = {load3(in.n[0], i), load3(in.n[1], i), load3(in.n[2], i)};
@@ -389,20 +383,7 @@ SHADE_SIMD_KERNEL void triangle_hit_lanes(const TriangleLanes& in, TriangleHitLa
     }
 }
 
-// transform_point, transform_vector and abs_transform, for one lane or eight.
-template <class F> [[gnu::always_inline]] inline V3<F> point_to(const Mat4& a, V3<F> p) {
-    const auto& m = a.m;
-    const V3<F> r{m[0][0] * p.x + m[0][1] * p.y + m[0][2] * p.z + m[0][3],
-                  m[1][0] * p.x + m[1][1] * p.y + m[1][2] * p.z + m[1][3],
-                  m[2][0] * p.x + m[2][1] * p.y + m[2][2] * p.z + m[2][3]};
-    const F w = m[3][0] * p.x + m[3][1] * p.y + m[3][2] * p.z + m[3][3];
-    return kernel::select3(w == 1.0f, r, r * (1.0f / w));
-}
-template <class F> [[gnu::always_inline]] inline V3<F> vector_to(const Mat4& a, V3<F> v) {
-    const auto& m = a.m;
-    return {m[0][0] * v.x + m[0][1] * v.y + m[0][2] * v.z, m[1][0] * v.x + m[1][1] * v.y + m[1][2] * v.z,
-            m[2][0] * v.x + m[2][1] * v.y + m[2][2] * v.z};
-}
+// abs_transform, for one lane or eight (transform_point and transform_vector: math/lanes.h).
 template <class F> [[gnu::always_inline]] inline V3<F> abs_to(const Mat4& a, V3<F> v) {
     const auto& m = a.m;
     V3<F> r;
@@ -420,16 +401,16 @@ template <class F>
 [[gnu::always_inline]] inline SphereHit<F> sphere_hit_at(const Mat4& object_from_world, const Mat4& world_from_object,
                                                          const Mat4& normal_from_object, float radius, V3<F> o, V3<F> d,
                                                          F t) {
-    V3<F> po = point_to(object_from_world, o + d * t);
+    V3<F> po = kernel::transform_point(object_from_world, o + d * t);
     po = po * (radius / simd::sqrt_exact(kernel::dot(po, po)));
     const V3<F> po_error = magnitude(po) * (F{} + gamma_bound(5));
     SphereHit<F> h;
-    h.p = point_to(world_from_object, po);
+    h.p = kernel::transform_point(world_from_object, po);
     const auto& w = world_from_object.m;
     const V3<F> translation = kernel::splat3<F>({std::abs(w[0][3]), std::abs(w[1][3]), std::abs(w[2][3])});
     h.p_error = abs_to(world_from_object, po_error) +
                 (abs_to(world_from_object, magnitude(po)) + translation) * (F{} + gamma_bound(3));
-    h.n = unit(vector_to(normal_from_object, po));
+    h.n = kernel::normalize_exact(kernel::transform_vector(normal_from_object, po));
     return h;
 }
 
@@ -441,14 +422,6 @@ struct SphereLanes {
 SHADE_SIMD_KERNEL void sphere_hit_lanes(const Mat4& object_from_world, const Mat4& world_from_object,
                                         const Mat4& normal_from_object, float radius, unsigned lanes, SphereLanes& s) {
     using F = simd::f32x8;
-    const auto load3 = [](const float(&a)[3][kPacket], int i) {
-        return V3<F>{simd::load(a[0] + i), simd::load(a[1] + i), simd::load(a[2] + i)};
-    };
-    const auto store3 = [](float(&a)[3][kPacket], int i, V3<F> x) {
-        simd::store(a[0] + i, x.x);
-        simd::store(a[1] + i, x.y);
-        simd::store(a[2] + i, x.z);
-    };
     for (int i = 0; i < kPacket; i += simd::kLanes) {
         if (!((lanes >> i) & ((1u << simd::kLanes) - 1))) continue;
         const SphereHit<F> h = sphere_hit_at(object_from_world, world_from_object, normal_from_object, radius,

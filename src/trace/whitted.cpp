@@ -6,10 +6,13 @@
 
 #include <atomic>
 #include <bit>
+#include <cstddef>
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <span>
+#include <type_traits>
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -112,16 +115,17 @@ SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightPara
 
 // N elements of T left uninitialised: a batch's per-lane values, each written (lane by lane, as
 // the masks say) before it is read. Zeroing them (Vec3's default) cost about 2% of a frame.
+// (A byte array: its storage implicitly creates the T objects that the writes then use, C++20.)
 template <class T, int N> class Scratch {
+    static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
+
   public:
     Scratch() {}
-    operator T*() { return m_v; }
-    operator const T*() const { return m_v; }
+    operator T*() { return std::launder(reinterpret_cast<T*>(m_bytes)); }
+    operator const T*() const { return std::launder(reinterpret_cast<const T*>(m_bytes)); }
 
   private:
-    union {
-        T m_v[N];
-    };
+    alignas(T) std::byte m_bytes[N * sizeof(T)];
 };
 
 // Storage for the materials of a batch's lanes, each constructed when first asked for (the lanes
