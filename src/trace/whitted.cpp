@@ -114,7 +114,8 @@ SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightPara
 } // namespace
 
 // N elements of T left uninitialised: a batch's per-lane values, each written (lane by lane, as
-// the masks say) before it is read. Zeroing them (Vec3's default) cost about 2% of a frame.
+// the masks say) before it is read. Zeroing them (Vec3's default) cost about 2% of a frame (with the
+// optional materials a SurfacePoint used to hold, about 8%: docs/raytracer.md#ray-packets).
 // (A byte array: its storage implicitly creates the T objects that the writes then use, C++20.)
 template <class T, int N> class Scratch {
     static_assert(std::is_trivially_copyable_v<T> && std::is_trivially_destructible_v<T>);
