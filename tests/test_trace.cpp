@@ -430,6 +430,16 @@ TEST(TraceGeometry, ManyExactSpheres) {
 }
 
 namespace {
+// Uniform floats in [0, 1) from a 64-bit linear congruential generator (the same stream on every
+// platform, unlike the standard distributions).
+struct Uniform {
+    std::uint64_t state;
+    float operator()() {
+        state = state * 6364136223846793005ull + 1442695040888963407ull;
+        return static_cast<float>(state >> 40) * 0x1p-24f;
+    }
+};
+
 // A small scene with everything the packet path must handle as the single-ray path does: a
 // mesh, exact mirror and glass spheres (user geometry), an alpha-masked quad (filter
 // callbacks), a checker floor, hard and spherical lights and a sampled environment.
@@ -549,11 +559,7 @@ TEST(TracePackets, SameHitsAsOneRayAtATime) {
     // what intersect and occluded answer ray by ray.
     const Scene s = packet_scene();
     const TraceScene accel(s);
-    std::uint64_t state = 12345;
-    const auto uniform = [&] {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return static_cast<float>(state >> 40) * 0x1p-24f;
-    };
+    Uniform uniform{12345};
     int hits = 0, blocked_count = 0;
     for (int batch = 0; batch < 400; ++batch) {
         Ray rays[TraceScene::kPacket];
@@ -618,11 +624,7 @@ TEST(TracePackets, PacketHitsAreTheSingleRayHitsBitForBit) {
     // bit for bit: point, error bound, normals, shadow-terminator points, texture coordinates.
     const Scene s = packet_scene();
     const TraceScene accel(s);
-    std::uint64_t state = 777;
-    const auto uniform = [&] {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return static_cast<float>(state >> 40) * 0x1p-24f;
-    };
+    Uniform uniform{777};
     const auto same = [](Vec3 a, Vec3 b) {
         return std::bit_cast<std::array<std::uint32_t, 3>>(a) == std::bit_cast<std::array<std::uint32_t, 3>>(b);
     };
@@ -681,11 +683,7 @@ TEST(TracePackets, PacketHitsAreTheSingleRayHitsBitForBit) {
 TEST(TracePackets, PinholeLanesAreCameraRaysBitForBit) {
     // A block's camera rays are generated eight lanes at a time (pinhole_direction over f32x8);
     // camera_ray gives one. Same directions, bit for bit, over random cameras and positions.
-    std::uint64_t state = 99;
-    const auto uniform = [&] {
-        state = state * 6364136223846793005ull + 1442695040888963407ull;
-        return static_cast<float>(state >> 40) * 0x1p-24f;
-    };
+    Uniform uniform{99};
     for (int cam_index = 0; cam_index < 50; ++cam_index) {
         Scene s;
         s.camera.position = {uniform() * 20 - 10, uniform() * 10, uniform() * 20 - 10};

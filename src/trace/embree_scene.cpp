@@ -620,24 +620,40 @@ namespace {
 constexpr int kMinPacketLanes = 3;
 
 // The lanes of an Embree packet from ours (inactive lanes: valid 0).
-template <class RTCRayPacket>
-void to_rtc_packet(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket& r, int* valid) {
+// The valid mask of a packet's `active` lanes, and the fields every lane sets alike.
+template <class RTCRayPacket> void packet_constants(unsigned active, RTCRayPacket& r, int* valid) {
     for (int k = 0; k < TraceScene::kPacket; ++k) {
         valid[k] = (active >> k) & 1 ? -1 : 0;
-        const Ray& ray = rays[valid[k] ? k : std::countr_zero(active)]; // inactive lanes: a copy of an active one
-        r.org_x[k] = ray.origin.x;
-        r.org_y[k] = ray.origin.y;
-        r.org_z[k] = ray.origin.z;
         r.tnear[k] = 0;
-        r.dir_x[k] = ray.direction.x;
-        r.dir_y[k] = ray.direction.y;
-        r.dir_z[k] = ray.direction.z;
         r.time[k] = 0;
-        r.tfar[k] = t_max ? t_max[k] : INFINITY;
         r.mask[k] = 0xFFFFFFFFu;
         r.id[k] = 0;
         r.flags[k] = 0;
     }
+}
+
+template <class RTCRayPacket>
+void to_rtc_packet(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket& r, int* valid) {
+    packet_constants(active, r, valid);
+    for (int k = 0; k < TraceScene::kPacket; ++k) {
+        const Ray& ray = rays[valid[k] ? k : std::countr_zero(active)]; // inactive lanes: a copy of an active one
+        r.org_x[k] = ray.origin.x;
+        r.org_y[k] = ray.origin.y;
+        r.org_z[k] = ray.origin.z;
+        r.dir_x[k] = ray.direction.x;
+        r.dir_y[k] = ray.direction.y;
+        r.dir_z[k] = ray.direction.z;
+        r.tfar[k] = t_max ? t_max[k] : INFINITY;
+    }
+}
+
+// An intersection context for packets of coherent rays (INCOHERENT makes Embree trace the lanes
+// one by one: docs/performance.md).
+RTCIntersectContext coherent_context() {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    return ctx;
 }
 } // namespace
 
@@ -646,9 +662,7 @@ void TraceScene::intersect_packet(const Ray* rays, unsigned active, std::optiona
         for (int k = 0; k < kPacket; ++k) hits[k] = (active >> k) & 1 ? intersect(rays[k]) : std::nullopt;
         return;
     }
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext ctx = coherent_context();
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[kPacket];
     to_rtc_packet(rays, nullptr, active, rh.ray, valid);
@@ -662,9 +676,7 @@ void TraceScene::occluded_packet(const Ray* rays, const float* t_max, unsigned a
         for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(rays[k], t_max[k]);
         return;
     }
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext ctx = coherent_context();
     alignas(64) RTCRay16 r;
     alignas(64) int valid[kPacket];
     to_rtc_packet(rays, t_max, active, r, valid);
@@ -680,9 +692,7 @@ void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* bl
         for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(ray(k), rays.t_max[k]);
         return;
     }
-    RTCIntersectContext ctx;
-    rtcInitIntersectContext(&ctx);
-    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    RTCIntersectContext ctx = coherent_context();
     alignas(64) RTCRay16 r;
     alignas(64) int valid[kPacket];
     constexpr std::size_t lanes = sizeof(float) * kPacket;
@@ -693,14 +703,9 @@ void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* bl
     std::memcpy(r.dir_y, rays.dy, lanes);
     std::memcpy(r.dir_z, rays.dz, lanes);
     std::memcpy(r.tfar, rays.t_max, lanes);
+    packet_constants(active, r, valid);
     const auto first = static_cast<unsigned>(std::countr_zero(active));
     for (int k = 0; k < kPacket; ++k) {
-        valid[k] = (active >> k) & 1 ? -1 : 0;
-        r.tnear[k] = 0;
-        r.time[k] = 0;
-        r.mask[k] = 0xFFFFFFFFu;
-        r.id[k] = 0;
-        r.flags[k] = 0;
         if (!valid[k]) { // inactive lanes: a copy of an active one (whatever the caller left there)
             r.org_x[k] = rays.ox[first], r.org_y[k] = rays.oy[first], r.org_z[k] = rays.oz[first];
             r.dir_x[k] = rays.dx[first], r.dir_y[k] = rays.dy[first], r.dir_z[k] = rays.dz[first];
