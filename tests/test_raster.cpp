@@ -564,15 +564,23 @@ TEST(RasterImage, EmissionLeavesTheFrontSideOnly) {
     }
 }
 
-TEST(RasterImage, IdenticalForAnyThreadCount) {
+namespace {
+// A perspective camera at `eye` looking at `look_at`, a directional light and a point light.
+Scene two_light_scene(Vec3 eye, Vec3 look_at, Vec3 point_light) {
     Scene s;
-    s.camera.position = {4, 3, 6};
-    s.camera.look_at = {0, 1, 0};
-    s.ambient = {0.05f, 0.05f, 0.05f};
+    s.camera.position = eye;
+    s.camera.look_at = look_at;
     s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -1, -1}), {}});
     PointLight pl;
-    pl.position = {2, 4, 1};
+    pl.position = point_light;
     s.lights.push_back(pl);
+    return s;
+}
+} // namespace
+
+TEST(RasterImage, IdenticalForAnyThreadCount) {
+    Scene s = two_light_scene({4, 3, 6}, {0, 1, 0}, {2, 4, 1});
+    s.ambient = {0.05f, 0.05f, 0.05f};
     Material m;
     m.specular = {0.6f, 0.6f, 0.6f};
     add_mesh(s, make_teapot(6), add_material(s, m));
@@ -594,13 +602,7 @@ TEST(RasterImage, IdenticalForAnyThreadCount) {
 TEST(RasterImage, VertexColoursOfLargeMeshesOnOneThread) {
     // One object of more than 300,000 vertices: with one thread TBB hands the vertex-colour pass
     // ranges far longer than its grain size, which the pass must take block by block.
-    Scene s;
-    s.camera.position = {0, 0.5f, 3};
-    s.camera.look_at = {0, 0, 0};
-    s.lights.push_back(DirectionalLight{normalize(Vec3{-1, -1, -1}), {}});
-    PointLight pl;
-    pl.position = {1, 2, 2};
-    s.lights.push_back(pl);
+    Scene s = two_light_scene({0, 0.5f, 3}, {0, 0, 0}, {1, 2, 2});
     Material m;
     m.specular = {0.5f, 0.5f, 0.5f};
     m.emission = {0.02f, 0.0f, 0.0f}; // the back colours differ from the front ones
