@@ -26,7 +26,7 @@ using u32x8 = std::uint32_t __attribute__((vector_size(32)));
 // Not under the sanitizers: an ifunc resolver runs before their runtime is set up.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) &&               \
     !defined(__SANITIZE_THREAD__)
-#define SHADE_SIMD_KERNEL __attribute__((target_clones("arch=x86-64-v3", "default")))
+#define SHADE_SIMD_KERNEL __attribute__((target_clones("arch=x86-64-v4", "arch=x86-64-v3", "default")))
 #else
 #define SHADE_SIMD_KERNEL
 #endif

@@ -174,7 +174,10 @@ template <bool kSmall, class Visit>
                                                int ylo, int yhi, const SampleOffsets& so, Visit&& visit) {
     const int spp = so.count();
     const int ebeg = (xlo - tx0) * spp, eend = (xhi - tx0 + 1) * spp;
-    const int g0 = ebeg & ~(simd::kLanes - 1), gend = (eend + simd::kLanes - 1) & ~(simd::kLanes - 1);
+    // Vectors start at the first entry (any multiple of spp) where every vector sees the same
+    // sample pattern, else at a multiple of eight; gend: the end of the last vector.
+    const int g0 = so.uniform() ? ebeg : ebeg & ~(simd::kLanes - 1);
+    const int gend = g0 + ((eend - g0 + simd::kLanes - 1) & ~(simd::kLanes - 1));
     // The box of every lane's sample position (lanes past eend included).
     const std::int64_t X0 = static_cast<std::int64_t>(tx0 + so.pixel(g0)) * kSub + so.min_x;
     const std::int64_t X1 = static_cast<std::int64_t>(tx0 + so.pixel(gend - 1)) * kSub + so.max_x;
@@ -539,6 +542,11 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
     return true;
 }
 
+// What the shading stage does with a vector of eight samples of a tile (classify_vectors): nothing
+// (all done, or black for resolve), the batch kernel over all eight (one material), or lane by
+// lane (Frame::shade_mixed).
+enum class VectorWork : std::uint8_t { none, batch, mixed };
+
 // Flattened scene: all objects' vertices and triangles in world space.
 struct VertexData {
     detail::HugeVector<std::uint8_t> outcode; // of the clip-space position (which setup recomputes where it clips)
@@ -632,6 +640,7 @@ struct Rasterizer::State {
                                         // emission depends on the side)
         std::vector<float> attr;        // batch-shaded: 6 planes, world position x, y, z and normal x, y, z
         std::vector<float> rgb;         // 3 planes: the sample's radiance
+        std::vector<VectorWork> work;   // the shading stage's, per vector of eight samples
         float* plane(std::vector<float>& v, int k) { return v.data() + k * stride; }
         // The batch kernel's inputs for samples [i, i + 8), its radiance into r, g, b.
         ShadeLanes lanes(std::size_t i, float* r, float* g, float* b) const {
@@ -1205,16 +1214,27 @@ Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx,
 // (per-pixel shading, fast math) have their interpolated position and normal in the tile's
 // planes and are shaded eight at a time straight from them; the others take the scalar path
 // (shade_sample), which computes the same equations. Gouraud and flat samples are done already.
+SHADE_SIMD_KERNEL void classify_vectors(const std::int32_t* tag, std::size_t nvectors, VectorWork* work) {
+    for (std::size_t j = 0; j < nvectors; ++j) {
+        const i32x8 t = simd::load(tag + j * simd::kLanes);
+        const i32x8 first = simd::splat_i(t[0]);
+        work[j] = simd::all((t <= kDone) & (t >= kEmpty)) ? VectorWork::none
+                  : t[0] >= 0 && simd::all(t == first)    ? VectorWork::batch
+                                                           : VectorWork::mixed;
+    }
+}
+
 void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     const std::size_t n = static_cast<std::size_t>(r.width()) * (r.y1 - r.y0) * spp_;
-    const std::size_t stride = buf.stride;
-    for (std::size_t i = 0; i < n; i += simd::kLanes) {
-        const i32x8 tag = simd::load(buf.tag.data() + i);
-        if (simd::all((tag <= kDone) & (tag >= kEmpty))) continue; // done, or black (resolve's)
-        const std::int32_t mat = tag[0];
-        if (mat >= 0 && simd::all(tag == mat)) { // (padding lanes keep their kEmpty or kBackground)
+    const std::size_t stride = buf.stride, nvectors = (n + simd::kLanes - 1) / simd::kLanes;
+    buf.work.resize(nvectors);
+    classify_vectors(buf.tag.data(), nvectors, buf.work.data());
+    for (std::size_t j = 0; j < nvectors; ++j) {
+        const std::size_t i = j * simd::kLanes;
+        if (buf.work[j] == VectorWork::none) continue;
+        if (buf.work[j] == VectorWork::batch) {
             float* c = buf.rgb.data() + i;
-            batch_.shade(scene_.materials[mat], buf.lanes(i, c, c + stride, c + 2 * stride));
+            batch_.shade(scene_.materials[buf.tag[i]], buf.lanes(i, c, c + stride, c + 2 * stride));
             continue;
         }
         shade_mixed(r, buf, i, n);
@@ -1261,20 +1281,50 @@ void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t
 }
 
 // ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------
+// One tile row at one sample per pixel: each pixel is its sample (0 + c: the sum of the general
+// case, which turns -0 into +0), black where uncovered; its coverage 1 where covered.
+struct ResolveRow {
+    const std::int32_t* tag;
+    const float* rgb[3]; // the row's samples in the three planes
+    int count;           // pixels
+    float* out;          // count interleaved RGB triples
+    float* alpha;
+};
+SHADE_SIMD_KERNEL void resolve_row(const ResolveRow* job) {
+    int x = 0;
+    for (; x + simd::kLanes <= job->count; x += simd::kLanes) {
+        const i32x8 tag = simd::load(job->tag + x);
+        const i32x8 black = tag == kEmpty;
+        f32x8 c[3];
+        for (int k = 0; k < 3; ++k) c[k] = simd::select(black, f32x8{}, 0.0f + simd::load(job->rgb[k] + x));
+        // Interleaved: r0 g0 b0 r1 g1 b1 r2 g2 | b2 r3 g3 b3 r4 g4 b4 r5 | g5 b5 r6 g6 b6 r7 g7 b7.
+        const f32x8 rg0 = __builtin_shuffle(c[0], c[1], i32x8{0, 8, 0, 1, 9, 0, 2, 10});
+        const f32x8 rg1 = __builtin_shuffle(c[0], c[1], i32x8{0, 3, 11, 0, 4, 12, 0, 5});
+        const f32x8 rg2 = __builtin_shuffle(c[0], c[1], i32x8{13, 0, 6, 14, 0, 7, 15, 0});
+        simd::store(job->out + 3 * x, __builtin_shuffle(rg0, c[2], i32x8{0, 1, 8, 3, 4, 9, 6, 7}));
+        simd::store(job->out + 3 * x + 8, __builtin_shuffle(rg1, c[2], i32x8{10, 1, 2, 11, 4, 5, 12, 7}));
+        simd::store(job->out + 3 * x + 16, __builtin_shuffle(rg2, c[2], i32x8{0, 13, 2, 3, 14, 5, 6, 15}));
+        simd::store(job->alpha + x, simd::select(tag >= kDone, simd::splat(1.0f), f32x8{}));
+    }
+    for (; x < job->count; ++x) {
+        const bool black = job->tag[x] == kEmpty;
+        for (int k = 0; k < 3; ++k) job->out[3 * x + k] = black ? 0.0f : 0.0f + job->rgb[k][x];
+        job->alpha[x] = job->tag[x] >= kDone ? 1.0f : 0.0f;
+    }
+}
+
 void Frame::resolve(const Rect& r, const Rasterizer::State::Tile& buf) const {
     Film& film = st_.film;
     const float* rgb[3] = {buf.rgb.data(), buf.rgb.data() + buf.stride, buf.rgb.data() + 2 * buf.stride};
-    if (spp_ == 1) { // the sample itself (0 + c: the sum below, which turns -0 into +0)
+    if (spp_ == 1) { // the sample itself
         for (int py = r.y0; py < r.y1; ++py) {
             const std::size_t row = static_cast<std::size_t>(py - r.y0) * r.width();
-            Rgb* out = &film.at(r.x0, py);
-            float* alpha = film.alpha.data() + static_cast<std::size_t>(py) * width_ + r.x0;
-            for (int x = 0; x < r.width(); ++x) {
-                const std::size_t i = row + x;
-                const std::int32_t tag = buf.tag[i];
-                out[x] = tag == kEmpty ? Rgb{0, 0, 0} : Rgb{0.0f + rgb[0][i], 0.0f + rgb[1][i], 0.0f + rgb[2][i]};
-                alpha[x] = tag >= kDone ? 1.0f : 0.0f;
-            }
+            const ResolveRow job{buf.tag.data() + row,
+                                 {rgb[0] + row, rgb[1] + row, rgb[2] + row},
+                                 r.width(),
+                                 &film.at(r.x0, py).x,
+                                 film.alpha.data() + static_cast<std::size_t>(py) * width_ + r.x0};
+            resolve_row(&job);
         }
         return;
     }
