@@ -23,8 +23,8 @@ endif()
 include(GNUInstallDirs)
 include(cmake/ShadeDependencies.cmake)
 
-# No fused multiply-add contraction anywhere: the data-parallel kernels are compiled twice
-# (AVX2+FMA and baseline, SHADE_SIMD_KERNEL in src/math/simd.h), and both clones must round
+# No fused multiply-add contraction anywhere: the data-parallel kernels are compiled three times
+# (AVX-512, AVX2+FMA and baseline, SHADE_SIMD_KERNEL in src/math/simd.h), and all clones must round
 # every operation alike, so that a picture does not depend on the CPU that renders it (an MPI
 # frame's tiles may come from different machines). Measured cost on raster-1m: within noise.
 add_compile_options(-ffp-contract=off)

@@ -3,9 +3,12 @@
 //
 // The default build targets baseline x86-64 (SSE2), where the compiler splits an eight-lane
 // operation into two four-lane ones; a kernel that wants the wider path at run time is declared
-// SHADE_SIMD_KERNEL, which compiles it twice (AVX2+FMA and baseline) and lets the loader pick the
-// one the CPU runs (GCC's target_clones, resolved once through an ifunc). Kernels take their data
-// through pointers, never vector values, so the two clones share one calling convention.
+// SHADE_SIMD_KERNEL, which compiles it three times (AVX-512 with x86-64-v4, AVX2+FMA with
+// x86-64-v3, and baseline) and lets the loader pick the best one the CPU runs (GCC's
+// target_clones, resolved once through an ifunc). The vectors stay eight lanes in every clone:
+// the AVX-512 one gains its mask registers and three-input logic, not width (about 1% of a
+// raster-1m frame on an AVX-512 Zen 4). Kernels take their data through pointers, never vector
+// values, so the clones share one calling convention.
 #pragma once
 
 #include <cmath>
