@@ -52,6 +52,7 @@ template <class F> [[gnu::always_inline]] inline auto snap(F pixels) { return fa
 
 // A triangle after setup: screen fixed-point vertices, oriented so that its area is positive.
 struct RasterTri {
+    RasterTri() {} // fields unset: setup writes each in place (emit)
     std::int32_t x[3], y[3];
     float depth[3]; // NDC z mapped to [0, 1]
     float inv_w[3];
@@ -111,34 +112,54 @@ struct SampleOffsets {
     int pixel(int e) const { return shift >= 0 ? e >> shift : e / count(); }
 };
 
-// Bound, reject and orient: fills `t` from snapped vertices; false when it covers no sample.
-// The bounding-box test comes first: it drops most of a million-triangle mesh at 1080p, before
-// the area's orientation and its reciprocal are needed.
-bool finish_setup(RasterTri& t, int width, int height, const SampleOffsets& so) {
-    const std::int64_t minx = std::min({t.x[0], t.x[1], t.x[2]}), maxx = std::max({t.x[0], t.x[1], t.x[2]});
-    const std::int64_t miny = std::min({t.y[0], t.y[1], t.y[2]}), maxy = std::max({t.y[0], t.y[1], t.y[2]});
+// A vertex in screen space: position snapped to fixed point, NDC depth mapped to [0, 1], 1/w.
+struct ScreenVert {
+    std::int32_t x, y;
+    float depth, inv_w;
+};
+
+// What setup learns of a triangle before it is stored: twice its signed area (1/256-pixel units
+// squared) and the pixel bounding box of its samples.
+struct Bounds {
+    std::int64_t area;
+    std::int16_t px0, py0, px1, py1;
+    bool small; // at most 16 x 16 pixels: see cover_tile
+};
+// Bound and reject: false when the snapped triangle sv covers no sample. The bounding-box test
+// comes first: it drops most of a million-triangle mesh at 1080p, before the area is needed.
+bool bound(const ScreenVert (&sv)[3], int width, int height, const SampleOffsets& so, Bounds& b) {
+    const std::int64_t minx = std::min({sv[0].x, sv[1].x, sv[2].x}), maxx = std::max({sv[0].x, sv[1].x, sv[2].x});
+    const std::int64_t miny = std::min({sv[0].y, sv[1].y, sv[2].y}), maxy = std::max({sv[0].y, sv[1].y, sv[2].y});
     // Pixels whose samples can fall inside the bounding box.
     const std::int64_t px0 = std::max<std::int64_t>(0, ceil_sub(minx - so.max_x));
     const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_sub(maxx - so.min_x));
     const std::int64_t py0 = std::max<std::int64_t>(0, ceil_sub(miny - so.max_y));
     const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_sub(maxy - so.min_y));
     if (px0 > px1 || py0 > py1) return false;
-    const std::int64_t area =
-        (static_cast<std::int64_t>(t.x[1]) - t.x[0]) * (static_cast<std::int64_t>(t.y[2]) - t.y[0]) -
-        (static_cast<std::int64_t>(t.y[1]) - t.y[0]) * (static_cast<std::int64_t>(t.x[2]) - t.x[0]);
-    if (area == 0) return false;
-    if (area < 0) {
-        std::swap(t.x[1], t.x[2]);
-        std::swap(t.y[1], t.y[2]);
-        std::swap(t.depth[1], t.depth[2]);
-        std::swap(t.inv_w[1], t.inv_w[2]);
-        t.swapped = 1;
-    }
-    t.inv_area = 1.0f / static_cast<float>(area < 0 ? -area : area);
-    t.small = maxx - minx <= 16 * kSub && maxy - miny <= 16 * kSub;
-    t.px0 = static_cast<std::int16_t>(px0), t.px1 = static_cast<std::int16_t>(px1);
-    t.py0 = static_cast<std::int16_t>(py0), t.py1 = static_cast<std::int16_t>(py1);
+    b.area = (static_cast<std::int64_t>(sv[1].x) - sv[0].x) * (static_cast<std::int64_t>(sv[2].y) - sv[0].y) -
+             (static_cast<std::int64_t>(sv[1].y) - sv[0].y) * (static_cast<std::int64_t>(sv[2].x) - sv[0].x);
+    if (b.area == 0) return false;
+    b.small = maxx - minx <= 16 * kSub && maxy - miny <= 16 * kSub;
+    b.px0 = static_cast<std::int16_t>(px0), b.px1 = static_cast<std::int16_t>(px1);
+    b.py0 = static_cast<std::int16_t>(py0), b.py1 = static_cast<std::int16_t>(py1);
     return true;
+}
+// The screen-space fields of `t`, oriented so that its area is positive: vertices 1 and 2
+// exchanged where sv's area is negative. Written field by field into the triangle's own slot
+// (a copy of a whole RasterTri built on the stack stalls on its just-stored fields).
+void orient(const ScreenVert (&sv)[3], const Bounds& b, RasterTri& t) {
+    const bool swapped = b.area < 0;
+    const ScreenVert* r[3] = {&sv[0], &sv[swapped ? 2 : 1], &sv[swapped ? 1 : 2]};
+    for (int k = 0; k < 3; ++k) {
+        t.x[k] = r[k]->x;
+        t.y[k] = r[k]->y;
+        t.depth[k] = r[k]->depth;
+        t.inv_w[k] = r[k]->inv_w;
+    }
+    t.swapped = swapped;
+    t.inv_area = 1.0f / static_cast<float>(swapped ? -b.area : b.area);
+    t.small = b.small;
+    t.px0 = b.px0, t.px1 = b.px1, t.py0 = b.py0, t.py1 = b.py1;
 }
 
 // ---- the edge-function core: which samples of a tile a triangle covers ---------------------
@@ -395,11 +416,6 @@ Vec3 source_barycentrics(const Chunk& chunk, const RasterTri& t, float l1, float
     return {b.x, b.y, b.z};
 }
 
-// A vertex in screen space: position snapped to fixed point, NDC depth mapped to [0, 1], 1/w.
-struct ScreenVert {
-    std::int32_t x, y;
-    float depth, inv_w;
-};
 // The screen position (fixed point), depth and 1/w of clip-space points, one or eight.
 template <class F, class I>
 [[gnu::always_inline]] inline void to_screen(F x, F y, F z, F w, int width, int height, I& sx, I& sy, F& depth,
@@ -510,22 +526,17 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
 // piece of a clipped triangle with its vertices' barycentrics in the source triangle.
 bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
           const std::uint32_t (&vi)[3], bool back, float uv_area, int width, int height, const SampleOffsets& so) {
-    // Every field is set below (no zeroing of the whole struct first), and the slot a few
-    // triangles on is fetched for writing now: the array outgrows the caches.
+    Bounds bounds;
+    if (!bound(sv, width, height, so, bounds)) return false;
+    // Every field is set below, in place (RasterTri's constructor leaves them unset), and the slot
+    // a few triangles on is fetched for writing now: the array outgrows the caches.
     if (chunk.tris.size() + 4 < chunk.tris.capacity()) __builtin_prefetch(chunk.tris.data() + chunk.tris.size() + 4, 1);
-    RasterTri t;
-    for (int k = 0; k < 3; ++k) {
-        t.v[k] = vi[k];
-        t.x[k] = sv[k].x;
-        t.y[k] = sv[k].y;
-        t.depth[k] = sv[k].depth;
-        t.inv_w[k] = sv[k].inv_w;
-    }
+    RasterTri& t = chunk.tris.emplace_back();
+    orient(sv, bounds, t);
+    for (int k = 0; k < 3; ++k) t.v[k] = vi[k];
     t.prim = prim;
     t.back = back;
     t.clip = kNone;
-    t.swapped = 0;
-    if (!finish_setup(t, width, height, so)) return false;
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
     const ClipVert* v = clipped;
     const float piece =
@@ -538,7 +549,6 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
         if (t.swapped) std::swap(b[1], b[2]);
         chunk.clip_bary.push_back(b);
     }
-    chunk.tris.push_back(t);
     return true;
 }
 
@@ -600,12 +610,12 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
     const SampleOffsets so(spp);
     std::vector<int> counts(static_cast<std::size_t>(width) * height * so.count(), 0);
     for (const auto& tri : triangles) {
+        ScreenVert sv[3];
+        for (int k = 0; k < 3; ++k) sv[k] = {snap(tri[k].x), snap(tri[k].y), 0, 1};
+        Bounds b;
+        if (!bound(sv, width, height, so, b)) continue;
         RasterTri t{};
-        for (int k = 0; k < 3; ++k) {
-            t.x[k] = snap(tri[k].x);
-            t.y[k] = snap(tri[k].y);
-        }
-        if (!finish_setup(t, width, height, so)) continue;
+        orient(sv, b, t);
         // Tile by tile, as the renderer.
         for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
             for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) {
