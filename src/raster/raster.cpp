@@ -739,20 +739,21 @@ class Frame {
         bool emits = false;         // batch: the material emits (so `back` matters to the kernel)
         Vec3 a[3], n[3];            // batch: vertex positions, normals (flipped on a lit back face); else colours
     };
-    Fill fill_of(const Chunk& chunk, const RasterTri& t) const {
-        Fill f;
+    // Into `f` (a default Fill), in place: a Fill returned by value and copied would be read back
+    // in wide loads of its just-stored fields, which stall.
+    void fill_of(const Chunk& chunk, const RasterTri& t, Fill& f) const {
         if (opt_.shading == ShadingFrequency::flat) {
             f.kind = Fill::constant, f.tag = kDone, f.a[0] = st_.flat_color[t.prim];
-            return f;
+            return;
         }
         if (opt_.shading == ShadingFrequency::gouraud) {
             f.kind = Fill::interpolate, f.tag = kDone;
             const auto& col = t.back ? vd_.color_back : vd_.color_front;
             for (int k = 0; k < 3; ++k) f.a[k] = col[t.v[k]];
-            return f;
+            return;
         }
         const std::uint32_t mat = scene_.objects[chunk.object].material;
-        if (!batchable_[mat]) return f;
+        if (!batchable_[mat]) return;
         f.kind = Fill::batch, f.tag = static_cast<std::int32_t>(mat), f.back = t.back ? -1 : 0;
         f.emits = BatchShader::emission_depends_on_side(scene_.materials[mat]);
         const bool flip = t.back && opt_.two_sided;
@@ -760,7 +761,6 @@ class Frame {
             f.a[k] = vd_.position[t.v[k]];
             f.n[k] = flip ? -vd_.normal[t.v[k]] : vd_.normal[t.v[k]];
         }
-        return f;
     }
 
   private:
@@ -1137,7 +1137,7 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                     simd::store(p + i, simd::select(mask, v, simd::load(p + i)));
                 };
                 simd::store(depth + i, simd::select(mask, z, d));
-                if (!have_fill) fill = frame.fill_of(chunk, t), have_fill = true;
+                if (!have_fill) frame.fill_of(chunk, t, fill), have_fill = true;
                 blend(tag, simd::splat_i(fill.tag));
                 if (fill.kind == Frame::Fill::scalar) return blend(visible, vid);
                 if (fill.kind == Frame::Fill::constant) {
