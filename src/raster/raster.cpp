@@ -43,8 +43,8 @@ constexpr std::int32_t kScalar = -1, kDone = -2, kEmpty = -3, kBackground = -4;
 constexpr float kGuardPixels = 32768; // guard band beyond the image centre, pixels
 
 // Floor and ceiling of a / kSub (C++20's >> of a negative number is the arithmetic shift, the floor).
-std::int64_t floor_sub(std::int64_t a) { return a >> kSubBits; }
-std::int64_t ceil_sub(std::int64_t a) { return -((-a) >> kSubBits); }
+template <class I> [[gnu::always_inline]] inline I floor_sub(I a) { return a >> kSubBits; }
+template <class I> [[gnu::always_inline]] inline I ceil_sub(I a) { return -((-a) >> kSubBits); }
 
 // Round to the nearest 1/256 pixel (half away from zero), one value or eight. Inputs are inside
 // the guard band.
@@ -125,23 +125,45 @@ struct Bounds {
     std::int16_t px0, py0, px1, py1;
     bool small; // at most 16 x 16 pixels: see cover_tile
 };
+// The pixels whose samples can fall inside the bounding box of the snapped vertices (x, y), and
+// whether the box is at most 16 x 16 pixels: for one triangle (I = std::int64_t) or eight
+// (i32x8, exact: snapped positions lie inside the guard band, well within 2^31).
+template <class I> struct PixelBox {
+    I px0, py0, px1, py1;
+    decltype(I{} < I{}) small, empty; // empty: no pixel
+};
+template <class I>
+[[gnu::always_inline]] inline PixelBox<I> pixel_box(const I (&x)[3], const I (&y)[3], int width, int height,
+                                                    const SampleOffsets& so) {
+    const auto mn = [](I a, I b) __attribute__((always_inline)) { return a < b ? a : b; };
+    const auto mx = [](I a, I b) __attribute__((always_inline)) { return a > b ? a : b; };
+    const I minx = mn(x[0], mn(x[1], x[2])), maxx = mx(x[0], mx(x[1], x[2]));
+    const I miny = mn(y[0], mn(y[1], y[2])), maxy = mx(y[0], mx(y[1], y[2]));
+    PixelBox<I> b;
+    b.px0 = mx(I{} + 0, ceil_sub(minx - so.max_x));
+    b.px1 = mn(I{} + (width - 1), floor_sub(maxx - so.min_x));
+    b.py0 = mx(I{} + 0, ceil_sub(miny - so.max_y));
+    b.py1 = mn(I{} + (height - 1), floor_sub(maxy - so.min_y));
+    b.small = (maxx - minx <= 16 * kSub) & (maxy - miny <= 16 * kSub);
+    b.empty = (b.px0 > b.px1) | (b.py0 > b.py1);
+    return b;
+}
+// Twice the signed area of a snapped triangle, exactly.
+std::int64_t area2(const ScreenVert (&sv)[3]) {
+    return (static_cast<std::int64_t>(sv[1].x) - sv[0].x) * (static_cast<std::int64_t>(sv[2].y) - sv[0].y) -
+           (static_cast<std::int64_t>(sv[1].y) - sv[0].y) * (static_cast<std::int64_t>(sv[2].x) - sv[0].x);
+}
 // Bound and reject: false when the snapped triangle sv covers no sample. The bounding-box test
 // comes first: it drops most of a million-triangle mesh at 1080p, before the area is needed.
 bool bound(const ScreenVert (&sv)[3], int width, int height, const SampleOffsets& so, Bounds& b) {
-    const std::int64_t minx = std::min({sv[0].x, sv[1].x, sv[2].x}), maxx = std::max({sv[0].x, sv[1].x, sv[2].x});
-    const std::int64_t miny = std::min({sv[0].y, sv[1].y, sv[2].y}), maxy = std::max({sv[0].y, sv[1].y, sv[2].y});
-    // Pixels whose samples can fall inside the bounding box.
-    const std::int64_t px0 = std::max<std::int64_t>(0, ceil_sub(minx - so.max_x));
-    const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_sub(maxx - so.min_x));
-    const std::int64_t py0 = std::max<std::int64_t>(0, ceil_sub(miny - so.max_y));
-    const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_sub(maxy - so.min_y));
-    if (px0 > px1 || py0 > py1) return false;
-    b.area = (static_cast<std::int64_t>(sv[1].x) - sv[0].x) * (static_cast<std::int64_t>(sv[2].y) - sv[0].y) -
-             (static_cast<std::int64_t>(sv[1].y) - sv[0].y) * (static_cast<std::int64_t>(sv[2].x) - sv[0].x);
+    const std::int64_t x[3] = {sv[0].x, sv[1].x, sv[2].x}, y[3] = {sv[0].y, sv[1].y, sv[2].y};
+    const PixelBox<std::int64_t> box = pixel_box(x, y, width, height, so);
+    if (box.empty) return false;
+    b.area = area2(sv);
     if (b.area == 0) return false;
-    b.small = maxx - minx <= 16 * kSub && maxy - miny <= 16 * kSub;
-    b.px0 = static_cast<std::int16_t>(px0), b.px1 = static_cast<std::int16_t>(px1);
-    b.py0 = static_cast<std::int16_t>(py0), b.py1 = static_cast<std::int16_t>(py1);
+    b.small = box.small;
+    b.px0 = static_cast<std::int16_t>(box.px0), b.px1 = static_cast<std::int16_t>(box.px1);
+    b.py0 = static_cast<std::int16_t>(box.py0), b.py1 = static_cast<std::int16_t>(box.py1);
     return true;
 }
 // The screen-space fields of `t`, oriented so that its area is positive: vertices 1 and 2
@@ -489,17 +511,24 @@ struct CullJob {
     const Vec3* position;
     Viewer viewer;
     bool cull_back;
-    std::uint32_t* kept; // out: each kept triangle, | 1 << 31 where it faces away
+    const ScreenVert* screen; // set where the outcode is 0
+    const SampleOffsets* so;
+    int width, height;
+    std::uint32_t* kept; // out: each kept triangle, | kBackFacing, | kClipped (see below)
+    Bounds* bounds;      // out, for each kept triangle that is not clipped: its pixel box (not its area)
 };
+constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBits = kClipped - 1;
 
 // The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
-// area, and facing the viewer unless back faces are drawn (the same float operations as one
-// triangle at a time: cross(p1 - p0, p2 - p0) and its dot with the view vector). Returns how many.
+// area, facing the viewer unless back faces are drawn (the same float operations as one
+// triangle at a time: cross(p1 - p0, p2 - p0) and its dot with the view vector), and, unless
+// they need clipping, with a pixel whose samples can be inside (pixel_box; their box goes to
+// `bounds`). Returns how many.
 SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
     std::uint32_t count = 0;
     for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
         const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - base));
-        i32x8 o0{}, o1{}, o2{};
+        i32x8 o0{}, o1{}, o2{}, sx[3]{}, sy[3]{};
         V3x8 a{}, b{}, c{};
         for (int l = 0; l < n; ++l) {
             const std::uint32_t* t = job->indices + 3 * (base + l);
@@ -509,6 +538,10 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
             a.x[l] = p0.x, a.y[l] = p0.y, a.z[l] = p0.z;
             b.x[l] = p1.x, b.y[l] = p1.y, b.z[l] = p1.z;
             c.x[l] = p2.x, c.y[l] = p2.y, c.z[l] = p2.z;
+            // (Not set where the outcode is not 0: those lanes are clipped instead, and zeroed below.)
+            const ScreenVert &s0 = job->screen[v0], &s1 = job->screen[v1], &s2 = job->screen[v2];
+            sx[0][l] = s0.x, sx[1][l] = s1.x, sx[2][l] = s2.x;
+            sy[0][l] = s0.y, sy[1][l] = s1.y, sy[2][l] = s2.y;
         }
         const V3x8 ng = kernel::cross(b - a, c - a);
         const Viewer& v = job->viewer;
@@ -516,18 +549,29 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
         const i32x8 back = kernel::dot(ng, to_view) < 0.0f;
         i32x8 keep = ((o0 & o1 & o2) == 0) & (kernel::dot(ng, ng) > 0.0f);
         if (job->cull_back) keep &= ~back;
-        for (int l = 0; l < n; ++l)
-            if (keep[l]) job->kept[count++] = (base + l) | (back[l] ? 1u << 31 : 0u);
+        const i32x8 clipped = (o0 | o1 | o2) != 0;
+        for (int k = 0; k < 3; ++k) sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
+        const PixelBox<i32x8> box = pixel_box(sx, sy, job->width, job->height, *job->so);
+        keep &= clipped | ~box.empty;
+        for (int l = 0; l < n; ++l) {
+            if (!keep[l]) continue;
+            job->bounds[count] = {0,
+                                  static_cast<std::int16_t>(box.px0[l]),
+                                  static_cast<std::int16_t>(box.py0[l]),
+                                  static_cast<std::int16_t>(box.px1[l]),
+                                  static_cast<std::int16_t>(box.py1[l]),
+                                  box.small[l] != 0};
+            job->kept[count++] = (base + l) | (back[l] ? kBackFacing : 0u) | (clipped[l] ? kClipped : 0u);
+        }
     }
     return count;
 }
 
-// Screen-space setup of one triangle into `chunk`; true when it was kept. `clipped` gives a
-// piece of a clipped triangle with its vertices' barycentrics in the source triangle.
-bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
-          const std::uint32_t (&vi)[3], bool back, float uv_area, int width, int height, const SampleOffsets& so) {
-    Bounds bounds;
-    if (!bound(sv, width, height, so, bounds)) return false;
+// Screen-space setup of one triangle into `chunk`, with its bounds (bound: it covers a sample).
+// `clipped` gives a piece of a clipped triangle with its vertices' barycentrics in the source
+// triangle.
+void emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
+          const std::uint32_t (&vi)[3], bool back, float uv_area, const Bounds& bounds) {
     // Every field is set below, in place (RasterTri's constructor leaves them unset), and the slot
     // a few triangles on is fetched for writing now: the array outgrows the caches.
     if (chunk.tris.size() + 4 < chunk.tris.capacity()) __builtin_prefetch(chunk.tris.data() + chunk.tris.size() + 4, 1);
@@ -549,7 +593,6 @@ bool emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std:
         if (t.swapped) std::swap(b[1], b[2]);
         chunk.clip_bary.push_back(b);
     }
-    return true;
 }
 
 // What the shading stage does with a vector of eight samples of a tile (classify_vectors): nothing
@@ -991,6 +1034,7 @@ RasterStats Frame::setup_and_bin() {
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
         std::uint32_t kept[kChunk];
+        Bounds bounds[kChunk];
         const CullJob job{indices,
                           chunk.first,
                           chunk.end,
@@ -999,15 +1043,19 @@ RasterStats Frame::setup_and_bin() {
                           vd_.position.data(),
                           viewer_,
                           opt_.cull == CullMode::back,
-                          kept};
+                          vd_.screen.data(),
+                          &so_,
+                          width_,
+                          height_,
+                          kept,
+                          bounds};
         const std::uint32_t nkept = cull_kernel(&job);
         for (std::uint32_t j = 0; j < nkept; ++j) {
-            const std::uint32_t local = kept[j] & 0x7FFFFFFFu;
-            const bool back = kept[j] >> 31;
+            const std::uint32_t local = kept[j] & kTriangleBits;
+            const bool back = kept[j] & kBackFacing;
             const std::uint32_t prim = st_.pbase[chunk.object] + local;
             const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
                                          vb + indices[3 * local + 2]};
-            const int oc0 = vd_.outcode[vi[0]], oc1 = vd_.outcode[vi[1]], oc2 = vd_.outcode[vi[2]];
             // By reference: copies of the 12-byte Vec3s go through the stack in pieces that the
             // loads after them cannot forward (a stall per vertex).
             const Vec3 &p0 = vd_.position[vi[0]], &p1 = vd_.position[vi[1]], &p2 = vd_.position[vi[2]];
@@ -1016,11 +1064,12 @@ RasterStats Frame::setup_and_bin() {
             const float uv_area =
                 vd_.uv.empty() ? 0.0f
                                : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
-            const int mask = oc0 | oc1 | oc2;
-            if (mask == 0) {
+            if (!(kept[j] & kClipped)) {
                 const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
-                emit(chunk, sv, nullptr, prim, vi, back, uv_area, width_, height_, so_);
+                bounds[j].area = area2(sv);
+                if (bounds[j].area != 0) emit(chunk, sv, nullptr, prim, vi, back, uv_area, bounds[j]);
             } else {
+                const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
                 const Mat4& cfw = cam_.clip_from_world;
                 ClipVert poly[9] = {{transform_homogeneous(cfw, p0), {1, 0, 0}},
                                     {transform_homogeneous(cfw, p1), {0, 1, 0}},
@@ -1031,7 +1080,8 @@ RasterStats Frame::setup_and_bin() {
                     const ScreenVert sv[3] = {to_screen(fan[0].p, width_, height_),
                                               to_screen(fan[1].p, width_, height_),
                                               to_screen(fan[2].p, width_, height_)};
-                    emit(chunk, sv, fan, prim, vi, back, uv_area, width_, height_, so_);
+                    Bounds b;
+                    if (bound(sv, width_, height_, so_, b)) emit(chunk, sv, fan, prim, vi, back, uv_area, b);
                 }
             }
             if (chunk.tris.size() == first) continue;
