@@ -744,6 +744,25 @@ class Frame {
     }
 
     void vertex_stage();
+    // Up to eight faces' centroids, unit normals (flipped on a lit back face) and sides, for the
+    // batch kernel's flat colours.
+    struct FlatBatch {
+        ShadeBatch batch{};
+        std::uint32_t prim[ShadeBatch::kSize];
+        int count = 0;
+        void add(std::uint32_t p, Vec3 centroid, Vec3 n, bool back) {
+            batch.px[count] = centroid.x, batch.py[count] = centroid.y, batch.pz[count] = centroid.z;
+            batch.nx[count] = n.x, batch.ny[count] = n.y, batch.nz[count] = n.z;
+            batch.back[count] = back ? -1 : 0;
+            prim[count++] = p;
+        }
+    };
+    // The flat colours of the faces in `b` (material `mat`, which the batch kernel takes); empties it.
+    void shade_flat(std::uint32_t mat, FlatBatch& b) {
+        batch_.shade(scene_.materials[mat], b.batch.lanes());
+        for (int k = 0; k < b.count; ++k) st_.flat_color[b.prim[k]] = {b.batch.r[k], b.batch.g[k], b.batch.b[k]};
+        b.count = 0;
+    }
     // The vertex colours of the vertices list[0, count) of one object with the batch kernel.
     void shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t count);
     // The vertex colours of every vertex (all), or of those a kept triangle uses, in parallel.
@@ -1050,6 +1069,7 @@ RasterStats Frame::setup_and_bin() {
                           kept,
                           bounds};
         const std::uint32_t nkept = cull_kernel(&job);
+        FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
         for (std::uint32_t j = 0; j < nkept; ++j) {
             const std::uint32_t local = kept[j] & kTriangleBits;
             const bool back = kept[j] & kBackFacing;
@@ -1097,13 +1117,19 @@ RasterStats Frame::setup_and_bin() {
                     const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
                     const Vec3 ng = cross(p1 - p0, p2 - p0);
                     const Vec3 n = normalize(back && opt_.two_sided ? -ng : ng);
-                    st_.flat_color[prim] =
-                        shade_at_uv(scene_.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
+                    if (batchable_[obj.material]) {
+                        flat.add(prim, centroid, n, back);
+                        if (flat.count == ShadeBatch::kSize) shade_flat(obj.material, flat);
+                    } else {
+                        st_.flat_color[prim] = shade_at_uv(scene_.materials[obj.material], centroid, n, !back,
+                                                           (uv0 + uv1 + uv2) / 3.0f);
+                    }
                 }
             }
             for (std::size_t i = first; i < chunk.tris.size(); ++i)
                 for_tiles(chunk.tris[i], [&](int tile) { ++chunk.tile_counts[tile]; });
         }
+        if (flat.count) shade_flat(obj.material, flat);
     });
     // Bins in tile-major, then chunk, then submission order (compressed rows).
     st_.offset.resize(static_cast<std::size_t>(nchunks) * ntiles_);
