@@ -9,6 +9,7 @@ namespace shade {
 
 namespace {
 int wrap_index(int i, int n, Wrap w) {
+    if (i >= 0 && i < n) return i; // inside the texture: every mode (and no division)
     switch (w) {
     case Wrap::clamp:
         return std::clamp(i, 0, n - 1);
@@ -33,11 +34,12 @@ Vec4f bilinear(const Texture::Level& l, Vec2 uv, Wrap wu, Wrap wv) {
     const float x = uv.x * static_cast<float>(l.width) - 0.5f, y = uv.y * static_cast<float>(l.height) - 0.5f;
     const float fx = std::floor(x), fy = std::floor(y);
     const int x0 = static_cast<int>(fx), y0 = static_cast<int>(fy);
-    const auto at = [&](int i, int j) {
-        return l.texels[static_cast<std::size_t>(wrap_index(j, l.height, wv)) * l.width + wrap_index(i, l.width, wu)];
-    };
+    const std::size_t i0 = wrap_index(x0, l.width, wu), i1 = wrap_index(x0 + 1, l.width, wu);
+    const std::size_t r0 = static_cast<std::size_t>(wrap_index(y0, l.height, wv)) * l.width;
+    const std::size_t r1 = static_cast<std::size_t>(wrap_index(y0 + 1, l.height, wv)) * l.width;
+    const Vec4f* t = l.texels.data();
     const float tx = x - fx, ty = y - fy;
-    return mix(mix(at(x0, y0), at(x0 + 1, y0), tx), mix(at(x0, y0 + 1), at(x0 + 1, y0 + 1), tx), ty);
+    return mix(mix(t[r0 + i0], t[r0 + i1], tx), mix(t[r1 + i0], t[r1 + i1], tx), ty);
 }
 } // namespace
 
@@ -91,8 +93,10 @@ float texture_lod(const Material& m, float uv_area) {
 
 Material textured(const Material& m, Vec2 uv, float lod) {
     Material r = m;
+    float color_alpha = 1; // the colour map's alpha, for material_alpha's product below
     if (m.color_map) {
         const Vec4f c = m.color_map.sample(uv, lod);
+        color_alpha = c.a;
         const Rgb k{c.r, c.g, c.b};
         if (m.model == ReflectionModel::pbr)
             r.base_color *= k;
@@ -114,7 +118,10 @@ Material textured(const Material& m, Vec2 uv, float lod) {
         r.roughness *= c.g;
         r.metallic *= c.b;
     }
-    r.opacity = material_alpha(m, uv, lod);
+    // material_alpha without sampling the colour map a second time: the same product.
+    r.opacity = m.opacity;
+    if (m.color_map) r.opacity *= color_alpha;
+    if (m.opacity_map) r.opacity *= m.opacity_map.sample(uv, lod).r;
     r.color_map = r.specular_map = r.shininess_map = r.emission_map = r.metallic_roughness_map = r.opacity_map =
         r.normal_map = {};
     return r;
