@@ -56,9 +56,10 @@ TEST(MathModes, GalleryFastEqualsExactAbove60dB) {
 }
 
 // The rasterizer's batch kernel (fast) against its scalar path (exact) on every combination the
-// kernel takes: per-pixel and per-vertex shading (and OpenGL's flat, from vertex colours), both
-// equations, Phong and Blinn-Phong, back faces culled or lit two-sided or one-sided, every light
-// type, an emitting material seen from behind.
+// kernel takes: per-pixel, per-vertex and per-face shading (the lecture's flat lights each face,
+// OpenGL's takes its provoking vertex's colour), both equations, Phong and Blinn-Phong, back
+// faces culled or lit two-sided or one-sided, every light type, an emitting material seen from
+// behind.
 TEST(MathModes, RasterBatchesEqualTheScalarPath) {
     Scene s;
     s.camera.position = {2.5f, 2.0f, 3.5f};

@@ -273,6 +273,47 @@ TEST(RasterImage, PointLightOnPlaneFollowsInverseSquareCosineLaw) {
         }
 }
 
+// Each pixel's three channels and its coverage, at one sample per pixel in an image whose rows
+// are not a whole number of eight-pixel vectors: a coloured point light on a tinted Lambert square
+// that covers the middle of the view, against E = kd Ld cos(theta) / d^2 per channel, and black
+// with zero coverage around it.
+TEST(RasterImage, OneSamplePerPixelKeepsEveryChannelAndPixel) {
+    const int w = 37, h = 23;
+    const float view = 8; // vertical extent; horizontal view * w / h
+    Scene s = top_down_scene(view);
+    const Vec3 light{0.4f, 1.5f, -0.6f};
+    const Rgb ld{2.0f, 1.0f, 0.5f}, kd{0.8f, 0.6f, 0.4f};
+    PointLight pl;
+    pl.position = light;
+    pl.color = {{0, 0, 0}, ld, {0, 0, 0}};
+    s.lights.push_back(pl);
+    Material m = lambert_white();
+    m.diffuse = kd;
+    add_mesh(s, make_plane(4), add_material(s, m)); // x, z in [-2, 2]
+    const Film f = render_raster(s, options(w, h));
+    int covered = 0;
+    for (int py = 0; py < h; ++py)
+        for (int px = 0; px < w; ++px) {
+            const Vec3 p{((px + 0.5f) / w - 0.5f) * view * w / h, 0, ((py + 0.5f) / h - 0.5f) * view};
+            const Rgb c = f.at(px, py);
+            const float alpha = f.alpha[static_cast<std::size_t>(py) * w + px];
+            if (std::abs(p.x) > 2 || std::abs(p.z) > 2) {
+                ASSERT_EQ(alpha, 0.0f) << px << "," << py;
+                ASSERT_TRUE(c.x == 0 && c.y == 0 && c.z == 0) << px << "," << py;
+                continue;
+            }
+            ++covered;
+            ASSERT_EQ(alpha, 1.0f) << px << "," << py;
+            const float d = length(light - p), e = (light.y / d) / (d * d);
+            const Rgb expect{kd.x * ld.x * e, kd.y * ld.y * e, kd.z * ld.z * e};
+            ASSERT_NEAR(c.x, expect.x, 2e-5f) << px << "," << py;
+            ASSERT_NEAR(c.y, expect.y, 2e-5f) << px << "," << py;
+            ASSERT_NEAR(c.z, expect.z, 2e-5f) << px << "," << py;
+        }
+    EXPECT_GT(covered, w * h / 8); // the square covers about a sixth of the view
+    EXPECT_LT(covered, w * h);
+}
+
 TEST(RasterImage, PerspectiveCorrectInterpolationOnATiltedView) {
     // Phong shading interpolates world positions perspective-correctly: a point light on a
     // 2-triangle plane seen from an oblique perspective camera matches the closed form at the

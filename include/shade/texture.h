@@ -65,7 +65,8 @@ struct TextureRef {
 
     explicit operator bool() const { return texture != nullptr; }
     Vec2 transform(Vec2 uv) const {
-        // Unrotated (nearly every map): the same sums without the cosine and sine of 0.
+        // Unrotated (nearly every map): without the cosine and sine of 0; the same values up to
+        // the sign of a zero (and NaN for infinite coordinates, which sample nothing either way).
         if (rotation == 0) return {uv.x * scale.x + offset.x, uv.y * scale.y + offset.y};
         const float c = std::cos(rotation), s = std::sin(rotation);
         const Vec2 su{uv.x * scale.x, uv.y * scale.y};

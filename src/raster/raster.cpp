@@ -16,6 +16,7 @@
 #include <cstring>
 #include <mutex>
 #include <optional>
+#include <type_traits>
 
 #include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
@@ -104,7 +105,7 @@ struct SampleOffsets {
         }
     }
     int count() const { return static_cast<int>(x.size()); }
-    // Whether every vector of a row (entries e0..e0+7, e0 a multiple of 8) sees the same sample
+    // Whether every vector of a row (entries e0..e0+7, e0 a multiple of spp) sees the same sample
     // pattern, shifted by whole pixels: spp divides 8 (1, 2, 4, 8), with log2(spp) in `shift`.
     int shift = -1;
     bool uniform() const { return shift >= 0; }
@@ -118,10 +119,8 @@ struct ScreenVert {
     float depth, inv_w;
 };
 
-// What setup learns of a triangle before it is stored: twice its signed area (1/256-pixel units
-// squared) and the pixel bounding box of its samples.
-struct Bounds {
-    std::int64_t area;
+// The pixel bounding box of a triangle's samples, as setup stores it.
+struct Box {
     std::int16_t px0, py0, px1, py1;
     bool small; // at most 16 x 16 pixels: see cover_tile
 };
@@ -153,24 +152,25 @@ std::int64_t area2(const ScreenVert (&sv)[3]) {
     return (static_cast<std::int64_t>(sv[1].x) - sv[0].x) * (static_cast<std::int64_t>(sv[2].y) - sv[0].y) -
            (static_cast<std::int64_t>(sv[1].y) - sv[0].y) * (static_cast<std::int64_t>(sv[2].x) - sv[0].x);
 }
-// Bound and reject: false when the snapped triangle sv covers no sample. The bounding-box test
-// comes first: it drops most of a million-triangle mesh at 1080p, before the area is needed.
-bool bound(const ScreenVert (&sv)[3], int width, int height, const SampleOffsets& so, Bounds& b) {
+// Bound and reject one snapped triangle (a clipped piece, or coverage_counts'; cull_kernel bounds
+// the others eight at a time): false when it covers no sample. The bounding box is tested before
+// the area is needed.
+bool bound(const ScreenVert (&sv)[3], int width, int height, const SampleOffsets& so, Box& b, std::int64_t& area) {
     const std::int64_t x[3] = {sv[0].x, sv[1].x, sv[2].x}, y[3] = {sv[0].y, sv[1].y, sv[2].y};
     const PixelBox<std::int64_t> box = pixel_box(x, y, width, height, so);
     if (box.empty) return false;
-    b.area = area2(sv);
-    if (b.area == 0) return false;
-    b.small = box.small;
-    b.px0 = static_cast<std::int16_t>(box.px0), b.px1 = static_cast<std::int16_t>(box.px1);
-    b.py0 = static_cast<std::int16_t>(box.py0), b.py1 = static_cast<std::int16_t>(box.py1);
+    area = area2(sv);
+    if (area == 0) return false;
+    b = {static_cast<std::int16_t>(box.px0), static_cast<std::int16_t>(box.py0), static_cast<std::int16_t>(box.px1),
+         static_cast<std::int16_t>(box.py1), box.small};
     return true;
 }
-// The screen-space fields of `t`, oriented so that its area is positive: vertices 1 and 2
-// exchanged where sv's area is negative. Written field by field into the triangle's own slot
-// (a copy of a whole RasterTri built on the stack stalls on its just-stored fields).
-void orient(const ScreenVert (&sv)[3], const Bounds& b, RasterTri& t) {
-    const bool swapped = b.area < 0;
+// The screen-space fields of `t` (sv, twice its signed area and its box), oriented so that its
+// area is positive: vertices 1 and 2 exchanged where the area is negative. Written field by field
+// into the triangle's own slot (a copy of a whole RasterTri built on the stack stalls on its
+// just-stored fields).
+void orient(const ScreenVert (&sv)[3], const Box& b, std::int64_t area, RasterTri& t) {
+    const bool swapped = area < 0;
     const ScreenVert* r[3] = {&sv[0], &sv[swapped ? 2 : 1], &sv[swapped ? 1 : 2]};
     for (int k = 0; k < 3; ++k) {
         t.x[k] = r[k]->x;
@@ -179,7 +179,7 @@ void orient(const ScreenVert (&sv)[3], const Bounds& b, RasterTri& t) {
         t.inv_w[k] = r[k]->inv_w;
     }
     t.swapped = swapped;
-    t.inv_area = 1.0f / static_cast<float>(swapped ? -b.area : b.area);
+    t.inv_area = 1.0f / static_cast<float>(swapped ? -area : area);
     t.small = b.small;
     t.px0 = b.px0, t.px1 = b.px1, t.py0 = b.py0, t.py1 = b.py1;
 }
@@ -209,7 +209,7 @@ using simd::u32x8;
 [[gnu::always_inline]] inline i32x8 lane_index() { return i32x8{0, 1, 2, 3, 4, 5, 6, 7}; }
 
 // What a covering triangle gives its visitor for one vector of a tile row: the row `py`, the
-// row entry `e0` of lane 0 (a multiple of 8), the lanes it covers, and the screen-space
+// row entry `e0` of lane 0 (a multiple of spp, see cover_block), the lanes it covers, and the screen-space
 // barycentrics l1 = E1 / area2, l2 = E2 / area2 of raster vertices 1 and 2 in every lane.
 // visit(py, e0, mask, l1, l2).
 template <bool kSmall, class Visit>
@@ -515,15 +515,17 @@ struct CullJob {
     const SampleOffsets* so;
     int width, height;
     std::uint32_t* kept; // out: each kept triangle, | kBackFacing, | kClipped (see below)
-    Bounds* bounds;      // out, for each kept triangle that is not clipped: its pixel box (not its area)
+    Box* boxes;          // out, for each kept triangle that is not clipped: its pixel box
 };
+// The flags of a kept triangle's index (an object's triangle count stays far below 2^30: its
+// indices alone would take 12 GB).
 constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBits = kClipped - 1;
 
 // The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
 // area, facing the viewer unless back faces are drawn (the same float operations as one
 // triangle at a time: cross(p1 - p0, p2 - p0) and its dot with the view vector), and, unless
 // they need clipping, with a pixel whose samples can be inside (pixel_box; their box goes to
-// `bounds`). Returns how many.
+// `boxes`). Returns how many.
 SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
     std::uint32_t count = 0;
     for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
@@ -538,7 +540,7 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
             a.x[l] = p0.x, a.y[l] = p0.y, a.z[l] = p0.z;
             b.x[l] = p1.x, b.y[l] = p1.y, b.z[l] = p1.z;
             c.x[l] = p2.x, c.y[l] = p2.y, c.z[l] = p2.z;
-            // (Not set where the outcode is not 0: those lanes are clipped instead, and zeroed below.)
+            // (Stale where the outcode is not 0: those lanes are clipped instead, and zeroed below.)
             const ScreenVert &s0 = job->screen[v0], &s1 = job->screen[v1], &s2 = job->screen[v2];
             sx[0][l] = s0.x, sx[1][l] = s1.x, sx[2][l] = s2.x;
             sy[0][l] = s0.y, sy[1][l] = s1.y, sy[2][l] = s2.y;
@@ -555,12 +557,9 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
         keep &= clipped | ~box.empty;
         for (int l = 0; l < n; ++l) {
             if (!keep[l]) continue;
-            job->bounds[count] = {0,
-                                  static_cast<std::int16_t>(box.px0[l]),
-                                  static_cast<std::int16_t>(box.py0[l]),
-                                  static_cast<std::int16_t>(box.px1[l]),
-                                  static_cast<std::int16_t>(box.py1[l]),
-                                  box.small[l] != 0};
+            job->boxes[count] = {static_cast<std::int16_t>(box.px0[l]), static_cast<std::int16_t>(box.py0[l]),
+                                 static_cast<std::int16_t>(box.px1[l]), static_cast<std::int16_t>(box.py1[l]),
+                                 box.small[l] != 0};
             job->kept[count++] = (base + l) | (back[l] ? kBackFacing : 0u) | (clipped[l] ? kClipped : 0u);
         }
     }
@@ -571,12 +570,12 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
 // `clipped` gives a piece of a clipped triangle with its vertices' barycentrics in the source
 // triangle.
 void emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
-          const std::uint32_t (&vi)[3], bool back, float uv_area, const Bounds& bounds) {
+          const std::uint32_t (&vi)[3], bool back, float uv_area, const Box& box, std::int64_t area) {
     // Every field is set below, in place (RasterTri's constructor leaves them unset), and the slot
     // a few triangles on is fetched for writing now: the array outgrows the caches.
     if (chunk.tris.size() + 4 < chunk.tris.capacity()) __builtin_prefetch(chunk.tris.data() + chunk.tris.size() + 4, 1);
     RasterTri& t = chunk.tris.emplace_back();
-    orient(sv, bounds, t);
+    orient(sv, box, area, t);
     for (int k = 0; k < 3; ++k) t.v[k] = vi[k];
     t.prim = prim;
     t.back = back;
@@ -655,10 +654,11 @@ std::vector<int> coverage_counts(std::span<const std::array<Vec2, 3>> triangles,
     for (const auto& tri : triangles) {
         ScreenVert sv[3];
         for (int k = 0; k < 3; ++k) sv[k] = {snap(tri[k].x), snap(tri[k].y), 0, 1};
-        Bounds b;
-        if (!bound(sv, width, height, so, b)) continue;
-        RasterTri t{};
-        orient(sv, b, t);
+        Box b;
+        std::int64_t area;
+        if (!bound(sv, width, height, so, b, area)) continue;
+        RasterTri t; // (only the fields orient sets are read here)
+        orient(sv, b, area, t);
         // Tile by tile, as the renderer.
         for (int ty = t.py0 / kTile; ty <= t.py1 / kTile; ++ty)
             for (int tx = t.px0 / kTile; tx <= t.px1 / kTile; ++tx) {
@@ -703,6 +703,12 @@ struct Rasterizer::State {
         }
     };
     tbb::enumerable_thread_specific<Tile> tiles;
+    // One thread's setup lists, kChunk entries each: the triangles cull_kernel keeps and their boxes.
+    struct SetupScratch {
+        std::vector<std::uint32_t> kept;
+        std::vector<Box> boxes;
+    };
+    tbb::enumerable_thread_specific<SetupScratch> setup_scratch;
     BatchShader batch;                   // the shading stage's lights, flattened per frame
     std::vector<std::uint8_t> batchable; // per material: shaded by the batch kernel
     Film film;
@@ -1052,8 +1058,10 @@ RasterStats Frame::setup_and_bin() {
         const Object& obj = scene_.objects[chunk.object];
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
-        std::uint32_t kept[kChunk];
-        Bounds bounds[kChunk];
+        Rasterizer::State::SetupScratch& scratch = st_.setup_scratch.local();
+        scratch.kept.resize(kChunk);
+        scratch.boxes.resize(kChunk);
+        std::uint32_t* const kept = scratch.kept.data();
         const CullJob job{indices,
                           chunk.first,
                           chunk.end,
@@ -1067,7 +1075,7 @@ RasterStats Frame::setup_and_bin() {
                           width_,
                           height_,
                           kept,
-                          bounds};
+                          scratch.boxes.data()};
         const std::uint32_t nkept = cull_kernel(&job);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
         for (std::uint32_t j = 0; j < nkept; ++j) {
@@ -1086,8 +1094,8 @@ RasterStats Frame::setup_and_bin() {
                                : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
             if (!(kept[j] & kClipped)) {
                 const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
-                bounds[j].area = area2(sv);
-                if (bounds[j].area != 0) emit(chunk, sv, nullptr, prim, vi, back, uv_area, bounds[j]);
+                const std::int64_t area = area2(sv);
+                if (area != 0) emit(chunk, sv, nullptr, prim, vi, back, uv_area, scratch.boxes[j], area);
             } else {
                 const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
                 const Mat4& cfw = cam_.clip_from_world;
@@ -1100,8 +1108,9 @@ RasterStats Frame::setup_and_bin() {
                     const ScreenVert sv[3] = {to_screen(fan[0].p, width_, height_),
                                               to_screen(fan[1].p, width_, height_),
                                               to_screen(fan[2].p, width_, height_)};
-                    Bounds b;
-                    if (bound(sv, width_, height_, so_, b)) emit(chunk, sv, fan, prim, vi, back, uv_area, b);
+                    Box b;
+                    std::int64_t area;
+                    if (bound(sv, width_, height_, so_, b, area)) emit(chunk, sv, fan, prim, vi, back, uv_area, b, area);
                 }
             }
             if (chunk.tris.size() == first) continue;
@@ -1300,6 +1309,9 @@ Rgb Frame::shade_sample(const Chunk& chunk, const RasterTri& t, std::int64_t sx,
 // (per-pixel shading, fast math) have their interpolated position and normal in the tile's
 // planes and are shaded eight at a time straight from them; the others take the scalar path
 // (shade_sample), which computes the same equations. Gouraud and flat samples are done already.
+// The work of each vector of eight samples [8 j, 8 j + 8) of a tile's `tag`. Padding lanes past
+// the tile's samples keep their kEmpty or kBackground, so a last, partial vector is never taken
+// for one material's (it goes lane by lane).
 SHADE_SIMD_KERNEL void classify_vectors(const std::int32_t* tag, std::size_t nvectors, VectorWork* work) {
     for (std::size_t j = 0; j < nvectors; ++j) {
         const i32x8 t = simd::load(tag + j * simd::kLanes);
@@ -1369,6 +1381,8 @@ void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t
 // ---- 5. resolve: the box filter over each pixel's samples, and its coverage ------------------
 // One tile row at one sample per pixel: each pixel is its sample (0 + c: the sum of the general
 // case, which turns -0 into +0), black where uncovered; its coverage 1 where covered.
+static_assert(sizeof(Rgb) == 3 * sizeof(float) && std::is_standard_layout_v<Rgb>,
+              "resolve_row writes a film row as interleaved floats");
 struct ResolveRow {
     const std::int32_t* tag;
     const float* rgb[3]; // the row's samples in the three planes
@@ -1384,12 +1398,12 @@ SHADE_SIMD_KERNEL void resolve_row(const ResolveRow* job) {
         f32x8 c[3];
         for (int k = 0; k < 3; ++k) c[k] = simd::select(black, f32x8{}, 0.0f + simd::load(job->rgb[k] + x));
         // Interleaved: r0 g0 b0 r1 g1 b1 r2 g2 | b2 r3 g3 b3 r4 g4 b4 r5 | g5 b5 r6 g6 b6 r7 g7 b7.
-        const f32x8 rg0 = __builtin_shuffle(c[0], c[1], i32x8{0, 8, 0, 1, 9, 0, 2, 10});
-        const f32x8 rg1 = __builtin_shuffle(c[0], c[1], i32x8{0, 3, 11, 0, 4, 12, 0, 5});
-        const f32x8 rg2 = __builtin_shuffle(c[0], c[1], i32x8{13, 0, 6, 14, 0, 7, 15, 0});
-        simd::store(job->out + 3 * x, __builtin_shuffle(rg0, c[2], i32x8{0, 1, 8, 3, 4, 9, 6, 7}));
-        simd::store(job->out + 3 * x + 8, __builtin_shuffle(rg1, c[2], i32x8{10, 1, 2, 11, 4, 5, 12, 7}));
-        simd::store(job->out + 3 * x + 16, __builtin_shuffle(rg2, c[2], i32x8{0, 13, 2, 3, 14, 5, 6, 15}));
+        const f32x8 rg0 = __builtin_shufflevector(c[0], c[1], 0, 8, 0, 1, 9, 0, 2, 10);
+        const f32x8 rg1 = __builtin_shufflevector(c[0], c[1], 0, 3, 11, 0, 4, 12, 0, 5);
+        const f32x8 rg2 = __builtin_shufflevector(c[0], c[1], 13, 0, 6, 14, 0, 7, 15, 0);
+        simd::store(job->out + 3 * x, __builtin_shufflevector(rg0, c[2], 0, 1, 8, 3, 4, 9, 6, 7));
+        simd::store(job->out + 3 * x + 8, __builtin_shufflevector(rg1, c[2], 10, 1, 2, 11, 4, 5, 12, 7));
+        simd::store(job->out + 3 * x + 16, __builtin_shufflevector(rg2, c[2], 0, 13, 2, 3, 14, 5, 6, 15));
         simd::store(job->alpha + x, simd::select(tag >= kDone, simd::splat(1.0f), f32x8{}));
     }
     for (; x < job->count; ++x) {

@@ -26,6 +26,13 @@ int wrap_index(int i, int n, Wrap w) {
     return m < 0 ? m + n : m;
 }
 
+// material_alpha, with the colour map's alpha already sampled (1 without a colour map).
+float opacity(const Material& m, float color_alpha, Vec2 uv, float lod) {
+    float a = m.opacity * color_alpha;
+    if (m.opacity_map) a *= m.opacity_map.sample(uv, lod).r;
+    return a;
+}
+
 Vec4f mix(const Vec4f& a, const Vec4f& b, float t) {
     return {a.r + (b.r - a.r) * t, a.g + (b.g - a.g) * t, a.b + (b.b - a.b) * t, a.a + (b.a - a.a) * t};
 }
@@ -93,7 +100,7 @@ float texture_lod(const Material& m, float uv_area) {
 
 Material textured(const Material& m, Vec2 uv, float lod) {
     Material r = m;
-    float color_alpha = 1; // the colour map's alpha, for material_alpha's product below
+    float color_alpha = 1; // the colour map's alpha (for the opacity below)
     if (m.color_map) {
         const Vec4f c = m.color_map.sample(uv, lod);
         color_alpha = c.a;
@@ -118,20 +125,14 @@ Material textured(const Material& m, Vec2 uv, float lod) {
         r.roughness *= c.g;
         r.metallic *= c.b;
     }
-    // material_alpha without sampling the colour map a second time: the same product.
-    r.opacity = m.opacity;
-    if (m.color_map) r.opacity *= color_alpha;
-    if (m.opacity_map) r.opacity *= m.opacity_map.sample(uv, lod).r;
+    r.opacity = opacity(m, color_alpha, uv, lod); // (the colour map is not sampled a second time)
     r.color_map = r.specular_map = r.shininess_map = r.emission_map = r.metallic_roughness_map = r.opacity_map =
         r.normal_map = {};
     return r;
 }
 
 float material_alpha(const Material& m, Vec2 uv, float lod) {
-    float a = m.opacity;
-    if (m.color_map) a *= m.color_map.sample(uv, lod).a;
-    if (m.opacity_map) a *= m.opacity_map.sample(uv, lod).r;
-    return a;
+    return opacity(m, m.color_map ? m.color_map.sample(uv, lod).a : 1.0f, uv, lod);
 }
 
 TangentFrame triangle_tangent(Vec3 p0, Vec3 p1, Vec3 p2, Vec2 uv0, Vec2 uv1, Vec2 uv2) {
