@@ -1054,7 +1054,6 @@ RasterStats Frame::setup_and_bin() {
         chunk.tile_counts.assign(ntiles_, 0);
         chunk.tris.clear();
         chunk.clip_bary.clear();
-        chunk.tris.reserve(chunk.end - chunk.first);
         const Object& obj = scene_.objects[chunk.object];
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
@@ -1077,6 +1076,10 @@ RasterStats Frame::setup_and_bin() {
                           kept,
                           scratch.boxes.data()};
         const std::uint32_t nkept = cull_kernel(&job);
+        // Room for the kept ones (a clipped triangle's pieces may grow it): not for the whole chunk,
+        // since on a dense mesh half the triangles face away, and the 2 MB pages of the arena's
+        // blocks would all be touched (and cleared, in a cold frame) for a chunk's unused tail.
+        chunk.tris.reserve(nkept);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
         for (std::uint32_t j = 0; j < nkept; ++j) {
             const std::uint32_t local = kept[j] & kTriangleBits;
