@@ -552,7 +552,8 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
         i32x8 keep = ((o0 & o1 & o2) == 0) & (kernel::dot(ng, ng) > 0.0f);
         if (job->cull_back) keep &= ~back;
         const i32x8 clipped = (o0 | o1 | o2) != 0;
-        for (int k = 0; k < 3; ++k) sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
+        for (int k = 0; k < 3; ++k)
+            sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
         const PixelBox<i32x8> box = pixel_box(sx, sy, job->width, job->height, *job->so);
         keep &= clipped | ~box.empty;
         for (int l = 0; l < n; ++l) {
@@ -1113,7 +1114,8 @@ RasterStats Frame::setup_and_bin() {
                                               to_screen(fan[2].p, width_, height_)};
                     Box b;
                     std::int64_t area;
-                    if (bound(sv, width_, height_, so_, b, area)) emit(chunk, sv, fan, prim, vi, back, uv_area, b, area);
+                    if (bound(sv, width_, height_, so_, b, area))
+                        emit(chunk, sv, fan, prim, vi, back, uv_area, b, area);
                 }
             }
             if (chunk.tris.size() == first) continue;
@@ -1133,8 +1135,8 @@ RasterStats Frame::setup_and_bin() {
                         flat.add(prim, centroid, n, back);
                         if (flat.count == ShadeBatch::kSize) shade_flat(obj.material, flat);
                     } else {
-                        st_.flat_color[prim] = shade_at_uv(scene_.materials[obj.material], centroid, n, !back,
-                                                           (uv0 + uv1 + uv2) / 3.0f);
+                        st_.flat_color[prim] =
+                            shade_at_uv(scene_.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
                     }
                 }
             }
@@ -1321,7 +1323,7 @@ SHADE_SIMD_KERNEL void classify_vectors(const std::int32_t* tag, std::size_t nve
         const i32x8 first = simd::splat_i(t[0]);
         work[j] = simd::all((t <= kDone) & (t >= kEmpty)) ? VectorWork::none
                   : t[0] >= 0 && simd::all(t == first)    ? VectorWork::batch
-                                                           : VectorWork::mixed;
+                                                          : VectorWork::mixed;
     }
 }
 
