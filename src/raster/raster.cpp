@@ -239,6 +239,20 @@ template <bool kSmall, class Visit>
     const f32x8 inv_area = simd::splat(t.inv_area);
     const std::int32_t* lx = so.lane_x.data();
     const std::int32_t* ly = so.lane_y.data();
+    // The vector of row py from entry e0 in 32-bit lanes, its edge values E mod 2^32 in w0, w1,
+    // w2: its lanes inside the row's range and all three edges (unless the block is inside them
+    // all) go to the visitor. Shared by the two loops below.
+    const auto test_and_visit = [&](int py, int e0, u32x8 w0, u32x8 w1, u32x8 w2) __attribute__((always_inline)) {
+        const i32x8 idx = lane_index() + e0;
+        i32x8 mask = (idx >= ebeg) & (idx < eend);
+        const i32x8 e1 = __builtin_convertvector(w1, i32x8), e2 = __builtin_convertvector(w2, i32x8);
+        if (!full) {
+            mask &= (__builtin_convertvector(w0, i32x8) | e1 | e2) >= 0;
+            if (!simd::any(mask)) return;
+        }
+        visit(py, e0, mask, __builtin_convertvector(e1, f32x8) * inv_area,
+              __builtin_convertvector(e2, f32x8) * inv_area);
+    };
     if (fits && so.uniform()) {
         // The lanes' positions are lane 0's pixel corner plus the first vector's offsets, so E
         // is a per-triangle vector of lane offsets plus one scalar per vector: no multiplies in
@@ -259,18 +273,8 @@ template <bool kSmall, class Visit>
         for (int py = ylo; py <= yhi; ++py) {
             std::uint32_t at[3] = {row[0], row[1], row[2]};
             for (int e0 = g0; e0 < eend; e0 += simd::kLanes) {
-                const i32x8 idx = lane_index() + e0;
-                i32x8 mask = (idx >= ebeg) & (idx < eend);
-                const i32x8 w1 = __builtin_convertvector(lanes[1] + at[1], i32x8);
-                const i32x8 w2 = __builtin_convertvector(lanes[2] + at[2], i32x8);
+                test_and_visit(py, e0, lanes[0] + at[0], lanes[1] + at[1], lanes[2] + at[2]);
                 for (int k = 0; k < 3; ++k) at[k] += step[k];
-                if (!full) {
-                    const i32x8 w0 = __builtin_convertvector(lanes[0] + (at[0] - step[0]), i32x8);
-                    mask &= (w0 | w1 | w2) >= 0;
-                    if (!simd::any(mask)) continue;
-                }
-                visit(py, e0, mask, __builtin_convertvector(w1, f32x8) * inv_area,
-                      __builtin_convertvector(w2, f32x8) * inv_area);
             }
             for (int k = 0; k < 3; ++k) row[k] += static_cast<std::uint32_t>(e[k].b * kSub);
         }
@@ -289,17 +293,8 @@ template <bool kSmall, class Visit>
             for (int e0 = g0; e0 < eend; e0 += simd::kLanes) {
                 const u32x8 x = __builtin_convertvector(simd::load(lx + e0), u32x8);
                 const u32x8 y = __builtin_convertvector(simd::load(ly + e0), u32x8);
-                const i32x8 idx = lane_index() + e0;
-                i32x8 mask = (idx >= ebeg) & (idx < eend);
-                const i32x8 w1 = __builtin_convertvector(row[1] + a[1] * x + b[1] * y, i32x8);
-                const i32x8 w2 = __builtin_convertvector(row[2] + a[2] * x + b[2] * y, i32x8);
-                if (!full) {
-                    const i32x8 w0 = __builtin_convertvector(row[0] + a[0] * x + b[0] * y, i32x8);
-                    mask &= (w0 | w1 | w2) >= 0;
-                    if (!simd::any(mask)) continue;
-                }
-                visit(py, e0, mask, __builtin_convertvector(w1, f32x8) * inv_area,
-                      __builtin_convertvector(w2, f32x8) * inv_area);
+                test_and_visit(py, e0, row[0] + a[0] * x + b[0] * y, row[1] + a[1] * x + b[1] * y,
+                               row[2] + a[2] * x + b[2] * y);
             }
             for (int k = 0; k < 3; ++k) row[k] += static_cast<std::uint32_t>(e[k].b * kSub);
         }
@@ -375,9 +370,10 @@ float plane_distance(const Vec4& p, int k, float gx, float gy) { return plane_di
 
 // Bit k set where the point is outside plane k.
 template <class F> [[gnu::always_inline]] inline auto outcode(F x, F y, F z, F w, float gx, float gy) {
-    decltype(fast::bits(x)) code{};
+    using Code = decltype(fast::bits(x)); // std::int32_t or i32x8
+    Code code{};
     for (int k = 0; k < 6; ++k)
-        code |= fast::select(plane_distance(x, y, z, w, k, gx, gy) < 0.0f, code - code + (1 << k), code - code);
+        code |= fast::select(plane_distance(x, y, z, w, k, gx, gy) < 0.0f, Code{} + (1 << k), Code{});
     return code;
 }
 
