@@ -363,7 +363,8 @@ float fresnel_conductor_approx(float cos_i, float eta, float k);
 Rgb fresnel_reflectance(const Material& m, float cos_i, bool entering);
 
 /// Distance attenuation f_dist(d) = 1 / (kc + kl d + kq d^2) (lecture, "Point Light").
-/// Returns 0 if the denominator is not positive (an invalid attenuation never adds light).
+/// Returns 0 if the denominator is not positive (an invalid attenuation never adds light). With
+/// the constant term alone it is 1 / kc for every d, infinite d included (no fall-off at all).
 /// These scalar forms (for plots, the BSDF and tests) evaluate the renderers' own equations
 /// (src/shading/lighting_kernel.h) with the C library's functions.
 float distance_attenuation(const Attenuation& a, float d);

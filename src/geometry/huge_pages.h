@@ -17,14 +17,17 @@
 
 namespace shade::detail {
 
+inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
+/// n rounded up to a whole number of huge pages.
+constexpr std::size_t round_up_huge(std::size_t n) { return (n + kHugePage - 1) & ~(kHugePage - 1); }
+
 /// Advises huge pages for the whole 2 MB-aligned pages inside [p, p + bytes) (none in a buffer
 /// under 2 MB, and never memory outside the buffer), then prefaults the buffer's whole pages in
 /// one call instead of one fault per page; call it before the memory is first touched. Only
 /// hints: nothing changes where the kernel declines (or predates MADV_POPULATE_WRITE, 5.14).
 inline void advise_huge_pages(const void* p, std::size_t bytes) {
-    constexpr std::uintptr_t kHuge = std::uintptr_t{2} << 20;
     const auto a = reinterpret_cast<std::uintptr_t>(p);
-    const std::uintptr_t first = (a + kHuge - 1) & ~(kHuge - 1), last = (a + bytes) & ~(kHuge - 1);
+    const std::uintptr_t first = round_up_huge(a), last = (a + bytes) & ~(kHugePage - 1);
     if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
 #ifdef MADV_POPULATE_WRITE
     constexpr std::uintptr_t kPage = 4096;
@@ -48,15 +51,14 @@ template <class T> void resize_huge(std::vector<T>& v, std::size_t n) {
 
 // 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages.
 inline std::byte* map_huge(std::size_t size) {
-    constexpr std::size_t kHuge = std::size_t{2} << 20;
-    void* p = ::mmap(nullptr, size + kHuge, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    void* p = ::mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) throw std::bad_alloc();
-    // Keep the aligned `size` bytes inside the mapping, unmap the rest.
+    // Keep the aligned `size` bytes inside the mapping, unmap the rest (the tail is never empty:
+    // base < raw + kHugePage).
     auto* raw = static_cast<std::byte*>(p);
-    auto* base = reinterpret_cast<std::byte*>((reinterpret_cast<std::uintptr_t>(raw) + kHuge - 1) & ~(kHuge - 1));
+    auto* base = reinterpret_cast<std::byte*>(round_up_huge(reinterpret_cast<std::uintptr_t>(raw)));
     if (base > raw) ::munmap(raw, static_cast<std::size_t>(base - raw));
-    if (raw + size + kHuge > base + size)
-        ::munmap(base + size, static_cast<std::size_t>(raw + size + kHuge - (base + size)));
+    ::munmap(base + size, static_cast<std::size_t>(raw + size + kHugePage - (base + size)));
     ::madvise(base, size, MADV_HUGEPAGE);
     return base;
 }
@@ -70,9 +72,8 @@ template <class T> struct HugePageAllocator {
     HugePageAllocator() = default;
     template <class U> HugePageAllocator(const HugePageAllocator<U>&) noexcept {}
     static std::size_t mapped(std::size_t n) {
-        constexpr std::size_t kHuge = std::size_t{2} << 20;
         const std::size_t bytes = n * sizeof(T);
-        return bytes < (std::size_t{1} << 20) ? 0 : (bytes + kHuge - 1) & ~(kHuge - 1);
+        return bytes < (std::size_t{1} << 20) ? 0 : round_up_huge(bytes);
     }
     T* allocate(std::size_t n) {
         if (n > std::size_t(-1) / 2 / sizeof(T)) throw std::bad_alloc();
@@ -104,7 +105,7 @@ class HugePageArena final : public std::pmr::memory_resource {
     }
 
   private:
-    static constexpr std::size_t kHuge = std::size_t{2} << 20, kBlock = std::size_t{64} << 20;
+    static constexpr std::size_t kBlock = std::size_t{64} << 20;
     struct Block {
         std::byte* base;
         std::size_t size;
@@ -113,7 +114,7 @@ class HugePageArena final : public std::pmr::memory_resource {
         const std::lock_guard lock(mutex_);
         std::size_t at = (used_ + align - 1) & ~(align - 1);
         if (blocks_.empty() || at + bytes > blocks_.back().size) {
-            const std::size_t size = std::max(kBlock, (bytes + kHuge - 1) & ~(kHuge - 1));
+            const std::size_t size = std::max(kBlock, round_up_huge(bytes));
             blocks_.reserve(blocks_.size() + 1); // (so that the push cannot throw and lose the mapping)
             blocks_.push_back({map_huge(size), size});
             at = 0;

@@ -98,19 +98,14 @@ template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
 /// value, not infinity.
 template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
     const auto tiny = x < 1.17549435e-38f;
-    if (!any(tiny | (x == INFINITY))) { // the common case: the same steps without the rescaling
-        F y = from_bits(0x5f375a86 - (bits(x) >> 1));
-        const F h = 0.5f * x;
-        y = y * (1.5f - h * y * y);
-        y = y * (1.5f - h * y * y);
-        return y * (1.5f - h * y * y);
-    }
-    const F xs = select(tiny, x * 18446744073709551616.0f, x); // 2^64
+    const bool rare = any(tiny | (x == INFINITY));                        // else the same steps without the rescaling
+    const F xs = rare ? select(tiny, x * 18446744073709551616.0f, x) : x; // 2^64
     F y = from_bits(0x5f375a86 - (bits(xs) >> 1));
     const F h = 0.5f * xs;
     y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
     y = y * (1.5f - h * y * y);
+    if (!rare) return y;
     y = select(tiny, y * 4294967296.0f, y); // 2^32
     return select(x == INFINITY, F{}, y);
 }

@@ -125,7 +125,8 @@ Ray camera_ray(const Camera& c, const CameraMatrices& m, float x, float y, int w
         }
     } else {
         // The image position unprojected onto the near plane (OpenGL NDC z = -1).
-        const float nx = 2 * x / static_cast<float>(width) - 1, ny = 1 - 2 * y / static_cast<float>(height);
+        float nx, ny;
+        detail::ndc(x, y, width, height, nx, ny);
         const Vec3 near_cam = transform_point(m.camera_from_clip, {nx, ny, -1});
         r.origin = transform_point(m.world_from_camera, near_cam);
         r.direction = m.forward;

@@ -50,9 +50,7 @@ class BatchShader {
     static bool accepts(const Material& m);
     /// Whether a lane's `back` flag changes what shade() gives for `m`: the material emits (any
     /// non-zero component), from its front only.
-    static bool emission_depends_on_side(const Material& m) {
-        return !m.two_sided_emission && !(m.emission.x == 0 && m.emission.y == 0 && m.emission.z == 0);
-    }
+    static bool emission_depends_on_side(const Material& m) { return !m.two_sided_emission && m.emission != Rgb{}; }
     /// For all eight lanes: shade_terms(m, p, normalize(n), normalize(v), env).total() with
     /// MathMode::fast and v towards the viewer, the emission only where not `back` or where the
     /// material emits from both sides. `m` must be accepted. Lanes the caller does not use may

@@ -142,11 +142,18 @@ template <class F>
 [[gnu::always_inline]] inline void ambient(V3<F>& acc, const Material& mat, const LightColor& c, F attenuation, F spot,
                                            LightingEquation eq) {
     const Rgb ka_la = mat.ambient * c.ambient;
-    if (ka_la.x == 0 && ka_la.y == 0 && ka_la.z == 0) return; // (adds +0 to a sum that is not -0)
+    if (ka_la == Rgb{}) return; // (adds +0 to a sum that is not -0)
     if (eq == LightingEquation::opengl)
         add_scaled(acc, ka_la, attenuation * spot);
     else
         add_scaled(acc, ka_la, F{} + 1.0f);
+}
+
+/// Whether a light needs a shadow ray at a point: it lights the side the normal faces (n.l > 0,
+/// or NaN, which is left to the shadow ray as lambert(n, l) leaves it) with a non-zero scale
+/// (attenuation x spot). One point (a bool) or a lane mask.
+template <class F> [[gnu::always_inline]] inline auto casts_shadow(F n_dot_l, F scale) {
+    return ((n_dot_l <= 0.0f) == 0) & (scale != 0.0f);
 }
 
 template <class F> struct Direct { V3<F> diffuse, specular; };

@@ -8,9 +8,8 @@
 
 #include <embree3/rtcore.h>
 
-#include "math/simd.h"
+#include "math/lanes.h"
 #include "shade/trace.h"
-#include "shading/lighting_kernel.h"
 #include "surface.h"
 
 namespace shade {

@@ -67,11 +67,10 @@ SHADE_SIMD_KERNEL void incidence_lanes(const kernel::LightParams& lp, const HitL
         simd::store(out.distance + i, inc.distance);
         simd::store(out.attenuation + i, inc.attenuation);
         simd::store(out.spot + i, inc.spot);
-        // lambert(n, l) <= 0 is n.l <= 0 (NaN included: it casts, as in the scalar loop).
         const kernel::V3<F> n{simd::load(b.nx + i), simd::load(b.ny + i), simd::load(b.nz + i)};
         const F scale = inc.attenuation * inc.spot;
         simd::store(out.scale + i, scale);
-        simd::store(out.lit + i, ((kernel::dot(n, inc.l) <= 0.0f) == 0) & (scale != 0.0f));
+        simd::store(out.lit + i, kernel::casts_shadow(kernel::dot(n, inc.l), scale));
     }
 }
 
@@ -92,7 +91,7 @@ SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightPara
             const kernel::LightParams& lp = lights[k];
             const IncidenceLanes& c = inc[k];
             const LightColor& col = lp.color;
-            if (col.ambient.x != 0 || col.ambient.y != 0 || col.ambient.z != 0)
+            if (col.ambient != Rgb{})
                 kernel::ambient(ambient, m, col, simd::load(c.attenuation + i), simd::load(c.spot + i), eq);
             const V3<F> l{simd::load(c.lx + i), simd::load(c.ly + i), simd::load(c.lz + i)};
             const kernel::Direct<F> d = kernel::direct<F>(m, col, l, simd::load(c.scale + i), n, v, MathMode::fast);
@@ -302,12 +301,13 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
         const LightColor& c = light_color(light);
         const float radius = light_radius(light);
         // Most lights have no ambient part: then it adds nothing, and is not evaluated.
-        const bool ambient = c.ambient.x != 0 || c.ambient.y != 0 || c.ambient.z != 0;
+        const bool ambient = c.ambient != Rgb{};
         unsigned lanes = 0;
         SHADE_FOR_LANES(k, active) {
             inc[k] = light_incidence(light, h[k]->p, m_opt.math);
             if (ambient) add_light_ambient(t[k], sp[k].material(), c, inc[k], m_opt.lighting);
-            if (radius > 0 || lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
+            if (radius > 0 || !kernel::casts_shadow(lambert(sp[k].n, inc[k].l), inc[k].attenuation * inc[k].spot))
+                continue;
             shadow[k] = {origin[k], inc[k].l};
             distance[k] = inc[k].distance;
             lanes |= 1u << k;
@@ -326,7 +326,7 @@ void WhittedIntegrator::local(const SurfaceHit* const* h, const SurfacePoint* sp
                 const Vec2 u = stratified(s, count, rng[k].uniform(), rng[k].uniform());
                 const Vec3 point = sample_sphere_light_point(light_position(light), radius, h[k]->p, u);
                 inc[k] = light_incidence(light, h[k]->p, point, m_opt.math);
-                if (lambert(sp[k].n, inc[k].l) <= 0 || inc[k].attenuation * inc[k].spot == 0) continue;
+                if (!kernel::casts_shadow(lambert(sp[k].n, inc[k].l), inc[k].attenuation * inc[k].spot)) continue;
                 shadow[k] = {origin[k], inc[k].l};
                 distance[k] = inc[k].distance;
                 lanes |= 1u << k;
@@ -399,16 +399,15 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
         unsigned lanes = 0;
         for (int k = 0; k < N; ++k) lanes |= (static_cast<unsigned>(c.lit[k]) & 1u) << k;
         lanes &= active;
-        if (!lanes) {
-            std::memset(c.scale, 0, sizeof c.scale);
-            continue;
+        if (lanes) {
+            std::memcpy(shadow.dx, c.lx, lanes_size);
+            std::memcpy(shadow.dy, c.ly, lanes_size);
+            std::memcpy(shadow.dz, c.lz, lanes_size);
+            std::memcpy(shadow.t_max, c.distance, lanes_size);
+            rays += static_cast<unsigned>(std::popcount(lanes));
+            m_accel.occluded_packet(shadow, lanes, blocked);
         }
-        std::memcpy(shadow.dx, c.lx, lanes_size);
-        std::memcpy(shadow.dy, c.ly, lanes_size);
-        std::memcpy(shadow.dz, c.lz, lanes_size);
-        std::memcpy(shadow.t_max, c.distance, lanes_size);
-        rays += static_cast<unsigned>(std::popcount(lanes));
-        m_accel.occluded_packet(shadow, lanes, blocked);
+        // (A lane outside `lanes` gives 0 without reading `blocked`.)
         for (int k = 0; k < N; ++k) c.scale[k] = (lanes >> k) & 1 && !blocked[k] ? c.scale[k] : 0.0f;
     }
     // Then the terms, material by material: the lanes of one the kernel takes eight at a time, the
@@ -428,8 +427,7 @@ void WhittedIntegrator::batch_lights(const SurfaceHit* const* h, const SurfacePo
                 li.distance = c.distance[k0];
                 li.attenuation = c.attenuation[k0];
                 li.spot = c.spot[k0];
-                if (col.ambient.x != 0 || col.ambient.y != 0 || col.ambient.z != 0)
-                    add_light_ambient(t[k0], m, col, li, m_opt.lighting);
+                if (col.ambient != Rgb{}) add_light_ambient(t[k0], m, col, li, m_opt.lighting);
                 if (c.scale[k0] != 0) add_light_direct(t[k0], m, col, li, sp[k0].n, sp[k0].v, 1.0f, m_opt.math);
             }
             continue;
