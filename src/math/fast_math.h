@@ -39,6 +39,7 @@ using simd::i32x8;
 [[gnu::always_inline]] inline std::int32_t select(bool m, std::int32_t a, std::int32_t b) { return m ? a : b; }
 [[gnu::always_inline]] inline f32x8 select(i32x8 m, f32x8 a, f32x8 b) { return simd::select(m, a, b); }
 [[gnu::always_inline]] inline i32x8 select(i32x8 m, i32x8 a, i32x8 b) { return simd::select(m, a, b); }
+[[gnu::always_inline]] inline simd::f32x4 select(simd::i32x4 m, simd::f32x4 a, simd::f32x4 b) { return m ? a : b; }
 // Whether any lane of a comparison is true.
 [[gnu::always_inline]] inline bool any(bool m) { return m; }
 [[gnu::always_inline]] inline bool any(i32x8 m) { return simd::any(m); }

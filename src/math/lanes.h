@@ -1,4 +1,4 @@
-// 3-vectors over a lane type F, float for one value or simd::f32x8 (f32x4, f64x4) for several,
+// 3-vectors over a lane type F, float for one value or simd::f32x8 (or f32x4) for several,
 // with the math.h functions the kernels need written once: each gives, lane by lane, the bits of
 // the scalar function (the same float operations in the same order; the build has no FMA
 // contraction). Internal to the library; always inlined (see simd.h on the kernels' clones).

@@ -25,6 +25,10 @@ inline constexpr int kLanes = 8;
 using f32x8 = float __attribute__((vector_size(32)));
 using i32x8 = std::int32_t __attribute__((vector_size(32)));
 using u32x8 = std::uint32_t __attribute__((vector_size(32)));
+// Four lanes (the tracer's sphere roots, in floats and in doubles).
+using f32x4 = float __attribute__((vector_size(16)));
+using i32x4 = std::int32_t __attribute__((vector_size(16)));
+using f64x4 = double __attribute__((vector_size(32)));
 
 // Not under the sanitizers: an ifunc resolver runs before their runtime is set up.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) &&               \
@@ -73,6 +77,11 @@ using u32x8 = std::uint32_t __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline float sqrt_exact(float x) { return std::sqrt(x); }
 [[gnu::always_inline]] inline f32x8 sqrt_exact(f32x8 x) {
     for (int i = 0; i < kLanes; ++i) x[i] = std::sqrt(x[i]);
+    return x;
+}
+[[gnu::always_inline]] inline double sqrt_exact(double x) { return std::sqrt(x); }
+[[gnu::always_inline]] inline f64x4 sqrt_exact(f64x4 x) {
+    for (int i = 0; i < 4; ++i) x[i] = std::sqrt(x[i]);
     return x;
 }
 

@@ -23,41 +23,28 @@ namespace {
 // precision; t is shared with the world ray since the transform is affine. Written once over
 // lanes: F and D are float and double for one ray, or four of each (the lanes of a packet, the
 // same bits); the result is a mask in D's lanes, t the root where it is set.
-using f32x4 = float __attribute__((vector_size(16)));
-using f64x4 = double __attribute__((vector_size(32)));
+using simd::f32x4;
+using simd::f64x4;
 [[gnu::always_inline]] inline double widen(float x) { return x; }
 [[gnu::always_inline]] inline f64x4 widen(f32x4 x) { return __builtin_convertvector(x, f64x4); }
 [[gnu::always_inline]] inline float narrow(double x) { return static_cast<float>(x); }
 [[gnu::always_inline]] inline f32x4 narrow(f64x4 x) { return __builtin_convertvector(x, f32x4); }
-[[gnu::always_inline]] inline double square_root(double x) { return std::sqrt(x); }
-[[gnu::always_inline]] inline f64x4 square_root(f64x4 x) {
-    for (int i = 0; i < 4; ++i) x[i] = std::sqrt(x[i]);
-    return x;
-}
 // Lane-wise m ? a : b (for vectors GCC's ?: is lane-wise).
 template <class M, class T> [[gnu::always_inline]] inline T pick(M m, T a, T b) { return m ? a : b; }
 
 template <class F, class D>
 [[gnu::always_inline]] inline auto sphere_root(const Mat4& mat, float radius, const F (&o_world)[3],
                                                const F (&d_world)[3], F t_near, F t_far, F& t) {
-    const auto& m = mat.m;
-    // transform_point and transform_vector of shade/math.h.
-    F o[3], d[3];
-    for (int i = 0; i < 3; ++i) {
-        o[i] = m[i][0] * o_world[0] + m[i][1] * o_world[1] + m[i][2] * o_world[2] + m[i][3];
-        d[i] = m[i][0] * d_world[0] + m[i][1] * d_world[1] + m[i][2] * d_world[2];
-    }
-    const F w = m[3][0] * o_world[0] + m[3][1] * o_world[1] + m[3][2] * o_world[2] + m[3][3];
-    const F inv_w = 1.0f / w;
-    for (F& x : o) x = pick(w == 1.0f, x, x * inv_w);
-    const D ox = widen(o[0]), oy = widen(o[1]), oz = widen(o[2]);
-    const D dx = widen(d[0]), dy = widen(d[1]), dz = widen(d[2]);
+    const kernel::V3<F> o = kernel::transform_point(mat, kernel::V3<F>{o_world[0], o_world[1], o_world[2]});
+    const kernel::V3<F> d = kernel::transform_vector(mat, kernel::V3<F>{d_world[0], d_world[1], d_world[2]});
+    const D ox = widen(o.x), oy = widen(o.y), oz = widen(o.z);
+    const D dx = widen(d.x), dy = widen(d.y), dz = widen(d.z);
     const D a = dx * dx + dy * dy + dz * dz;
     const D b = ox * dx + oy * dy + oz * dz;
     const D c = ox * ox + oy * oy + oz * oz - double(radius) * radius;
     const D disc = b * b - a * c;
     const auto real = (disc < 0.0) == 0; // NaN goes on, as in a scalar `if (disc < 0) return`
-    const D sq = square_root(pick(disc < 0.0, D{} + 0.0, disc));
+    const D sq = simd::sqrt_exact(pick(disc < 0.0, D{} + 0.0, disc));
     // Numerically stable roots (Press et al., "Numerical Recipes", 5.6).
     const D q = pick(b < 0.0, -b + sq, -b - sq);
     const D t0 = q / a, t1 = pick(q != 0.0, c / q, t0);
@@ -618,7 +605,6 @@ namespace {
 // nodes among several rays.
 constexpr int kMinPacketLanes = 3;
 
-// The lanes of an Embree packet from ours (inactive lanes: valid 0).
 // The valid mask of a packet's `active` lanes, and the fields every lane sets alike.
 template <class RTCRayPacket> void packet_constants(unsigned active, RTCRayPacket& r, int* valid) {
     for (int k = 0; k < TraceScene::kPacket; ++k) {
@@ -631,6 +617,7 @@ template <class RTCRayPacket> void packet_constants(unsigned active, RTCRayPacke
     }
 }
 
+// The lanes of an Embree packet from ours (inactive lanes: valid 0).
 template <class RTCRayPacket>
 void to_rtc_packet(const Ray* rays, const float* t_max, unsigned active, RTCRayPacket& r, int* valid) {
     packet_constants(active, r, valid);
@@ -654,6 +641,13 @@ RTCIntersectContext coherent_context() {
     ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
     return ctx;
 }
+
+// The shadow packet `r` (its `valid` lanes) traced: blocked[k] where lane k meets an occluder.
+void occluded16(RTCScene scene, RTCRay16& r, const int* valid, bool* blocked) {
+    RTCIntersectContext ctx = coherent_context();
+    rtcOccluded16(valid, scene, &ctx, &r);
+    for (int k = 0; k < TraceScene::kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
+}
 } // namespace
 
 void TraceScene::intersect_packet(const Ray* rays, unsigned active, std::optional<SurfaceHit>* hits) const {
@@ -675,12 +669,10 @@ void TraceScene::occluded_packet(const Ray* rays, const float* t_max, unsigned a
         for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(rays[k], t_max[k]);
         return;
     }
-    RTCIntersectContext ctx = coherent_context();
     alignas(64) RTCRay16 r;
     alignas(64) int valid[kPacket];
     to_rtc_packet(rays, t_max, active, r, valid);
-    rtcOccluded16(valid, m_impl->rtc, &ctx, &r);
-    for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
+    occluded16(m_impl->rtc, r, valid, blocked);
 }
 
 void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* blocked) const {
@@ -691,7 +683,6 @@ void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* bl
         for (int k = 0; k < kPacket; ++k) blocked[k] = (active >> k) & 1 && occluded(ray(k), rays.t_max[k]);
         return;
     }
-    RTCIntersectContext ctx = coherent_context();
     alignas(64) RTCRay16 r;
     alignas(64) int valid[kPacket];
     constexpr std::size_t lanes = sizeof(float) * kPacket;
@@ -711,8 +702,7 @@ void TraceScene::occluded_packet(const RayLanes& rays, unsigned active, bool* bl
             r.tfar[k] = rays.t_max[first];
         }
     }
-    rtcOccluded16(valid, m_impl->rtc, &ctx, &r);
-    for (int k = 0; k < kPacket; ++k) blocked[k] = valid[k] && r.tfar[k] < 0;
+    occluded16(m_impl->rtc, r, valid, blocked);
 }
 
 Vec3 offset_ray_origin(Vec3 p, Vec3 p_error, Vec3 ng, Vec3 w) { return detail::offset_origin(p, p_error, ng, w); }
