@@ -98,7 +98,7 @@ TEST(BatchShading, EqualsTheScalarPathOnRandomInputs) {
             viewer.perspective = b % 4 != 3;
             viewer.eye = Vec3{u(g), u(g), u(g)} * 3.0f;
             viewer.to_viewer = random_unit(g) * (0.5f + std::abs(u(g))); // the kernel normalises it
-            const BatchShader shader(env, viewer);
+            const BatchShader shader(env, viewer, {&m, 1});
             ShadeBatch batch{};
             const int count = 1 + b % ShadeBatch::kSize;
             Vec3 p[ShadeBatch::kSize], n[ShadeBatch::kSize], v[ShadeBatch::kSize];
@@ -112,7 +112,7 @@ TEST(BatchShading, EqualsTheScalarPathOnRandomInputs) {
                 batch.nx[k] = n[k].x * len, batch.ny[k] = n[k].y * len, batch.nz[k] = n[k].z * len;
                 batch.back[k] = k % 3 == 0 ? -1 : 0;
             }
-            shader.shade(m, batch.lanes());
+            shader.shade(0, batch.lanes());
             for (int k = 0; k < count; ++k) {
                 ShadingTerms t = shade_terms(m, p[k], n[k], v[k], env);
                 ShadingTerms te = shade_terms(m, p[k], n[k], v[k], exact_env);

@@ -34,6 +34,18 @@ using simd::i32x8;
 [[gnu::always_inline]] inline i32x8 round_int(f32x8 x) {
     return __builtin_convertvector(x + simd::select(x >= 0, simd::splat(0.5f), simd::splat(-0.5f)), i32x8);
 }
+// x in every lane of a float, f32x4 or f32x8 (F{} + x would be an addition the compiler must
+// keep, since it turns -0 into +0).
+template <class F> [[gnu::always_inline]] inline F broadcast(float x) {
+    if constexpr (sizeof(F) == 32) {
+        return simd::splat(x);
+    } else if constexpr (sizeof(F) == 16) {
+        const F one{x};
+        return __builtin_shufflevector(one, one, 0, 0, 0, 0);
+    } else {
+        return x;
+    }
+}
 // Lane-wise choice: m is a comparison (bool for float, all bits set where true for f32x8).
 [[gnu::always_inline]] inline float select(bool m, float a, float b) { return m ? a : b; }
 [[gnu::always_inline]] inline std::int32_t select(bool m, std::int32_t a, std::int32_t b) { return m ? a : b; }

@@ -10,7 +10,9 @@
 namespace shade::kernel {
 
 template <class F> struct V3 { F x, y, z; };
-template <class F> [[gnu::always_inline]] inline V3<F> splat3(Vec3 a) { return {F{} + a.x, F{} + a.y, F{} + a.z}; }
+template <class F> [[gnu::always_inline]] inline V3<F> splat3(Vec3 a) {
+    return {fast::broadcast<F>(a.x), fast::broadcast<F>(a.y), fast::broadcast<F>(a.z)};
+}
 template <class F> [[gnu::always_inline]] inline V3<F> operator+(V3<F> a, V3<F> b) {
     return {a.x + b.x, a.y + b.y, a.z + b.z};
 }

@@ -38,8 +38,17 @@ using f64x4 = double __attribute__((vector_size(32)));
 #define SHADE_SIMD_KERNEL
 #endif
 
-[[gnu::always_inline]] inline f32x8 splat(float v) { return f32x8{v, v, v, v, v, v, v, v}; }
-[[gnu::always_inline]] inline i32x8 splat_i(std::int32_t v) { return i32x8{v, v, v, v, v, v, v, v}; }
+// v in every lane, as a one-lane vector shuffled to all eight: GCC 12 builds f32x8{v, ..., v}
+// lane by lane (insert chains, or stores and a reload through the stack) when v is loaded next
+// to other fields of a struct, which a kernel's setup does for every triangle or light.
+[[gnu::always_inline]] inline f32x8 splat(float v) {
+    const f32x4 one{v};
+    return __builtin_shufflevector(one, one, 0, 0, 0, 0, 0, 0, 0, 0);
+}
+[[gnu::always_inline]] inline i32x8 splat_i(std::int32_t v) {
+    const i32x4 one{v};
+    return __builtin_shufflevector(one, one, 0, 0, 0, 0, 0, 0, 0, 0);
+}
 
 [[gnu::always_inline]] inline f32x8 load(const float* p) {
     f32x8 v;

@@ -739,7 +739,7 @@ class Frame {
         // The batch kernel takes a material when it computes all of shade_point for it: no
         // environment light, no environment reflection, and fast math (exact renders are the
         // scalar path's, with the C library's functions).
-        batch_.reset(env_, viewer_);
+        batch_.reset(env_, viewer_, scene.materials);
         batchable_.clear();
         for (const Material& m : scene.materials)
             batchable_.push_back(opt.math == MathMode::fast && !env_lighting_ && BatchShader::accepts(m) &&
@@ -762,7 +762,7 @@ class Frame {
     };
     // The flat colours of the faces in `b` (material `mat`, which the batch kernel takes); empties it.
     void shade_flat(std::uint32_t mat, FlatBatch& b) {
-        batch_.shade(scene_.materials[mat], b.batch.lanes());
+        batch_.shade(mat, b.batch.lanes());
         for (int k = 0; k < b.count; ++k) st_.flat_color[b.prim[k]] = {b.batch.r[k], b.batch.g[k], b.batch.b[k]};
         b.count = 0;
     }
@@ -1025,7 +1025,7 @@ void Frame::shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::si
             batch.nx[k] = n.x, batch.ny[k] = n.y, batch.nz[k] = n.z;
             batch.back[k] = 0;
         }
-        batch_.shade(m, batch.lanes());
+        batch_.shade(mat, batch.lanes());
         for (int k = 0; k < count; ++k) vd_.color_front[g[k]] = {batch.r[k], batch.g[k], batch.b[k]};
         if (!need_back_colors_) continue;
         if (same_back) {
@@ -1036,7 +1036,7 @@ void Frame::shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::si
             if (opt_.two_sided) batch.nx[k] = -batch.nx[k], batch.ny[k] = -batch.ny[k], batch.nz[k] = -batch.nz[k];
             batch.back[k] = -1;
         }
-        batch_.shade(m, batch.lanes());
+        batch_.shade(mat, batch.lanes());
         for (int k = 0; k < count; ++k) vd_.color_back[g[k]] = {batch.r[k], batch.g[k], batch.b[k]};
     }
 }
@@ -1331,9 +1331,14 @@ void Frame::shade_samples(const Rect& r, Rasterizer::State::Tile& buf) const {
     for (std::size_t j = 0; j < nvectors; ++j) {
         const std::size_t i = j * simd::kLanes;
         if (buf.work[j] == VectorWork::none) continue;
-        if (buf.work[j] == VectorWork::batch) {
+        if (buf.work[j] == VectorWork::batch) { // with the following vectors of the same material
+            std::size_t run = 1;
+            while (j + run < nvectors && buf.work[j + run] == VectorWork::batch &&
+                   buf.tag[i + run * simd::kLanes] == buf.tag[i])
+                ++run;
             float* c = buf.rgb.data() + i;
-            batch_.shade(scene_.materials[buf.tag[i]], buf.lanes(i, c, c + stride, c + 2 * stride));
+            batch_.shade(static_cast<std::uint32_t>(buf.tag[i]), buf.lanes(i, c, c + stride, c + 2 * stride), run);
+            j += run - 1;
             continue;
         }
         shade_mixed(r, buf, i, n);
@@ -1370,7 +1375,7 @@ void Frame::shade_mixed(const Rect& r, Rasterizer::State::Tile& buf, std::size_t
     while (batched) {
         const std::int32_t mat = tag[std::countr_zero(batched)];
         ShadeBatch out;
-        batch_.shade(scene_.materials[mat], buf.lanes(i, out.r, out.g, out.b));
+        batch_.shade(static_cast<std::uint32_t>(mat), buf.lanes(i, out.r, out.g, out.b));
         for (int l = 0; l < simd::kLanes; ++l)
             if ((batched >> l & 1) && tag[l] == mat) {
                 put(l, {out.r[l], out.g[l], out.b[l]});

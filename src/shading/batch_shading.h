@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "shading/lighting_kernel.h"
@@ -36,14 +37,18 @@ struct Viewer {
     Vec3 eye{0, 0, 0}, to_viewer{0, 0, 1};
 };
 
-/// The lighting of one frame (global ambient, lights flattened once, the equation, the viewer),
-/// applied to batches.
+/// The lighting of one frame (global ambient, lights flattened once, the equation, the viewer)
+/// and the scene's materials with their constants for each light, applied to batches.
 class BatchShader {
   public:
     BatchShader() = default;
-    BatchShader(const LightingEnvironment& env, const Viewer& viewer) { reset(env, viewer); }
-    /// Takes the lighting of `env` (keeping its buffer: no allocation for as many lights as before).
-    void reset(const LightingEnvironment& env, const Viewer& viewer);
+    BatchShader(const LightingEnvironment& env, const Viewer& viewer, std::span<const Material> materials) {
+        reset(env, viewer, materials);
+    }
+    /// Takes the lighting of `env` and forms each material's constants for every light (keeping
+    /// the buffers: no allocation for as many lights and materials as before). `materials` must
+    /// outlive the shader's use.
+    void reset(const LightingEnvironment& env, const Viewer& viewer, std::span<const Material> materials);
     /// Whether shade() computes `m` as shade_terms does: the lambert, Phong and Blinn-Phong models
     /// without textures and without the Fresnel-weighted highlight. Everything else takes the
     /// scalar path.
@@ -51,15 +56,18 @@ class BatchShader {
     /// Whether a lane's `back` flag changes what shade() gives for `m`: the material emits (any
     /// non-zero component), from its front only.
     static bool emission_depends_on_side(const Material& m) { return !m.two_sided_emission && m.emission != Rgb{}; }
-    /// For all eight lanes: shade_terms(m, p, normalize(n), normalize(v), env).total() with
-    /// MathMode::fast and v towards the viewer, the emission only where not `back` or where the
-    /// material emits from both sides. `m` must be accepted. Lanes the caller does not use may
-    /// hold anything (their outputs are then unspecified, but still written).
-    void shade(const Material& m, const ShadeLanes& lanes) const;
+    /// For all eight lanes of `count` consecutive vectors (vector j at lanes' pointers + 8 j):
+    /// shade_terms(m, p, normalize(n), normalize(v), env).total() with MathMode::fast, `m` the
+    /// material of index `material` (which must be accepted) and v towards the viewer, the
+    /// emission only where not `back` or where the material emits from both sides. Lanes the
+    /// caller does not use may hold anything (their outputs are then unspecified, but written).
+    void shade(std::uint32_t material, const ShadeLanes& lanes, std::size_t count = 1) const;
 
   private:
+    std::span<const Material> m_materials;
     std::vector<kernel::LightParams> m_lights;
-    Rgb m_ambient{0, 0, 0};
+    std::vector<kernel::LightTerms> m_terms; // material-major: m_terms[material * lights + light]
+    std::vector<Rgb> m_ambient;              // per material: k_a La, the global ambient term
     LightingEquation m_equation = LightingEquation::lecture;
     Viewer m_viewer;
 };

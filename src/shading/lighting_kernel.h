@@ -70,13 +70,13 @@ LightParams light_params(const Light& light);
 template <class F> [[gnu::always_inline]] inline F distance_attenuation(const Attenuation& a, F d) {
     // Constant only: kc + 0 d + 0 d^2 is kc exactly for finite d, and no fall-off at all is also
     // the answer for an infinite (or NaN) distance, which the general form would make 0.
-    if (a.linear == 0 && a.quadratic == 0) return F{} + (a.constant > 0 ? 1.0f / a.constant : 0.0f);
+    if (a.linear == 0 && a.quadratic == 0) return fast::broadcast<F>(a.constant > 0 ? 1.0f / a.constant : 0.0f);
     const F denom = a.constant + a.linear * d + a.quadratic * d * d;
     return select(denom > 0.0f, 1.0f / select(denom > 0.0f, denom, F{} + 1.0f), F{});
 }
 /// spot_factor inside the cone: (cos theta_s)^alpha (the caller tests the cut-off).
 template <class F> [[gnu::always_inline]] inline F spot_power(F cos_s, float exponent, MathMode m) {
-    return pow(fast::max(cos_s, F{}), F{} + exponent, m);
+    return pow(fast::max(cos_s, F{}), fast::broadcast<F>(exponent), m);
 }
 /// spot_cone_fade: t^2, t = clamp((cos_s - cos_outer) / max(0.001, cos_inner - cos_outer), 0, 1).
 template <class F> [[gnu::always_inline]] inline F spot_cone_fade(F cos_s, float cos_inner, float cos_outer) {
@@ -87,14 +87,14 @@ template <class F> [[gnu::always_inline]] inline F spot_cone_fade(F cos_s, float
 template <class F>
 [[gnu::always_inline]] inline F phong_lobe(V3<F> n, V3<F> l, V3<F> v, F n_dot_l, float alpha, MathMode m) {
     const V3<F> r = n * (2.0f * n_dot_l) - l;
-    return pow(fast::max(dot(r, v), F{}), F{} + alpha, m);
+    return pow(fast::max(dot(r, v), F{}), fast::broadcast<F>(alpha), m);
 }
 /// Blinn-Phong's lobe max(n.h, 0)^alpha, h = (l + v) / |l + v|; 0 where l = -v (no half vector).
 template <class F>
 [[gnu::always_inline]] inline F blinn_phong_lobe(V3<F> n, V3<F> l, V3<F> v, float alpha, MathMode m) {
     const V3<F> hv = l + v;
     const auto defined = dot(hv, hv) > 0.0f;
-    return select(defined, pow(fast::max(dot(n, normalize(hv, m)), F{}), F{} + alpha, m), F{});
+    return select(defined, pow(fast::max(dot(n, normalize(hv, m)), F{}), fast::broadcast<F>(alpha), m), F{});
 }
 
 template <class F> struct Incidence {
@@ -137,11 +137,20 @@ template <class F> [[gnu::always_inline]] inline Incidence<F> incidence(const Li
     return inc;
 }
 
+/// The colour products of a material's terms for one light: formed once per frame and material
+/// for the batch kernels (BatchShader), per call on the scalar path.
+struct LightTerms {
+    Rgb ambient;  // k_a L_a,k
+    Rgb diffuse;  // k_d L_d,k
+    Rgb specular; // k_s L_s,k
+};
+inline LightTerms light_terms(const Material& m, const LightColor& c) {
+    return {m.ambient * c.ambient, m.diffuse * c.diffuse, m.specular * c.specular};
+}
+
 /// add_light_ambient: k_a L_a,k, outside attenuation and spot (lecture) or inside both (OpenGL).
 template <class F>
-[[gnu::always_inline]] inline void ambient(V3<F>& acc, const Material& mat, const LightColor& c, F attenuation, F spot,
-                                           LightingEquation eq) {
-    const Rgb ka_la = mat.ambient * c.ambient;
+[[gnu::always_inline]] inline void ambient(V3<F>& acc, const Rgb& ka_la, F attenuation, F spot, LightingEquation eq) {
     if (ka_la == Rgb{}) return; // (adds +0 to a sum that is not -0)
     if (eq == LightingEquation::opengl)
         add_scaled(acc, ka_la, attenuation * spot);
@@ -159,23 +168,24 @@ template <class F> [[gnu::always_inline]] inline auto casts_shadow(F n_dot_l, F 
 template <class F> struct Direct { V3<F> diffuse, specular; };
 
 /// The diffuse and specular terms of one light for the classic models (add_light_direct without
-/// pbr and the Fresnel weight): kd Ld scale max(n.l, 0) and ks Ls scale lobe, only where n.l > 0
+/// pbr and the Fresnel weight), `lt` the light's terms for `mat`: kd Ld scale max(n.l, 0) and
+/// ks Ls scale lobe, only where n.l > 0
 /// and scale != 0, scale = attenuation x spot x weight; the lobe is Phong's max(r.v, 0)^alpha or
 /// Blinn-Phong's max(n.h, 0)^alpha (0 where l + v = 0), times pi N(alpha) n.l when normalised
 /// (theory.md#reflection-models, #normalised-lobes). n, v unit.
 template <class F>
-[[gnu::always_inline]] inline Direct<F> direct(const Material& mat, const LightColor& c, V3<F> l, F scale, V3<F> n,
+[[gnu::always_inline]] inline Direct<F> direct(const Material& mat, const LightTerms& lt, V3<F> l, F scale, V3<F> n,
                                                V3<F> v, MathMode m) {
     const F n_dot_l = dot(n, l);
     const auto lit = (n_dot_l > 0.0f) & (scale != 0.0f);
     Direct<F> d{{F{}, F{}, F{}}, {F{}, F{}, F{}}};
     if (!fast::any(lit)) return d; // every lane unlit: nothing to add
-    add_scaled(d.diffuse, mat.diffuse * c.diffuse, select(lit, scale * n_dot_l, F{}));
+    add_scaled(d.diffuse, lt.diffuse, select(lit, scale * n_dot_l, F{}));
     if (mat.model != ReflectionModel::phong && mat.model != ReflectionModel::blinn_phong) return d;
     F lobe = mat.model == ReflectionModel::phong ? phong_lobe(n, l, v, n_dot_l, mat.shininess, m)
                                                  : blinn_phong_lobe(n, l, v, mat.shininess, m);
     if (mat.normalized) lobe = lobe * (kPi * specular_normalization(mat.model, mat.shininess) * n_dot_l);
-    add_scaled(d.specular, mat.specular * c.specular, select(lit, scale * lobe, F{}));
+    add_scaled(d.specular, lt.specular, select(lit, scale * lobe, F{}));
     return d;
 }
 

@@ -161,7 +161,7 @@ Vec3 light_position(const Light& light) {
 void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
                        LightingEquation eq) {
     kernel::V3<float> a{t.ambient.x, t.ambient.y, t.ambient.z};
-    kernel::ambient(a, m, c, inc.attenuation, inc.spot, eq);
+    kernel::ambient(a, m.ambient * c.ambient, inc.attenuation, inc.spot, eq);
     t.ambient = {a.x, a.y, a.z};
 }
 
@@ -190,8 +190,8 @@ void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, c
         return;
     }
     // The classic models: the equations shared with the batch kernels (lighting_kernel.h).
-    const kernel::Direct<float> d =
-        kernel::direct<float>(m, c, {inc.l.x, inc.l.y, inc.l.z}, scale, {n.x, n.y, n.z}, {v.x, v.y, v.z}, math);
+    const kernel::Direct<float> d = kernel::direct<float>(m, kernel::light_terms(m, c), {inc.l.x, inc.l.y, inc.l.z},
+                                                          scale, {n.x, n.y, n.z}, {v.x, v.y, v.z}, math);
     t.diffuse += Rgb{d.diffuse.x, d.diffuse.y, d.diffuse.z};
     Rgb spec{d.specular.x, d.specular.y, d.specular.z};
     if (m.fresnel_specular && m.model != ReflectionModel::lambert) {

@@ -90,11 +90,10 @@ SHADE_SIMD_KERNEL void material_lanes(const Material& m, const kernel::LightPara
         for (std::size_t k = 0; k < nlights; ++k) {
             const kernel::LightParams& lp = lights[k];
             const IncidenceLanes& c = inc[k];
-            const LightColor& col = lp.color;
-            if (col.ambient != Rgb{})
-                kernel::ambient(ambient, m, col, simd::load(c.attenuation + i), simd::load(c.spot + i), eq);
+            const kernel::LightTerms lt = kernel::light_terms(m, lp.color);
+            kernel::ambient(ambient, lt.ambient, simd::load(c.attenuation + i), simd::load(c.spot + i), eq);
             const V3<F> l{simd::load(c.lx + i), simd::load(c.ly + i), simd::load(c.lz + i)};
-            const kernel::Direct<F> d = kernel::direct<F>(m, col, l, simd::load(c.scale + i), n, v, MathMode::fast);
+            const kernel::Direct<F> d = kernel::direct<F>(m, lt, l, simd::load(c.scale + i), n, v, MathMode::fast);
             diffuse = diffuse + d.diffuse;
             specular = specular + d.specular;
         }
