@@ -452,6 +452,27 @@ std::string random_garbage(std::mt19937& rng) {
 }
 } // namespace
 
+TEST(ObjNumbers, EightDigitsAtATimeEqualOneAtATime) {
+    // read_digits against the one-digit loop: every run of 0 to 20 digits, then every byte value
+    // (non-digits end the run, and bytes past 0x7F or below '0' must not carry into it), with 0
+    // to 12 bytes after the run, so that both the eight-byte and the byte loop end it.
+    std::mt19937 rng(7);
+    for (int ndigits = 0; ndigits <= 20; ++ndigits)
+        for (int stop = 0; stop < 256; ++stop)
+            for (int tail = 0; tail <= 12; ++tail) {
+                std::string s;
+                for (int k = 0; k < ndigits; ++k) s += static_cast<char>('0' + rng() % 10);
+                if (tail > 0) s += static_cast<char>(stop);
+                for (int k = 1; k < tail; ++k) s += static_cast<char>(rng() % 256);
+                std::uint64_t want = 5, got = 5;
+                const char* q = s.data();
+                while (q != s.data() + s.size() && obj::detail::is_digit(*q)) want = want * 10 + (*q++ - '0');
+                const char* p = obj::detail::read_digits(s.data(), s.data() + s.size(), got);
+                ASSERT_EQ(p, q) << ndigits << " digits, then byte " << stop << ", " << tail << " bytes";
+                ASSERT_EQ(got, want) << ndigits << " digits, then byte " << stop << ", " << tail << " bytes";
+            }
+}
+
 TEST(ObjNumbers, FastFloatParserEqualsFromChars) {
     // parse_float (the hand-written common forms, from_chars for the rest) against from_chars
     // alone: the same tokens accepted, the same float bit for bit (-0 included).

@@ -2,6 +2,7 @@
 // arrays and triangle corners by index, grouped by material. Internal to the library.
 #pragma once
 
+#include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -25,6 +26,34 @@ inline constexpr float kPow10f[11] = {1e0f, 1e1f, 1e2f, 1e3f, 1e4f, 1e5f, 1e6f, 
 
 inline bool is_digit(char c) { return static_cast<unsigned char>(c - '0') < 10; }
 
+inline constexpr std::uint64_t kPow10u[9] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+
+/// Reads the decimal digits at `p` onto `v` (v = 10 v + digit for each, modulo 2^64) up to the
+/// first non-digit or `end`: where they stop. Eight bytes at a time while eight are left, in one
+/// 64-bit word (byte 0 the first in memory): the first non-digit is the lowest byte that
+/// subtracting '0' or adding 0x46 sends past 0x7F (the borrows and carries only move upwards,
+/// from non-digits), and the digits before it are combined in three multiplications (pairs,
+/// quads, then eight).
+inline const char* read_digits(const char* p, const char* end, std::uint64_t& v) {
+    while (end - p >= 8) {
+        std::uint64_t x;
+        std::memcpy(&x, p, 8);
+        const std::uint64_t d = x - 0x3030303030303030u;
+        const std::uint64_t non = (d | (x + 0x4646464646464646u)) & 0x8080808080808080u;
+        const int n = non ? std::countr_zero(non) / 8 : 8;
+        if (n == 0) return p;
+        std::uint64_t t = d << (8 * (8 - n)); // the n digits in the top bytes, leading zeros below
+        t = (t * 10 + (t >> 8)) & 0x00FF00FF00FF00FFu;
+        t = (t * 100 + (t >> 16)) & 0x0000FFFF0000FFFFu;
+        t = (t * 10000 + (t >> 32)) & 0xFFFFFFFFu;
+        v = v * kPow10u[n] + t;
+        p += n;
+        if (n < 8) return p;
+    }
+    while (p != end && is_digit(*p)) v = v * 10 + static_cast<unsigned>(*p++ - '0');
+    return p;
+}
+
 } // namespace detail
 
 /// The common decimal forms of a number, `[-]digits[.digits][(e|E)[+|-]digits]`, read from `p`
@@ -44,11 +73,11 @@ inline const char* parse_float_prefix(const char* p, const char* end, float& out
     p += negative;
     std::uint64_t m = 0;
     const char* const first = p;
-    while (p != end && detail::is_digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+    p = detail::read_digits(p, end, m);
     long digits = p - first, fraction = 0;
     if (p != end && *p == '.') {
         const char* const f = ++p;
-        while (p != end && detail::is_digit(*p)) m = m * 10 + static_cast<unsigned>(*p++ - '0');
+        p = detail::read_digits(p, end, m);
         fraction = p - f;
         digits += fraction;
     }

@@ -179,8 +179,8 @@ const char* index_prefix(const char* p, const char* end, std::int32_t& out) {
     const bool negative = p != end && *p == '-';
     p += negative;
     const char* const s = p;
-    std::int64_t v = 0;
-    while (p != end && is_digit(*p) && p - s < 11) v = v * 10 + (*p++ - '0');
+    std::uint64_t v = 0;
+    p = detail::read_digits(p, end, v);
     if (p == s || p - s > 10 || v == 0 || v > 0x7FFFFFFF) return nullptr;
     out = static_cast<std::int32_t>(negative ? -v : v);
     return p;
