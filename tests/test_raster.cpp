@@ -553,6 +553,45 @@ TEST(RasterImage, BackFaceCullingOnAClosedBoxChangesNothingVisible) {
     EXPECT_LT(culled.raster_triangles, all.raster_triangles);
 }
 
+TEST(RasterImage, CullingKeepsTheTrianglesWhoseNormalFacesTheEye) {
+    // Random triangles one at a time, some crossing the near plane (clipped), seen by a
+    // perspective and an orthographic camera: with back faces culled a triangle is drawn exactly
+    // when its geometric normal points towards the eye (setup decides unclipped triangles by the
+    // sign of their snapped screen area; this is the world-space definition). Triangles within
+    // about 1 degree of edge-on, where rounding may decide either way, are left out.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(-1, 1);
+    int drawn = 0, culled = 0;
+    for (int k = 0; k < 400; ++k) {
+        Scene s;
+        s.camera.position = {0, 0, 4};
+        s.camera.near = 0.5f;
+        if (k % 2) s.camera.type = Camera::Type::orthographic;
+        Mesh m;
+        const Vec3 c{u(rng), u(rng), k % 5 == 0 ? 3.6f : u(rng)}; // every fifth one reaches past the near plane
+        for (int v = 0; v < 3; ++v) m.positions.push_back(c + Vec3{u(rng), u(rng), u(rng)} * 1.5f);
+        m.indices = {0, 1, 2};
+        const Vec3 ng = cross(m.positions[1] - m.positions[0], m.positions[2] - m.positions[0]);
+        const Vec3 to_eye =
+            s.camera.type == Camera::Type::orthographic ? Vec3{0, 0, 1} : s.camera.position - m.positions[0];
+        const float cosine = dot(normalize(ng), normalize(to_eye));
+        if (std::abs(cosine) < 0.02f) continue;
+        m.normals.assign(3, normalize(ng));
+        add_mesh(s, m, add_material(s, lambert_white()));
+        RenderOptions o = options(64, 48);
+        o.cull = CullMode::none;
+        RasterStats all, kept;
+        render_raster(s, o, {}, &all);
+        if (all.raster_triangles == 0) continue; // covers no sample
+        o.cull = CullMode::back;
+        render_raster(s, o, {}, &kept);
+        EXPECT_EQ(kept.raster_triangles > 0, cosine > 0) << "triangle " << k << ", cosine " << cosine;
+        (cosine > 0 ? drawn : culled) += 1;
+    }
+    EXPECT_GT(drawn, 50);
+    EXPECT_GT(culled, 50);
+}
+
 TEST(RasterImage, TwoSidedLightingFlipsBackFaceNormals) {
     // Looking up at a plane from below, lit from below.
     Scene s;

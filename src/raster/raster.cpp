@@ -246,10 +246,10 @@ template <bool kSmall, class Visit>
         const i32x8 idx = lane_index() + e0;
         i32x8 mask = (idx >= ebeg) & (idx < eend);
         const i32x8 e1 = __builtin_convertvector(w1, i32x8), e2 = __builtin_convertvector(w2, i32x8);
-        if (!full) {
-            mask &= (__builtin_convertvector(w0, i32x8) | e1 | e2) >= 0;
-            if (!simd::any(mask)) return;
-        }
+        // A vector that covers nothing still goes to the visitor, whose blends then keep every
+        // lane: on a mesh of a few pixels per triangle that is rare, and a branch on it is
+        // mispredicted often (1-2% of a raster-1m frame).
+        if (!full) mask &= (__builtin_convertvector(w0, i32x8) | e1 | e2) >= 0;
         visit(py, e0, mask, __builtin_convertvector(e1, f32x8) * inv_area,
               __builtin_convertvector(e2, f32x8) * inv_area);
     };
@@ -517,39 +517,68 @@ struct CullJob {
 // indices alone would take 12 GB).
 constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBits = kClipped - 1;
 
+// The facing of eight unclipped triangles from the sign of their snapped screen area (area2's
+// value, exact in doubles: inside the guard band the coordinates stay below 2^24 in 1/256
+// pixels, so the products below 2^50): -1 where it is positive, that is where the triangle faces
+// away (screen y runs down, so a triangle the viewer sees counter-clockwise has a negative
+// area), and where it is not zero.
+[[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back,
+                                                 i32x8& nonzero) {
+    using i32x4 = simd::i32x4;
+    using f64x4 = simd::f64x4;
+    const i32x8 dx1 = x[1] - x[0], dy1 = y[1] - y[0], dx2 = x[2] - x[0], dy2 = y[2] - y[0];
+    const auto half = [](i32x8 v, int h) __attribute__((always_inline)) {
+        const i32x4 q = h ? __builtin_shufflevector(v, v, 4, 5, 6, 7) : __builtin_shufflevector(v, v, 0, 1, 2, 3);
+        return __builtin_convertvector(q, f64x4);
+    };
+    i32x4 pos[2], nz[2];
+    for (int h = 0; h < 2; ++h) {
+        const f64x4 area = half(dx1, h) * half(dy2, h) - half(dy1, h) * half(dx2, h);
+        pos[h] = __builtin_convertvector(area > 0.0, i32x4);
+        nz[h] = __builtin_convertvector(area != 0.0, i32x4);
+    }
+    back = __builtin_shufflevector(pos[0], pos[1], 0, 1, 2, 3, 4, 5, 6, 7);
+    nonzero = __builtin_shufflevector(nz[0], nz[1], 0, 1, 2, 3, 4, 5, 6, 7);
+}
+
 // The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
-// area, facing the viewer unless back faces are drawn (the same float operations as one
-// triangle at a time: cross(p1 - p0, p2 - p0) and its dot with the view vector), and, unless
-// they need clipping, with a pixel whose samples can be inside (pixel_box; their box goes to
-// `boxes`). Returns how many.
+// area, facing the viewer unless back faces are drawn, and, unless they need clipping, with a
+// pixel whose samples can be inside (pixel_box; their box goes to `boxes`). Returns how many.
+// The facing and the area of a triangle that needs no clipping are those of its snapped screen
+// positions (screen_facing), as in OpenGL and Direct3D; a triangle to be clipped faces the viewer
+// when its geometric normal points towards the eye (cross(p1 - p0, p2 - p0) and its dot with the
+// view vector, one triangle at a time: they are few).
 SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
     std::uint32_t count = 0;
+    const Viewer& v = job->viewer;
     for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
         const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - base));
         i32x8 o0{}, o1{}, o2{}, sx[3]{}, sy[3]{};
-        V3x8 a{}, b{}, c{};
         for (int l = 0; l < n; ++l) {
             const std::uint32_t* t = job->indices + 3 * (base + l);
             const std::uint32_t v0 = job->vb + t[0], v1 = job->vb + t[1], v2 = job->vb + t[2];
             o0[l] = job->outcode[v0], o1[l] = job->outcode[v1], o2[l] = job->outcode[v2];
-            const Vec3 &p0 = job->position[v0], &p1 = job->position[v1], &p2 = job->position[v2];
-            a.x[l] = p0.x, a.y[l] = p0.y, a.z[l] = p0.z;
-            b.x[l] = p1.x, b.y[l] = p1.y, b.z[l] = p1.z;
-            c.x[l] = p2.x, c.y[l] = p2.y, c.z[l] = p2.z;
             // (Stale where the outcode is not 0: those lanes are clipped instead, and zeroed below.)
             const ScreenVert &s0 = job->screen[v0], &s1 = job->screen[v1], &s2 = job->screen[v2];
             sx[0][l] = s0.x, sx[1][l] = s1.x, sx[2][l] = s2.x;
             sy[0][l] = s0.y, sy[1][l] = s1.y, sy[2][l] = s2.y;
         }
-        const V3x8 ng = kernel::cross(b - a, c - a);
-        const Viewer& v = job->viewer;
-        const V3x8 to_view = v.perspective ? kernel::splat3<f32x8>(v.eye) - a : kernel::splat3<f32x8>(v.to_viewer);
-        const i32x8 back = kernel::dot(ng, to_view) < 0.0f;
-        i32x8 keep = ((o0 & o1 & o2) == 0) & (kernel::dot(ng, ng) > 0.0f);
-        if (job->cull_back) keep &= ~back;
         const i32x8 clipped = (o0 | o1 | o2) != 0;
         for (int k = 0; k < 3; ++k)
             sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
+        i32x8 back, nonzero;
+        screen_facing(sx, sy, back, nonzero);
+        i32x8 keep = ((o0 & o1 & o2) == 0) & (clipped | nonzero);
+        for (int l = 0; l < n; ++l) {
+            if (!(clipped[l] & keep[l])) continue;
+            const std::uint32_t* t = job->indices + 3 * (base + l);
+            const Vec3 &a = job->position[job->vb + t[0]], &b = job->position[job->vb + t[1]],
+                       &c = job->position[job->vb + t[2]];
+            const Vec3 ng = cross(b - a, c - a);
+            keep[l] = dot(ng, ng) > 0 ? -1 : 0;
+            back[l] = dot(ng, v.perspective ? v.eye - a : v.to_viewer) < 0 ? -1 : 0;
+        }
+        if (job->cull_back) keep &= ~back;
         const PixelBox<i32x8> box = pixel_box(sx, sy, job->width, job->height, *job->so);
         keep &= clipped | ~box.empty;
         for (int l = 0; l < n; ++l) {
@@ -1206,7 +1235,7 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
         const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
         const f32x8 z0 = simd::splat(t.depth[0]), vdz1 = simd::splat(dz1), vdz2 = simd::splat(dz2);
         const i32x8 vid = simd::splat_i(static_cast<std::int32_t>(id));
-        Frame::Fill fill; // set up at the first sample the triangle wins
+        Frame::Fill fill; // set up at the first vector the triangle visits
         bool have_fill = false;
         cover_tile(
             t, job->x0, y0, job->x1, job->y1,
@@ -1214,9 +1243,8 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                 const f32x8 z = z0 + vdz1 * l1 + vdz2 * l2;
                 const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0;
                 const f32x8 d = simd::load(depth + i);
-                mask &= z < d;
-                if (!simd::any(mask)) return;
-                if (alpha) // a hole where the material's alpha is below its cut-off
+                mask &= z < d; // (no branch where no lane passes: see test_and_visit)
+                if (alpha)     // a hole where the material's alpha is below its cut-off
                     for (int l = 0; l < simd::kLanes; ++l)
                         if (mask[l] && frame.alpha_hole(chunk, t, l1[l], l2[l])) mask[l] = 0;
                 const auto blend = [&](auto* p, auto v) __attribute__((always_inline)) {
