@@ -911,7 +911,9 @@ class Frame {
     Vec4 tangent_at(std::uint32_t v) const { return vd_.tangent.empty() ? Vec4{} : vd_.tangent[v]; }
     // Every tile that the pixel bounding box of `t` touches: f(tile), row by row.
     template <class F> void for_tiles(const RasterTri& t, F&& f) const {
-        const int tx0 = t.px0 / kTile, tx1 = t.px1 / kTile, ty0 = t.py0 / kTile, ty1 = t.py1 / kTile;
+        // (Unsigned: a box is never left of or above the image, and the division is a shift.)
+        const auto tile_of = [](std::int16_t p) { return static_cast<int>(static_cast<unsigned>(p) / kTile); };
+        const int tx0 = tile_of(t.px0), tx1 = tile_of(t.px1), ty0 = tile_of(t.py0), ty1 = tile_of(t.py1);
         if (tx0 == tx1 && ty0 == ty1) return f(ty0 * tiles_x_ + tx0); // most triangles
         for (int ty = ty0; ty <= ty1; ++ty)
             for (int tx = tx0; tx <= tx1; ++tx) f(ty * tiles_x_ + tx);
