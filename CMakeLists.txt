@@ -28,6 +28,11 @@ include(cmake/ShadeDependencies.cmake)
 # every operation alike, so that a picture does not depend on the CPU that renders it (an MPI
 # frame's tiles may come from different machines). Measured cost on raster-1m: within noise.
 add_compile_options(-ffp-contract=off)
+# No errno from the math functions (nothing reads it): std::sqrt is then the bare instruction, so
+# simd::sqrt_exact's lane-by-lane loop compiles to one vector square root (vsqrtps, correctly
+# rounded like sqrtss: the same bits) instead of eight scalar ones, each behind a branch on a
+# negative argument.
+add_compile_options(-fno-math-errno)
 
 # -Wno-restrict: GCC 12 reports false positives inside std::string concatenation (GCC bug 105329).
 set(SHADE_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wno-psabi $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)

@@ -82,7 +82,8 @@ using f64x4 = double __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline bool all(i32x8 m) { return !any(~m); }
 
 // std::sqrt, for one lane or lane by lane: correctly rounded, so a kernel that must give the
-// scalar path's bits can use it (a vector square root would need intrinsics).
+// scalar path's bits can use it. The lane loop is one vector square root where the CPU has one
+// (the build's -fno-math-errno lets the compiler vectorise it: CMakeLists.txt).
 [[gnu::always_inline]] inline float sqrt_exact(float x) { return std::sqrt(x); }
 [[gnu::always_inline]] inline f32x8 sqrt_exact(f32x8 x) {
     for (int i = 0; i < kLanes; ++i) x[i] = std::sqrt(x[i]);
