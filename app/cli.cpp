@@ -193,7 +193,7 @@ void RenderFlags::bind(CLI::App* app) {
                   ->check(number(1e-6, 1e30));
     o_lighting =
         app->add_option("--lighting", lighting, "lighting equation")->check(one_of(names(shade::kLightingNames)));
-    o_math = app->add_option("--math", math, "fast (documented error bounds) or exact (C library) pow and sqrt")
+    o_math = app->add_option("--math", math, "fast (documented error bounds) or exact (C library) pow")
                  ->check(one_of(names(shade::kMathNames)));
     o_cull = app->add_option("--cull", cull, "face culling")->check(one_of(names(shade::kCullNames)));
     o_two_sided = app->add_option("--two-sided", two_sided, "light back faces with the flipped normal")

@@ -121,8 +121,8 @@ TEST(BatchShading, EqualsTheScalarPathOnRandomInputs) {
                 const float err = relative_error(got, t.total()), err_exact = relative_error(got, te.total());
                 worst = std::max<double>(worst, err);
                 worst_exact = std::max<double>(worst_exact, err_exact);
-                // Float rounding, and the kernel's own normalisation of n and v (rsqrt, 2e-7
-                // relative), which the lobe's exponent amplifies.
+                // Float rounding, and the kernel's own normalisation of n and v (inputs of other
+                // lengths, so other roundings), which the lobe's exponent amplifies.
                 ASSERT_LE(err, 1e-6f * (4 + m.shininess)) << "scene " << scene << " lane " << k << " model "
                                                           << static_cast<int>(m.model) << " shininess " << m.shininess;
                 // Against the C library: the fast functions' bounds (theory.md#fast-math) as well.

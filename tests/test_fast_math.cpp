@@ -2,7 +2,9 @@
 // over many inputs: each stays within the error bound docs/theory.md#fast-math states, and the
 // eight-lane version computes the same values as the scalar one.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <random>
 
@@ -62,22 +64,25 @@ TEST(FastMath, PowSpecialValuesAreExact) {
     EXPECT_EQ(fast::pow(0.25f, 0.5f), 0.5f);
 }
 
-TEST(FastMath, RsqrtWithinItsDocumentedBound) {
+TEST(FastMath, VectorSquareRootIsTheScalarOneBitForBit) {
+    // Normalisation in both math modes is the square root and a division (lighting_kernel.h):
+    // lane by lane, simd::sqrt_exact must give std::sqrt's bits, in every binade (denormals
+    // included) and at 0 and infinity.
     std::mt19937 g(3);
     std::uniform_real_distribution<float> u(1, 4);
-    for (int i = 0; i < 2000000; ++i) {
-        // Every binade, the denormals included (down to 2^-149).
-        const float x = std::ldexp(u(g), std::uniform_int_distribution<int>(-150, 126)(g));
-        if (!(x > 0)) continue;
-        const double exact = 1 / std::sqrt(static_cast<double>(x));
-        ASSERT_LE(std::abs(fast::rsqrt(x) - exact), 2e-7 * exact) << x;
+    for (int i = 0; i < 200000; ++i) {
+        simd::f32x8 x;
+        simd::f64x4 d;
+        for (int k = 0; k < simd::kLanes; ++k)
+            x[k] = std::ldexp(u(g), std::uniform_int_distribution<int>(-150, 126)(g));
+        if (i == 0) x[0] = 0, x[1] = INFINITY, x[2] = std::numeric_limits<float>::denorm_min();
+        for (int k = 0; k < 4; ++k) d[k] = static_cast<double>(x[k]) * x[k + 4];
+        const simd::f32x8 r = simd::sqrt_exact(x);
+        const simd::f64x4 rd = simd::sqrt_exact(d);
+        for (int k = 0; k < simd::kLanes; ++k)
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(r[k]), std::bit_cast<std::uint32_t>(std::sqrt(x[k]))) << x[k];
+        for (int k = 0; k < 4; ++k) ASSERT_EQ(rd[k], std::sqrt(d[k])) << d[k];
     }
-    for (const float x : {std::numeric_limits<float>::denorm_min(), std::numeric_limits<float>::min(),
-                          std::numeric_limits<float>::max()}) {
-        const double exact = 1 / std::sqrt(static_cast<double>(x));
-        EXPECT_LE(std::abs(fast::rsqrt(x) - exact), 2e-7 * exact) << x;
-    }
-    EXPECT_EQ(fast::rsqrt(INFINITY), 0.0f);
 }
 
 TEST(FastMath, SrgbEncodeWithinItsDocumentedBound) {
@@ -100,17 +105,15 @@ TEST(FastMath, SrgbEncodeWithinItsDocumentedBound) {
 TEST(FastMath, EightLanesComputeTheScalarValues) {
     std::mt19937 g(5);
     for (int i = 0; i < 10000; ++i) {
-        simd::f32x8 x, y, r;
+        simd::f32x8 x, y;
         for (int k = 0; k < simd::kLanes; ++k) {
             x[k] = std::min(random_base(g, i + k), 1.0f);
             y[k] = random_exponent(g, i + k);
-            r[k] = x[k] * 3 + 1e-30f;
         }
-        const simd::f32x8 p = fast::pow(x, y), q = fast::rsqrt(r);
+        const simd::f32x8 p = fast::pow(x, y);
         for (int k = 0; k < simd::kLanes; ++k) {
             // The same operations in the same order; only the compiler's contraction into FMA may differ.
             EXPECT_NEAR(p[k], fast::pow(x[k], y[k]), 1e-6f * fast::pow(x[k], y[k]) + 1e-37f);
-            EXPECT_NEAR(q[k], fast::rsqrt(r[k]), 1e-6f * fast::rsqrt(r[k]));
         }
     }
 }

@@ -34,7 +34,7 @@ Vec3 sample_sphere_light_point(Vec3 c, float r, Vec3 p, Vec2 u);
 
 /// A sample of one of the lecture's lights at `p`, with `u` for spherical lights (radius > 0).
 /// The radiance is pi x the diffuse colour x attenuation x spot factor; zero outside a spot's cone.
-/// `math`: the fast or exact pow and normalisations of the light's incidence (theory.md#fast-math).
+/// `math`: the fast or exact pow of the light's spot falloff (theory.md#fast-math).
 LightSample sample_light(const Light& light, Vec3 p, Vec2 u, MathMode math);
 
 /// An emitting triangle in world space.

@@ -61,8 +61,8 @@ struct RenderOptions {
     int height = 600; ///< pixels, 1..16384
     ShadingFrequency shading = ShadingFrequency::phong;
     LightingEquation lighting = LightingEquation::lecture;
-    /// Fast (shade's polynomials, documented error bounds) or exact (C library) pow and
-    /// normalisations in the lighting equations (docs/theory.md#fast-math).
+    /// Fast (shade's polynomials, documented error bounds) or exact (C library) pow in the
+    /// lighting equations (docs/theory.md#fast-math).
     MathMode math = MathMode::fast;
     int spp = 1;     ///< samples per pixel: 1..256 (raster, trace), 1..1048576 (path)
     int threads = 0; ///< worker threads; 0 = all hardware threads

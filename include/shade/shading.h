@@ -487,7 +487,7 @@ struct LightingEnvironment {
     Rgb ambient{0, 0, 0}; ///< global ambient light La
     std::span<const Light> lights;
     LightingEquation equation = LightingEquation::lecture;
-    MathMode math = MathMode::fast; ///< fast or exact pow and normalisations (theory.md#fast-math)
+    MathMode math = MathMode::fast; ///< fast or exact pow (theory.md#fast-math)
 };
 
 /// Adds one light's per-light ambient term k_a L_a,k (outside attenuation and spot for the

@@ -1,6 +1,5 @@
 // Fast versions of the scalar functions the shading loops spend their time in (pow of the
-// specular lobes and the spot falloff, the reciprocal square root of normalise, the sensor's
-// sRGB encoding), written once as
+// specular lobes and the spot falloff, and the sensor's sRGB encoding), written once as
 // templates over a lane type F: float (the scalar shading path) or simd::f32x8 (the batch
 // kernels), so both paths evaluate the very same polynomial. Plain arithmetic and integer bit
 // manipulation only (no libm, no intrinsics), so the compiler vectorises them in each clone of a
@@ -102,25 +101,6 @@ template <class F> [[gnu::always_inline]] inline F exp2(F t) {
 template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
     const F r = exp2(y * log2(x)); // log2(0) is finite (-151) and unused
     return select(x > 0.0f, r, select(y == 0.0f, F{} + 1.0f, F{}));
-}
-
-/// 1 / sqrt(x) for x > 0: the classic bit-level first guess (exponent halved and negated) and
-/// three Newton steps y <- y (3/2 - x/2 y^2); a denormal x is scaled by 2^64 first (and the
-/// result by 2^32), so that the guess is close enough for three steps. Relative error below 2e-7
-/// for every positive float (docs/theory.md#fast-math); x = inf gives 0, x = 0 a huge finite
-/// value, not infinity.
-template <class F> [[gnu::always_inline]] inline F rsqrt(F x) {
-    const auto tiny = x < 1.17549435e-38f;
-    const bool rare = any(tiny | (x == INFINITY));                        // else the same steps without the rescaling
-    const F xs = rare ? select(tiny, x * 18446744073709551616.0f, x) : x; // 2^64
-    F y = from_bits(0x5f375a86 - (bits(xs) >> 1));
-    const F h = 0.5f * xs;
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
-    y = y * (1.5f - h * y * y);
-    if (!rare) return y;
-    y = select(tiny, y * 4294967296.0f, y); // 2^32
-    return select(x == INFINITY, F{}, y);
 }
 
 /// The sRGB encoding (IEC 61966-2-1): 12.92 x up to 0.0031308, 1.055 x^(1/2.4) - 0.055 above,

@@ -29,8 +29,8 @@ template <class F, class M> [[gnu::always_inline]] inline V3<F> select3(M m, V3<
 template <class F> [[gnu::always_inline]] inline V3<F> cross(V3<F> a, V3<F> b) {
     return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
 }
-/// shade::normalize (std::sqrt and a division: the exact one; a zero vector stays zero).
-template <class F> [[gnu::always_inline]] inline V3<F> normalize_exact(V3<F> a) {
+/// shade::normalize: std::sqrt and a division (a zero vector stays zero).
+template <class F> [[gnu::always_inline]] inline V3<F> normalize(V3<F> a) {
     const F len2 = dot(a, a);
     const auto ok = len2 > 0.0f;
     return select3(ok, a * (1.0f / simd::sqrt_exact(fast::select(ok, len2, F{} + 1.0f))), V3<F>{F{}, F{}, F{}});

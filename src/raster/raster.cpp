@@ -475,7 +475,7 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
         }
         // transform_point, normalize(transform_vector(...)) and transform_homogeneous, in lanes.
         const V3x8 p = kernel::transform_point(wfo, po);
-        const V3x8 nw = kernel::normalize_exact(kernel::transform_vector(nfo, no));
+        const V3x8 nw = kernel::normalize(kernel::transform_vector(nfo, no));
         f32x8 c[4];
         kernel::transform_homogeneous(cfw, p, c);
         const f32x8 cx = c[0], cy = c[1], cz = c[2], cw = c[3];

@@ -23,7 +23,7 @@ template <class F>
     F nx, ny;
     ndc(x, y, width, height, nx, ny);
     const kernel::V3<F> c = kernel::transform_point(cm.camera_from_clip, kernel::V3<F>{nx, ny, F{} + 1.0f});
-    const kernel::V3<F> d = kernel::normalize_exact(kernel::transform_vector(cm.world_from_camera, c));
+    const kernel::V3<F> d = kernel::normalize(kernel::transform_vector(cm.world_from_camera, c));
     dx = d.x, dy = d.y, dz = d.z;
 }
 

@@ -26,10 +26,9 @@ SHADE_SIMD_KERNEL void shade_batch_kernel(const BatchJob* job) {
     for (std::size_t j = 0, o = 0; j < job->count; ++j, o += simd::kLanes) {
         const ShadeLanes& b = job->lanes;
         const V3<F> p{simd::load(b.px + o), simd::load(b.py + o), simd::load(b.pz + o)};
-        const V3<F> n =
-            kernel::normalize(V3<F>{simd::load(b.nx + o), simd::load(b.ny + o), simd::load(b.nz + o)}, kFast);
-        const V3<F> v = kernel::normalize(
-            viewer.perspective ? kernel::splat3<F>(viewer.eye) - p : kernel::splat3<F>(viewer.to_viewer), kFast);
+        const V3<F> n = kernel::normalize(V3<F>{simd::load(b.nx + o), simd::load(b.ny + o), simd::load(b.nz + o)});
+        const V3<F> v = kernel::normalize(viewer.perspective ? kernel::splat3<F>(viewer.eye) - p
+                                                             : kernel::splat3<F>(viewer.to_viewer));
         V3<F> ambient = kernel::splat3<F>(job->ambient), diffuse{F{}, F{}, F{}}, specular{F{}, F{}, F{}};
         for (std::size_t k = 0; k < job->nlights; ++k) {
             const kernel::LightParams& lp = job->lights[k];

@@ -3,7 +3,7 @@
 // (light_incidence, add_light_ambient, add_light_direct in shading.cpp) and simd::f32x8 for the
 // batch kernels (batch_shading.cpp: eight samples or vertices at a time). A lane mask takes the
 // place of each early return of the scalar code, so both compute the same terms
-// (docs/theory.md#lighting-equations; the pow and normalisation per MathMode, #fast-math).
+// (docs/theory.md#lighting-equations; the pow per MathMode, #fast-math).
 #pragma once
 
 #include <cmath>
@@ -22,36 +22,18 @@ template <class F> [[gnu::always_inline]] inline void add_scaled(V3<F>& acc, Vec
     acc.z += c.z * s;
 }
 
-// pow and 1/sqrt per MathMode: the batch kernels run the fast ones only (exact renders take the
-// scalar path, which calls the C library).
+// pow per MathMode: the batch kernels run the fast one only (exact renders take the scalar path,
+// which calls the C library).
 [[gnu::always_inline]] inline float pow(float x, float y, MathMode m) {
     return m == MathMode::exact ? std::pow(x, y) : fast::pow(x, y);
 }
 [[gnu::always_inline]] inline simd::f32x8 pow(simd::f32x8 x, simd::f32x8 y, MathMode) { return fast::pow(x, y); }
-[[gnu::always_inline]] inline float rsqrt(float x, MathMode m) {
-    return m == MathMode::exact ? 1.0f / std::sqrt(x) : fast::rsqrt(x);
-}
-[[gnu::always_inline]] inline simd::f32x8 rsqrt(simd::f32x8 x, MathMode) { return fast::rsqrt(x); }
-// sqrt(x) and 1 / sqrt(x) for x > 0: exactly std::sqrt and its reciprocal, or x rsqrt(x) and rsqrt(x).
-[[gnu::always_inline]] inline void sqrt_and_inverse(float x, MathMode m, float& root, float& inv) {
-    if (m == MathMode::exact) {
-        root = std::sqrt(x);
-        inv = 1.0f / root;
-    } else {
-        inv = fast::rsqrt(x);
-        root = x * inv;
-    }
-}
-[[gnu::always_inline]] inline void sqrt_and_inverse(simd::f32x8 x, MathMode, simd::f32x8& root, simd::f32x8& inv) {
-    inv = fast::rsqrt(x);
-    root = x * inv;
-}
-
-/// Unit vector along a (a zero vector stays zero), as shade::normalize.
-template <class F> [[gnu::always_inline]] inline V3<F> normalize(V3<F> a, MathMode m) {
-    const F len2 = dot(a, a);
-    const auto ok = len2 > 0.0f;
-    return select3(ok, a * rsqrt(select(ok, len2, F{} + 1.0f), m), V3<F>{F{}, F{}, F{}});
+// sqrt(x) and 1 / sqrt(x) for x > 0, in both MathModes: the square root and a division, each
+// correctly rounded (one vector instruction each in the batch kernels, which is faster there than
+// any series of our own: see docs/theory.md#fast-math).
+template <class F> [[gnu::always_inline]] inline void sqrt_and_inverse(F x, F& root, F& inv) {
+    root = simd::sqrt_exact(x);
+    inv = 1.0f / root;
 }
 
 /// One light with what its incidence needs, flattened once per frame (or per call on the scalar
@@ -94,7 +76,7 @@ template <class F>
 [[gnu::always_inline]] inline F blinn_phong_lobe(V3<F> n, V3<F> l, V3<F> v, float alpha, MathMode m) {
     const V3<F> hv = l + v;
     const auto defined = dot(hv, hv) > 0.0f;
-    return select(defined, pow(fast::max(dot(n, normalize(hv, m)), F{}), fast::broadcast<F>(alpha), m), F{});
+    return select(defined, pow(fast::max(dot(n, normalize(hv)), F{}), fast::broadcast<F>(alpha), m), F{});
 }
 
 template <class F> struct Incidence {
@@ -118,7 +100,7 @@ template <class F> [[gnu::always_inline]] inline Incidence<F> incidence(const Li
     const F d2 = dot(to_light, to_light);
     const auto ok = d2 > 0.0f;
     F d, inv_d;
-    sqrt_and_inverse(select(ok, d2, F{} + 1.0f), m, d, inv_d);
+    sqrt_and_inverse(select(ok, d2, F{} + 1.0f), d, inv_d);
     inc.distance = select(ok, d, F{});
     inc.l = select3(ok, to_light * inv_d, V3<F>{F{}, F{}, F{}});
     inc.attenuation = distance_attenuation(lp.attenuation, inc.distance);

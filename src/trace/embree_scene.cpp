@@ -317,8 +317,8 @@ template <class F>
     // The hit from barycentrics, with its error bound (PBR 4th ed., 6.8.4).
     h.p = vp[0] * w + vp[1] * u + vp[2] * v;
     h.p_error = (magnitude(vp[0] * w) + magnitude(vp[1] * u) + magnitude(vp[2] * v)) * (F{} + gamma_bound(7));
-    h.ng = kernel::normalize_exact(kernel::cross(vp[1] - vp[0], vp[2] - vp[0]));
-    const V3<F> n = kernel::normalize_exact(vn[0] * w + vn[1] * u + vn[2] * v);
+    h.ng = kernel::normalize(kernel::cross(vp[1] - vp[0], vp[2] - vp[0]));
+    const V3<F> n = kernel::normalize(vn[0] * w + vn[1] * u + vn[2] * v);
     h.n = kernel::select3(kernel::dot(n, n) == 0.0f, h.ng, n);
     h.ng = kernel::select3(kernel::dot(h.ng, h.n) < 0.0f, -h.ng, h.ng); // trust the mesh's normals over its winding
     // Hanika 2021, "Hacking the shadow terminator" (Ray Tracing Gems II, ch. 4): project p onto
@@ -396,7 +396,7 @@ template <class F>
     const V3<F> translation = kernel::splat3<F>({std::abs(w[0][3]), std::abs(w[1][3]), std::abs(w[2][3])});
     h.p_error = abs_to(world_from_object, po_error) +
                 (abs_to(world_from_object, magnitude(po)) + translation) * (F{} + gamma_bound(3));
-    h.n = kernel::normalize_exact(kernel::transform_vector(normal_from_object, po));
+    h.n = kernel::normalize(kernel::transform_vector(normal_from_object, po));
     return h;
 }
 
