@@ -38,6 +38,7 @@ Light random_light(std::mt19937& g) {
         s.direction = normalize(-pos + random_unit(g) * 0.5f); // towards the points near the origin
         s.cutoff = radians(10 + 70 * u(g));
         s.exponent = u(g) < 0.2f ? 0.0f : 40 * u(g);
+        if (u(g) < 0.5f) s.exponent = std::round(s.exponent);
         if (u(g) < 0.5f) s.inner_cutoff = s.cutoff * u(g);
         s.attenuation = a;
         s.color = c;
@@ -55,6 +56,7 @@ Material random_material(std::mt19937& g) {
     m.diffuse = random_color(g);
     m.specular = random_color(g);
     m.shininess = u(g) < 0.1f ? 0.0f : std::exp2(8 * u(g));
+    if (u(g) < 0.5f) m.shininess = std::round(m.shininess); // integers up to 256 take square and multiply
     m.normalized = u(g) < 0.3f;
     if (u(g) < 0.3f) m.emission = random_color(g);
     m.two_sided_emission = u(g) < 0.5f;

@@ -64,6 +64,31 @@ TEST(FastMath, PowSpecialValuesAreExact) {
     EXPECT_EQ(fast::pow(0.25f, 0.5f), 0.5f);
 }
 
+TEST(FastMath, PowIntWithinItsDocumentedBound) {
+    // Square and multiply for the integer exponents of shading, against pow in double: relative
+    // error at most (n - 1) 2^-24 where the result is a normal float, over [0, 1] (cosines), close
+    // below 1 (the peak of a lobe) and just above 1; eight lanes give the scalar bits.
+    std::mt19937 g(11);
+    std::uniform_real_distribution<float> u(0, 1);
+    for (unsigned n = 1; n <= fast::kMaxSquaringExponent; ++n) {
+        for (int i = 0; i < 20000; ++i) {
+            float x = u(g);
+            if (i % 3 == 1) x = 1 - std::ldexp(u(g), -std::uniform_int_distribution<int>(1, 20)(g));
+            if (i % 5 == 2) x = 1 + std::ldexp(u(g), -12);
+            const double exact = std::pow(static_cast<double>(x), static_cast<double>(n));
+            if (exact < std::numeric_limits<float>::min()) continue;
+            ASSERT_LE(std::abs(fast::pow_int(x, n) - exact), (n - 1) * std::ldexp(exact, -24)) << x << "^" << n;
+        }
+        simd::f32x8 x;
+        for (int k = 0; k < simd::kLanes; ++k) x[k] = u(g);
+        const simd::f32x8 p = fast::pow_int(x, n);
+        for (int k = 0; k < simd::kLanes; ++k)
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(p[k]), std::bit_cast<std::uint32_t>(fast::pow_int(x[k], n)));
+    }
+    EXPECT_EQ(fast::pow_int(0.0f, 40), 0.0f);
+    EXPECT_EQ(fast::pow_int(0.5f, 3), 0.125f);
+}
+
 TEST(FastMath, VectorSquareRootIsTheScalarOneBitForBit) {
     // Normalisation in both math modes is the square root and a division (lighting_kernel.h):
     // lane by lane, simd::sqrt_exact must give std::sqrt's bits, in every binade (denormals

@@ -1,5 +1,6 @@
 // Fast versions of the scalar functions the shading loops spend their time in (pow of the
-// specular lobes and the spot falloff, and the sensor's sRGB encoding), written once as
+// specular lobes and the spot falloff, for any exponent or by square and multiply for integer
+// ones, and the sensor's sRGB encoding), written once as
 // templates over a lane type F: float (the scalar shading path) or simd::f32x8 (the batch
 // kernels), so both paths evaluate the very same polynomial. Plain arithmetic and integer bit
 // manipulation only (no libm, no intrinsics), so the compiler vectorises them in each clone of a
@@ -101,6 +102,23 @@ template <class F> [[gnu::always_inline]] inline F exp2(F t) {
 template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
     const F r = exp2(y * log2(x)); // log2(0) is finite (-151) and unused
     return select(x > 0.0f, r, select(y == 0.0f, F{} + 1.0f, F{}));
+}
+
+/// x^n for finite x >= 0 and an integer exponent 1 <= n <= kMaxSquaringExponent, by square and
+/// multiply (at most 2 log2 n products: the shininess and spot exponents of shading are mostly
+/// integers, and this is a few multiplications where exp2(n log2 x) is some sixty operations).
+/// Relative error at most (n - 1) 2^-24 (each product rounds once and squaring doubles the error
+/// so far), where the result is a normal float: below 1.6e-5 (docs/theory.md#fast-math).
+inline constexpr unsigned kMaxSquaringExponent = 256;
+template <class F> [[gnu::always_inline]] inline F pow_int(F x, unsigned n) {
+    F r = x;
+    while (!(n & 1)) r = r * r, n >>= 1; // x^(2^k), the lowest set bit of n
+    F base = r;
+    for (n >>= 1; n; n >>= 1) {
+        base = base * base;
+        if (n & 1) r = r * base;
+    }
+    return r;
 }
 
 /// The sRGB encoding (IEC 61966-2-1): 12.92 x up to 0.0031308, 1.055 x^(1/2.4) - 0.055 above,

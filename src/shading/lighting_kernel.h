@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cmath>
+#include <type_traits>
 
 #include "math/fast_math.h"
 #include "math/lanes.h"
@@ -22,12 +23,17 @@ template <class F> [[gnu::always_inline]] inline void add_scaled(V3<F>& acc, Vec
     acc.z += c.z * s;
 }
 
-// pow per MathMode: the batch kernels run the fast one only (exact renders take the scalar path,
-// which calls the C library).
-[[gnu::always_inline]] inline float pow(float x, float y, MathMode m) {
-    return m == MathMode::exact ? std::pow(x, y) : fast::pow(x, y);
+// x^y for x >= 0 and an exponent y >= 0 of the scene (shininess, spot exponent) per MathMode:
+// the C library's, or the fast one, which is square and multiply for an integer exponent up to
+// fast::kMaxSquaringExponent (0 for x <= 0 and NaN, as fast::pow) and exp2(y log2 x) otherwise.
+// The batch kernels run the fast one only (exact renders take the scalar path).
+template <class F> [[gnu::always_inline]] inline F pow(F x, float y, MathMode m) {
+    if constexpr (std::is_same_v<F, float>)
+        if (m == MathMode::exact) return std::pow(x, y);
+    if (y >= 1 && y <= fast::kMaxSquaringExponent && y == static_cast<float>(static_cast<unsigned>(y)))
+        return select(x > 0.0f, fast::pow_int(x, static_cast<unsigned>(y)), F{});
+    return fast::pow(x, fast::broadcast<F>(y));
 }
-[[gnu::always_inline]] inline simd::f32x8 pow(simd::f32x8 x, simd::f32x8 y, MathMode) { return fast::pow(x, y); }
 // sqrt(x) and 1 / sqrt(x) for x > 0, in both MathModes: the square root and a division, each
 // correctly rounded (one vector instruction each in the batch kernels, which is faster there than
 // any series of our own: see docs/theory.md#fast-math).
@@ -58,7 +64,7 @@ template <class F> [[gnu::always_inline]] inline F distance_attenuation(const At
 }
 /// spot_factor inside the cone: (cos theta_s)^alpha (the caller tests the cut-off).
 template <class F> [[gnu::always_inline]] inline F spot_power(F cos_s, float exponent, MathMode m) {
-    return pow(fast::max(cos_s, F{}), fast::broadcast<F>(exponent), m);
+    return pow(fast::max(cos_s, F{}), exponent, m);
 }
 /// spot_cone_fade: t^2, t = clamp((cos_s - cos_outer) / max(0.001, cos_inner - cos_outer), 0, 1).
 template <class F> [[gnu::always_inline]] inline F spot_cone_fade(F cos_s, float cos_inner, float cos_outer) {
@@ -69,14 +75,14 @@ template <class F> [[gnu::always_inline]] inline F spot_cone_fade(F cos_s, float
 template <class F>
 [[gnu::always_inline]] inline F phong_lobe(V3<F> n, V3<F> l, V3<F> v, F n_dot_l, float alpha, MathMode m) {
     const V3<F> r = n * (2.0f * n_dot_l) - l;
-    return pow(fast::max(dot(r, v), F{}), fast::broadcast<F>(alpha), m);
+    return pow(fast::max(dot(r, v), F{}), alpha, m);
 }
 /// Blinn-Phong's lobe max(n.h, 0)^alpha, h = (l + v) / |l + v|; 0 where l = -v (no half vector).
 template <class F>
 [[gnu::always_inline]] inline F blinn_phong_lobe(V3<F> n, V3<F> l, V3<F> v, float alpha, MathMode m) {
     const V3<F> hv = l + v;
     const auto defined = dot(hv, hv) > 0.0f;
-    return select(defined, pow(fast::max(dot(n, normalize(hv)), F{}), fast::broadcast<F>(alpha), m), F{});
+    return select(defined, pow(fast::max(dot(n, normalize(hv)), F{}), alpha, m), F{});
 }
 
 template <class F> struct Incidence {
