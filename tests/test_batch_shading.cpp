@@ -80,6 +80,41 @@ TEST(BatchShading, AcceptsTheClassicModelsWithoutTexturesOrFresnel) {
     EXPECT_FALSE(BatchShader::accepts(m));
 }
 
+TEST(BatchShading, RunsOfVectorsAndMaterialIndicesGiveEachVectorsOwnResult) {
+    // One call over a run of four vectors, for the third of three materials, gives the bits of
+    // four one-vector calls of a shader that knows only that material: the run's offsets and the
+    // material's place among the per-light terms (BatchShader::reset) are right.
+    std::mt19937 g(9);
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int scene = 0; scene < 50; ++scene) {
+        std::vector<Light> lights;
+        for (int k = 0; k < 1 + scene % 4; ++k) lights.push_back(random_light(g));
+        const LightingEnvironment env{random_color(g, 0.2f), lights, LightingEquation::opengl, MathMode::fast};
+        const Material mats[3] = {random_material(g), random_material(g), random_material(g)};
+        const Viewer viewer{true, Vec3{u(g), u(g), u(g)} * 3.0f, {0, 0, 1}};
+        const BatchShader all(env, viewer, mats), one(env, viewer, {&mats[2], 1});
+        constexpr int kRun = 4, kN = kRun * ShadeBatch::kSize;
+        alignas(32) float p[3][kN], n[3][kN], out[3][kN];
+        alignas(32) std::int32_t back[kN];
+        for (int i = 0; i < kN; ++i) {
+            for (int c = 0; c < 3; ++c) p[c][i] = u(g), n[c][i] = u(g);
+            n[1][i] += 1.5f; // mostly up
+            back[i] = i % 5 == 0 ? -1 : 0;
+        }
+        all.shade(2, {p[0], p[1], p[2], n[0], n[1], n[2], back, out[0], out[1], out[2]}, kRun);
+        for (int v = 0; v < kRun; ++v) {
+            const int o = v * ShadeBatch::kSize;
+            ShadeBatch b;
+            one.shade(0, {p[0] + o, p[1] + o, p[2] + o, n[0] + o, n[1] + o, n[2] + o, back + o, b.r, b.g, b.b});
+            for (int l = 0; l < ShadeBatch::kSize; ++l) {
+                ASSERT_EQ(out[0][o + l], b.r[l]) << "scene " << scene << " vector " << v << " lane " << l;
+                ASSERT_EQ(out[1][o + l], b.g[l]) << "scene " << scene << " vector " << v << " lane " << l;
+                ASSERT_EQ(out[2][o + l], b.b[l]) << "scene " << scene << " vector " << v << " lane " << l;
+            }
+        }
+    }
+}
+
 TEST(BatchShading, EqualsTheScalarPathOnRandomInputs) {
     std::mt19937 g(42);
     std::uniform_real_distribution<float> u(-1, 1);

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "math/fast_math.h"
+#include "math/lanes.h"
 
 namespace shade {
 namespace {
@@ -89,24 +90,36 @@ TEST(FastMath, PowIntWithinItsDocumentedBound) {
     EXPECT_EQ(fast::pow_int(0.5f, 3), 0.125f);
 }
 
-TEST(FastMath, VectorSquareRootIsTheScalarOneBitForBit) {
-    // Normalisation in both math modes is the square root and a division (lighting_kernel.h):
-    // lane by lane, simd::sqrt_exact must give std::sqrt's bits, in every binade (denormals
-    // included) and at 0 and infinity.
+// kernel::normalize on eight lanes, compiled like the library's kernels (one clone per ISA:
+// AVX-512, AVX2 and baseline, picked for this CPU), for the test below.
+SHADE_SIMD_KERNEL void normalize_lanes(const float* x, const float* y, const float* z, float* out) {
+    const kernel::V3<simd::f32x8> n =
+        kernel::normalize(kernel::V3<simd::f32x8>{simd::load(x), simd::load(y), simd::load(z)});
+    simd::store(out, n.x);
+    simd::store(out + simd::kLanes, n.y);
+    simd::store(out + 2 * simd::kLanes, n.z);
+}
+
+TEST(FastMath, NormalisationInLanesIsShadeNormalizeBitForBit) {
+    // Both math modes normalise with the square root and a division (lighting_kernel.h): in a
+    // kernel's clone (vsqrtps, vdivps where the CPU has them) every lane must give
+    // shade::normalize's bits, for lengths over every binade, denormal and zero vectors included.
     std::mt19937 g(3);
-    std::uniform_real_distribution<float> u(1, 4);
-    for (int i = 0; i < 200000; ++i) {
-        simd::f32x8 x;
-        simd::f64x4 d;
-        for (int k = 0; k < simd::kLanes; ++k)
-            x[k] = std::ldexp(u(g), std::uniform_int_distribution<int>(-150, 126)(g));
-        if (i == 0) x[0] = 0, x[1] = INFINITY, x[2] = std::numeric_limits<float>::denorm_min();
-        for (int k = 0; k < 4; ++k) d[k] = static_cast<double>(x[k]) * x[k + 4];
-        const simd::f32x8 r = simd::sqrt_exact(x);
-        const simd::f64x4 rd = simd::sqrt_exact(d);
-        for (int k = 0; k < simd::kLanes; ++k)
-            ASSERT_EQ(std::bit_cast<std::uint32_t>(r[k]), std::bit_cast<std::uint32_t>(std::sqrt(x[k]))) << x[k];
-        for (int k = 0; k < 4; ++k) ASSERT_EQ(rd[k], std::sqrt(d[k])) << d[k];
+    std::uniform_real_distribution<float> u(-1, 1);
+    for (int i = 0; i < 100000; ++i) {
+        alignas(32) float x[8], y[8], z[8], out[24];
+        for (int k = 0; k < simd::kLanes; ++k) {
+            const int e = std::uniform_int_distribution<int>(-140, 60)(g);
+            x[k] = std::ldexp(u(g), e), y[k] = std::ldexp(u(g), e), z[k] = std::ldexp(u(g), e);
+        }
+        if (i == 0) x[0] = y[0] = z[0] = 0, x[1] = std::numeric_limits<float>::denorm_min(), y[1] = z[1] = 0;
+        normalize_lanes(x, y, z, out);
+        for (int k = 0; k < simd::kLanes; ++k) {
+            const Vec3 want = normalize(Vec3{x[k], y[k], z[k]});
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(out[k]), std::bit_cast<std::uint32_t>(want.x)) << x[k];
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(out[8 + k]), std::bit_cast<std::uint32_t>(want.y)) << y[k];
+            ASSERT_EQ(std::bit_cast<std::uint32_t>(out[16 + k]), std::bit_cast<std::uint32_t>(want.z)) << z[k];
+        }
     }
 }
 

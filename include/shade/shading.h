@@ -39,11 +39,11 @@ enum class LightingEquation {
     opengl,  ///< OpenGL 2.1 spec section 2.14.1, term for term (per-light ambient inside att and spot)
 };
 
-/// Which versions of the expensive scalar functions the lighting equations use
-/// (docs/theory.md#fast-math): `fast` evaluates pow (the specular lobes, the spot falloff) and the
-/// normalisations of the light and half vectors with shade's own polynomials, with the error
-/// bounds documented there; `exact` uses the C library's std::pow and std::sqrt, the reference
-/// (e.g. for checking a GPU shader against).
+/// Which pow the lighting equations use for the specular lobes and the spot falloff
+/// (docs/theory.md#fast-math): `fast` is shade's own (square and multiply for integer exponents,
+/// exp2(y log2 x) otherwise), with the error bounds documented there; `exact` is the C library's
+/// std::pow, the reference (e.g. for checking a GPU shader against). Vectors are normalised alike
+/// in both: std::sqrt and a division, as shade::normalize.
 enum class MathMode { fast, exact };
 inline constexpr std::string_view kMathNames[] = {"fast", "exact"};
 
@@ -462,7 +462,7 @@ struct LightIncidence {
 };
 
 /// Direction, distance, attenuation and spot factor of `light` at point `p` (world space), with
-/// the spot falloff's pow and the normalisation of l per `math`.
+/// the spot falloff's pow per `math`.
 LightIncidence light_incidence(const Light& light, Vec3 p, MathMode math = MathMode::fast);
 /// The same with the light's position moved to `light_point` (a sample on a spherical light);
 /// directional lights ignore it.
@@ -495,8 +495,7 @@ struct LightingEnvironment {
 void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
                        LightingEquation eq);
 /// Adds one light's diffuse and specular terms, scaled by `weight` (visibility in [0, 1], or
-/// one sample's share of an area light). Only where n.l > 0. The specular lobe's pow and the half
-/// vector's normalisation per `math`.
+/// one sample's share of an area light). Only where n.l > 0. The specular lobe's pow per `math`.
 void add_light_direct(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc, Vec3 n,
                       Vec3 v, float weight, MathMode math = MathMode::fast);
 

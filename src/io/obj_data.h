@@ -35,6 +35,7 @@ inline constexpr std::uint64_t kPow10u[9] = {1, 10, 100, 1000, 10000, 100000, 10
 /// from non-digits), and the digits before it are combined in three multiplications (pairs,
 /// quads, then eight).
 inline const char* read_digits(const char* p, const char* end, std::uint64_t& v) {
+    static_assert(std::endian::native == std::endian::little, "byte 0 of the word is the first in memory");
     while (end - p >= 8) {
         std::uint64_t x;
         std::memcpy(&x, p, 8);

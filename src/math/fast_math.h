@@ -11,6 +11,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "math/simd.h"
 
@@ -37,12 +38,13 @@ using simd::i32x8;
 // x in every lane of a float, f32x4 or f32x8 (F{} + x would be an addition the compiler must
 // keep, since it turns -0 into +0).
 template <class F> [[gnu::always_inline]] inline F broadcast(float x) {
-    if constexpr (sizeof(F) == 32) {
+    if constexpr (std::is_same_v<F, simd::f32x8>) {
         return simd::splat(x);
-    } else if constexpr (sizeof(F) == 16) {
+    } else if constexpr (std::is_same_v<F, simd::f32x4>) {
         const F one{x};
         return __builtin_shufflevector(one, one, 0, 0, 0, 0);
     } else {
+        static_assert(std::is_same_v<F, float>);
         return x;
     }
 }
@@ -104,13 +106,14 @@ template <class F> [[gnu::always_inline]] inline F pow(F x, F y) {
     return select(x > 0.0f, r, select(y == 0.0f, F{} + 1.0f, F{}));
 }
 
-/// x^n for finite x >= 0 and an integer exponent 1 <= n <= kMaxSquaringExponent, by square and
+/// x^n for finite x >= 0 and an integer exponent n <= kMaxSquaringExponent (x^0 = 1), by square and
 /// multiply (at most 2 log2 n products: the shininess and spot exponents of shading are mostly
 /// integers, and this is a few multiplications where exp2(n log2 x) is some sixty operations).
 /// Relative error at most (n - 1) 2^-24 (each product rounds once and squaring doubles the error
 /// so far), where the result is a normal float: below 1.6e-5 (docs/theory.md#fast-math).
 inline constexpr unsigned kMaxSquaringExponent = 256;
 template <class F> [[gnu::always_inline]] inline F pow_int(F x, unsigned n) {
+    if (n == 0) return F{} + 1.0f;
     F r = x;
     while (!(n & 1)) r = r * r, n >>= 1; // x^(2^k), the lowest set bit of n
     F base = r;

@@ -208,8 +208,9 @@ using simd::u32x8;
 
 [[gnu::always_inline]] inline i32x8 lane_index() { return i32x8{0, 1, 2, 3, 4, 5, 6, 7}; }
 
-// What a covering triangle gives its visitor for one vector of a tile row: the row `py`, the
-// row entry `e0` of lane 0 (a multiple of spp, see cover_block), the lanes it covers, and the screen-space
+// What a triangle gives its visitor for one vector of a tile row inside its bounds: the row `py`,
+// the row entry `e0` of lane 0 (a multiple of spp, see cover_block), the lanes it covers (in the
+// 32-bit paths possibly none: the visitor's blends then keep every lane), and the screen-space
 // barycentrics l1 = E1 / area2, l2 = E2 / area2 of raster vertices 1 and 2 in every lane.
 // visit(py, e0, mask, l1, l2).
 template <bool kSmall, class Visit>
@@ -318,7 +319,7 @@ template <bool kSmall, class Visit>
                 l1[l] = static_cast<float>(w1) * t.inv_area;
                 l2[l] = static_cast<float>(w2) * t.inv_area;
             }
-            if (simd::any(mask)) visit(py, e0, mask, l1, l2);
+            if (simd::any(mask)) visit(py, e0, mask, l1, l2); // (the rare path: a test costs nothing here)
         }
 }
 
@@ -517,11 +518,11 @@ struct CullJob {
 // indices alone would take 12 GB).
 constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBits = kClipped - 1;
 
-// The facing of eight unclipped triangles from the sign of their snapped screen area (area2's
-// value, exact in doubles: inside the guard band the coordinates stay below 2^24 in 1/256
-// pixels, so the products below 2^50): -1 where it is positive, that is where the triangle faces
-// away (screen y runs down, so a triangle the viewer sees counter-clockwise has a negative
-// area), and where it is not zero.
+// The facing of eight unclipped triangles from their snapped screen area (area2's value, exact in
+// doubles: inside the guard band the coordinates stay below 2^24 in 1/256 pixels, so the products
+// below 2^50): `back` is -1 where the area is positive, the triangle facing away (screen y runs
+// down, so a triangle the viewer sees counter-clockwise has a negative area), `nonzero` where it
+// is not zero.
 [[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back,
                                                  i32x8& nonzero) {
     using i32x4 = simd::i32x4;
@@ -721,7 +722,8 @@ struct Rasterizer::State {
         std::vector<float> rgb;         // 3 planes: the sample's radiance
         std::vector<VectorWork> work;   // the shading stage's, per vector of eight samples
         float* plane(std::vector<float>& v, int k) { return v.data() + k * stride; }
-        // The batch kernel's inputs for samples [i, i + 8), its radiance into r, g, b.
+        // The batch kernel's inputs for samples from i on (eight per vector of a run), its
+        // radiance into r, g, b.
         ShadeLanes lanes(std::size_t i, float* r, float* g, float* b) const {
             const float* a = attr.data() + i;
             return {a, a + stride, a + 2 * stride, a + 3 * stride, a + 4 * stride, a + 5 * stride, back.data() + i, r,
@@ -1125,8 +1127,8 @@ RasterStats Frame::setup_and_bin() {
                                : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
             if (!(kept[j] & kClipped)) {
                 const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
-                const std::int64_t area = area2(sv);
-                if (area != 0) emit(chunk, sv, nullptr, prim, vi, back, uv_area, scratch.boxes[j], area);
+                // (Not zero: cull_kernel dropped those, from the same value.)
+                emit(chunk, sv, nullptr, prim, vi, back, uv_area, scratch.boxes[j], area2(sv));
             } else {
                 const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
                 const Mat4& cfw = cam_.clip_from_world;
@@ -1155,8 +1157,11 @@ RasterStats Frame::setup_and_bin() {
                     st_.flat_color[prim] = (back ? vd_.color_back : vd_.color_front)[vi[2]];
                 } else {
                     // Once per triangle: the face normal at the centroid.
+                    // A triangle of no world area whose snapped screen area is not 0 (rounding in
+                    // the projection) is drawn, as in OpenGL: its vertex normals stand in.
                     const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
-                    const Vec3 ng = cross(p1 - p0, p2 - p0);
+                    Vec3 ng = cross(p1 - p0, p2 - p0);
+                    if (!(dot(ng, ng) > 0)) ng = vd_.normal[vi[0]] + vd_.normal[vi[1]] + vd_.normal[vi[2]];
                     const Vec3 n = normalize(back && opt_.two_sided ? -ng : ng);
                     if (batchable_[obj.material]) {
                         flat.add(prim, centroid, n, back);
