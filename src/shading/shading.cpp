@@ -161,7 +161,7 @@ Vec3 light_position(const Light& light) {
 void add_light_ambient(ShadingTerms& t, const Material& m, const LightColor& c, const LightIncidence& inc,
                        LightingEquation eq) {
     kernel::V3<float> a{t.ambient.x, t.ambient.y, t.ambient.z};
-    kernel::ambient(a, m.ambient * c.ambient, inc.attenuation, inc.spot, eq);
+    kernel::ambient(a, kernel::light_terms(m, c).ambient, inc.attenuation, inc.spot, eq);
     t.ambient = {a.x, a.y, a.z};
 }
 
