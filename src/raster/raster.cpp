@@ -813,15 +813,22 @@ class Frame {
         resolve(r, buf);
     }
     int tiles() const { return ntiles_; }
-    // For the visibility kernel: whether `chunk`'s material has an alpha mask, and whether that
-    // mask makes a hole at the sample of `t` with screen-space barycentrics l1, l2 (out of line:
-    // compiled once, for the baseline target, so its result is the same on every CPU).
+    // For the visibility kernel: whether `chunk`'s material has an alpha mask, and the lanes of
+    // `mask` (-1 or 0) that mask leaves covered, at the samples of `t` with screen-space
+    // barycentrics l1, l2: a lane becomes 0 where the material's alpha is below its cut-off. Out
+    // of line, compiled once for the baseline target, so its result is the same on every CPU;
+    // through arrays, so that the kernel's vectors stay in registers.
     bool alpha_masked(const Chunk& chunk) const { return material_of(chunk).alpha_mask; }
-    [[gnu::noinline]] bool alpha_hole(const Chunk& chunk, const RasterTri& t, float l1, float l2) const {
+    [[gnu::noinline]] void alpha_holes(const Chunk& chunk, const RasterTri& t, const float* l1, const float* l2,
+                                       std::int32_t* mask) const {
         const Material& mat = material_of(chunk);
-        const Vec3 bc = source_barycentrics(chunk, t, l1, l2);
-        const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
-        return material_alpha(mat, uv, texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp_))) < mat.alpha_cutoff;
+        const float lod = texture_lod(mat, t.uv_per_pixel / static_cast<float>(spp_));
+        for (int l = 0; l < simd::kLanes; ++l) {
+            if (!mask[l]) continue;
+            const Vec3 bc = source_barycentrics(chunk, t, l1[l], l2[l]);
+            const Vec2 uv = uv_at(t.v[0]) * bc.x + uv_at(t.v[1]) * bc.y + uv_at(t.v[2]) * bc.z;
+            if (material_alpha(mat, uv, lod) < mat.alpha_cutoff) mask[l] = 0;
+        }
     }
     const Rasterizer::State& state() const { return st_; }
     const SampleOffsets& samples() const { return so_; }
@@ -1251,9 +1258,13 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                 const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0;
                 const f32x8 d = simd::load(depth + i);
                 mask &= z < d; // (no branch where no lane passes: see test_and_visit)
-                if (alpha)     // a hole where the material's alpha is below its cut-off
-                    for (int l = 0; l < simd::kLanes; ++l)
-                        if (mask[l] && frame.alpha_hole(chunk, t, l1[l], l2[l])) mask[l] = 0;
+                if (alpha) { // a hole where the material's alpha is below its cut-off
+                    alignas(32) float a1[simd::kLanes], a2[simd::kLanes];
+                    alignas(32) std::int32_t m[simd::kLanes];
+                    simd::store(a1, l1), simd::store(a2, l2), simd::store(m, mask);
+                    frame.alpha_holes(chunk, t, a1, a2, m);
+                    mask = simd::load(m);
+                }
                 const auto blend = [&](auto* p, auto v) __attribute__((always_inline)) {
                     simd::store(p + i, simd::select(mask, v, simd::load(p + i)));
                 };
