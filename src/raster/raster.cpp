@@ -837,7 +837,7 @@ class Frame {
     // position and normal; for Gouraud, the interpolated vertex colour; for flat, the face's colour.
     struct Fill {
         enum Kind { scalar, batch, interpolate, constant } kind = scalar;
-        std::int32_t tag = kScalar; // batch: the material index
+        std::int32_t tag = kScalar; // batch: the material index (Gouraud, flat: kDone, by mark_done)
         std::int32_t back = 0;      // batch: -1 where seen from behind
         bool emits = false;         // batch: the material emits (so `back` matters to the kernel)
         Vec3 a[3], n[3];            // batch: vertex positions, normals (flipped on a lit back face); else colours
@@ -846,11 +846,11 @@ class Frame {
     // in wide loads of its just-stored fields, which stall.
     void fill_of(const Chunk& chunk, const RasterTri& t, Fill& f) const {
         if (opt_.shading == ShadingFrequency::flat) {
-            f.kind = Fill::constant, f.tag = kDone, f.a[0] = st_.flat_color[t.prim];
+            f.kind = Fill::constant, f.a[0] = st_.flat_color[t.prim];
             return;
         }
         if (opt_.shading == ShadingFrequency::gouraud) {
-            f.kind = Fill::interpolate, f.tag = kDone;
+            f.kind = Fill::interpolate;
             const auto& col = t.back ? vd_.color_back : vd_.color_front;
             for (int k = 0; k < 3; ++k) f.a[k] = col[t.v[k]];
             return;
@@ -1220,6 +1220,13 @@ struct VisibilityJob {
     Rasterizer::State::Tile* buf;
 };
 
+// The tag kDone at every covered sample (a depth below infinity: a covered sample's depth is in
+// [0, 1]) of a tile whose samples are all Gouraud or flat: those visits write no tag.
+SHADE_SIMD_KERNEL void mark_done(const float* depth, std::int32_t* tag, std::size_t stride) {
+    for (std::size_t i = 0; i < stride; i += simd::kLanes)
+        simd::store(tag + i, simd::select(simd::load(depth + i) < INFINITY, simd::splat_i(kDone), simd::load(tag + i)));
+}
+
 SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
     const Frame& frame = *job->frame;
     const Rasterizer::State& st = frame.state();
@@ -1258,7 +1265,7 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                 const std::size_t i = static_cast<std::size_t>(py - y0) * rowlen + e0;
                 const f32x8 d = simd::load(depth + i);
                 mask &= z < d; // (no branch where no lane passes: see test_and_visit)
-                if (alpha) { // a hole where the material's alpha is below its cut-off
+                if (alpha) {   // a hole where the material's alpha is below its cut-off
                     alignas(32) float a1[simd::kLanes], a2[simd::kLanes];
                     alignas(32) std::int32_t m[simd::kLanes];
                     simd::store(a1, l1), simd::store(a2, l2), simd::store(m, mask);
@@ -1270,7 +1277,9 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                 };
                 simd::store(depth + i, simd::select(mask, z, d));
                 if (!have_fill) frame.fill_of(chunk, t, fill), have_fill = true;
-                blend(tag, simd::splat_i(fill.tag));
+                // (Gouraud and flat samples are tagged after the tile: mark_done.)
+                if (fill.kind == Frame::Fill::scalar || fill.kind == Frame::Fill::batch)
+                    blend(tag, simd::splat_i(fill.tag));
                 if (fill.kind == Frame::Fill::scalar) return blend(visible, vid);
                 if (fill.kind == Frame::Fill::constant) {
                     blend(rgb[0], simd::splat(fill.a[0].x));
@@ -1314,6 +1323,7 @@ void Frame::visibility(int tile, const Rect& r, Rasterizer::State::Tile& buf) co
     }
     const VisibilityJob job{this, st_.tile_begin[tile], st_.tile_begin[tile + 1], r.x0, r.y0, r.x1, r.y1, &buf};
     visibility_kernel(&job);
+    if (opt_.shading != ShadingFrequency::phong) mark_done(buf.depth.data(), buf.tag.data(), buf.stride);
 }
 
 // The perspective-correct barycentrics in the source triangle of `t` at the sample (sx, sy)
