@@ -66,6 +66,10 @@ using f64x4 = double __attribute__((vector_size(32)));
 // Lane-wise choice: m is a comparison result (all bits set where true).
 [[gnu::always_inline]] inline f32x8 select(i32x8 m, f32x8 a, f32x8 b) { return m ? a : b; }
 [[gnu::always_inline]] inline i32x8 select(i32x8 m, i32x8 a, i32x8 b) { return m ? a : b; }
+// |x|: the sign bit cleared (as std::abs, -0 gives +0).
+[[gnu::always_inline]] inline f32x8 abs(f32x8 x) {
+    return reinterpret_cast<f32x8>(reinterpret_cast<i32x8>(x) & 0x7FFFFFFF);
+}
 [[gnu::always_inline]] inline f32x8 min(f32x8 a, f32x8 b) { return a < b ? a : b; }
 [[gnu::always_inline]] inline f32x8 max(f32x8 a, f32x8 b) { return a > b ? a : b; }
 

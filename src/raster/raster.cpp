@@ -124,6 +124,15 @@ struct Box {
     std::int16_t px0, py0, px1, py1;
     bool small; // at most 16 x 16 pixels: see cover_tile
 };
+// Every tile of a tiles_x-wide grid that the pixel box touches: f(tile), row by row.
+template <class F> [[gnu::always_inline]] inline void for_tiles(const Box& b, int tiles_x, F&& f) {
+    // (Unsigned: a box is never left of or above the image, and the division is a shift.)
+    const auto tile_of = [](std::int16_t p) { return static_cast<int>(static_cast<unsigned>(p) / kTile); };
+    const int tx0 = tile_of(b.px0), tx1 = tile_of(b.px1), ty0 = tile_of(b.py0), ty1 = tile_of(b.py1);
+    if (tx0 == tx1 && ty0 == ty1) return f(ty0 * tiles_x + tx0); // most triangles
+    for (int ty = ty0; ty <= ty1; ++ty)
+        for (int tx = tx0; tx <= tx1; ++tx) f(ty * tiles_x + tx);
+}
 // The pixels whose samples can fall inside the bounding box of the snapped vertices (x, y), and
 // whether the box is at most 16 x 16 pixels: for one triangle (I = std::int64_t) or eight
 // (i32x8, exact: snapped positions lie inside the guard band, well within 2^31).
@@ -503,16 +512,26 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
 struct CullJob {
     const std::uint32_t* indices; // the object's, three per triangle
     std::uint32_t first, end;     // its triangles [first, end)
-    std::uint32_t vb;             // its first vertex, numbered over all objects
+    std::uint32_t vb, pb;         // its first vertex and triangle, numbered over all objects
     const std::uint8_t* outcode;
     const Vec3* position;
+    const Vec2* uv; // null without texture coordinates
     Viewer viewer;
     bool cull_back;
     const ScreenVert* screen; // set where the outcode is 0
     const SampleOffsets* so;
-    int width, height;
-    std::uint32_t* kept; // out: each kept triangle, | kBackFacing, | kClipped (see below)
-    Box* boxes;          // out, for each kept triangle that is not clipped: its pixel box
+    int width, height, tiles_x;
+    // Out: the kept triangles that need no clipping, set up (unless `all_other`), in `tris`, with
+    // the count of every tile their boxes touch in `tile_counts` and, where `used` is not null,
+    // their vertices marked in it.
+    std::pmr::vector<RasterTri>* tris;
+    std::uint32_t* tile_counts;
+    std::uint8_t* used;
+    // The other kept triangles (clipped; every one where `all_other`) go in order to other(ctx,
+    // local triangle | kBackFacing | kClipped, its pixel box where not clipped).
+    bool all_other;
+    void (*other)(void* ctx, std::uint32_t kept, const Box& box);
+    void* ctx;
 };
 // The flags of a kept triangle's index (an object's triangle count stays far below 2^30: its
 // indices alone would take 12 GB).
@@ -523,8 +542,8 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
 // below 2^50): `back` is -1 where the area is positive, the triangle facing away (screen y runs
 // down, so a triangle the viewer sees counter-clockwise has a negative area), `nonzero` where it
 // is not zero.
-[[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back,
-                                                 i32x8& nonzero) {
+[[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back, i32x8& nonzero,
+                                                 f32x8& abs_area) {
     using i32x4 = simd::i32x4;
     using f64x4 = simd::f64x4;
     const i32x8 dx1 = x[1] - x[0], dy1 = y[1] - y[0], dx2 = x[2] - x[0], dy2 = y[2] - y[0];
@@ -533,13 +552,16 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
         return __builtin_convertvector(q, f64x4);
     };
     i32x4 pos[2], nz[2];
+    simd::f32x4 mag[2];
     for (int h = 0; h < 2; ++h) {
         const f64x4 area = half(dx1, h) * half(dy2, h) - half(dy1, h) * half(dx2, h);
         pos[h] = __builtin_convertvector(area > 0.0, i32x4);
         nz[h] = __builtin_convertvector(area != 0.0, i32x4);
+        mag[h] = __builtin_convertvector(area < 0.0 ? -area : area, simd::f32x4);
     }
     back = __builtin_shufflevector(pos[0], pos[1], 0, 1, 2, 3, 4, 5, 6, 7);
     nonzero = __builtin_shufflevector(nz[0], nz[1], 0, 1, 2, 3, 4, 5, 6, 7);
+    abs_area = __builtin_shufflevector(mag[0], mag[1], 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
 // The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
@@ -549,26 +571,28 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
 // positions (screen_facing), as in OpenGL and Direct3D; a triangle to be clipped faces the viewer
 // when its geometric normal points towards the eye (cross(p1 - p0, p2 - p0) and its dot with the
 // view vector, one triangle at a time: they are few).
-SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
-    std::uint32_t count = 0;
+SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
     const Viewer& v = job->viewer;
     for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
         const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - base));
-        i32x8 o0{}, o1{}, o2{}, sx[3]{}, sy[3]{};
+        i32x8 o0{}, o1{}, o2{}, sx[3]{}, sy[3]{}, vi[3]{};
+        f32x8 sd[3]{}, sw[3]{};
         for (int l = 0; l < n; ++l) {
             const std::uint32_t* t = job->indices + 3 * (base + l);
-            const std::uint32_t v0 = job->vb + t[0], v1 = job->vb + t[1], v2 = job->vb + t[2];
-            o0[l] = job->outcode[v0], o1[l] = job->outcode[v1], o2[l] = job->outcode[v2];
+            for (int k = 0; k < 3; ++k) vi[k][l] = static_cast<std::int32_t>(job->vb + t[k]);
+            o0[l] = job->outcode[vi[0][l]], o1[l] = job->outcode[vi[1][l]], o2[l] = job->outcode[vi[2][l]];
             // (Stale where the outcode is not 0: those lanes are clipped instead, and zeroed below.)
-            const ScreenVert &s0 = job->screen[v0], &s1 = job->screen[v1], &s2 = job->screen[v2];
-            sx[0][l] = s0.x, sx[1][l] = s1.x, sx[2][l] = s2.x;
-            sy[0][l] = s0.y, sy[1][l] = s1.y, sy[2][l] = s2.y;
+            for (int k = 0; k < 3; ++k) {
+                const ScreenVert& sk = job->screen[vi[k][l]];
+                sx[k][l] = sk.x, sy[k][l] = sk.y, sd[k][l] = sk.depth, sw[k][l] = sk.inv_w;
+            }
         }
         const i32x8 clipped = (o0 | o1 | o2) != 0;
         for (int k = 0; k < 3; ++k)
             sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
         i32x8 back, nonzero;
-        screen_facing(sx, sy, back, nonzero);
+        f32x8 abs_area;
+        screen_facing(sx, sy, back, nonzero, abs_area);
         i32x8 keep = ((o0 & o1 & o2) == 0) & (clipped | nonzero);
         for (int l = 0; l < n; ++l) {
             if (!(clipped[l] & keep[l])) continue;
@@ -582,15 +606,53 @@ SHADE_SIMD_KERNEL std::uint32_t cull_kernel(const CullJob* job) {
         if (job->cull_back) keep &= ~back;
         const PixelBox<i32x8> box = pixel_box(sx, sy, job->width, job->height, *job->so);
         keep &= clipped | ~box.empty;
+        if (!simd::any(keep)) continue;
+        // The setup of the kept triangles that need no clipping, as orient and emit do it for one:
+        // raster vertices 1 and 2 exchanged where the area is negative (where the triangle faces
+        // the viewer), 1 / |area| (the float of the exact area), the share of the uv area.
+        const i32x8 swapped = ~back;
+        const f32x8 inv_area = 1.0f / abs_area;
+        f32x8 uv_per_pixel{};
+        if (job->uv) {
+            f32x8 u[3], w[3];
+            for (int l = 0; l < n; ++l)
+                for (int k = 0; k < 3; ++k) u[k][l] = job->uv[vi[k][l]].x, w[k][l] = job->uv[vi[k][l]].y;
+            const f32x8 uv_area = 0.5f * simd::abs((u[1] - u[0]) * (w[2] - w[0]) - (u[2] - u[0]) * (w[1] - w[0]));
+            uv_per_pixel = uv_area * inv_area * (2.0f * kSub * kSub);
+        }
+        const i32x8 rx[3] = {sx[0], simd::select(swapped, sx[2], sx[1]), simd::select(swapped, sx[1], sx[2])};
+        const i32x8 ry[3] = {sy[0], simd::select(swapped, sy[2], sy[1]), simd::select(swapped, sy[1], sy[2])};
+        const f32x8 rd[3] = {sd[0], simd::select(swapped, sd[2], sd[1]), simd::select(swapped, sd[1], sd[2])};
+        const f32x8 rw[3] = {sw[0], simd::select(swapped, sw[2], sw[1]), simd::select(swapped, sw[1], sw[2])};
         for (int l = 0; l < n; ++l) {
             if (!keep[l]) continue;
-            job->boxes[count] = {static_cast<std::int16_t>(box.px0[l]), static_cast<std::int16_t>(box.py0[l]),
-                                 static_cast<std::int16_t>(box.px1[l]), static_cast<std::int16_t>(box.py1[l]),
-                                 box.small[l] != 0};
-            job->kept[count++] = (base + l) | (back[l] ? kBackFacing : 0u) | (clipped[l] ? kClipped : 0u);
+            const Box b{static_cast<std::int16_t>(box.px0[l]), static_cast<std::int16_t>(box.py0[l]),
+                        static_cast<std::int16_t>(box.px1[l]), static_cast<std::int16_t>(box.py1[l]),
+                        box.small[l] != 0};
+            if (clipped[l] || job->all_other) {
+                job->other(job->ctx, (base + l) | (back[l] ? kBackFacing : 0u) | (clipped[l] ? kClipped : 0u), b);
+                continue;
+            }
+            auto& tris = *job->tris;
+            if (tris.size() + 4 < tris.capacity()) __builtin_prefetch(tris.data() + tris.size() + 4, 1);
+            RasterTri& t = tris.emplace_back(); // every field set below, in place
+            for (int k = 0; k < 3; ++k)
+                t.x[k] = rx[k][l], t.y[k] = ry[k][l], t.depth[k] = rd[k][l], t.inv_w[k] = rw[k][l];
+            t.swapped = swapped[l] != 0;
+            t.inv_area = inv_area[l];
+            t.small = b.small;
+            t.px0 = b.px0, t.px1 = b.px1, t.py0 = b.py0, t.py1 = b.py1;
+            for (int k = 0; k < 3; ++k) t.v[k] = vi[k][l];
+            t.prim = job->pb + base + l;
+            t.back = back[l] != 0;
+            t.clip = kNone;
+            t.uv_per_pixel = uv_per_pixel[l];
+            for_tiles(b, job->tiles_x, [&](int tile) { ++job->tile_counts[tile]; });
+            if (job->used) // (chunks share vertices: the same byte may be set from two threads)
+                for (int k = 0; k < 3; ++k)
+                    std::atomic_ref<std::uint8_t>(job->used[vi[k][l]]).store(1, std::memory_order_relaxed);
         }
     }
-    return count;
 }
 
 // Screen-space setup of one triangle into `chunk`, with its bounds (bound: it covers a sample).
@@ -731,12 +793,6 @@ struct Rasterizer::State {
         }
     };
     tbb::enumerable_thread_specific<Tile> tiles;
-    // One thread's setup lists, kChunk entries each: the triangles cull_kernel keeps and their boxes.
-    struct SetupScratch {
-        std::vector<std::uint32_t> kept;
-        std::vector<Box> boxes;
-    };
-    tbb::enumerable_thread_specific<SetupScratch> setup_scratch;
     BatchShader batch;                   // the shading stage's lights, flattened per frame
     std::vector<std::uint8_t> batchable; // per material: shaded by the batch kernel
     Film film;
@@ -920,12 +976,7 @@ class Frame {
     Vec4 tangent_at(std::uint32_t v) const { return vd_.tangent.empty() ? Vec4{} : vd_.tangent[v]; }
     // Every tile that the pixel bounding box of `t` touches: f(tile), row by row.
     template <class F> void for_tiles(const RasterTri& t, F&& f) const {
-        // (Unsigned: a box is never left of or above the image, and the division is a shift.)
-        const auto tile_of = [](std::int16_t p) { return static_cast<int>(static_cast<unsigned>(p) / kTile); };
-        const int tx0 = tile_of(t.px0), tx1 = tile_of(t.px1), ty0 = tile_of(t.py0), ty1 = tile_of(t.py1);
-        if (tx0 == tx1 && ty0 == ty1) return f(ty0 * tiles_x_ + tx0); // most triangles
-        for (int ty = ty0; ty <= ty1; ++ty)
-            for (int tx = tx0; tx <= tx1; ++tx) f(ty * tiles_x_ + tx);
+        shade::for_tiles(Box{t.px0, t.py0, t.px1, t.py1, t.small != 0}, tiles_x_, f);
     }
     const Material& material_of(const Chunk& c) const { return scene_.materials[scene_.objects[c.object].material]; }
 
@@ -1094,33 +1145,18 @@ RasterStats Frame::setup_and_bin() {
         const Object& obj = scene_.objects[chunk.object];
         const std::uint32_t* indices = scene_.meshes[obj.mesh].indices.data();
         const std::uint32_t vb = st_.vbase[chunk.object];
-        Rasterizer::State::SetupScratch& scratch = st_.setup_scratch.local();
-        scratch.kept.resize(kChunk);
-        scratch.boxes.resize(kChunk);
-        std::uint32_t* const kept = scratch.kept.data();
-        const CullJob job{indices,
-                          chunk.first,
-                          chunk.end,
-                          vb,
-                          vd_.outcode.data(),
-                          vd_.position.data(),
-                          viewer_,
-                          opt_.cull == CullMode::back,
-                          vd_.screen.data(),
-                          &so_,
-                          width_,
-                          height_,
-                          kept,
-                          scratch.boxes.data()};
-        const std::uint32_t nkept = cull_kernel(&job);
-        // Room for the kept ones (a clipped triangle's pieces may grow it): not for the whole chunk,
-        // since on a dense mesh half the triangles face away, and the 2 MB pages of the arena's
-        // blocks would all be touched (and cleared, in a cold frame) for a chunk's unused tail.
-        chunk.tris.reserve(nkept);
+        const std::uint32_t ntris = chunk.end - chunk.first;
+        // Room for the kept ones: in a cold frame, for half the chunk (a dense mesh's front faces)
+        // and a margin, or for all of it where back faces are drawn (a chunk that keeps more
+        // grows); not for every triangle, since the 2 MB pages of the arena's blocks would then
+        // all be touched (and cleared) for the chunks' unused tails.
+        chunk.tris.reserve(opt_.cull == CullMode::back ? ntris / 2 + ntris / 8 : ntris);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
-        for (std::uint32_t j = 0; j < nkept; ++j) {
-            const std::uint32_t local = kept[j] & kTriangleBits;
-            const bool back = kept[j] & kBackFacing;
+        // A kept triangle that cull_kernel does not set up itself: clipped ones, and all in flat
+        // shading (whose colour is formed here).
+        auto other = [&](std::uint32_t kept, const Box& box) {
+            const std::uint32_t local = kept & kTriangleBits;
+            const bool back = kept & kBackFacing;
             const std::uint32_t prim = st_.pbase[chunk.object] + local;
             const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
                                          vb + indices[3 * local + 2]};
@@ -1132,10 +1168,10 @@ RasterStats Frame::setup_and_bin() {
             const float uv_area =
                 vd_.uv.empty() ? 0.0f
                                : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
-            if (!(kept[j] & kClipped)) {
+            if (!(kept & kClipped)) {
                 const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
                 // (Not zero: cull_kernel dropped those, from the same value.)
-                emit(chunk, sv, nullptr, prim, vi, back, uv_area, scratch.boxes[j], area2(sv));
+                emit(chunk, sv, nullptr, prim, vi, back, uv_area, box, area2(sv));
             } else {
                 const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
                 const Mat4& cfw = cam_.clip_from_world;
@@ -1154,7 +1190,7 @@ RasterStats Frame::setup_and_bin() {
                         emit(chunk, sv, fan, prim, vi, back, uv_area, b, area);
                 }
             }
-            if (chunk.tris.size() == first) continue;
+            if (chunk.tris.size() == first) return;
             if (!vd_.used.empty()) // (chunks share vertices: the same byte may be set from two threads)
                 for (const std::uint32_t v : vi)
                     std::atomic_ref<std::uint8_t>(vd_.used[v]).store(1, std::memory_order_relaxed);
@@ -1181,7 +1217,30 @@ RasterStats Frame::setup_and_bin() {
             }
             for (std::size_t i = first; i < chunk.tris.size(); ++i)
                 for_tiles(chunk.tris[i], [&](int tile) { ++chunk.tile_counts[tile]; });
-        }
+        };
+        const CullJob job{
+            indices,
+            chunk.first,
+            chunk.end,
+            vb,
+            st_.pbase[chunk.object],
+            vd_.outcode.data(),
+            vd_.position.data(),
+            vd_.uv.empty() ? nullptr : vd_.uv.data(),
+            viewer_,
+            opt_.cull == CullMode::back,
+            vd_.screen.data(),
+            &so_,
+            width_,
+            height_,
+            tiles_x_,
+            &chunk.tris,
+            chunk.tile_counts.data(),
+            vd_.used.empty() ? nullptr : vd_.used.data(),
+            !st_.flat_color.empty(),
+            [](void* ctx, std::uint32_t kept, const Box& box) { (*static_cast<decltype(other)*>(ctx))(kept, box); },
+            &other};
+        cull_kernel(&job);
         if (flat.count) shade_flat(obj.material, flat);
     });
     // Bins in tile-major, then chunk, then submission order (compressed rows).
