@@ -118,6 +118,7 @@ struct ScreenVert {
     std::int32_t x, y;
     float depth, inv_w;
 };
+static_assert(sizeof(ScreenVert) == 16, "gather_group loads a ScreenVert as four 32-bit lanes");
 
 // The pixel bounding box of a triangle's samples, as setup stores it.
 struct Box {
@@ -571,29 +572,82 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
 // positions (screen_facing), as in OpenGL and Direct3D; a triangle to be clipped faces the viewer
 // when its geometric normal points towards the eye (cross(p1 - p0, p2 - p0) and its dot with the
 // view vector, one triangle at a time: they are few).
+// The vertices of the eight triangles from `base` on (vi, numbered over all objects), the OR and
+// the AND of their outcodes, and their screen vertices' fields, lane by triangle: the indices
+// de-interleaved and each vertex's 16-byte ScreenVert transposed in registers, not built lane
+// by lane (whose scalar stores a vector load cannot forward from).
+[[gnu::always_inline]] inline void gather_group(const CullJob* job, std::uint32_t base, i32x8 (&vi)[3], i32x8& o_any,
+                                                i32x8& o_all, i32x8 (&sx)[3], i32x8 (&sy)[3], f32x8 (&sd)[3],
+                                                f32x8 (&sw)[3]) {
+    using i32x4 = simd::i32x4;
+    const auto* t = reinterpret_cast<const std::int32_t*>(job->indices + 3 * base);
+    const i32x8 a = simd::load(t), b = simd::load(t + 8), c = simd::load(t + 16);
+    const i32x8 vb = simd::splat_i(static_cast<std::int32_t>(job->vb));
+    vi[0] =
+        __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0), c, 0, 1, 2, 3, 4, 5, 10, 13) +
+        vb;
+    vi[1] =
+        __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0), c, 0, 1, 2, 3, 4, 8, 11, 14) +
+        vb;
+    vi[2] =
+        __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0), c, 0, 1, 2, 3, 4, 9, 12, 15) +
+        vb;
+    alignas(32) std::int32_t idx[3][simd::kLanes];
+    for (int k = 0; k < 3; ++k) simd::store(idx[k], vi[k]);
+    alignas(32) std::int32_t any[simd::kLanes], all[simd::kLanes];
+    for (int l = 0; l < simd::kLanes; ++l) {
+        const std::uint8_t o0 = job->outcode[idx[0][l]], o1 = job->outcode[idx[1][l]], o2 = job->outcode[idx[2][l]];
+        any[l] = o0 | o1 | o2, all[l] = o0 & o1 & o2;
+    }
+    o_any = simd::load(any), o_all = simd::load(all);
+    for (int k = 0; k < 3; ++k) {
+        i32x4 q[simd::kLanes];
+        for (int l = 0; l < simd::kLanes; ++l) std::memcpy(&q[l], job->screen + idx[k][l], sizeof q[l]);
+        const i32x8 p0 = __builtin_shufflevector(q[0], q[4], 0, 1, 2, 3, 4, 5, 6, 7);
+        const i32x8 p1 = __builtin_shufflevector(q[1], q[5], 0, 1, 2, 3, 4, 5, 6, 7);
+        const i32x8 p2 = __builtin_shufflevector(q[2], q[6], 0, 1, 2, 3, 4, 5, 6, 7);
+        const i32x8 p3 = __builtin_shufflevector(q[3], q[7], 0, 1, 2, 3, 4, 5, 6, 7);
+        const i32x8 t0 = __builtin_shufflevector(p0, p1, 0, 8, 1, 9, 4, 12, 5, 13);
+        const i32x8 t1 = __builtin_shufflevector(p0, p1, 2, 10, 3, 11, 6, 14, 7, 15);
+        const i32x8 t2 = __builtin_shufflevector(p2, p3, 0, 8, 1, 9, 4, 12, 5, 13);
+        const i32x8 t3 = __builtin_shufflevector(p2, p3, 2, 10, 3, 11, 6, 14, 7, 15);
+        sx[k] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+        sy[k] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+        sd[k] = reinterpret_cast<f32x8>(__builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13));
+        sw[k] = reinterpret_cast<f32x8>(__builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15));
+    }
+}
+
 SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
     const Viewer& v = job->viewer;
     for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
         const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - base));
-        i32x8 o0{}, o1{}, o2{}, sx[3]{}, sy[3]{}, vi[3]{};
+        i32x8 o_any{}, o_all{}, sx[3]{}, sy[3]{}, vi[3]{};
         f32x8 sd[3]{}, sw[3]{};
-        for (int l = 0; l < n; ++l) {
-            const std::uint32_t* t = job->indices + 3 * (base + l);
-            for (int k = 0; k < 3; ++k) vi[k][l] = static_cast<std::int32_t>(job->vb + t[k]);
-            o0[l] = job->outcode[vi[0][l]], o1[l] = job->outcode[vi[1][l]], o2[l] = job->outcode[vi[2][l]];
-            // (Stale where the outcode is not 0: those lanes are clipped instead, and zeroed below.)
-            for (int k = 0; k < 3; ++k) {
-                const ScreenVert& sk = job->screen[vi[k][l]];
-                sx[k][l] = sk.x, sy[k][l] = sk.y, sd[k][l] = sk.depth, sw[k][l] = sk.inv_w;
+        // (Screen positions are stale where the outcode is not 0: those lanes are clipped instead,
+        // and zeroed below.)
+        if (n == simd::kLanes) {
+            gather_group(job, base, vi, o_any, o_all, sx, sy, sd, sw);
+        } else {
+            for (int l = 0; l < n; ++l) {
+                const std::uint32_t* t = job->indices + 3 * (base + l);
+                for (int k = 0; k < 3; ++k) vi[k][l] = static_cast<std::int32_t>(job->vb + t[k]);
+                const std::uint8_t o0 = job->outcode[vi[0][l]], o1 = job->outcode[vi[1][l]],
+                                   o2 = job->outcode[vi[2][l]];
+                o_any[l] = o0 | o1 | o2, o_all[l] = o0 & o1 & o2;
+                for (int k = 0; k < 3; ++k) {
+                    const ScreenVert& sk = job->screen[vi[k][l]];
+                    sx[k][l] = sk.x, sy[k][l] = sk.y, sd[k][l] = sk.depth, sw[k][l] = sk.inv_w;
+                }
             }
         }
-        const i32x8 clipped = (o0 | o1 | o2) != 0;
+        const i32x8 clipped = o_any != 0;
         for (int k = 0; k < 3; ++k)
             sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
         i32x8 back, nonzero;
         f32x8 abs_area;
         screen_facing(sx, sy, back, nonzero, abs_area);
-        i32x8 keep = ((o0 & o1 & o2) == 0) & (clipped | nonzero);
+        i32x8 keep = (o_all == 0) & (clipped | nonzero);
         for (int l = 0; l < n; ++l) {
             if (!(clipped[l] & keep[l])) continue;
             const std::uint32_t* t = job->indices + 3 * (base + l);
