@@ -73,6 +73,55 @@ using f64x4 = double __attribute__((vector_size(32)));
 [[gnu::always_inline]] inline f32x8 min(f32x8 a, f32x8 b) { return a < b ? a : b; }
 [[gnu::always_inline]] inline f32x8 max(f32x8 a, f32x8 b) { return a > b ? a : b; }
 
+// x, y, z from 24 consecutive values x0 y0 z0 x1 y1 z1 ... in a, b, c (eight each): an array of
+// eight 3-vectors (Vec3, three indices) into lanes, in registers.
+template <class V> [[gnu::always_inline]] inline void deinterleave3(V a, V b, V c, V (&out)[3]) {
+    out[0] =
+        __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0), c, 0, 1, 2, 3, 4, 5, 10, 13);
+    out[1] =
+        __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0), c, 0, 1, 2, 3, 4, 8, 11, 14);
+    out[2] =
+        __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0), c, 0, 1, 2, 3, 4, 9, 12, 15);
+}
+// The inverse: x0 y0 z0 x1 y1 z1 ... x7 y7 z7 in out[0], out[1], out[2].
+template <class V> [[gnu::always_inline]] inline void interleave3(V x, V y, V z, V (&out)[3]) {
+    out[0] = __builtin_shufflevector(__builtin_shufflevector(x, y, 0, 8, 0, 1, 9, 0, 2, 10), z, 0, 1, 8, 3, 4, 9, 6, 7);
+    out[1] =
+        __builtin_shufflevector(__builtin_shufflevector(x, y, 0, 3, 11, 0, 4, 12, 0, 5), z, 10, 1, 2, 11, 4, 5, 12, 7);
+    out[2] =
+        __builtin_shufflevector(__builtin_shufflevector(x, y, 13, 0, 6, 14, 0, 7, 15, 0), z, 0, 13, 2, 3, 14, 5, 6, 15);
+}
+// Eight 4-vectors (four 32-bit fields each, q[l] the lane l of every field) and their four fields in
+// lanes, each way: a 4 x 8 transpose in registers.
+[[gnu::always_inline]] inline void transpose_4x8(const i32x4 (&q)[kLanes], i32x8 (&f)[4]) {
+    const i32x8 p0 = __builtin_shufflevector(q[0], q[4], 0, 1, 2, 3, 4, 5, 6, 7);
+    const i32x8 p1 = __builtin_shufflevector(q[1], q[5], 0, 1, 2, 3, 4, 5, 6, 7);
+    const i32x8 p2 = __builtin_shufflevector(q[2], q[6], 0, 1, 2, 3, 4, 5, 6, 7);
+    const i32x8 p3 = __builtin_shufflevector(q[3], q[7], 0, 1, 2, 3, 4, 5, 6, 7);
+    const i32x8 t0 = __builtin_shufflevector(p0, p1, 0, 8, 1, 9, 4, 12, 5, 13);
+    const i32x8 t1 = __builtin_shufflevector(p0, p1, 2, 10, 3, 11, 6, 14, 7, 15);
+    const i32x8 t2 = __builtin_shufflevector(p2, p3, 0, 8, 1, 9, 4, 12, 5, 13);
+    const i32x8 t3 = __builtin_shufflevector(p2, p3, 2, 10, 3, 11, 6, 14, 7, 15);
+    f[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+    f[1] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+    f[2] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+    f[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+}
+[[gnu::always_inline]] inline void transpose_4x8(const i32x8 (&f)[4], i32x4 (&q)[kLanes]) {
+    const i32x8 t0 = __builtin_shufflevector(f[0], f[1], 0, 8, 1, 9, 4, 12, 5, 13);
+    const i32x8 t1 = __builtin_shufflevector(f[0], f[1], 2, 10, 3, 11, 6, 14, 7, 15);
+    const i32x8 t2 = __builtin_shufflevector(f[2], f[3], 0, 8, 1, 9, 4, 12, 5, 13);
+    const i32x8 t3 = __builtin_shufflevector(f[2], f[3], 2, 10, 3, 11, 6, 14, 7, 15);
+    const i32x8 r[4] = {__builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13),
+                        __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15),
+                        __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13),
+                        __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15)};
+    for (int k = 0; k < 4; ++k) {
+        q[k] = __builtin_shufflevector(r[k], r[k], 0, 1, 2, 3);
+        q[k + 4] = __builtin_shufflevector(r[k], r[k], 4, 5, 6, 7);
+    }
+}
+
 // Whether any lane of m is set: the two halves ORed, then the two 64-bit words (a loop over the
 // eight lanes becomes eight extracts in GCC).
 [[gnu::always_inline]] inline bool any(i32x8 m) {

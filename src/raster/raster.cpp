@@ -473,16 +473,30 @@ struct VertexJob {
 };
 
 using V3x8 = kernel::V3<f32x8>;
+static_assert(sizeof(Vec3) == 3 * sizeof(float) && std::is_standard_layout_v<Vec3>,
+              "vertex_kernel reads and writes eight Vec3s as 24 floats");
 
 SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
     const Mat4 &wfo = *job->world_from_object, &nfo = *job->normal_from_object, &cfw = *job->clip_from_world;
     for (std::uint32_t first = job->begin; first < job->end; first += simd::kLanes) {
         const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - first));
+        const bool full = n == simd::kLanes;
         V3x8 po{}, no{};
-        for (int l = 0; l < n; ++l) {
-            const Vec3 &a = job->positions[first + l], &b = job->normals[first + l];
-            po.x[l] = a.x, po.y[l] = a.y, po.z[l] = a.z;
-            no.x[l] = b.x, no.y[l] = b.y, no.z[l] = b.z;
+        if (full) { // eight Vec3s, 24 floats, de-interleaved in registers
+            const auto lanes = [&](const Vec3* v, V3x8& o) __attribute__((always_inline)) {
+                const float* f = &v[first].x;
+                f32x8 c[3];
+                simd::deinterleave3(simd::load(f), simd::load(f + 8), simd::load(f + 16), c);
+                o = {c[0], c[1], c[2]};
+            };
+            lanes(job->positions, po);
+            lanes(job->normals, no);
+        } else {
+            for (int l = 0; l < n; ++l) {
+                const Vec3 &a = job->positions[first + l], &b = job->normals[first + l];
+                po.x[l] = a.x, po.y[l] = a.y, po.z[l] = a.z;
+                no.x[l] = b.x, no.y[l] = b.y, no.z[l] = b.z;
+            }
         }
         // transform_point, normalize(transform_vector(...)) and transform_homogeneous, in lanes.
         const V3x8 p = kernel::transform_point(wfo, po);
@@ -492,13 +506,31 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
         const f32x8 cx = c[0], cy = c[1], cz = c[2], cw = c[3];
         const i32x8 code = outcode(cx, cy, cz, cw, job->gx, job->gy);
         // Screen positions only of the vertices inside every plane (the others would overflow
-        // the conversion to fixed point): the rest take (0, 0, 0, 1), and are not stored.
+        // the conversion to fixed point): the rest take (0, 0, 0, 1), which nothing reads.
         const i32x8 inside = code == 0;
         i32x8 sx, sy;
         f32x8 depth, inv_w;
         to_screen(simd::select(inside, cx, f32x8{}), simd::select(inside, cy, f32x8{}),
                   simd::select(inside, cz, f32x8{}), simd::select(inside, cw, simd::splat(1.0f)), job->width,
                   job->height, sx, sy, depth, inv_w);
+        if (full) { // interleaved and transposed in registers
+            const auto put = [&](const V3x8& v, Vec3* out) __attribute__((always_inline)) {
+                f32x8 xyz[3];
+                simd::interleave3(v.x, v.y, v.z, xyz);
+                float* f = &out[first].x;
+                for (int k = 0; k < 3; ++k) simd::store(f + 8 * k, xyz[k]);
+            };
+            put(p, job->position);
+            put(nw, job->normal);
+            const i32x8 fields[4] = {sx, sy, reinterpret_cast<i32x8>(depth), reinterpret_cast<i32x8>(inv_w)};
+            simd::i32x4 q[simd::kLanes];
+            simd::transpose_4x8(fields, q);
+            for (int l = 0; l < simd::kLanes; ++l) {
+                std::memcpy(job->screen + first + l, &q[l], sizeof q[l]);
+                job->outcode[first + l] = static_cast<std::uint8_t>(code[l]);
+            }
+            continue;
+        }
         for (int l = 0; l < n; ++l) {
             const std::uint32_t i = first + l;
             job->position[i] = {p.x[l], p.y[l], p.z[l]};
@@ -579,21 +611,13 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
 [[gnu::always_inline]] inline void gather_group(const CullJob* job, std::uint32_t base, i32x8 (&vi)[3], i32x8& o_any,
                                                 i32x8& o_all, i32x8 (&sx)[3], i32x8 (&sy)[3], f32x8 (&sd)[3],
                                                 f32x8 (&sw)[3]) {
-    using i32x4 = simd::i32x4;
     const auto* t = reinterpret_cast<const std::int32_t*>(job->indices + 3 * base);
-    const i32x8 a = simd::load(t), b = simd::load(t + 8), c = simd::load(t + 16);
-    const i32x8 vb = simd::splat_i(static_cast<std::int32_t>(job->vb));
-    vi[0] =
-        __builtin_shufflevector(__builtin_shufflevector(a, b, 0, 3, 6, 9, 12, 15, 0, 0), c, 0, 1, 2, 3, 4, 5, 10, 13) +
-        vb;
-    vi[1] =
-        __builtin_shufflevector(__builtin_shufflevector(a, b, 1, 4, 7, 10, 13, 0, 0, 0), c, 0, 1, 2, 3, 4, 8, 11, 14) +
-        vb;
-    vi[2] =
-        __builtin_shufflevector(__builtin_shufflevector(a, b, 2, 5, 8, 11, 14, 0, 0, 0), c, 0, 1, 2, 3, 4, 9, 12, 15) +
-        vb;
+    simd::deinterleave3(simd::load(t), simd::load(t + 8), simd::load(t + 16), vi);
     alignas(32) std::int32_t idx[3][simd::kLanes];
-    for (int k = 0; k < 3; ++k) simd::store(idx[k], vi[k]);
+    for (int k = 0; k < 3; ++k) {
+        vi[k] += static_cast<std::int32_t>(job->vb);
+        simd::store(idx[k], vi[k]);
+    }
     alignas(32) std::int32_t any[simd::kLanes], all[simd::kLanes];
     for (int l = 0; l < simd::kLanes; ++l) {
         const std::uint8_t o0 = job->outcode[idx[0][l]], o1 = job->outcode[idx[1][l]], o2 = job->outcode[idx[2][l]];
@@ -601,20 +625,11 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
     }
     o_any = simd::load(any), o_all = simd::load(all);
     for (int k = 0; k < 3; ++k) {
-        i32x4 q[simd::kLanes];
+        simd::i32x4 q[simd::kLanes];
         for (int l = 0; l < simd::kLanes; ++l) std::memcpy(&q[l], job->screen + idx[k][l], sizeof q[l]);
-        const i32x8 p0 = __builtin_shufflevector(q[0], q[4], 0, 1, 2, 3, 4, 5, 6, 7);
-        const i32x8 p1 = __builtin_shufflevector(q[1], q[5], 0, 1, 2, 3, 4, 5, 6, 7);
-        const i32x8 p2 = __builtin_shufflevector(q[2], q[6], 0, 1, 2, 3, 4, 5, 6, 7);
-        const i32x8 p3 = __builtin_shufflevector(q[3], q[7], 0, 1, 2, 3, 4, 5, 6, 7);
-        const i32x8 t0 = __builtin_shufflevector(p0, p1, 0, 8, 1, 9, 4, 12, 5, 13);
-        const i32x8 t1 = __builtin_shufflevector(p0, p1, 2, 10, 3, 11, 6, 14, 7, 15);
-        const i32x8 t2 = __builtin_shufflevector(p2, p3, 0, 8, 1, 9, 4, 12, 5, 13);
-        const i32x8 t3 = __builtin_shufflevector(p2, p3, 2, 10, 3, 11, 6, 14, 7, 15);
-        sx[k] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
-        sy[k] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
-        sd[k] = reinterpret_cast<f32x8>(__builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13));
-        sw[k] = reinterpret_cast<f32x8>(__builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15));
+        i32x8 f[4];
+        simd::transpose_4x8(q, f);
+        sx[k] = f[0], sy[k] = f[1], sd[k] = reinterpret_cast<f32x8>(f[2]), sw[k] = reinterpret_cast<f32x8>(f[3]);
     }
 }
 
@@ -1573,12 +1588,9 @@ SHADE_SIMD_KERNEL void resolve_row(const ResolveRow* job) {
         f32x8 c[3];
         for (int k = 0; k < 3; ++k) c[k] = simd::select(black, f32x8{}, 0.0f + simd::load(job->rgb[k] + x));
         // Interleaved: r0 g0 b0 r1 g1 b1 r2 g2 | b2 r3 g3 b3 r4 g4 b4 r5 | g5 b5 r6 g6 b6 r7 g7 b7.
-        const f32x8 rg0 = __builtin_shufflevector(c[0], c[1], 0, 8, 0, 1, 9, 0, 2, 10);
-        const f32x8 rg1 = __builtin_shufflevector(c[0], c[1], 0, 3, 11, 0, 4, 12, 0, 5);
-        const f32x8 rg2 = __builtin_shufflevector(c[0], c[1], 13, 0, 6, 14, 0, 7, 15, 0);
-        simd::store(job->out + 3 * x, __builtin_shufflevector(rg0, c[2], 0, 1, 8, 3, 4, 9, 6, 7));
-        simd::store(job->out + 3 * x + 8, __builtin_shufflevector(rg1, c[2], 10, 1, 2, 11, 4, 5, 12, 7));
-        simd::store(job->out + 3 * x + 16, __builtin_shufflevector(rg2, c[2], 0, 13, 2, 3, 14, 5, 6, 15));
+        f32x8 rgb[3];
+        simd::interleave3(c[0], c[1], c[2], rgb);
+        for (int k = 0; k < 3; ++k) simd::store(job->out + 3 * x + 8 * k, rgb[k]);
         simd::store(job->alpha + x, simd::select(tag >= kDone, simd::splat(1.0f), f32x8{}));
     }
     for (; x < job->count; ++x) {
