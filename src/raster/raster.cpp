@@ -1175,29 +1175,39 @@ void Frame::vertex_colors(bool all) {
 void Frame::shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t n_list) {
     const Material& m = scene_.materials[mat];
     const bool same_back = !opt_.two_sided && !BatchShader::emission_depends_on_side(m);
-    ShadeBatch batch{};
-    for (std::size_t first = 0; first < n_list; first += ShadeBatch::kSize) {
-        const int count = static_cast<int>(std::min<std::size_t>(ShadeBatch::kSize, n_list - first));
+    // The batch kernel's planes for up to kSize vertices: a run of vectors per call (one vector a
+    // call would wait on the lanes just stored, and pay the call for eight vertices).
+    constexpr std::size_t kSize = 32 * simd::kLanes;
+    struct Planes {
+        alignas(32) float px[kSize], py[kSize], pz[kSize], nx[kSize], ny[kSize], nz[kSize];
+        alignas(32) std::int32_t back[kSize];
+        alignas(32) float r[kSize], g[kSize], b[kSize];
+        ShadeLanes lanes() { return {px, py, pz, nx, ny, nz, back, r, g, b}; }
+    } planes;
+    for (std::size_t first = 0; first < n_list; first += kSize) {
+        const std::size_t count = std::min(kSize, n_list - first);
+        const std::size_t vectors = (count + simd::kLanes - 1) / simd::kLanes;
         const std::uint32_t* g = list + first;
-        for (int k = 0; k < count; ++k) {
-            const Vec3 p = vd_.position[g[k]], n = vd_.normal[g[k]];
-            batch.px[k] = p.x, batch.py[k] = p.y, batch.pz[k] = p.z;
-            batch.nx[k] = n.x, batch.ny[k] = n.y, batch.nz[k] = n.z;
-            batch.back[k] = 0;
+        for (std::size_t k = 0; k < vectors * simd::kLanes; ++k) { // (the last vector's spare lanes: vertex g[0])
+            const Vec3 &p = vd_.position[g[k < count ? k : 0]], &n = vd_.normal[g[k < count ? k : 0]];
+            planes.px[k] = p.x, planes.py[k] = p.y, planes.pz[k] = p.z;
+            planes.nx[k] = n.x, planes.ny[k] = n.y, planes.nz[k] = n.z;
+            planes.back[k] = 0;
         }
-        batch_.shade(mat, batch.lanes());
-        for (int k = 0; k < count; ++k) vd_.color_front[g[k]] = {batch.r[k], batch.g[k], batch.b[k]};
+        batch_.shade(mat, planes.lanes(), vectors);
+        for (std::size_t k = 0; k < count; ++k) vd_.color_front[g[k]] = {planes.r[k], planes.g[k], planes.b[k]};
         if (!need_back_colors_) continue;
         if (same_back) {
-            for (int k = 0; k < count; ++k) vd_.color_back[g[k]] = vd_.color_front[g[k]];
+            for (std::size_t k = 0; k < count; ++k) vd_.color_back[g[k]] = vd_.color_front[g[k]];
             continue;
         }
-        for (int k = 0; k < count; ++k) {
-            if (opt_.two_sided) batch.nx[k] = -batch.nx[k], batch.ny[k] = -batch.ny[k], batch.nz[k] = -batch.nz[k];
-            batch.back[k] = -1;
+        for (std::size_t k = 0; k < vectors * simd::kLanes; ++k) {
+            if (opt_.two_sided)
+                planes.nx[k] = -planes.nx[k], planes.ny[k] = -planes.ny[k], planes.nz[k] = -planes.nz[k];
+            planes.back[k] = -1;
         }
-        batch_.shade(mat, batch.lanes());
-        for (int k = 0; k < count; ++k) vd_.color_back[g[k]] = {batch.r[k], batch.g[k], batch.b[k]};
+        batch_.shade(mat, planes.lanes(), vectors);
+        for (std::size_t k = 0; k < count; ++k) vd_.color_back[g[k]] = {planes.r[k], planes.g[k], planes.b[k]};
     }
 }
 
