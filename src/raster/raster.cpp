@@ -281,13 +281,22 @@ template <bool kSmall, class Visit>
                                                 e[k].b * (static_cast<std::int64_t>(ylo) * kSub) + e[k].c);
             step[k] = a * static_cast<std::uint32_t>(px_step * kSub);
         }
+        std::uint32_t down[3]; // E's change from one row to the next
+        for (int k = 0; k < 3; ++k) down[k] = static_cast<std::uint32_t>(e[k].b * kSub);
+        if (eend - g0 <= simd::kLanes) { // one vector a row (most small triangles): no inner loop to leave
+            for (int py = ylo; py <= yhi; ++py) {
+                test_and_visit(py, g0, lanes[0] + row[0], lanes[1] + row[1], lanes[2] + row[2]);
+                for (int k = 0; k < 3; ++k) row[k] += down[k];
+            }
+            return;
+        }
         for (int py = ylo; py <= yhi; ++py) {
             std::uint32_t at[3] = {row[0], row[1], row[2]};
             for (int e0 = g0; e0 < eend; e0 += simd::kLanes) {
                 test_and_visit(py, e0, lanes[0] + at[0], lanes[1] + at[1], lanes[2] + at[2]);
                 for (int k = 0; k < 3; ++k) at[k] += step[k];
             }
-            for (int k = 0; k < 3; ++k) row[k] += static_cast<std::uint32_t>(e[k].b * kSub);
+            for (int k = 0; k < 3; ++k) row[k] += down[k];
         }
         return;
     }
