@@ -1403,8 +1403,10 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
         const float dz1 = t.depth[1] - t.depth[0], dz2 = t.depth[2] - t.depth[0];
         const f32x8 z0 = simd::splat(t.depth[0]), vdz1 = simd::splat(dz1), vdz2 = simd::splat(dz2);
         const i32x8 vid = simd::splat_i(static_cast<std::int32_t>(id));
-        Frame::Fill fill; // set up at the first vector the triangle visits
-        bool have_fill = false;
+        // (Before its visits rather than at the first: a test in every visit costs more than the
+        // fill of the few large triangles that a tile's blocks all miss.)
+        Frame::Fill fill;
+        frame.fill_of(chunk, t, fill);
         cover_tile(
             t, job->x0, y0, job->x1, job->y1,
             so, [&](int py, int e0, i32x8 mask, f32x8 l1, f32x8 l2) __attribute__((always_inline)) {
@@ -1423,7 +1425,6 @@ SHADE_SIMD_KERNEL void visibility_kernel(const VisibilityJob* job) {
                     simd::store(p + i, simd::select(mask, v, simd::load(p + i)));
                 };
                 simd::store(depth + i, simd::select(mask, z, d));
-                if (!have_fill) frame.fill_of(chunk, t, fill), have_fill = true;
                 // (Gouraud and flat samples are tagged after the tile: mark_done.)
                 if (fill.kind == Frame::Fill::scalar || fill.kind == Frame::Fill::batch)
                     blend(tag, simd::splat_i(fill.tag));
