@@ -672,7 +672,7 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         f32x8 abs_area;
         screen_facing(sx, sy, back, nonzero, abs_area);
         i32x8 keep = (o_all == 0) & (clipped | nonzero);
-        for (int l = 0; l < n; ++l) {
+        for (int l = 0; l < (simd::any(clipped) ? n : 0); ++l) { // (clipped lanes are rare)
             if (!(clipped[l] & keep[l])) continue;
             const std::uint32_t* t = job->indices + 3 * (base + l);
             const Vec3 &a = job->position[job->vb + t[0]], &b = job->position[job->vb + t[1]],
