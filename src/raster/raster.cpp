@@ -563,17 +563,19 @@ struct CullJob {
     const ScreenVert* screen; // set where the outcode is 0
     const SampleOffsets* so;
     int width, height, tiles_x;
-    // Out: the kept triangles that need no clipping, set up (unless `all_other`), in `tris`, with
+    // Out: the kept triangles that need no clipping, set up, in `tris`, with
     // the count of every tile their boxes touch in `tile_counts` and, where `used` is not null,
     // their vertices marked in it.
     std::pmr::vector<RasterTri>* tris;
     std::uint32_t* tile_counts;
     std::uint8_t* used;
-    // The other kept triangles (clipped; every one where `all_other`) go in order to other(ctx,
-    // local triangle | kBackFacing | kClipped, its pixel box where not clipped).
-    bool all_other;
-    void (*other)(void* ctx, std::uint32_t kept, const Box& box);
-    void* ctx;
+    // The clipped ones go in order to clip(clip_ctx, local triangle | kBackFacing | kClipped);
+    // where `face` is not null, every one set up here to face(face_ctx, local triangle |
+    // kBackFacing), after it (flat shading's face colours).
+    void (*clip)(void* ctx, std::uint32_t kept);
+    void* clip_ctx;
+    void (*face)(void* ctx, std::uint32_t kept);
+    void* face_ctx;
 };
 // The flags of a kept triangle's index (an object's triangle count stays far below 2^30: its
 // indices alone would take 12 GB).
@@ -685,7 +687,7 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         const PixelBox<i32x8> box = pixel_box(sx, sy, job->width, job->height, *job->so);
         keep &= clipped | ~box.empty;
         if (!simd::any(keep)) continue;
-        // The setup of the kept triangles that need no clipping, as orient and emit do it for one:
+        // The setup of the kept triangles that need no clipping, as orient and emit do it for a piece:
         // raster vertices 1 and 2 exchanged where the area is negative (where the triangle faces
         // the viewer), 1 / |area| (the float of the exact area), the share of the uv area.
         const i32x8 swapped = ~back;
@@ -707,8 +709,8 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
             const Box b{static_cast<std::int16_t>(box.px0[l]), static_cast<std::int16_t>(box.py0[l]),
                         static_cast<std::int16_t>(box.px1[l]), static_cast<std::int16_t>(box.py1[l]),
                         box.small[l] != 0};
-            if (clipped[l] || job->all_other) {
-                job->other(job->ctx, (base + l) | (back[l] ? kBackFacing : 0u) | (clipped[l] ? kClipped : 0u), b);
+            if (clipped[l]) {
+                job->clip(job->clip_ctx, (base + l) | (back[l] ? kBackFacing : 0u) | kClipped);
                 continue;
             }
             auto& tris = *job->tris;
@@ -729,36 +731,30 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
             if (job->used) // (chunks share vertices: the same byte may be set from two threads)
                 for (int k = 0; k < 3; ++k)
                     std::atomic_ref<std::uint8_t>(job->used[vi[k][l]]).store(1, std::memory_order_relaxed);
+            if (job->face) job->face(job->face_ctx, (base + l) | (back[l] ? kBackFacing : 0u));
         }
     }
 }
 
-// Screen-space setup of one triangle into `chunk`, with its bounds (bound: it covers a sample).
-// `clipped` gives a piece of a clipped triangle with its vertices' barycentrics in the source
-// triangle.
-void emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert* clipped, std::uint32_t prim,
+// Screen-space setup into `chunk` of a piece of a clipped triangle (cull_kernel sets up the others
+// itself), with its bounds (bound: it covers a sample): `piece` holds its vertices' barycentrics
+// in the source triangle.
+void emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert (&piece)[3], std::uint32_t prim,
           const std::uint32_t (&vi)[3], bool back, float uv_area, const Box& box, std::int64_t area) {
-    // Every field is set below, in place (RasterTri's constructor leaves them unset), and the slot
-    // a few triangles on is fetched for writing now: the array outgrows the caches.
-    if (chunk.tris.size() + 4 < chunk.tris.capacity()) __builtin_prefetch(chunk.tris.data() + chunk.tris.size() + 4, 1);
-    RasterTri& t = chunk.tris.emplace_back();
+    RasterTri& t = chunk.tris.emplace_back(); // every field set below, in place
     orient(sv, box, area, t);
     for (int k = 0; k < 3; ++k) t.v[k] = vi[k];
     t.prim = prim;
     t.back = back;
-    t.clip = kNone;
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
-    const ClipVert* v = clipped;
-    const float piece =
-        v ? std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) - (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z))
-          : 1.0f;
-    t.uv_per_pixel = uv_area * piece * t.inv_area * (2.0f * kSub * kSub);
-    if (v) {
-        t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
-        std::array<Vec3, 3> b{v[0].b, v[1].b, v[2].b};
-        if (t.swapped) std::swap(b[1], b[2]);
-        chunk.clip_bary.push_back(b);
-    }
+    const ClipVert* v = piece;
+    const float share =
+        std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) - (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z));
+    t.uv_per_pixel = uv_area * share * t.inv_area * (2.0f * kSub * kSub);
+    t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
+    std::array<Vec3, 3> b{v[0].b, v[1].b, v[2].b};
+    if (t.swapped) std::swap(b[1], b[2]);
+    chunk.clip_bary.push_back(b);
 }
 
 // What the shading stage does with a vector of eight samples of a tile (classify_vectors): nothing
@@ -1240,94 +1236,95 @@ RasterStats Frame::setup_and_bin() {
         // all be touched (and cleared) for the chunks' unused tails.
         chunk.tris.reserve(opt_.cull == CullMode::back ? ntris / 2 + ntris / 8 : ntris);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
-        // A kept triangle that cull_kernel does not set up itself: clipped ones, and all in flat
-        // shading (whose colour is formed here).
-        auto other = [&](std::uint32_t kept, const Box& box) {
+        // Flat shading's colour of a kept face (local triangle | kBackFacing), once it is set up.
+        auto face = [&](std::uint32_t kept) {
             const std::uint32_t local = kept & kTriangleBits;
             const bool back = kept & kBackFacing;
             const std::uint32_t prim = st_.pbase[chunk.object] + local;
             const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
                                          vb + indices[3 * local + 2]};
-            // By reference: copies of the 12-byte Vec3s go through the stack in pieces that the
-            // loads after them cannot forward (a stall per vertex).
+            if (opt_.lighting == LightingEquation::opengl) {
+                // OpenGL flat shading: the provoking (last) vertex's colour.
+                st_.flat_color[prim] = (back ? vd_.color_back : vd_.color_front)[vi[2]];
+                return;
+            }
+            // Once per triangle: the face normal at the centroid.
+            // A triangle of no world area whose snapped screen area is not 0 (rounding in
+            // the projection) is drawn, as in OpenGL: its vertex normals stand in.
+            // (By reference: copies of the 12-byte Vec3s go through the stack in pieces that the
+            // loads after them cannot forward, a stall per vertex.)
             const Vec3 &p0 = vd_.position[vi[0]], &p1 = vd_.position[vi[1]], &p2 = vd_.position[vi[2]];
+            const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
+            Vec3 ng = cross(p1 - p0, p2 - p0);
+            if (!(dot(ng, ng) > 0)) ng = vd_.normal[vi[0]] + vd_.normal[vi[1]] + vd_.normal[vi[2]];
+            const Vec3 n = normalize(back && opt_.two_sided ? -ng : ng);
+            if (batchable_[obj.material]) {
+                flat.add(prim, centroid, n, back);
+                if (flat.count == ShadeBatch::kSize) shade_flat(obj.material, flat);
+            } else {
+                st_.flat_color[prim] = shade_at_uv(scene_.materials[obj.material], centroid, n, !back,
+                                                   (uv_at(vi[0]) + uv_at(vi[1]) + uv_at(vi[2])) / 3.0f);
+            }
+        };
+        // A kept triangle that needs clipping (local triangle | kBackFacing | kClipped): its
+        // pieces, set up one at a time.
+        auto clip = [&](std::uint32_t kept) {
+            const std::uint32_t local = kept & kTriangleBits;
+            const bool back = kept & kBackFacing;
+            const std::uint32_t prim = st_.pbase[chunk.object] + local;
+            const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
+                                         vb + indices[3 * local + 2]};
             const std::size_t first = chunk.tris.size();
             const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
             const float uv_area =
                 vd_.uv.empty() ? 0.0f
                                : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
-            if (!(kept & kClipped)) {
-                const ScreenVert sv[3] = {vd_.screen[vi[0]], vd_.screen[vi[1]], vd_.screen[vi[2]]};
-                // (Not zero: cull_kernel dropped those, from the same value.)
-                emit(chunk, sv, nullptr, prim, vi, back, uv_area, box, area2(sv));
-            } else {
-                const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
-                const Mat4& cfw = cam_.clip_from_world;
-                ClipVert poly[9] = {{transform_homogeneous(cfw, p0), {1, 0, 0}},
-                                    {transform_homogeneous(cfw, p1), {0, 1, 0}},
-                                    {transform_homogeneous(cfw, p2), {0, 0, 1}}};
-                const int n = clip_polygon(poly, 3, mask, gx_, gy_);
-                for (int k = 1; k + 1 < n; ++k) {
-                    const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
-                    const ScreenVert sv[3] = {to_screen(fan[0].p, width_, height_),
-                                              to_screen(fan[1].p, width_, height_),
-                                              to_screen(fan[2].p, width_, height_)};
-                    Box b;
-                    std::int64_t area;
-                    if (bound(sv, width_, height_, so_, b, area))
-                        emit(chunk, sv, fan, prim, vi, back, uv_area, b, area);
-                }
+            const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
+            const Mat4& cfw = cam_.clip_from_world;
+            ClipVert poly[9] = {{transform_homogeneous(cfw, vd_.position[vi[0]]), {1, 0, 0}},
+                                {transform_homogeneous(cfw, vd_.position[vi[1]]), {0, 1, 0}},
+                                {transform_homogeneous(cfw, vd_.position[vi[2]]), {0, 0, 1}}};
+            const int n = clip_polygon(poly, 3, mask, gx_, gy_);
+            for (int k = 1; k + 1 < n; ++k) {
+                const ClipVert fan[3] = {poly[0], poly[k], poly[k + 1]};
+                const ScreenVert sv[3] = {to_screen(fan[0].p, width_, height_), to_screen(fan[1].p, width_, height_),
+                                          to_screen(fan[2].p, width_, height_)};
+                Box b;
+                std::int64_t area;
+                if (bound(sv, width_, height_, so_, b, area)) emit(chunk, sv, fan, prim, vi, back, uv_area, b, area);
             }
             if (chunk.tris.size() == first) return;
             if (!vd_.used.empty()) // (chunks share vertices: the same byte may be set from two threads)
                 for (const std::uint32_t v : vi)
                     std::atomic_ref<std::uint8_t>(vd_.used[v]).store(1, std::memory_order_relaxed);
-            if (!st_.flat_color.empty()) {
-                if (opt_.lighting == LightingEquation::opengl) {
-                    // OpenGL flat shading: the provoking (last) vertex's colour.
-                    st_.flat_color[prim] = (back ? vd_.color_back : vd_.color_front)[vi[2]];
-                } else {
-                    // Once per triangle: the face normal at the centroid.
-                    // A triangle of no world area whose snapped screen area is not 0 (rounding in
-                    // the projection) is drawn, as in OpenGL: its vertex normals stand in.
-                    const Vec3 centroid = (p0 + p1 + p2) / 3.0f;
-                    Vec3 ng = cross(p1 - p0, p2 - p0);
-                    if (!(dot(ng, ng) > 0)) ng = vd_.normal[vi[0]] + vd_.normal[vi[1]] + vd_.normal[vi[2]];
-                    const Vec3 n = normalize(back && opt_.two_sided ? -ng : ng);
-                    if (batchable_[obj.material]) {
-                        flat.add(prim, centroid, n, back);
-                        if (flat.count == ShadeBatch::kSize) shade_flat(obj.material, flat);
-                    } else {
-                        st_.flat_color[prim] =
-                            shade_at_uv(scene_.materials[obj.material], centroid, n, !back, (uv0 + uv1 + uv2) / 3.0f);
-                    }
-                }
-            }
+            if (!st_.flat_color.empty()) face(kept & ~kClipped);
             for (std::size_t i = first; i < chunk.tris.size(); ++i)
                 for_tiles(chunk.tris[i], [&](int tile) { ++chunk.tile_counts[tile]; });
         };
-        const CullJob job{
-            indices,
-            chunk.first,
-            chunk.end,
-            vb,
-            st_.pbase[chunk.object],
-            vd_.outcode.data(),
-            vd_.position.data(),
-            vd_.uv.empty() ? nullptr : vd_.uv.data(),
-            viewer_,
-            opt_.cull == CullMode::back,
-            vd_.screen.data(),
-            &so_,
-            width_,
-            height_,
-            tiles_x_,
-            &chunk.tris,
-            chunk.tile_counts.data(),
-            vd_.used.empty() ? nullptr : vd_.used.data(),
-            !st_.flat_color.empty(),
-            [](void* ctx, std::uint32_t kept, const Box& box) { (*static_cast<decltype(other)*>(ctx))(kept, box); },
-            &other};
+        const CullJob job{indices,
+                          chunk.first,
+                          chunk.end,
+                          vb,
+                          st_.pbase[chunk.object],
+                          vd_.outcode.data(),
+                          vd_.position.data(),
+                          vd_.uv.empty() ? nullptr : vd_.uv.data(),
+                          viewer_,
+                          opt_.cull == CullMode::back,
+                          vd_.screen.data(),
+                          &so_,
+                          width_,
+                          height_,
+                          tiles_x_,
+                          &chunk.tris,
+                          chunk.tile_counts.data(),
+                          vd_.used.empty() ? nullptr : vd_.used.data(),
+                          [](void* ctx, std::uint32_t kept) { (*static_cast<decltype(clip)*>(ctx))(kept); },
+                          &clip,
+                          st_.flat_color.empty()
+                              ? nullptr
+                              : +[](void* ctx, std::uint32_t kept) { (*static_cast<decltype(face)*>(ctx))(kept); },
+                          &face};
         cull_kernel(&job);
         if (flat.count) shade_flat(obj.material, flat);
     });
