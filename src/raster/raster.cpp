@@ -114,10 +114,14 @@ struct SampleOffsets {
 };
 
 // A vertex in screen space: position snapped to fixed point, NDC depth mapped to [0, 1], 1/w.
+// A vertex outside some clip plane (which setup clips against) has no screen position: its
+// entry is x = kOutside, y = its outcode (outcode_of).
 struct ScreenVert {
     std::int32_t x, y;
     float depth, inv_w;
 };
+constexpr std::int32_t kOutside = INT32_MIN; // never a snapped position: those lie inside the guard band
+inline int outcode_of(const ScreenVert& v) { return v.x == kOutside ? v.y : 0; }
 static_assert(sizeof(ScreenVert) == 16, "gather_group loads a ScreenVert as four 32-bit lanes");
 
 // The pixel bounding box of a triangle's samples, as setup stores it.
@@ -475,8 +479,7 @@ struct VertexJob {
     std::uint32_t begin, end;
     const Mat4 *world_from_object, *normal_from_object, *clip_from_world;
     Vec3 *position, *normal; // out, indexed as the object's vertices (the caller offsets them)
-    std::uint8_t* outcode;
-    ScreenVert* screen; // set where the outcode is 0
+    ScreenVert* screen;      // with the outcode of a vertex outside a plane (ScreenVert)
     float gx, gy;
     int width, height;
 };
@@ -515,13 +518,15 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
         const f32x8 cx = c[0], cy = c[1], cz = c[2], cw = c[3];
         const i32x8 code = outcode(cx, cy, cz, cw, job->gx, job->gy);
         // Screen positions only of the vertices inside every plane (the others would overflow
-        // the conversion to fixed point): the rest take (0, 0, 0, 1), which nothing reads.
+        // the conversion to fixed point: they take (0, 0, 0, 1), then kOutside and their outcode).
         const i32x8 inside = code == 0;
         i32x8 sx, sy;
         f32x8 depth, inv_w;
         to_screen(simd::select(inside, cx, f32x8{}), simd::select(inside, cy, f32x8{}),
                   simd::select(inside, cz, f32x8{}), simd::select(inside, cw, simd::splat(1.0f)), job->width,
                   job->height, sx, sy, depth, inv_w);
+        sx = simd::select(inside, sx, simd::splat_i(kOutside));
+        sy = simd::select(inside, sy, code);
         if (full) { // interleaved and transposed in registers
             const auto put = [&](const V3x8& v, Vec3* out) __attribute__((always_inline)) {
                 f32x8 xyz[3];
@@ -534,18 +539,14 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
             const i32x8 fields[4] = {sx, sy, reinterpret_cast<i32x8>(depth), reinterpret_cast<i32x8>(inv_w)};
             simd::i32x4 q[simd::kLanes];
             simd::transpose_4x8(fields, q);
-            for (int l = 0; l < simd::kLanes; ++l) {
-                std::memcpy(job->screen + first + l, &q[l], sizeof q[l]);
-                job->outcode[first + l] = static_cast<std::uint8_t>(code[l]);
-            }
+            for (int l = 0; l < simd::kLanes; ++l) std::memcpy(job->screen + first + l, &q[l], sizeof q[l]);
             continue;
         }
         for (int l = 0; l < n; ++l) {
             const std::uint32_t i = first + l;
             job->position[i] = {p.x[l], p.y[l], p.z[l]};
             job->normal[i] = {nw.x[l], nw.y[l], nw.z[l]};
-            job->outcode[i] = static_cast<std::uint8_t>(code[l]);
-            if (code[l] == 0) job->screen[i] = {sx[l], sy[l], depth[l], inv_w[l]};
+            job->screen[i] = {sx[l], sy[l], depth[l], inv_w[l]};
         }
     }
 }
@@ -555,12 +556,11 @@ struct CullJob {
     const std::uint32_t* indices; // the object's, three per triangle
     std::uint32_t first, end;     // its triangles [first, end)
     std::uint32_t vb, pb;         // its first vertex and triangle, numbered over all objects
-    const std::uint8_t* outcode;
     const Vec3* position;
     const Vec2* uv; // null without texture coordinates
     Viewer viewer;
     bool cull_back;
-    const ScreenVert* screen; // set where the outcode is 0
+    const ScreenVert* screen; // its vertices' (with the outcodes: ScreenVert)
     const SampleOffsets* so;
     int width, height, tiles_x;
     // Out: the kept triangles that need no clipping, set up, in `tris`, with
@@ -629,12 +629,6 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
         vi[k] += static_cast<std::int32_t>(job->vb);
         simd::store(idx[k], vi[k]);
     }
-    alignas(32) std::int32_t any[simd::kLanes], all[simd::kLanes];
-    for (int l = 0; l < simd::kLanes; ++l) {
-        const std::uint8_t o0 = job->outcode[idx[0][l]], o1 = job->outcode[idx[1][l]], o2 = job->outcode[idx[2][l]];
-        any[l] = o0 | o1 | o2, all[l] = o0 & o1 & o2;
-    }
-    o_any = simd::load(any), o_all = simd::load(all);
     for (int k = 0; k < 3; ++k) {
         simd::i32x4 q[simd::kLanes];
         for (int l = 0; l < simd::kLanes; ++l) std::memcpy(&q[l], job->screen + idx[k][l], sizeof q[l]);
@@ -642,6 +636,9 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
         simd::transpose_4x8(q, f);
         sx[k] = f[0], sy[k] = f[1], sd[k] = reinterpret_cast<f32x8>(f[2]), sw[k] = reinterpret_cast<f32x8>(f[3]);
     }
+    i32x8 o[3];
+    for (int k = 0; k < 3; ++k) o[k] = simd::select(sx[k] == kOutside, sy[k], i32x8{});
+    o_any = o[0] | o[1] | o[2], o_all = o[0] & o[1] & o[2];
 }
 
 SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
@@ -650,16 +647,16 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         const int n = static_cast<int>(std::min<std::uint32_t>(simd::kLanes, job->end - base));
         i32x8 o_any{}, o_all{}, sx[3]{}, sy[3]{}, vi[3]{};
         f32x8 sd[3]{}, sw[3]{};
-        // (Screen positions are stale where the outcode is not 0: those lanes are clipped instead,
-        // and zeroed below.)
+        // (No screen positions where an outcode is not 0: those lanes are clipped instead, and
+        // zeroed below.)
         if (n == simd::kLanes) {
             gather_group(job, base, vi, o_any, o_all, sx, sy, sd, sw);
         } else {
             for (int l = 0; l < n; ++l) {
                 const std::uint32_t* t = job->indices + 3 * (base + l);
                 for (int k = 0; k < 3; ++k) vi[k][l] = static_cast<std::int32_t>(job->vb + t[k]);
-                const std::uint8_t o0 = job->outcode[vi[0][l]], o1 = job->outcode[vi[1][l]],
-                                   o2 = job->outcode[vi[2][l]];
+                const int o0 = outcode_of(job->screen[vi[0][l]]), o1 = outcode_of(job->screen[vi[1][l]]),
+                          o2 = outcode_of(job->screen[vi[2][l]]);
                 o_any[l] = o0 | o1 | o2, o_all[l] = o0 & o1 & o2;
                 for (int k = 0; k < 3; ++k) {
                     const ScreenVert& sk = job->screen[vi[k][l]];
@@ -764,8 +761,7 @@ enum class VectorWork : std::uint8_t { none, batch, mixed };
 
 // Flattened scene: all objects' vertices and triangles in world space.
 struct VertexData {
-    detail::HugeVector<std::uint8_t> outcode; // of the clip-space position (which setup recomputes where it clips)
-    detail::HugeVector<ScreenVert> screen;    // for vertices inside every clip plane (outcode 0), once per vertex
+    detail::HugeVector<ScreenVert> screen; // once per vertex; the outcode where outside a clip plane (ScreenVert)
     detail::HugeVector<Vec3> position, normal;
     detail::HugeVector<Vec2> uv;      // (0, 0) for meshes without texture coordinates
     detail::HugeVector<Vec4> tangent; // world tangent and bitangent sign (zero without texture coordinates)
@@ -1091,7 +1087,6 @@ void Frame::vertex_stage() {
         }
     }
     const std::uint32_t nverts = st_.vbase.back();
-    vd_.outcode.resize(nverts);
     vd_.screen.resize(nverts);
     vd_.position.resize(nverts);
     vd_.normal.resize(nverts);
@@ -1121,7 +1116,6 @@ void Frame::vertex_stage() {
                                     &cfw,
                                     vd_.position.data() + base,
                                     vd_.normal.data() + base,
-                                    vd_.outcode.data() + base,
                                     vd_.screen.data() + base,
                                     gx_,
                                     gy_,
@@ -1279,7 +1273,8 @@ RasterStats Frame::setup_and_bin() {
             const float uv_area =
                 vd_.uv.empty() ? 0.0f
                                : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
-            const int mask = vd_.outcode[vi[0]] | vd_.outcode[vi[1]] | vd_.outcode[vi[2]];
+            const int mask =
+                outcode_of(vd_.screen[vi[0]]) | outcode_of(vd_.screen[vi[1]]) | outcode_of(vd_.screen[vi[2]]);
             const Mat4& cfw = cam_.clip_from_world;
             ClipVert poly[9] = {{transform_homogeneous(cfw, vd_.position[vi[0]]), {1, 0, 0}},
                                 {transform_homogeneous(cfw, vd_.position[vi[1]]), {0, 1, 0}},
@@ -1306,7 +1301,6 @@ RasterStats Frame::setup_and_bin() {
                           chunk.end,
                           vb,
                           st_.pbase[chunk.object],
-                          vd_.outcode.data(),
                           vd_.position.data(),
                           vd_.uv.empty() ? nullptr : vd_.uv.data(),
                           viewer_,
