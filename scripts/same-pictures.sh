@@ -1,0 +1,57 @@
+#!/bin/bash
+# Whether two shade binaries render the same pictures, byte for byte: every scene in scenes/ and
+# scenes/gallery/ (and the peers' scenes where /tmp/shade-peers holds them, as
+# ../shared/peers/side-by-side.sh writes them), rendered small by both and compared with cmp; a
+# differing pair is reported with its PSNR (shade compare). A performance change that claims
+# "pictures byte-identical" is checked with this (docs/performance.md).
+#
+#   scripts/same-pictures.sh OLD_BINARY NEW_BINARY [raster|trace|all]   (default: all)
+#
+# raster: per-pixel, Gouraud and flat; 1, 2, 3, 4 and 8 spp; exact math; two-sided; OpenGL
+# lighting (12 variants a scene). trace: Whitted, Whitted with exact math, the path tracer at 4 spp.
+set -u
+[ $# -ge 2 ] || { echo "usage: $0 OLD_BINARY NEW_BINARY [raster|trace|all]" >&2; exit 2; }
+OLD=$1 NEW=$2 WHICH=${3:-all}
+for b in "$OLD" "$NEW"; do [ -x "$b" ] || { echo "$0: $b: not an executable" >&2; exit 2; }; done
+ROOT=$(cd "$(dirname "$0")/.." && pwd)
+D=$(mktemp -d)
+trap 'rm -rf "$D"' EXIT
+n=0 fail=0
+compare() { # compare SCENE WIDTH HEIGHT FLAGS...
+    local sc=$1 w=$2 h=$3
+    shift 3
+    "$OLD" render "$sc" --width "$w" --height "$h" "$@" -o "$D/old.exr" --threads 2 >/dev/null 2>"$D/old.err" ||
+        echo "failed (old): $sc $*: $(head -1 "$D/old.err")"
+    "$NEW" render "$sc" --width "$w" --height "$h" "$@" -o "$D/new.exr" --threads 2 >/dev/null 2>"$D/new.err" ||
+        echo "failed (new): $sc $*: $(head -1 "$D/new.err")"
+    n=$((n + 1))
+    if ! cmp -s "$D/old.exr" "$D/new.exr"; then
+        echo "DIFF $sc $*: $("$NEW" compare "$D/old.exr" "$D/new.exr" 2>&1 | grep PSNR)"
+        fail=$((fail + 1))
+    fi
+}
+scenes=("$ROOT"/scenes/*.json "$ROOT"/scenes/gallery/*.json)
+if [ "$WHICH" != trace ]; then
+    raster=("${scenes[@]}")
+    [ -f /tmp/shade-peers/raster-1m.json ] && raster+=(/tmp/shade-peers/raster-1m.json)
+    for sc in "${raster[@]}"; do
+        for flags in "" "--shading gouraud" "--shading flat" "--spp 4" "--math exact" "--two-sided on --cull none" \
+            "--shading gouraud --cull none --two-sided on" "--shading flat --cull none" \
+            "--shading gouraud --lighting opengl --cull none" "--spp 3" "--spp 2" "--spp 8"; do
+            # shellcheck disable=SC2086 # (flags split into words on purpose)
+            compare "$sc" 320 180 --renderer raster $flags
+        done
+    done
+fi
+if [ "$WHICH" != raster ]; then
+    traced=("${scenes[@]}")
+    [ -f /tmp/shade-peers/trace-scene.json ] && traced+=(/tmp/shade-peers/trace-scene.json)
+    for sc in "${traced[@]}"; do
+        for flags in "--renderer trace" "--renderer trace --math exact" "--renderer path --spp 4"; do
+            # shellcheck disable=SC2086
+            compare "$sc" 160 90 $flags
+        done
+    done
+fi
+echo "$n compared, $fail differ"
+[ "$fail" -eq 0 ]
