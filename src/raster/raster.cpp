@@ -53,7 +53,7 @@ template <class F> [[gnu::always_inline]] inline auto snap(F pixels) { return fa
 
 // A triangle after setup: screen fixed-point vertices, oriented so that its area is positive.
 struct RasterTri {
-    RasterTri() {} // fields unset: setup writes each in place (emit)
+    RasterTri() {} // fields unset: setup writes each in place (cull_kernel, emit)
     std::int32_t x[3], y[3];
     float depth[3]; // NDC z mapped to [0, 1]
     float inv_w[3];
@@ -120,7 +120,9 @@ struct ScreenVert {
     std::int32_t x, y;
     float depth, inv_w;
 };
-constexpr std::int32_t kOutside = INT32_MIN; // never a snapped position: those lie inside the guard band
+// (Never a snapped position: those lie inside the guard band. A vertex with a NaN coordinate,
+// which no clip test catches, snaps to it too, and its triangles are then dropped as outside.)
+constexpr std::int32_t kOutside = INT32_MIN;
 inline int outcode_of(const ScreenVert& v) { return v.x == kOutside ? v.y : 0; }
 static_assert(sizeof(ScreenVert) == 16, "gather_group loads a ScreenVert as four 32-bit lanes");
 
@@ -256,7 +258,7 @@ template <bool kSmall, class Visit>
     const std::int32_t* ly = so.lane_y.data();
     // The vector of row py from entry e0 in 32-bit lanes, its edge values E mod 2^32 in w0, w1,
     // w2: its lanes inside the row's range and all three edges (unless the block is inside them
-    // all) go to the visitor. Shared by the two loops below.
+    // all) go to the visitor. Shared by the loops below.
     const auto test_and_visit = [&](int py, int e0, u32x8 w0, u32x8 w1, u32x8 w2) __attribute__((always_inline)) {
         const i32x8 idx = lane_index() + e0;
         i32x8 mask = (idx >= ebeg) & (idx < eend);
@@ -496,9 +498,10 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
         V3x8 po{}, no{};
         if (full) { // eight Vec3s, 24 floats, de-interleaved in registers
             const auto lanes = [&](const Vec3* v, V3x8& o) __attribute__((always_inline)) {
-                const float* f = &v[first].x;
-                f32x8 c[3];
-                simd::deinterleave3(simd::load(f), simd::load(f + 8), simd::load(f + 16), c);
+                const auto* bytes = reinterpret_cast<const unsigned char*>(v + first);
+                f32x8 a[3], c[3];
+                for (int k = 0; k < 3; ++k) std::memcpy(&a[k], bytes + k * sizeof(f32x8), sizeof(f32x8));
+                simd::deinterleave3(a[0], a[1], a[2], c);
                 o = {c[0], c[1], c[2]};
             };
             lanes(job->positions, po);
@@ -531,8 +534,8 @@ SHADE_SIMD_KERNEL void vertex_kernel(const VertexJob* job) {
             const auto put = [&](const V3x8& v, Vec3* out) __attribute__((always_inline)) {
                 f32x8 xyz[3];
                 simd::interleave3(v.x, v.y, v.z, xyz);
-                float* f = &out[first].x;
-                for (int k = 0; k < 3; ++k) simd::store(f + 8 * k, xyz[k]);
+                auto* bytes = reinterpret_cast<unsigned char*>(out + first);
+                for (int k = 0; k < 3; ++k) std::memcpy(bytes + k * sizeof(f32x8), &xyz[k], sizeof(f32x8));
             };
             put(p, job->position);
             put(nw, job->normal);
@@ -585,7 +588,7 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
 // doubles: inside the guard band the coordinates stay below 2^24 in 1/256 pixels, so the products
 // below 2^50): `back` is -1 where the area is positive, the triangle facing away (screen y runs
 // down, so a triangle the viewer sees counter-clockwise has a negative area), `nonzero` where it
-// is not zero.
+// is not zero, and `abs_area` its magnitude rounded to float (as the int64 value converts).
 [[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back, i32x8& nonzero,
                                                  f32x8& abs_area) {
     using i32x4 = simd::i32x4;
@@ -608,13 +611,6 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
     abs_area = __builtin_shufflevector(mag[0], mag[1], 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
-// The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
-// area, facing the viewer unless back faces are drawn, and, unless they need clipping, with a
-// pixel whose samples can be inside (pixel_box; their box goes to `boxes`). Returns how many.
-// The facing and the area of a triangle that needs no clipping are those of its snapped screen
-// positions (screen_facing), as in OpenGL and Direct3D; a triangle to be clipped faces the viewer
-// when its geometric normal points towards the eye (cross(p1 - p0, p2 - p0) and its dot with the
-// view vector, one triangle at a time: they are few).
 // The vertices of the eight triangles from `base` on (vi, numbered over all objects), the OR and
 // the AND of their outcodes, and their screen vertices' fields, lane by triangle: the indices
 // de-interleaved and each vertex's 16-byte ScreenVert transposed in registers, not built lane
@@ -641,6 +637,14 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
     o_any = o[0] | o[1] | o[2], o_all = o[0] & o[1] & o[2];
 }
 
+// The triangles of a job that setup goes on with: not wholly outside one clip plane, of non-zero
+// area, facing the viewer unless back faces are drawn, and, unless they need clipping, with a
+// pixel whose samples can be inside (pixel_box). Those that need no clipping are set up here into
+// `tris` (with their tile counts, used vertices and, through `face`, flat colours); the others go
+// to `clip`, in submission order. The facing and the area of a triangle that needs no clipping
+// are those of its snapped screen positions (screen_facing), as in OpenGL and Direct3D; a
+// triangle to be clipped faces the viewer when its geometric normal points towards the eye
+// (cross(p1 - p0, p2 - p0) and its dot with the view vector, one triangle at a time: they are few).
 SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
     const Viewer& v = job->viewer;
     for (std::uint32_t base = job->first; base < job->end; base += simd::kLanes) {
@@ -671,15 +675,16 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         f32x8 abs_area;
         screen_facing(sx, sy, back, nonzero, abs_area);
         i32x8 keep = (o_all == 0) & (clipped | nonzero);
-        for (int l = 0; l < (simd::any(clipped) ? n : 0); ++l) { // (clipped lanes are rare)
-            if (!(clipped[l] & keep[l])) continue;
-            const std::uint32_t* t = job->indices + 3 * (base + l);
-            const Vec3 &a = job->position[job->vb + t[0]], &b = job->position[job->vb + t[1]],
-                       &c = job->position[job->vb + t[2]];
-            const Vec3 ng = cross(b - a, c - a);
-            keep[l] = dot(ng, ng) > 0 ? -1 : 0;
-            back[l] = dot(ng, v.perspective ? v.eye - a : v.to_viewer) < 0 ? -1 : 0;
-        }
+        if (simd::any(clipped)) // (rare)
+            for (int l = 0; l < n; ++l) {
+                if (!(clipped[l] & keep[l])) continue;
+                const std::uint32_t* t = job->indices + 3 * (base + l);
+                const Vec3 &a = job->position[job->vb + t[0]], &b = job->position[job->vb + t[1]],
+                           &c = job->position[job->vb + t[2]];
+                const Vec3 ng = cross(b - a, c - a);
+                keep[l] = dot(ng, ng) > 0 ? -1 : 0;
+                back[l] = dot(ng, v.perspective ? v.eye - a : v.to_viewer) < 0 ? -1 : 0;
+            }
         if (job->cull_back) keep &= ~back;
         const PixelBox<i32x8> box = pixel_box(sx, sy, job->width, job->height, *job->so);
         keep &= clipped | ~box.empty;
@@ -691,7 +696,7 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         const f32x8 inv_area = 1.0f / abs_area;
         f32x8 uv_per_pixel{};
         if (job->uv) {
-            f32x8 u[3], w[3];
+            f32x8 u[3]{}, w[3]{};
             for (int l = 0; l < n; ++l)
                 for (int k = 0; k < 3; ++k) u[k][l] = job->uv[vi[k][l]].x, w[k][l] = job->uv[vi[k][l]].y;
             const f32x8 uv_area = 0.5f * simd::abs((u[1] - u[0]) * (w[2] - w[0]) - (u[2] - u[0]) * (w[1] - w[0]));
@@ -711,6 +716,11 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
                 continue;
             }
             auto& tris = *job->tris;
+            // (A chunk that keeps more than its first reservation grows at most to its triangle
+            // count: doubling past it would leave a dead block in the arena for nothing.)
+            if (tris.size() == tris.capacity())
+                tris.reserve(std::max<std::size_t>(tris.size() + 1,
+                                                   std::min<std::size_t>(2 * tris.capacity(), job->end - job->first)));
             if (tris.size() + 4 < tris.capacity()) __builtin_prefetch(tris.data() + tris.size() + 4, 1);
             RasterTri& t = tris.emplace_back(); // every field set below, in place
             for (int k = 0; k < 3; ++k)
@@ -963,7 +973,7 @@ class Frame {
     // position and normal; for Gouraud, the interpolated vertex colour; for flat, the face's colour.
     struct Fill {
         enum Kind { scalar, batch, interpolate, constant } kind = scalar;
-        std::int32_t tag = kScalar; // batch: the material index (Gouraud, flat: kDone, by mark_done)
+        std::int32_t tag = kScalar; // batch: the material index (Gouraud, flat: unused, mark_done tags them)
         std::int32_t back = 0;      // batch: -1 where seen from behind
         bool emits = false;         // batch: the material emits (so `back` matters to the kernel)
         Vec3 a[3], n[3];            // batch: vertex positions, normals (flipped on a lit back face); else colours
@@ -1168,7 +1178,7 @@ void Frame::vertex_colors(bool all) {
     }
 }
 
-// Gouraud (and OpenGL flat) vertex colours, eight vertices at a time: shade_point at the vertex
+// Gouraud (and OpenGL flat) vertex colours, in runs of up to 32 vectors of eight vertices: shade_point at the vertex
 // seen from the front and, when back faces are drawn, from behind (the flipped normal when
 // two-sided, no emission). One-sided without emission, the two are the same colour.
 void Frame::shade_vertices(std::uint32_t mat, const std::uint32_t* list, std::size_t n_list) {
