@@ -1240,13 +1240,21 @@ RasterStats Frame::setup_and_bin() {
         // all be touched (and cleared) for the chunks' unused tails.
         chunk.tris.reserve(opt_.cull == CullMode::back ? ntris / 2 + ntris / 8 : ntris);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
-        // Flat shading's colour of a kept face (local triangle | kBackFacing), once it is set up.
-        auto face = [&](std::uint32_t kept) {
+        // A kept triangle (local triangle | kBackFacing | kClipped): its side, its index over all
+        // objects and its vertices.
+        struct Kept {
+            bool back;
+            std::uint32_t prim, vi[3];
+        };
+        const auto kept_triangle = [&](std::uint32_t kept) {
             const std::uint32_t local = kept & kTriangleBits;
-            const bool back = kept & kBackFacing;
-            const std::uint32_t prim = st_.pbase[chunk.object] + local;
-            const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
-                                         vb + indices[3 * local + 2]};
+            return Kept{(kept & kBackFacing) != 0,
+                        st_.pbase[chunk.object] + local,
+                        {vb + indices[3 * local], vb + indices[3 * local + 1], vb + indices[3 * local + 2]}};
+        };
+        // Flat shading's colour of a kept face, once it is set up.
+        auto face = [&](std::uint32_t kept) {
+            const auto [back, prim, vi] = kept_triangle(kept);
             if (opt_.lighting == LightingEquation::opengl) {
                 // OpenGL flat shading: the provoking (last) vertex's colour.
                 st_.flat_color[prim] = (back ? vd_.color_back : vd_.color_front)[vi[2]];
@@ -1273,11 +1281,7 @@ RasterStats Frame::setup_and_bin() {
         // A kept triangle that needs clipping (local triangle | kBackFacing | kClipped): its
         // pieces, set up one at a time.
         auto clip = [&](std::uint32_t kept) {
-            const std::uint32_t local = kept & kTriangleBits;
-            const bool back = kept & kBackFacing;
-            const std::uint32_t prim = st_.pbase[chunk.object] + local;
-            const std::uint32_t vi[3] = {vb + indices[3 * local], vb + indices[3 * local + 1],
-                                         vb + indices[3 * local + 2]};
+            const auto [back, prim, vi] = kept_triangle(kept);
             const std::size_t first = chunk.tris.size();
             const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
             const float uv_area =
