@@ -163,10 +163,15 @@ template <class I>
     b.empty = (b.px0 > b.px1) | (b.py0 > b.py1);
     return b;
 }
-// Twice the signed area of a snapped triangle, exactly.
+// Twice the signed area of the triangle (x0, y0), (x1, y1), (x2, y2): in 64-bit integers for
+// snapped vertices (area2, exact), in floats, or eight in lanes (uv areas, a clipped piece's share
+// of its source triangle).
+template <class F> [[gnu::always_inline]] inline F cross2(F x0, F y0, F x1, F y1, F x2, F y2) {
+    return (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+}
 std::int64_t area2(const ScreenVert (&sv)[3]) {
-    return (static_cast<std::int64_t>(sv[1].x) - sv[0].x) * (static_cast<std::int64_t>(sv[2].y) - sv[0].y) -
-           (static_cast<std::int64_t>(sv[1].y) - sv[0].y) * (static_cast<std::int64_t>(sv[2].x) - sv[0].x);
+    using I = std::int64_t;
+    return cross2<I>(sv[0].x, sv[0].y, sv[1].x, sv[1].y, sv[2].x, sv[2].y);
 }
 // Bound and reject one snapped triangle (a clipped piece, or coverage_counts'; cull_kernel bounds
 // the others eight at a time): false when it covers no sample. The bounding box is tested before
@@ -572,24 +577,21 @@ struct CullJob {
     std::pmr::vector<RasterTri>* tris;
     std::uint32_t* tile_counts;
     std::uint8_t* used;
-    // The clipped ones go in order to clip(clip_ctx, local triangle | kBackFacing | kClipped);
-    // where `face` is not null, every one set up here to face(face_ctx, local triangle |
-    // kBackFacing), after it (flat shading's face colours).
-    void (*clip)(void* ctx, std::uint32_t kept);
+    // The clipped ones go in order to clip(clip_ctx, local triangle, back-facing); where `face`
+    // is not null, every one set up here to face(face_ctx, local triangle, back-facing), after it
+    // (flat shading's face colours).
+    void (*clip)(void* ctx, std::uint32_t local, bool back);
     void* clip_ctx;
-    void (*face)(void* ctx, std::uint32_t kept);
+    void (*face)(void* ctx, std::uint32_t local, bool back);
     void* face_ctx;
 };
-// The flags of a kept triangle's index (an object's triangle count stays far below 2^30: its
-// indices alone would take 12 GB).
-constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBits = kClipped - 1;
 
 // The facing of eight unclipped triangles from their snapped screen area (area2's value, exact in
 // doubles: inside the guard band the coordinates stay below 2^24 in 1/256 pixels, so the products
 // below 2^50): `back` is -1 where the area is positive, the triangle facing away (screen y runs
-// down, so a triangle the viewer sees counter-clockwise has a negative area), `nonzero` where it
-// is not zero, and `abs_area` its magnitude rounded to float (as the int64 value converts).
-[[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back, i32x8& nonzero,
+// down, so a triangle the viewer sees counter-clockwise has a negative area), and `abs_area` its
+// magnitude rounded to float (as the int64 value converts; 0 only for a zero area).
+[[gnu::always_inline]] inline void screen_facing(const i32x8 (&x)[3], const i32x8 (&y)[3], i32x8& back,
                                                  f32x8& abs_area) {
     using i32x4 = simd::i32x4;
     using f64x4 = simd::f64x4;
@@ -598,16 +600,14 @@ constexpr std::uint32_t kBackFacing = 1u << 31, kClipped = 1u << 30, kTriangleBi
         const i32x4 q = h ? __builtin_shufflevector(v, v, 4, 5, 6, 7) : __builtin_shufflevector(v, v, 0, 1, 2, 3);
         return __builtin_convertvector(q, f64x4);
     };
-    i32x4 pos[2], nz[2];
+    i32x4 pos[2];
     simd::f32x4 mag[2];
     for (int h = 0; h < 2; ++h) {
         const f64x4 area = half(dx1, h) * half(dy2, h) - half(dy1, h) * half(dx2, h);
         pos[h] = __builtin_convertvector(area > 0.0, i32x4);
-        nz[h] = __builtin_convertvector(area != 0.0, i32x4);
         mag[h] = __builtin_convertvector(area < 0.0 ? -area : area, simd::f32x4);
     }
     back = __builtin_shufflevector(pos[0], pos[1], 0, 1, 2, 3, 4, 5, 6, 7);
-    nonzero = __builtin_shufflevector(nz[0], nz[1], 0, 1, 2, 3, 4, 5, 6, 7);
     abs_area = __builtin_shufflevector(mag[0], mag[1], 0, 1, 2, 3, 4, 5, 6, 7);
 }
 
@@ -671,10 +671,10 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         const i32x8 clipped = o_any != 0;
         for (int k = 0; k < 3; ++k)
             sx[k] = simd::select(clipped, i32x8{}, sx[k]), sy[k] = simd::select(clipped, i32x8{}, sy[k]);
-        i32x8 back, nonzero;
+        i32x8 back;
         f32x8 abs_area;
-        screen_facing(sx, sy, back, nonzero, abs_area);
-        i32x8 keep = (o_all == 0) & (clipped | nonzero);
+        screen_facing(sx, sy, back, abs_area);
+        i32x8 keep = (o_all == 0) & (clipped | (abs_area != 0.0f));
         if (simd::any(clipped)) // (rare)
             for (int l = 0; l < n; ++l) {
                 if (!(clipped[l] & keep[l])) continue;
@@ -699,7 +699,7 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
             f32x8 u[3]{}, w[3]{};
             for (int l = 0; l < n; ++l)
                 for (int k = 0; k < 3; ++k) u[k][l] = job->uv[vi[k][l]].x, w[k][l] = job->uv[vi[k][l]].y;
-            const f32x8 uv_area = 0.5f * simd::abs((u[1] - u[0]) * (w[2] - w[0]) - (u[2] - u[0]) * (w[1] - w[0]));
+            const f32x8 uv_area = 0.5f * simd::abs(cross2(u[0], w[0], u[1], w[1], u[2], w[2]));
             uv_per_pixel = uv_area * inv_area * (2.0f * kSub * kSub);
         }
         const i32x8 rx[3] = {sx[0], simd::select(swapped, sx[2], sx[1]), simd::select(swapped, sx[1], sx[2])};
@@ -708,13 +708,13 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
         const f32x8 rw[3] = {sw[0], simd::select(swapped, sw[2], sw[1]), simd::select(swapped, sw[1], sw[2])};
         for (int l = 0; l < n; ++l) {
             if (!keep[l]) continue;
+            if (clipped[l]) {
+                job->clip(job->clip_ctx, base + l, back[l] != 0);
+                continue;
+            }
             const Box b{static_cast<std::int16_t>(box.px0[l]), static_cast<std::int16_t>(box.py0[l]),
                         static_cast<std::int16_t>(box.px1[l]), static_cast<std::int16_t>(box.py1[l]),
                         box.small[l] != 0};
-            if (clipped[l]) {
-                job->clip(job->clip_ctx, (base + l) | (back[l] ? kBackFacing : 0u) | kClipped);
-                continue;
-            }
             auto& tris = *job->tris;
             // (A chunk that keeps more than its first reservation grows at most to its triangle
             // count: doubling past it would leave a dead block in the arena for nothing.)
@@ -738,7 +738,7 @@ SHADE_SIMD_KERNEL void cull_kernel(const CullJob* job) {
             if (job->used) // (chunks share vertices: the same byte may be set from two threads)
                 for (int k = 0; k < 3; ++k)
                     std::atomic_ref<std::uint8_t>(job->used[vi[k][l]]).store(1, std::memory_order_relaxed);
-            if (job->face) job->face(job->face_ctx, (base + l) | (back[l] ? kBackFacing : 0u));
+            if (job->face) job->face(job->face_ctx, base + l, back[l] != 0);
         }
     }
 }
@@ -755,8 +755,7 @@ void emit(Chunk& chunk, const ScreenVert (&sv)[3], const ClipVert (&piece)[3], s
     t.back = back;
     // This piece's share of the source triangle's uv area, over its screen area in pixels.
     const ClipVert* v = piece;
-    const float share =
-        std::abs((v[1].b.y - v[0].b.y) * (v[2].b.z - v[0].b.z) - (v[2].b.y - v[0].b.y) * (v[1].b.z - v[0].b.z));
+    const float share = std::abs(cross2(v[0].b.y, v[0].b.z, v[1].b.y, v[1].b.z, v[2].b.y, v[2].b.z));
     t.uv_per_pixel = uv_area * share * t.inv_area * (2.0f * kSub * kSub);
     t.clip = static_cast<std::uint32_t>(chunk.clip_bary.size());
     std::array<Vec3, 3> b{v[0].b, v[1].b, v[2].b};
@@ -1240,21 +1239,17 @@ RasterStats Frame::setup_and_bin() {
         // all be touched (and cleared) for the chunks' unused tails.
         chunk.tris.reserve(opt_.cull == CullMode::back ? ntris / 2 + ntris / 8 : ntris);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
-        // A kept triangle (local triangle | kBackFacing | kClipped): its side, its index over all
-        // objects and its vertices.
+        // A kept triangle (its index in the object): its index over all objects and its vertices.
         struct Kept {
-            bool back;
             std::uint32_t prim, vi[3];
         };
-        const auto kept_triangle = [&](std::uint32_t kept) {
-            const std::uint32_t local = kept & kTriangleBits;
-            return Kept{(kept & kBackFacing) != 0,
-                        st_.pbase[chunk.object] + local,
+        const auto kept_triangle = [&](std::uint32_t local) {
+            return Kept{st_.pbase[chunk.object] + local,
                         {vb + indices[3 * local], vb + indices[3 * local + 1], vb + indices[3 * local + 2]}};
         };
         // Flat shading's colour of a kept face, once it is set up.
-        auto face = [&](std::uint32_t kept) {
-            const auto [back, prim, vi] = kept_triangle(kept);
+        auto face = [&](std::uint32_t local, bool back) {
+            const auto [prim, vi] = kept_triangle(local);
             if (opt_.lighting == LightingEquation::opengl) {
                 // OpenGL flat shading: the provoking (last) vertex's colour.
                 st_.flat_color[prim] = (back ? vd_.color_back : vd_.color_front)[vi[2]];
@@ -1278,15 +1273,13 @@ RasterStats Frame::setup_and_bin() {
                                                    (uv_at(vi[0]) + uv_at(vi[1]) + uv_at(vi[2])) / 3.0f);
             }
         };
-        // A kept triangle that needs clipping (local triangle | kBackFacing | kClipped): its
-        // pieces, set up one at a time.
-        auto clip = [&](std::uint32_t kept) {
-            const auto [back, prim, vi] = kept_triangle(kept);
+        // A kept triangle that needs clipping: its pieces, set up one at a time.
+        auto clip = [&](std::uint32_t local, bool back) {
+            const auto [prim, vi] = kept_triangle(local);
             const std::size_t first = chunk.tris.size();
             const Vec2 uv0 = uv_at(vi[0]), uv1 = uv_at(vi[1]), uv2 = uv_at(vi[2]);
             const float uv_area =
-                vd_.uv.empty() ? 0.0f
-                               : 0.5f * std::abs((uv1.x - uv0.x) * (uv2.y - uv0.y) - (uv2.x - uv0.x) * (uv1.y - uv0.y));
+                vd_.uv.empty() ? 0.0f : 0.5f * std::abs(cross2(uv0.x, uv0.y, uv1.x, uv1.y, uv2.x, uv2.y));
             const int mask =
                 outcode_of(vd_.screen[vi[0]]) | outcode_of(vd_.screen[vi[1]]) | outcode_of(vd_.screen[vi[2]]);
             const Mat4& cfw = cam_.clip_from_world;
@@ -1306,33 +1299,34 @@ RasterStats Frame::setup_and_bin() {
             if (!vd_.used.empty()) // (chunks share vertices: the same byte may be set from two threads)
                 for (const std::uint32_t v : vi)
                     std::atomic_ref<std::uint8_t>(vd_.used[v]).store(1, std::memory_order_relaxed);
-            if (!st_.flat_color.empty()) face(kept & ~kClipped);
+            if (!st_.flat_color.empty()) face(local, back);
             for (std::size_t i = first; i < chunk.tris.size(); ++i)
                 for_tiles(chunk.tris[i], [&](int tile) { ++chunk.tile_counts[tile]; });
         };
-        const CullJob job{indices,
-                          chunk.first,
-                          chunk.end,
-                          vb,
-                          st_.pbase[chunk.object],
-                          vd_.position.data(),
-                          vd_.uv.empty() ? nullptr : vd_.uv.data(),
-                          viewer_,
-                          opt_.cull == CullMode::back,
-                          vd_.screen.data(),
-                          &so_,
-                          width_,
-                          height_,
-                          tiles_x_,
-                          &chunk.tris,
-                          chunk.tile_counts.data(),
-                          vd_.used.empty() ? nullptr : vd_.used.data(),
-                          [](void* ctx, std::uint32_t kept) { (*static_cast<decltype(clip)*>(ctx))(kept); },
-                          &clip,
-                          st_.flat_color.empty()
-                              ? nullptr
-                              : +[](void* ctx, std::uint32_t kept) { (*static_cast<decltype(face)*>(ctx))(kept); },
-                          &face};
+        const CullJob job{
+            indices,
+            chunk.first,
+            chunk.end,
+            vb,
+            st_.pbase[chunk.object],
+            vd_.position.data(),
+            vd_.uv.empty() ? nullptr : vd_.uv.data(),
+            viewer_,
+            opt_.cull == CullMode::back,
+            vd_.screen.data(),
+            &so_,
+            width_,
+            height_,
+            tiles_x_,
+            &chunk.tris,
+            chunk.tile_counts.data(),
+            vd_.used.empty() ? nullptr : vd_.used.data(),
+            [](void* ctx, std::uint32_t local, bool back) { (*static_cast<decltype(clip)*>(ctx))(local, back); },
+            &clip,
+            st_.flat_color.empty()
+                ? nullptr
+                : +[](void* ctx, std::uint32_t local, bool back) { (*static_cast<decltype(face)*>(ctx))(local, back); },
+            &face};
         cull_kernel(&job);
         if (flat.count) shade_flat(obj.material, flat);
     });
