@@ -176,6 +176,44 @@ TEST(HugePages, AllocatorGivesAlignedMemoryFromOneMegabyteAndOrdinaryMemoryBelow
     EXPECT_EQ(detail::HugePageAllocator<float>::mapped(262'144), std::size_t{2} << 20); // 1 MB -> one 2 MB page
 }
 
+TEST(HugePages, PoolReusesWhatWasFreedSplittingAndJoiningBlocks) {
+    detail::HugePool pool; // (a pool of the test's own, not the process's)
+    constexpr std::size_t kPage = detail::kHugePage;
+    std::byte* const a = pool.take(4 * kPage);
+    EXPECT_TRUE(aligned_2mb(a));
+    std::memset(a, 1, 4 * kPage);
+    pool.give(a, 4 * kPage);
+    EXPECT_EQ(pool.kept(), 4 * kPage);
+    std::byte* const b = pool.take(kPage); // the front of the kept block, as it was left
+    EXPECT_EQ(b, a);
+    EXPECT_EQ(b[kPage - 1], std::byte{1});
+    std::byte* const c = pool.take(3 * kPage); // the rest of it
+    EXPECT_EQ(c, a + kPage);
+    EXPECT_EQ(pool.kept(), 0u);
+    pool.give(c, 3 * kPage);
+    pool.give(b, kPage); // joined to its neighbour: one block of four pages again
+    EXPECT_EQ(pool.take(4 * kPage), a);
+    pool.give(a, 4 * kPage);
+    // A larger request than any kept block: fresh memory, unless the caller takes less.
+    std::byte* const d = pool.take(6 * kPage);
+    EXPECT_TRUE(d < a || d >= a + 4 * kPage);
+    std::size_t got = 0;
+    EXPECT_EQ(pool.take(kPage, 8 * kPage, got), a); // the largest block that holds the least, whole
+    EXPECT_EQ(got, 4 * kPage);
+    pool.give(a, got);
+    pool.give(d, 6 * kPage);
+    EXPECT_EQ(pool.kept(), 10 * kPage);
+    pool.trim();
+    EXPECT_EQ(pool.kept(), 0u);
+    // Past its limit the pool unmaps what it is given instead of keeping it.
+    std::byte* const big = pool.take(detail::HugePool::kLimit); // (address space only: never touched)
+    std::byte* const one = pool.take(kPage);
+    pool.give(big, detail::HugePool::kLimit);
+    pool.give(one, kPage);
+    EXPECT_EQ(pool.kept(), detail::HugePool::kLimit);
+    pool.trim();
+}
+
 TEST(HugePages, ArenaBlocksAreAlignedDisjointAndSafeFromManyThreads) {
     detail::HugePageArena arena;
     struct Block {
@@ -188,7 +226,7 @@ TEST(HugePages, ArenaBlocksAreAlignedDisjointAndSafeFromManyThreads) {
     for (int t = 0; t < 4; ++t)
         threads.emplace_back([&, t] {
             std::mt19937 g(static_cast<unsigned>(t));
-            for (int k = 0; k < 100; ++k) { // about 100 MB in all: two of the arena's 64 MB blocks
+            for (int k = 0; k < 100; ++k) { // about 100 MB in all: several of the arena's blocks
                 const std::size_t bytes = std::uniform_int_distribution<std::size_t>(1, 512 << 10)(g);
                 const std::size_t align = std::size_t{1} << std::uniform_int_distribution<int>(0, 6)(g);
                 auto* p = static_cast<unsigned char*>(arena.allocate(bytes, align));

@@ -37,20 +37,20 @@ inline void advise_huge_pages(const void* p, std::size_t bytes) {
 }
 
 /// `v` with room for `n` elements, on huge pages where that applies (see advise_huge_pages).
-template <class T> void reserve_huge(std::vector<T>& v, std::size_t n) {
+template <class T, class A> void reserve_huge(std::vector<T, A>& v, std::size_t n) {
     if (n <= v.capacity()) return;
     v.reserve(n);
     advise_huge_pages(v.data(), v.capacity() * sizeof(T));
 }
 
 /// `v` resized to `n` value-initialised elements, on huge pages where that applies.
-template <class T> void resize_huge(std::vector<T>& v, std::size_t n) {
+template <class T, class A> void resize_huge(std::vector<T, A>& v, std::size_t n) {
     reserve_huge(v, n);
     v.resize(n);
 }
 
-// 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages.
-inline std::byte* map_huge(std::size_t size) {
+// Fresh 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages.
+inline std::byte* map_fresh_huge(std::size_t size) {
     void* p = ::mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) throw std::bad_alloc();
     // Keep the aligned `size` bytes inside the mapping, unmap the rest (the tail is never empty:
@@ -63,10 +63,113 @@ inline std::byte* map_huge(std::size_t size) {
     return base;
 }
 
+/// The huge mappings this process has freed, kept (up to kLimit bytes) for the next ones it
+/// asks for. Memory that was touched once is already backed: reusing it skips the kernel's page
+/// faults and zeroing (about 0.1 ms per MB here, and on a virtual machine, now and then, ten
+/// times that when the host must back the page too). A model load frees its parse buffers just
+/// before the first frame asks for its own, so the first frame reuses them (docs/performance.md).
+/// Reused memory holds what it held: every user writes its memory before reading it.
+class HugePool {
+  public:
+    static constexpr std::size_t kLimit = std::size_t{512} << 20;
+    /// The process's pool (never destroyed, so that buffers freed during exit still find it).
+    static HugePool& get() {
+        static HugePool* const pool = new HugePool;
+        return *pool;
+    }
+    /// `size` bytes (a multiple of 2 MB), 2 MB-aligned: the front of the smallest kept block that
+    /// holds them, else fresh memory.
+    std::byte* take(std::size_t size) { return take(size, size, size); }
+    /// Between `least` and `want` bytes (multiples of 2 MB), their number in `got`: the front of
+    /// the smallest kept block of `want` bytes or more, else the largest kept block of `least`
+    /// or more, whole, else fresh memory of `want` bytes.
+    std::byte* take(std::size_t least, std::size_t want, std::size_t& got) {
+        {
+            const std::lock_guard lock(mutex_);
+            auto fit = free_.end(), largest = free_.end();
+            for (auto it = free_.begin(); it != free_.end(); ++it) {
+                if (it->size >= want && (fit == free_.end() || it->size < fit->size)) fit = it;
+                if (it->size >= least && (largest == free_.end() || it->size > largest->size)) largest = it;
+            }
+            if (const auto it = fit != free_.end() ? fit : largest; it != free_.end()) {
+                got = std::min(want, it->size);
+                std::byte* const p = it->base;
+                it->base += got, it->size -= got;
+                if (it->size == 0) free_.erase(it);
+                kept_ -= got;
+                return p;
+            }
+        }
+        got = want;
+        return map_fresh_huge(want);
+    }
+    /// Takes back what `take` gave (or a 2 MB-aligned part of it): kept while the pool holds
+    /// less than kLimit, else unmapped. Joined to a kept neighbour so that a later, larger
+    /// request can reuse both.
+    void give(std::byte* p, std::size_t size) noexcept {
+        const std::lock_guard lock(mutex_);
+        if (kept_ + size > kLimit || (free_.size() == free_.capacity() && !grow())) {
+            ::munmap(p, size);
+            return;
+        }
+        kept_ += size;
+        auto at = std::lower_bound(free_.begin(), free_.end(), p,
+                                   [](const Block& b, const std::byte* q) { return b.base < q; });
+        const bool after_prev = at != free_.begin() && std::prev(at)->base + std::prev(at)->size == p;
+        const bool before_next = at != free_.end() && p + size == at->base;
+        if (after_prev && before_next) {
+            std::prev(at)->size += size + at->size;
+            free_.erase(at);
+        } else if (after_prev) {
+            std::prev(at)->size += size;
+        } else if (before_next) {
+            at->base = p, at->size += size;
+        } else {
+            free_.insert(at, {p, size}); // (cannot throw: capacity was checked)
+        }
+    }
+
+    /// The bytes kept now.
+    std::size_t kept() {
+        const std::lock_guard lock(mutex_);
+        return kept_;
+    }
+    /// Gives everything kept back to the system (when nothing is likely to reuse it soon: a
+    /// rasterizer's buffers, once it is gone, need not stay in this process).
+    void trim() noexcept {
+        const std::lock_guard lock(mutex_);
+        for (const Block& b : free_) ::munmap(b.base, b.size);
+        free_.clear();
+        kept_ = 0;
+    }
+
+  private:
+    struct Block {
+        std::byte* base;
+        std::size_t size;
+    };
+    bool grow() noexcept {
+        try {
+            free_.reserve(2 * free_.capacity() + 16);
+            return true;
+        } catch (...) {
+            return false;
+        }
+    }
+    std::mutex mutex_;
+    std::vector<Block> free_; // by address, no two adjacent
+    std::size_t kept_ = 0;
+};
+
+// 2 MB-aligned memory of `size` bytes (a multiple of 2 MB), advised for huge pages: reused from
+// the pool where it can be, fresh otherwise. Give it back with unmap_huge.
+inline std::byte* map_huge(std::size_t size) { return HugePool::get().take(size); }
+inline void unmap_huge(std::byte* p, std::size_t size) noexcept { HugePool::get().give(p, size); }
+
 /// An allocator for large arrays that are filled right after they are allocated (a frame's
 /// buffers): from 1 MB on, 2 MB-aligned memory advised for huge pages (the whole array, not only
-/// the aligned pages inside it as with reserve_huge), given back to the system when freed;
-/// smaller arrays come from the ordinary allocator.
+/// the aligned pages inside it as with reserve_huge), given back to the pool when freed (so the
+/// next large array may reuse its pages); smaller arrays come from the ordinary allocator.
 template <class T> struct HugePageAllocator {
     using value_type = T;
     HugePageAllocator() = default;
@@ -82,7 +185,7 @@ template <class T> struct HugePageAllocator {
     }
     void deallocate(T* p, std::size_t n) noexcept {
         if (const std::size_t size = mapped(n))
-            ::munmap(p, size);
+            unmap_huge(reinterpret_cast<std::byte*>(p), size);
         else
             std::allocator<T>{}.deallocate(p, n);
     }
@@ -91,21 +194,23 @@ template <class T> struct HugePageAllocator {
 template <class T> using HugeVector = std::vector<T, HugePageAllocator<T>>;
 
 /// Memory for many buffers of a few hundred KB (the rasterizer's per-chunk triangle arrays, kept
-/// from frame to frame): bump allocation from blocks of at least 64 MB from map_huge, so a first
-/// frame takes one page fault per 2 MB instead of one per 4 KB, and small buffers share huge
-/// pages. Thread-safe. Deallocation gives nothing back before the resource is destroyed (a buffer
-/// that grows leaves its old storage behind, so use it for buffers whose size settles).
+/// from frame to frame): bump allocation from blocks of the pool, 16 MB (or a larger request)
+/// where the pool keeps none so large, else the largest it keeps. So a first frame reuses what a
+/// model load freed, takes one page fault per 2 MB instead of one per 4 KB where it must, and
+/// small buffers share huge pages. Thread-safe. Deallocation gives nothing back before the
+/// resource is destroyed (a buffer that grows leaves its old storage behind, so use it for
+/// buffers whose size settles).
 class HugePageArena final : public std::pmr::memory_resource {
   public:
     HugePageArena() = default;
     HugePageArena(const HugePageArena&) = delete;
     HugePageArena& operator=(const HugePageArena&) = delete;
     ~HugePageArena() override {
-        for (const Block& b : blocks_) ::munmap(b.base, b.size);
+        for (const Block& b : blocks_) unmap_huge(b.base, b.size);
     }
 
   private:
-    static constexpr std::size_t kBlock = std::size_t{64} << 20;
+    static constexpr std::size_t kBlock = std::size_t{16} << 20;
     struct Block {
         std::byte* base;
         std::size_t size;
@@ -114,9 +219,11 @@ class HugePageArena final : public std::pmr::memory_resource {
         const std::lock_guard lock(mutex_);
         std::size_t at = (used_ + align - 1) & ~(align - 1);
         if (blocks_.empty() || at + bytes > blocks_.back().size) {
-            const std::size_t size = std::max(kBlock, round_up_huge(bytes));
+            const std::size_t least = round_up_huge(bytes);
             blocks_.reserve(blocks_.size() + 1); // (so that the push cannot throw and lose the mapping)
-            blocks_.push_back({map_huge(size), size});
+            std::size_t size = 0;
+            std::byte* const base = HugePool::get().take(least, std::max(kBlock, least), size);
+            blocks_.push_back({base, size});
             at = 0;
         }
         used_ = at + bytes;

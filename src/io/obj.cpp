@@ -154,8 +154,8 @@ Data read_reference(std::string_view text, const std::string& name, Warnings* wa
     std::vector<Diagnostic> errors;
     Data data;
     std::vector<Vec3>& positions = data.positions;
-    std::vector<Vec3>& normals = data.normals;
-    std::vector<Vec2>& uvs = data.uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
+    auto& normals = data.normals;
+    auto& uvs = data.uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
     data.groups.push_back({"", {}, {}});
     std::size_t current = 0;
     long smoothing = 0;

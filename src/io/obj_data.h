@@ -12,6 +12,7 @@
 #include <string_view>
 #include <vector>
 
+#include "geometry/huge_pages.h"
 #include "shade/geometry.h"
 #include "shade/io.h"
 
@@ -146,15 +147,18 @@ inline std::optional<long> parse_int(std::string_view s) {
 /// The triangles that use one material, in file order ("" before any usemtl).
 struct Group {
     std::string material;
-    std::vector<IndexedCorner> corners; ///< 3 per triangle (polygons fan-triangulated)
-    std::vector<long> smoothing;        ///< per triangle, only when the file has `s` statements: 0 = off
+    // (On huge pages from the pool, as are the normals and uvs: freed after the meshes are built,
+    // they are what a first frame's buffers reuse, see geometry/huge_pages.h.)
+    shade::detail::HugeVector<IndexedCorner> corners; ///< 3 per triangle (polygons fan-triangulated)
+    shade::detail::HugeVector<long> smoothing;        ///< per triangle, only when the file has `s` statements: 0 = off
     bool operator==(const Group&) const = default;
 };
 
 /// A whole OBJ file's geometry. `uvs` are stored as (u, 1 - v): OBJ's v points up, shade's down.
 struct Data {
-    std::vector<Vec3> positions, normals;
-    std::vector<Vec2> uvs;
+    std::vector<Vec3> positions; // (a std::vector: build_mesh takes it)
+    shade::detail::HugeVector<Vec3> normals;
+    shade::detail::HugeVector<Vec2> uvs;
     std::vector<Group> groups; ///< in order of first use, empty ones removed
     std::vector<std::string> mtllibs;
     bool smoothing_groups = false; ///< the file has `s` statements: they, not the crease angle, decide

@@ -1653,7 +1653,11 @@ void Frame::resolve(const Rect& r, const Rasterizer::State::Tile& buf) const {
 } // namespace
 
 Rasterizer::Rasterizer() : state_(std::make_unique<State>()) {}
-Rasterizer::~Rasterizer() = default;
+Rasterizer::~Rasterizer() {
+    // Its buffers go to the pool of huge mappings; nothing there is likely to be reused soon.
+    state_.reset();
+    detail::HugePool::get().trim();
+}
 Rasterizer::Rasterizer(Rasterizer&&) noexcept = default;
 Rasterizer& Rasterizer::operator=(Rasterizer&&) noexcept = default;
 
