@@ -163,7 +163,7 @@ TEST(ImageIo, ExrLayers) {
 
 // A value image is not radiance: neither the sensor nor the radiance writer takes one (a
 // conversion added to either would make this file fail to compile).
-static_assert(!std::is_invocable_v<decltype(&develop), const ValueImage&, const SensorSettings&>);
+static_assert(!std::is_invocable_v<decltype(&develop), const ValueImage&, const SensorSettings&, bool>);
 static_assert(!std::is_invocable_v<decltype(&encode_image), const ValueImage&, const fs::path&, const SensorSettings&,
                                    const OutputOptions&>);
 static_assert(std::is_invocable_v<decltype(&encode_value_image), const ValueImage&, const fs::path&>);

@@ -1,7 +1,13 @@
 // The sensor: sRGB transfer (IEC 61966-2-1), tone curves and 8-bit quantisation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <random>
+
 #include "shade/image.h"
+
+#include "math/fast_math.h"
 
 using namespace shade;
 
@@ -128,4 +134,91 @@ TEST(Dither, UnbiasedAndDeterministic) {
     for (auto b : quantize8(img, true)) EXPECT_EQ(b, 255);
     img.values.assign(img.values.size(), 0.0f);
     for (auto b : quantize8(img, true)) EXPECT_EQ(b, 0);
+}
+
+// The arithmetic curves are their formulas, value for value (the clamp, Reinhard with and without
+// a white point, Narkowicz's ACES fit), NaN and negatives as 0 and infinity included.
+TEST(ToneMap, ArithmeticCurvesAreTheirFormulas) {
+    std::vector<float> xs = {0, 1e-30f, 1e-6f, 0.18f, 0.5f, 1, 1.0000001f, 3, 1e3f, 1e19f, 1e30f, 3e38f, INFINITY};
+    std::mt19937 g(5);
+    for (int i = 0; i < 2000; ++i) xs.push_back(std::exp2(std::uniform_real_distribution<float>(-20, 20)(g)));
+    const auto narkowicz = [](float x) {
+        const float y = x * 0.6f;
+        return std::clamp(y * (2.51f * y + 0.03f) / (y * (2.43f * y + 0.59f) + 0.14f), 0.0f, 1.0f);
+    };
+    for (const float white : {INFINITY, 4.0f})
+        for (const float x : xs) {
+            const float inv_w2 = std::isinf(white) ? 0.0f : 1 / (white * white);
+            const float reinhard = std::isinf(x) ? 1.0f : std::min(1.0f, x * (1 + x * inv_w2) / (1 + x));
+            EXPECT_EQ(curve(ToneMap::reinhard, x, white), reinhard) << x;
+            EXPECT_EQ(curve(ToneMap::reinhard, -x, white), 0.0f);
+        }
+    for (const float x : xs) {
+        EXPECT_EQ(curve(ToneMap::clamp, x), std::min(x, 1.0f)) << x;
+        const float aces = curve(ToneMap::aces, x), expect = narkowicz(x);
+        EXPECT_TRUE(aces == expect || (std::isnan(aces) && std::isnan(expect))) << x;
+    }
+    EXPECT_EQ(curve(ToneMap::aces, NAN), 0.0f);
+}
+
+namespace {
+// A film of every kind of value: ordinary, dark, bright, negative, NaN, infinite; coverage in and
+// out of [0, 1], zero included. 37 x 5: runs of eight pixels and a tail.
+Film awkward_film() {
+    Film f(37, 5);
+    f.alpha.resize(f.pixels.size());
+    std::mt19937 g(11);
+    std::uniform_real_distribution<float> u(0, 1);
+    const float odd[] = {-1, NAN, INFINITY, 1e30f, 0, 1e-8f};
+    for (std::size_t i = 0; i < f.pixels.size(); ++i) {
+        for (int k = 0; k < 3; ++k) f.pixels[i][k] = i % 7 == 3 ? odd[(i + k) % 6] : std::exp2(16 * u(g) - 10) * u(g);
+        f.alpha[i] = i % 5 == 1 ? 0.0f : 1.4f * u(g) - 0.2f;
+    }
+    return f;
+}
+} // namespace
+
+// develop runs eight pixels at a time; each value is the one a pixel alone gets through
+// `tonemap` and the sRGB encoding, bit for bit.
+TEST(Develop, EightWideIsOnePixelAtATime) {
+    const Film f = awkward_film();
+    for (auto t : {ToneMap::clamp, ToneMap::reinhard, ToneMap::aces, ToneMap::agx, ToneMap::neutral})
+        for (const bool alpha : {false, true}) {
+            SensorSettings s;
+            s.tonemap = t;
+            s.exposure = 0.75f;
+            s.white = 3;
+            const DisplayImage d = develop(f, s, alpha);
+            const int ch = alpha ? 4 : 3;
+            ASSERT_EQ(d.values.size(), f.pixels.size() * ch);
+            for (std::size_t i = 0; i < f.pixels.size(); ++i) {
+                Rgb c = f.pixels[i];
+                float a = std::clamp(f.alpha[i], 0.0f, 1.0f);
+                if (alpha) c = a > 0 ? c / a : Rgb{0, 0, 0};
+                const Rgb e = tonemap(s, c * std::exp2(s.exposure));
+                for (int k = 0; k < 3; ++k)
+                    ASSERT_EQ(d.values[ch * i + k], fast::srgb_encode(e[k]))
+                        << "tone map " << static_cast<int>(t) << " pixel " << i << " channel " << k;
+                if (alpha) ASSERT_EQ(d.values[ch * i + 3], a);
+            }
+        }
+}
+
+// develop8 is quantize8 of develop, byte for byte, dither included.
+TEST(Develop, EightBitsInOnePassAreQuantize8OfDevelop) {
+    const Film f = awkward_film();
+    Film opaque = f;
+    opaque.alpha.clear();
+    for (auto t : {ToneMap::clamp, ToneMap::aces, ToneMap::agx})
+        for (const bool dither : {false, true})
+            for (const bool alpha : {false, true}) {
+                SensorSettings s;
+                s.tonemap = t;
+                s.dither = dither;
+                s.exposure = -0.5f;
+                EXPECT_EQ(develop8(f, s, alpha), quantize8(develop(f, s, alpha), dither));
+                EXPECT_EQ(develop8(opaque, s, alpha), quantize8(develop(opaque, s, alpha), dither));
+            }
+    EXPECT_EQ(develop8(f, {}, true).size(), f.pixels.size() * 4);
+    EXPECT_EQ(develop8(f, {}, false).size(), f.pixels.size() * 3);
 }

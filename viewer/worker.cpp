@@ -17,12 +17,9 @@ double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std
 // Through the sensor as `shade render` writes a PNG without --alpha: coverage dropped (the film
 // is premultiplied over black), then developed and quantised to 8 bits.
 void develop_into(Frame& f, const SensorSettings& sensor) {
-    Film opaque = f.film;
-    opaque.alpha.clear();
-    const DisplayImage img = develop(opaque, sensor);
-    f.rgb = quantize8(img, sensor.dither);
-    f.width = img.width;
-    f.height = img.height;
+    f.rgb = develop8(f.film, sensor, false);
+    f.width = f.film.width;
+    f.height = f.film.height;
     f.sensor = sensor;
 }
 } // namespace

@@ -95,9 +95,15 @@ struct DisplayImage {
     int channels() const { return has_alpha ? 4 : 3; }
 };
 
-/// Film -> display image: 2^EV scale, tone curve, exact sRGB encoding. A film with coverage
-/// gives straight alpha (colour divided by coverage first).
-DisplayImage develop(const Film& film, const SensorSettings& s);
+/// Film -> display image: 2^EV scale, tone curve, the sRGB encoding (the fast one, within 2e-6 of
+/// srgb_encode). A film with coverage gives straight alpha (colour divided by coverage first),
+/// unless `alpha` is false: then the image is opaque, the film's colour as it is (premultiplied:
+/// over black).
+DisplayImage develop(const Film& film, const SensorSettings& s, bool alpha = true);
+/// quantize8(develop(film, s, alpha), s.dither), byte for byte, in one pass and without the
+/// image of floats between: what an 8-bit PNG or a JPEG is written from. 3 or 4 bytes per pixel
+/// (4 where the film has coverage and `alpha` is true).
+std::vector<std::uint8_t> develop8(const Film& film, const SensorSettings& s, bool alpha = true);
 
 /// Quantise to 8 bits per channel (round to nearest, with triangular dither when asked; 0 and
 /// 1 stay exact). The dither is a hash of pixel and channel: the same image gives the same bytes.

@@ -31,8 +31,9 @@ void sink_to_string(void* ctx, void* data, int size) {
     static_cast<std::string*>(ctx)->append(static_cast<char*>(data), size);
 }
 
-// PNG through libpng, 8 or 16 bits per channel, RGB or RGBA (16-bit samples are big-endian).
-std::string encode_png(const DisplayImage& img, int bits, bool dither) {
+// PNG through libpng of `samples`: 8 or 16 bits per channel (16-bit samples big-endian), 3 or 4
+// channels (RGB or RGBA), rows top first.
+std::string encode_png(int width, int height, int channels, int bits, const std::uint8_t* samples) {
     std::string out;
     png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     png_infop info = png ? png_create_info_struct(png) : nullptr;
@@ -40,20 +41,9 @@ std::string encode_png(const DisplayImage& img, int bits, bool dither) {
         png_destroy_write_struct(&png, &info);
         throw IoError("PNG encoding failed: out of memory");
     }
-    std::vector<std::uint8_t> bytes;
-    if (bits == 16) {
-        const std::vector<std::uint16_t> q = quantize16(img, dither);
-        bytes.resize(q.size() * 2);
-        for (std::size_t i = 0; i < q.size(); ++i) {
-            bytes[2 * i] = static_cast<std::uint8_t>(q[i] >> 8);
-            bytes[2 * i + 1] = static_cast<std::uint8_t>(q[i] & 0xFF);
-        }
-    } else {
-        bytes = quantize8(img, dither);
-    }
-    const std::size_t row = static_cast<std::size_t>(img.width) * img.channels() * (bits / 8);
-    std::vector<png_bytep> rows(img.height);
-    for (int y = 0; y < img.height; ++y) rows[y] = bytes.data() + row * y;
+    const std::size_t row = static_cast<std::size_t>(width) * channels * (bits / 8);
+    std::vector<png_bytep> rows(height);
+    for (int y = 0; y < height; ++y) rows[y] = const_cast<png_bytep>(samples + row * y);
     if (setjmp(png_jmpbuf(png))) {
         png_destroy_write_struct(&png, &info);
         throw IoError("PNG encoding failed");
@@ -64,7 +54,7 @@ std::string encode_png(const DisplayImage& img, int bits, bool dither) {
             static_cast<std::string*>(png_get_io_ptr(p))->append(reinterpret_cast<char*>(data), n);
         },
         nullptr);
-    png_set_IHDR(png, info, img.width, img.height, bits, img.has_alpha ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
+    png_set_IHDR(png, info, width, height, bits, channels == 4 ? PNG_COLOR_TYPE_RGBA : PNG_COLOR_TYPE_RGB,
                  PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_set_sRGB(png, info, PNG_sRGB_INTENT_PERCEPTUAL);
     // Speed over the last percent of size (docs/performance.md#writing-png): zlib level 1 with
@@ -79,6 +69,25 @@ std::string encode_png(const DisplayImage& img, int bits, bool dither) {
     return out;
 }
 
+std::string encode_png(const DisplayImage& img, int bits, bool dither) {
+    if (bits != 16) return encode_png(img.width, img.height, img.channels(), 8, quantize8(img, dither).data());
+    const std::vector<std::uint16_t> q = quantize16(img, dither);
+    std::vector<std::uint8_t> bytes(q.size() * 2);
+    for (std::size_t i = 0; i < q.size(); ++i) {
+        bytes[2 * i] = static_cast<std::uint8_t>(q[i] >> 8);
+        bytes[2 * i + 1] = static_cast<std::uint8_t>(q[i] & 0xFF);
+    }
+    return encode_png(img.width, img.height, img.channels(), 16, bytes.data());
+}
+
+// JPEG of 8-bit RGB samples, rows top first.
+std::string encode_jpeg(int width, int height, const std::uint8_t* rgb, int quality) {
+    std::string out;
+    if (!stbi_write_jpg_to_func(sink_to_string, &out, width, height, 3, rgb, quality))
+        throw IoError("JPEG encoding failed");
+    return out;
+}
+
 std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
     if (img.has_alpha) { // JPEG has no alpha: drop it
         std::vector<float> rgb;
@@ -88,11 +97,7 @@ std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
         img.values = std::move(rgb);
         img.has_alpha = false;
     }
-    const std::vector<std::uint8_t> q = quantize8(img, dither);
-    std::string out;
-    if (!stbi_write_jpg_to_func(sink_to_string, &out, img.width, img.height, 3, q.data(), quality))
-        throw IoError("JPEG encoding failed");
-    return out;
+    return encode_jpeg(img.width, img.height, quantize8(img, dither).data(), quality);
 }
 
 // Radiance HDR of the three channels `at(i)` gives for pixel i (RGBE: negatives as 0).
@@ -251,10 +256,15 @@ std::string encode_image(const Film& film, const std::filesystem::path& path, co
                          const OutputOptions& output) {
     const std::string ext = lower_extension(path);
     if (ext == ".png" || ext == ".jpg" || ext == ".jpeg") { // display formats: through the sensor
-        if (output.alpha) return encode_display_image(develop(film, sensor), path, output, sensor.dither);
-        Film opaque = film;
-        opaque.alpha.clear();
-        return encode_display_image(develop(opaque, sensor), path, output, sensor.dither);
+        const bool png = ext == ".png", alpha = output.alpha && !film.alpha.empty();
+        // 8 bits (an 8-bit PNG, a JPEG without alpha) developed and quantised in one pass; the
+        // same bytes as through the display image.
+        if (png ? output.png_bits != 16 : !alpha) {
+            const std::vector<std::uint8_t> q = develop8(film, sensor, alpha);
+            return png ? encode_png(film.width, film.height, alpha ? 4 : 3, 8, q.data())
+                       : encode_jpeg(film.width, film.height, q.data(), std::clamp(output.jpeg_quality, 1, 100));
+        }
+        return encode_display_image(develop(film, sensor, output.alpha), path, output, sensor.dither);
     }
     std::string bytes;
     try {
