@@ -1,13 +1,17 @@
-// A hint for the large buffers a model load fills (internal to the library): back them with 2 MB
-// pages where the kernel offers them (transparent huge pages in "madvise" mode). Touching fresh
-// memory 4 KB at a time costs a page fault per page, and on a virtual machine a fault costs tens
-// of microseconds: the 150 MB a million-triangle OBJ load writes took about 0.4 s in faults
-// alone, 2 MB pages take a few milliseconds (docs/models.md#obj).
+// The large buffers of a model load and of a frame (internal to the library): 2 MB-aligned
+// mappings, prefaulted in batches, reused within the process (HugePool), and backed by 2 MB pages
+// only on request (SHADE_HUGE_PAGES=1). First touch of fresh memory is what a cold frame and a
+// load spend most on. Which page size costs less depends on the machine (docs/performance.md,
+// "Fresh memory"): on the VM of an earlier session a 4 KB fault cost tens of microseconds and
+// 2 MB pages saved 0.4 s of a million-triangle load; on this project's VM now (free-page
+// reporting to the host, lazily initialised guest memory) a fresh 2 MB page costs 2-3 ms after
+// the machine has been idle a few seconds, and 4 KB pages make a cold raster-1m frame 2-3x faster.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <memory_resource>
 #include <mutex>
 #include <new>
@@ -15,25 +19,54 @@
 
 #include <sys/mman.h>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 namespace shade::detail {
 
 inline constexpr std::size_t kHugePage = std::size_t{2} << 20;
 /// n rounded up to a whole number of huge pages.
 constexpr std::size_t round_up_huge(std::size_t n) { return (n + kHugePage - 1) & ~(kHugePage - 1); }
 
-/// Advises huge pages for the whole 2 MB-aligned pages inside [p, p + bytes) (none in a buffer
-/// under 2 MB, and never memory outside the buffer), then prefaults the buffer's whole pages in
-/// one call instead of one fault per page; call it before the memory is first touched. Only
-/// hints: nothing changes where the kernel declines (or predates MADV_POPULATE_WRITE, 5.14).
+/// Whether large buffers are advised for 2 MB pages (MADV_HUGEPAGE, for transparent huge pages
+/// in "madvise" mode): only when the environment says SHADE_HUGE_PAGES=1 (read once).
+inline bool huge_pages_wanted() {
+    static const bool wanted = [] {
+        const char* e = std::getenv("SHADE_HUGE_PAGES");
+        return e && e[0] == '1' && e[1] == 0;
+    }();
+    return wanted;
+}
+
+/// Prefaults the whole pages inside [p, p + bytes) for writing, in calls of 4 MB over the
+/// threads (the kernel's page allocation and zeroing, split; one call instead of a fault per
+/// page). Call it before the memory is first touched. Only a hint: nothing happens where the
+/// kernel predates MADV_POPULATE_WRITE (5.14).
+inline void populate(const void* p, std::size_t bytes) {
+#ifdef MADV_POPULATE_WRITE
+    constexpr std::uintptr_t kPage = 4096, kPiece = std::uintptr_t{4} << 20;
+    const auto a = reinterpret_cast<std::uintptr_t>(p);
+    const std::uintptr_t first = (a + kPage - 1) & ~(kPage - 1), last = (a + bytes) & ~(kPage - 1);
+    if (last <= first) return;
+    tbb::parallel_for(tbb::blocked_range<std::uintptr_t>(0, (last - first + kPiece - 1) / kPiece, 1),
+                      [&](const auto& r) {
+                          const std::uintptr_t from = first + r.begin() * kPiece;
+                          const std::uintptr_t to = std::min(last, first + r.end() * kPiece);
+                          ::madvise(reinterpret_cast<void*>(from), to - from, MADV_POPULATE_WRITE);
+                      });
+#else
+    (void)p, (void)bytes;
+#endif
+}
+
+/// Advises huge pages (where wanted, huge_pages_wanted) for the whole 2 MB-aligned pages inside
+/// [p, p + bytes) (none in a buffer under 2 MB, and never memory outside the buffer), then
+/// prefaults the buffer (populate); call it before the memory is first touched. Only hints.
 inline void advise_huge_pages(const void* p, std::size_t bytes) {
     const auto a = reinterpret_cast<std::uintptr_t>(p);
     const std::uintptr_t first = round_up_huge(a), last = (a + bytes) & ~(kHugePage - 1);
-    if (last > first) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
-#ifdef MADV_POPULATE_WRITE
-    constexpr std::uintptr_t kPage = 4096;
-    const std::uintptr_t pf = (a + kPage - 1) & ~(kPage - 1), pl = (a + bytes) & ~(kPage - 1);
-    if (pl > pf) ::madvise(reinterpret_cast<void*>(pf), pl - pf, MADV_POPULATE_WRITE);
-#endif
+    if (last > first && huge_pages_wanted()) ::madvise(reinterpret_cast<void*>(first), last - first, MADV_HUGEPAGE);
+    populate(p, bytes);
 }
 
 /// `v` with room for `n` elements, on huge pages where that applies (see advise_huge_pages).
@@ -49,7 +82,8 @@ template <class T, class A> void resize_huge(std::vector<T, A>& v, std::size_t n
     v.resize(n);
 }
 
-// Fresh 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages.
+// Fresh 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages
+// where wanted.
 inline std::byte* map_fresh_huge(std::size_t size) {
     void* p = ::mmap(nullptr, size + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) throw std::bad_alloc();
@@ -59,7 +93,7 @@ inline std::byte* map_fresh_huge(std::size_t size) {
     auto* base = reinterpret_cast<std::byte*>(round_up_huge(reinterpret_cast<std::uintptr_t>(raw)));
     if (base > raw) ::munmap(raw, static_cast<std::size_t>(base - raw));
     ::munmap(base + size, static_cast<std::size_t>(raw + size + kHugePage - (base + size)));
-    ::madvise(base, size, MADV_HUGEPAGE);
+    if (huge_pages_wanted()) ::madvise(base, size, MADV_HUGEPAGE);
     return base;
 }
 
