@@ -42,7 +42,7 @@ struct MeshCorner {
 /// `tangents` for normal maps: the area-weighted sum of its triangles' dP/du, orthogonalised
 /// against the normal, and the sign that turns cross(n, t) into texture "up" (Lengyel 2001).
 /// Degenerate (zero-area) triangles are dropped. Precondition: indices are in range.
-Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle);
+Mesh build_mesh(std::span<const Vec3> positions, const std::vector<MeshCorner>& corners, float crease_angle);
 
 /// A triangle corner by index into separate attribute arrays, as OBJ stores them: `uv` and
 /// `normal` are -1 where the source gave none.
@@ -57,7 +57,7 @@ struct IndexedCorner {
 /// matched against the first vertex made at their position, and only the others go through a
 /// hash table. Corners without a normal take the value-based path. Precondition: indices are
 /// in range.
-Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
+Mesh build_mesh(std::span<const Vec3> positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
                 std::span<const IndexedCorner> corners, float crease_angle);
 
 /// Default crease angle for generated normals: 60 degrees (docs/scene-format.md).

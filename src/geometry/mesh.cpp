@@ -97,7 +97,7 @@ void generate_tangents(Mesh& m) {
 }
 } // namespace
 
-Mesh build_mesh(const std::vector<Vec3>& positions, const std::vector<MeshCorner>& corners, float crease_angle) {
+Mesh build_mesh(std::span<const Vec3> positions, const std::vector<MeshCorner>& corners, float crease_angle) {
     const std::size_t tri_count = corners.size() / 3;
     std::vector<Vec3> face_normal;
     std::vector<std::uint32_t> faces; // indices of non-degenerate triangles
@@ -224,10 +224,12 @@ constexpr std::size_t kPartTriangles = std::size_t{1} << 18;
 
 // The vertices made so far: the first at each position (in the range lo..lo + range), the
 // indices it was made from, and the others by value in a hash table.
+// (Its arrays, and a part's position indices, on the pool of huge_pages.h: freed when the mesh is
+// built, they are memory the first frame reuses.)
 struct VertexTable {
     std::uint32_t lo = 0;
-    std::vector<std::uint32_t> first;
-    std::vector<Source> source;
+    detail::HugeVector<std::uint32_t> first;
+    detail::HugeVector<Source> source;
     std::unordered_map<VertexKey, std::uint32_t, VertexKeyHash> others;
     bool has_uvs = false;
     VertexTable() = default;
@@ -238,7 +240,7 @@ struct VertexTable {
 struct Part {
     VertexTable table;
     Mesh mesh;
-    std::vector<std::uint32_t> position;
+    detail::HugeVector<std::uint32_t> position;
     void reserve(std::size_t n) {
         detail::reserve_huge(mesh.positions, n);
         detail::reserve_huge(mesh.normals, n);
@@ -250,7 +252,7 @@ struct Part {
     // vertex at p when made from the same indices or of the same value, else the one of this
     // value from the hash table, else a new one.
     template <class Value>
-    std::uint32_t vertex(std::uint32_t p, Source src, const std::vector<Vec3>& positions, const Value& value) {
+    std::uint32_t vertex(std::uint32_t p, Source src, std::span<const Vec3> positions, const Value& value) {
         std::uint32_t& at = table.first[p - table.lo];
         if (at != kNone && src.normal >= 0 && table.source[at] == src) return at;
         const Vertex v = value();
@@ -282,7 +284,7 @@ struct Part {
 };
 } // namespace
 
-Mesh build_mesh(const std::vector<Vec3>& positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
+Mesh build_mesh(std::span<const Vec3> positions, std::span<const Vec3> normals, std::span<const Vec2> uvs,
                 std::span<const IndexedCorner> corners, float crease_angle) {
     const bool has_uvs = std::any_of(corners.begin(), corners.end(), [](const IndexedCorner& c) { return c.uv >= 0; });
     if (!std::all_of(corners.begin(), corners.end(), [](const IndexedCorner& c) { return c.normal >= 0; })) {

@@ -96,7 +96,7 @@ std::string rest_of_line(std::string_view line, const Token& keyword) {
 // normals of the faces around their position in the same group; faces in group 0 stay flat.
 // Returns the corners of `g` by value, for build_mesh.
 std::vector<MeshCorner> smoothed_corners(const obj::Data& d, const obj::Group& g) {
-    const std::vector<Vec3>& positions = d.positions;
+    const auto& positions = d.positions;
     // Sums over every group of the file, so smoothing crosses material boundaries.
     std::map<std::pair<std::uint32_t, long>, Vec3> sums;
     const auto face_normal = [&](const IndexedCorner* c, int k, Vec3& n, float& angle) {
@@ -153,7 +153,7 @@ namespace obj {
 Data read_reference(std::string_view text, const std::string& name, Warnings* warnings) {
     std::vector<Diagnostic> errors;
     Data data;
-    std::vector<Vec3>& positions = data.positions;
+    auto& positions = data.positions;
     auto& normals = data.normals;
     auto& uvs = data.uvs; // OBJ's v points up; shade's (glTF's) down: stored as (u, 1 - v)
     data.groups.push_back({"", {}, {}});

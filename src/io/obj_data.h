@@ -156,8 +156,7 @@ struct Group {
 
 /// A whole OBJ file's geometry. `uvs` are stored as (u, 1 - v): OBJ's v points up, shade's down.
 struct Data {
-    std::vector<Vec3> positions; // (a std::vector: build_mesh takes it)
-    shade::detail::HugeVector<Vec3> normals;
+    shade::detail::HugeVector<Vec3> positions, normals;
     shade::detail::HugeVector<Vec2> uvs;
     std::vector<Group> groups; ///< in order of first use, empty ones removed
     std::vector<std::string> mtllibs;
