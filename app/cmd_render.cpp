@@ -142,11 +142,14 @@ class RenderCommand final : public Command {
         const auto t0 = Clock::now();
         std::string work;
         shade::Film film;
+        // The rasterizer's buffers are freed when this command is done, not inside the frame's
+        // time (giving 100 MB back to the system takes a few milliseconds).
+        shade::Rasterizer raster;
         const bool tiles = shade::app::cluster_distributed() && options.renderer != shade::Renderer::path;
         on_every_rank([&] {
             shade::RenderOptions part = options;
             if (tiles) part.tile_stride = shade::app::cluster_size(), part.tile_offset = rank;
-            film = render_film(scene, part, progress, work, nullptr, true);
+            film = render_film(scene, part, progress, work, nullptr, true, &raster);
         });
         if (tiles) gather_tiles(film);
         if (rank != 0) return kExitOk;

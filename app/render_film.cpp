@@ -164,7 +164,7 @@ shade::Film render_path_job(const shade::Scene& scene, const shade::RenderOption
 // summary. `variance` (path tracer only) receives the variance of the mean per pixel.
 // With `job`, the path tracer splits its samples over the ranks of an MPI job.
 shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o, Progress& progress, std::string& work,
-                        shade::ValueImage* variance, bool job) {
+                        shade::ValueImage* variance, bool job, shade::Rasterizer* raster) {
     const auto t0 = std::chrono::steady_clock::now();
     const shade::ProgressFn report = [&](float f) { progress(f); };
     if (o.renderer == shade::Renderer::path)
@@ -182,7 +182,9 @@ shade::Film render_film(const shade::Scene& scene, const shade::RenderOptions& o
     }
     work =
         std::string(shade::kShadingNames[static_cast<int>(o.shading)]) + " shading, " + std::to_string(o.spp) + " spp";
-    return shade::render_raster(scene, o, report);
+    if (!raster) return shade::render_raster(scene, o, report);
+    raster->render(scene, o, report);
+    return raster->release_film();
 }
 
 // Rank 0 takes the other ranks' tiles of a frame rendered in parts (RenderOptions::tile_stride):
