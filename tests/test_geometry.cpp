@@ -169,7 +169,7 @@ TEST(HugePages, AllocatorGivesAlignedMemoryFromOneMegabyteAndOrdinaryMemoryBelow
     EXPECT_EQ(big[2'999'999], 2'999'999.0f);
     EXPECT_EQ(big[4'999'999], -1.0f);
     big.clear();
-    big.shrink_to_fit(); // unmapped
+    big.shrink_to_fit(); // back to the pool
     detail::HugeVector<int> small(100, 7);
     EXPECT_EQ(small[99], 7);
     EXPECT_EQ(detail::HugePageAllocator<int>::mapped(100), 0u);                         // the ordinary allocator
@@ -191,7 +191,21 @@ TEST(HugePages, PoolReusesWhatWasFreedSplittingAndJoiningBlocks) {
     EXPECT_EQ(c, a + kPage);
     EXPECT_EQ(pool.kept(), 0u);
     pool.give(c, 3 * kPage);
-    pool.give(b, kPage); // joined to its neighbour: one block of four pages again
+    pool.give(b, kPage); // joined to the block after it: one block of four pages again
+    EXPECT_EQ(pool.take(4 * kPage), a);
+    pool.give(a, 4 * kPage);
+    // Joined to the block before, and to both at once: taken as 1, 1 and 2 pages, given back as
+    // the first, the last (apart), the second (after the first), then the third (between).
+    std::byte* const p0 = pool.take(kPage);
+    std::byte* const p1 = pool.take(kPage);
+    std::byte* const p2 = pool.take(2 * kPage);
+    ASSERT_EQ(p1, p0 + kPage);
+    ASSERT_EQ(p2, p0 + 2 * kPage);
+    pool.give(p0, kPage);
+    pool.give(p2 + kPage, kPage); // (the second page of p2)
+    pool.give(p1, kPage);         // after p0
+    pool.give(p2, kPage);         // between p1 and the last page: all four joined
+    EXPECT_EQ(pool.kept(), 4 * kPage);
     EXPECT_EQ(pool.take(4 * kPage), a);
     pool.give(a, 4 * kPage);
     // A larger request than any kept block: fresh memory, unless the caller takes less.

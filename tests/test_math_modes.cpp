@@ -28,11 +28,22 @@ double psnr_fast_vs_exact(const Scene& scene, RenderOptions opt) {
 }
 
 TEST(MathModes, GalleryFastEqualsExactAbove60dB) {
+    // Some gallery scenes use ../shared/assets (models, environment maps): without it they are
+    // skipped, the others still compared.
+    const bool have_assets = std::filesystem::exists(SHADE_ASSETS);
     int scenes = 0, differing = 0;
     for (const auto& entry : std::filesystem::directory_iterator(kGallery)) {
         if (entry.path().extension() != ".json") continue;
         RenderOptions opt;
-        const Scene scene = load_scene(entry.path(), opt);
+        Scene scene;
+        try {
+            scene = load_scene(entry.path(), opt);
+        } catch (const std::exception& e) {
+            if (have_assets) throw;
+            std::printf("%-24s skipped: the shared assets are not at %s (%s)\n", entry.path().stem().string().c_str(),
+                        SHADE_ASSETS, e.what());
+            continue;
+        }
         // Small and quick: about 64 pixels high, one sample, few shadow samples.
         opt.width = std::max(8, 64 * opt.width / opt.height);
         opt.height = 64;
@@ -50,7 +61,7 @@ TEST(MathModes, GalleryFastEqualsExactAbove60dB) {
         }
         ++scenes;
     }
-    EXPECT_GE(scenes, 10);
+    EXPECT_GE(scenes, have_assets ? 10 : 8);
     // The switch takes effect: some pictures differ (by less than the bound).
     EXPECT_GT(differing, 0);
 }

@@ -163,16 +163,17 @@ TEST(ToneMap, ArithmeticCurvesAreTheirFormulas) {
 
 namespace {
 // A film of every kind of value: ordinary, dark, bright, negative, NaN, infinite; coverage in and
-// out of [0, 1], zero included. 37 x 5: runs of eight pixels and a tail.
-Film awkward_film() {
-    Film f(37, 5);
+// out of [0, 1], zero and NaN included. 37 x 5: runs of eight pixels and a tail; 131 x 127: more
+// than one run per thread (16384 pixels), each with a tail.
+Film awkward_film(int w = 37, int h = 5) {
+    Film f(w, h);
     f.alpha.resize(f.pixels.size());
     std::mt19937 g(11);
     std::uniform_real_distribution<float> u(0, 1);
     const float odd[] = {-1, NAN, INFINITY, 1e30f, 0, 1e-8f};
     for (std::size_t i = 0; i < f.pixels.size(); ++i) {
         for (int k = 0; k < 3; ++k) f.pixels[i][k] = i % 7 == 3 ? odd[(i + k) % 6] : std::exp2(16 * u(g) - 10) * u(g);
-        f.alpha[i] = i % 5 == 1 ? 0.0f : 1.4f * u(g) - 0.2f;
+        f.alpha[i] = i % 5 == 1 ? 0.0f : i % 11 == 4 ? NAN : 1.4f * u(g) - 0.2f;
     }
     return f;
 }
@@ -181,35 +182,35 @@ Film awkward_film() {
 // develop runs eight pixels at a time; each value is the one a pixel alone gets through
 // `tonemap` and the sRGB encoding, bit for bit.
 TEST(Develop, EightWideIsOnePixelAtATime) {
-    const Film f = awkward_film();
-    for (auto t : {ToneMap::clamp, ToneMap::reinhard, ToneMap::aces, ToneMap::agx, ToneMap::neutral})
-        for (const bool alpha : {false, true}) {
-            SensorSettings s;
-            s.tonemap = t;
-            s.exposure = 0.75f;
-            s.white = 3;
-            const DisplayImage d = develop(f, s, alpha);
-            const int ch = alpha ? 4 : 3;
-            ASSERT_EQ(d.values.size(), f.pixels.size() * ch);
-            for (std::size_t i = 0; i < f.pixels.size(); ++i) {
-                Rgb c = f.pixels[i];
-                float a = std::clamp(f.alpha[i], 0.0f, 1.0f);
-                if (alpha) c = a > 0 ? c / a : Rgb{0, 0, 0};
-                const Rgb e = tonemap(s, c * std::exp2(s.exposure));
-                for (int k = 0; k < 3; ++k)
-                    ASSERT_EQ(d.values[ch * i + k], fast::srgb_encode(e[k]))
-                        << "tone map " << static_cast<int>(t) << " pixel " << i << " channel " << k;
-                if (alpha) ASSERT_EQ(d.values[ch * i + 3], a);
+    for (const Film& f : {awkward_film(), awkward_film(131, 127)})
+        for (auto t : {ToneMap::clamp, ToneMap::reinhard, ToneMap::aces, ToneMap::agx, ToneMap::neutral})
+            for (const bool alpha : {false, true}) {
+                SensorSettings s;
+                s.tonemap = t;
+                s.exposure = 0.75f;
+                s.white = 3;
+                const DisplayImage d = develop(f, s, alpha);
+                const int ch = alpha ? 4 : 3;
+                ASSERT_EQ(d.values.size(), f.pixels.size() * ch);
+                for (std::size_t i = 0; i < f.pixels.size(); ++i) {
+                    Rgb c = f.pixels[i];
+                    const float a = f.alpha[i] > 0 ? std::min(f.alpha[i], 1.0f) : 0.0f; // NaN: none
+                    if (alpha) c = a > 0 ? c / a : Rgb{0, 0, 0};
+                    const Rgb e = tonemap(s, c * std::exp2(s.exposure));
+                    for (int k = 0; k < 3; ++k)
+                        ASSERT_EQ(d.values[ch * i + k], fast::srgb_encode(e[k]))
+                            << "tone map " << static_cast<int>(t) << " pixel " << i << " channel " << k;
+                    if (alpha) ASSERT_EQ(d.values[ch * i + 3], a);
+                }
             }
-        }
 }
 
 // develop8 is quantize8 of develop, byte for byte, dither included.
 TEST(Develop, EightBitsInOnePassAreQuantize8OfDevelop) {
-    const Film f = awkward_film();
+    const Film f = awkward_film(131, 127);
     Film opaque = f;
     opaque.alpha.clear();
-    for (auto t : {ToneMap::clamp, ToneMap::aces, ToneMap::agx})
+    for (auto t : {ToneMap::clamp, ToneMap::reinhard, ToneMap::aces, ToneMap::agx, ToneMap::neutral})
         for (const bool dither : {false, true})
             for (const bool alpha : {false, true}) {
                 SensorSettings s;

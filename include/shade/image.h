@@ -101,8 +101,8 @@ struct DisplayImage {
 /// over black).
 DisplayImage develop(const Film& film, const SensorSettings& s, bool alpha = true);
 /// quantize8(develop(film, s, alpha), s.dither), byte for byte, in one pass and without the
-/// image of floats between: what an 8-bit PNG or a JPEG is written from. 3 or 4 bytes per pixel
-/// (4 where the film has coverage and `alpha` is true).
+/// image of floats between: what an 8-bit PNG, or a JPEG without alpha, is written from. 3 or 4
+/// bytes per pixel (4 where the film has coverage and `alpha` is true). NaN coverage counts as 0.
 std::vector<std::uint8_t> develop8(const Film& film, const SensorSettings& s, bool alpha = true);
 
 /// Quantise to 8 bits per channel (round to nearest, with triangular dither when asked; 0 and

@@ -106,6 +106,10 @@ inline std::byte* map_fresh_huge(std::size_t size) {
 class HugePool {
   public:
     static constexpr std::size_t kLimit = std::size_t{512} << 20;
+    HugePool() = default;
+    HugePool(const HugePool&) = delete;
+    HugePool& operator=(const HugePool&) = delete;
+    ~HugePool() { trim(); } // (the process's pool is never destroyed)
     /// The process's pool (never destroyed, so that buffers freed during exit still find it).
     static HugePool& get() {
         static HugePool* const pool = new HugePool;
@@ -201,9 +205,10 @@ inline std::byte* map_huge(std::size_t size) { return HugePool::get().take(size)
 inline void unmap_huge(std::byte* p, std::size_t size) noexcept { HugePool::get().give(p, size); }
 
 /// An allocator for large arrays that are filled right after they are allocated (a frame's
-/// buffers): from 1 MB on, 2 MB-aligned memory advised for huge pages (the whole array, not only
-/// the aligned pages inside it as with reserve_huge), given back to the pool when freed (so the
-/// next large array may reuse its pages); smaller arrays come from the ordinary allocator.
+/// buffers): from 1 MB on, 2 MB-aligned memory from the pool (advised for huge pages where wanted:
+/// the whole array, not only the aligned pages inside it as with reserve_huge), given back to the
+/// pool when freed (so the next large array may reuse its pages); smaller arrays come from the
+/// ordinary allocator. It does not prefault: use reserve_huge or resize_huge for that.
 template <class T> struct HugePageAllocator {
     using value_type = T;
     HugePageAllocator() = default;

@@ -339,9 +339,9 @@ Mesh build_mesh(std::span<const Vec3> positions, std::span<const Vec3> normals, 
                 }));
             }
         }
-        if (k > 0) { // the merge needs the parts' source and position only
-            part.table.first = {};
-            part.table.others = {};
+        if (k > 0) { // the merge needs the parts' source and position only (freed: `= {}` would keep the memory)
+            decltype(part.table.first)().swap(part.table.first);
+            decltype(part.table.others)().swap(part.table.others);
         }
     });
     Part& whole = parts[0];

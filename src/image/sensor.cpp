@@ -27,6 +27,14 @@ using simd::f32x8;
 template <class F> [[gnu::always_inline]] inline F clamp_like_std(F v, float lo, float hi) { // std::clamp
     return select(v < lo, broadcast<F>(lo), select(hi < v, broadcast<F>(hi), v));
 }
+// v, with negatives and NaN as 0: the tone curves' input.
+template <class F> [[gnu::always_inline]] inline F positive_or_zero(F v) {
+    return select(v > 0.0f, v, broadcast<F>(0));
+}
+// v clamped to [0, 1], NaN as 0: a coverage, or a display value before quantisation.
+template <class F> [[gnu::always_inline]] inline F clamp01(F v) {
+    return select(v > 0.0f, select(v < 1.0f, v, broadcast<F>(1)), broadcast<F>(0));
+}
 template <class F> [[gnu::always_inline]] inline F curve_narkowicz(F x) {
     // Narkowicz 2015; his input scale of 0.6 matches the ACES reference at mid-grey.
     const F y = x * 0.6f;
@@ -41,7 +49,7 @@ template <class F> [[gnu::always_inline]] inline F curve_reinhard(F x, float inv
 template <class F> [[gnu::always_inline]] inline void arithmetic_curve(const SensorSettings& s, F (&c)[3]) {
     const float inv_w2 = std::isinf(s.white) ? 0.0f : 1 / (s.white * s.white);
     for (F& v : c) {
-        v = select(v > 0.0f, v, broadcast<F>(0)); // negatives and NaN
+        v = positive_or_zero(v);
         if (s.tonemap == ToneMap::clamp)
             v = select(v < 1.0f, v, broadcast<F>(1)); // std::min(v, 1): v is no NaN now
         else if (s.tonemap == ToneMap::reinhard)
@@ -118,9 +126,9 @@ template <class U> [[gnu::always_inline]] inline auto tpdf(U index) {
 
 // A display value quantised to 0..max (with the dither of its index), before the conversion to
 // the integer type: floor(v max + 1/2 + noise), clamped; the noise only strictly inside (0, 1),
-// so black and white stay exact.
+// so black and white stay exact; NaN gives 0.
 template <class F, class U> [[gnu::always_inline]] inline F quantize_value(F v, U index, float max, bool dither) {
-    v = clamp_like_std(v, 0.0f, 1.0f);
+    v = clamp01(v);
     F q = v * max + 0.5f;
     if (dither) q = q + select((v > 0.0f) & (v < 1.0f), tpdf(index), broadcast<F>(0));
     if constexpr (std::is_same_v<F, f32x8>) // q > -1: truncation is the floor wherever the clamp keeps it
@@ -147,8 +155,7 @@ Rgb tonemap(const SensorSettings& s, Rgb c) {
         arithmetic_curve(s, v);
         return {v[0], v[1], v[2]};
     }
-    for (int i = 0; i < 3; ++i)
-        if (!(c[i] > 0)) c[i] = 0; // negatives and NaN
+    for (int i = 0; i < 3; ++i) c[i] = positive_or_zero(c[i]);
     if (s.tonemap == ToneMap::agx) return curve_agx(min(c, Rgb{1e30f, 1e30f, 1e30f}));
     return min(curve_neutral(min(c, Rgb{1e30f, 1e30f, 1e30f})), Rgb{1, 1, 1});
 }
@@ -173,7 +180,7 @@ struct DevelopRun {
 // The pixel's colour and alpha before the curve (F: one pixel or eight).
 template <class F> [[gnu::always_inline]] inline void expose(const DevelopRun& job, F (&c)[3], F& a) {
     if (job.alpha) {
-        a = clamp_like_std(a, 0.0f, 1.0f);
+        a = clamp01(a);         // NaN coverage: none
         const F inv = 1.0f / a; // (as Rgb / float: a multiplication by the reciprocal)
         for (F& v : c) v = select(a > 0.0f, v * inv, broadcast<F>(0)); // straight alpha
     }

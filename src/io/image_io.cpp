@@ -69,17 +69,6 @@ std::string encode_png(int width, int height, int channels, int bits, const std:
     return out;
 }
 
-std::string encode_png(const DisplayImage& img, int bits, bool dither) {
-    if (bits != 16) return encode_png(img.width, img.height, img.channels(), 8, quantize8(img, dither).data());
-    const std::vector<std::uint16_t> q = quantize16(img, dither);
-    std::vector<std::uint8_t> bytes(q.size() * 2);
-    for (std::size_t i = 0; i < q.size(); ++i) {
-        bytes[2 * i] = static_cast<std::uint8_t>(q[i] >> 8);
-        bytes[2 * i + 1] = static_cast<std::uint8_t>(q[i] & 0xFF);
-    }
-    return encode_png(img.width, img.height, img.channels(), 16, bytes.data());
-}
-
 // JPEG of 8-bit RGB samples, rows top first.
 std::string encode_jpeg(int width, int height, const std::uint8_t* rgb, int quality) {
     std::string out;
@@ -88,16 +77,11 @@ std::string encode_jpeg(int width, int height, const std::uint8_t* rgb, int qual
     return out;
 }
 
-std::string encode_jpeg(DisplayImage img, bool dither, int quality) {
-    if (img.has_alpha) { // JPEG has no alpha: drop it
-        std::vector<float> rgb;
-        rgb.reserve(img.values.size() / 4 * 3);
-        for (std::size_t i = 0; i < img.values.size(); i += 4)
-            rgb.insert(rgb.end(), img.values.begin() + i, img.values.begin() + i + 3);
-        img.values = std::move(rgb);
-        img.has_alpha = false;
-    }
-    return encode_jpeg(img.width, img.height, quantize8(img, dither).data(), quality);
+// 8-bit samples (3 or 4 channels; 3 for JPEG) as the display format `ext` names (.png, .jpg).
+std::string encode_8bit(const std::string& ext, int width, int height, int channels, const std::uint8_t* samples,
+                        const OutputOptions& output) {
+    if (ext == ".png") return encode_png(width, height, channels, 8, samples);
+    return encode_jpeg(width, height, samples, std::clamp(output.jpeg_quality, 1, 100));
 }
 
 // Radiance HDR of the three channels `at(i)` gives for pixel i (RGBE: negatives as 0).
@@ -170,9 +154,26 @@ std::string encode_exr(const Film& film, bool half, bool alpha) {
 std::string encode_display_image(const DisplayImage& image, const std::filesystem::path& path,
                                  const OutputOptions& output, bool dither) {
     const std::string ext = lower_extension(path);
-    if (ext == ".png") return encode_png(image, output.png_bits == 16 ? 16 : 8, dither);
-    if (ext == ".jpg" || ext == ".jpeg") return encode_jpeg(image, dither, std::clamp(output.jpeg_quality, 1, 100));
-    throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
+    const bool jpeg = ext == ".jpg" || ext == ".jpeg";
+    if (ext != ".png" && !jpeg)
+        throw IoError(path.string() + ": a display image is written as .png or .jpg, not '" + ext + "'");
+    if (!jpeg && output.png_bits == 16) {
+        const std::vector<std::uint16_t> q = quantize16(image, dither);
+        std::vector<std::uint8_t> bytes(q.size() * 2); // big-endian samples
+        for (std::size_t i = 0; i < q.size(); ++i) {
+            bytes[2 * i] = static_cast<std::uint8_t>(q[i] >> 8);
+            bytes[2 * i + 1] = static_cast<std::uint8_t>(q[i] & 0xFF);
+        }
+        return encode_png(image.width, image.height, image.channels(), 16, bytes.data());
+    }
+    if (jpeg && image.has_alpha) { // JPEG has no alpha: dropped before quantising
+        DisplayImage rgb{image.width, image.height, false, {}};
+        rgb.values.reserve(image.values.size() / 4 * 3);
+        for (std::size_t i = 0; i < image.values.size(); i += 4)
+            rgb.values.insert(rgb.values.end(), image.values.begin() + i, image.values.begin() + i + 3);
+        return encode_display_image(rgb, path, output, dither);
+    }
+    return encode_8bit(ext, image.width, image.height, image.channels(), quantize8(image, dither).data(), output);
 }
 
 void write_display_image(const DisplayImage& image, const std::filesystem::path& path, const OutputOptions& output,
@@ -259,11 +260,9 @@ std::string encode_image(const Film& film, const std::filesystem::path& path, co
         const bool png = ext == ".png", alpha = output.alpha && !film.alpha.empty();
         // 8 bits (an 8-bit PNG, a JPEG without alpha) developed and quantised in one pass; the
         // same bytes as through the display image.
-        if (png ? output.png_bits != 16 : !alpha) {
-            const std::vector<std::uint8_t> q = develop8(film, sensor, alpha);
-            return png ? encode_png(film.width, film.height, alpha ? 4 : 3, 8, q.data())
-                       : encode_jpeg(film.width, film.height, q.data(), std::clamp(output.jpeg_quality, 1, 100));
-        }
+        if (png ? output.png_bits != 16 : !alpha)
+            return encode_8bit(ext, film.width, film.height, alpha ? 4 : 3, develop8(film, sensor, alpha).data(),
+                               output);
         return encode_display_image(develop(film, sensor, output.alpha), path, output, sensor.dither);
     }
     std::string bytes;
