@@ -1,6 +1,7 @@
 // The large buffers of a model load and of a frame (internal to the library): 2 MB-aligned
-// mappings, prefaulted in batches, reused within the process (HugePool), and backed by 2 MB pages
-// only on request (SHADE_HUGE_PAGES=1). First touch of fresh memory is what a cold frame and a
+// mappings, reused within the process (HugePool), prefaulted in batches where they are sized with
+// reserve_huge or resize_huge, and backed by 2 MB pages only on request (SHADE_HUGE_PAGES=1).
+// First touch of fresh memory is what a cold frame and a
 // load spend most on. Which page size costs less depends on the machine (docs/performance.md,
 // "Fresh memory"): on the VM of an earlier session a 4 KB fault cost tens of microseconds and
 // 2 MB pages saved 0.4 s of a million-triangle load; on this project's VM now (free-page
@@ -99,8 +100,8 @@ inline std::byte* map_fresh_huge(std::size_t size) {
 
 /// The huge mappings this process has freed, kept (up to kLimit bytes) for the next ones it
 /// asks for. Memory that was touched once is already backed: reusing it skips the kernel's page
-/// faults and zeroing (about 0.1 ms per MB here, and on a virtual machine, now and then, ten
-/// times that when the host must back the page too). A model load frees its parse buffers just
+/// faults and zeroing (on this project's VM about 0.5 ms of CPU per MB of 4 KB pages, and 1 to
+/// 1.5 ms per MB of fresh 2 MB pages once the host has taken them back). A model load frees its parse buffers just
 /// before the first frame asks for its own, so the first frame reuses them (docs/performance.md).
 /// Reused memory holds what it held: every user writes its memory before reading it.
 class HugePool {
