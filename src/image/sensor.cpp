@@ -247,9 +247,6 @@ SHADE_SIMD_KERNEL void develop_run(const DevelopRun* job) {
     }
 }
 
-} // namespace
-
-namespace {
 // The film's pixels through develop_run, split over threads (per pixel and independent: large
 // pictures, docs/performance.md#writing-png); out or out8 hold `channels` values per pixel.
 void develop_film(const Film& film, const SensorSettings& s, bool alpha, float* out, std::uint8_t* out8) {
