@@ -200,8 +200,8 @@ class HugePool {
     std::size_t kept_ = 0;
 };
 
-// 2 MB-aligned memory of `size` bytes (a multiple of 2 MB), advised for huge pages: reused from
-// the pool where it can be, fresh otherwise. Give it back with unmap_huge.
+// 2 MB-aligned memory of `size` bytes (a multiple of 2 MB), advised for huge pages where wanted:
+// reused from the pool where it can be, fresh otherwise. Give it back with unmap_huge.
 inline std::byte* map_huge(std::size_t size) { return HugePool::get().take(size); }
 inline void unmap_huge(std::byte* p, std::size_t size) noexcept { HugePool::get().give(p, size); }
 
@@ -236,8 +236,8 @@ template <class T> using HugeVector = std::vector<T, HugePageAllocator<T>>;
 /// Memory for many buffers of a few hundred KB (the rasterizer's per-chunk triangle arrays, kept
 /// from frame to frame): bump allocation from blocks of the pool, 16 MB (or a larger request)
 /// where the pool keeps none so large, else the largest it keeps. So a first frame reuses what a
-/// model load freed, takes one page fault per 2 MB instead of one per 4 KB where it must, and
-/// small buffers share huge pages. Thread-safe. Deallocation gives nothing back before the
+/// model load freed, and small buffers share the blocks (and their 2 MB pages where those are
+/// wanted). Thread-safe. Deallocation gives nothing back before the
 /// resource is destroyed (a buffer that grows leaves its old storage behind, so use it for
 /// buffers whose size settles).
 class HugePageArena final : public std::pmr::memory_resource {

@@ -1235,8 +1235,8 @@ RasterStats Frame::setup_and_bin() {
         const std::uint32_t ntris = chunk.end - chunk.first;
         // Room for the kept ones: in a cold frame, for half the chunk (a dense mesh's front faces)
         // and a margin, or for all of it where back faces are drawn (a chunk that keeps more
-        // grows); not for every triangle, since the 2 MB pages of the arena's blocks would then
-        // all be touched (and cleared) for the chunks' unused tails.
+        // grows); not for every triangle, since the arena's pages would then all be touched (and
+        // cleared) for the chunks' unused tails, and reused blocks from the pool go further.
         chunk.tris.reserve(opt_.cull == CullMode::back ? ntris / 2 + ntris / 8 : ntris);
         FlatBatch flat; // lecture flat shading: the faces waiting for the batch kernel
         // A kept triangle (its index in the object): its index over all objects and its vertices.
