@@ -1,12 +1,12 @@
 // The large buffers of a model load and of a frame (internal to the library): 2 MB-aligned
 // mappings, reused within the process (HugePool), prefaulted in batches where they are sized with
 // reserve_huge or resize_huge, and backed by 2 MB pages only on request (SHADE_HUGE_PAGES=1).
-// First touch of fresh memory is what a cold frame and a
-// load spend most on. Which page size costs less depends on the machine (docs/performance.md,
-// "Fresh memory"): on the VM of an earlier session a 4 KB fault cost tens of microseconds and
-// 2 MB pages saved 0.4 s of a million-triangle load; on this project's VM now (free-page
-// reporting to the host, lazily initialised guest memory) a fresh 2 MB page costs 2-3 ms after
-// the machine has been idle a few seconds, and 4 KB pages make a cold raster-1m frame 2-3x faster.
+// First touch of fresh memory is what a cold frame and a load spend most on. Which page size
+// costs less depends on the machine (docs/performance.md, "Fresh memory"): on the VM of an
+// earlier session a 4 KB fault cost tens of microseconds and 2 MB pages saved 0.4 s of a
+// million-triangle load; on this project's VM now (free-page reporting to the host, lazily
+// initialised guest memory) a fresh 2 MB page costs 2-3 ms after the machine has been idle a
+// few seconds, and 4 KB pages make a cold raster-1m frame 2-3x faster.
 #pragma once
 
 #include <algorithm>
@@ -83,6 +83,12 @@ template <class T, class A> void resize_huge(std::vector<T, A>& v, std::size_t n
     v.resize(n);
 }
 
+/// A 2 MB-aligned mapping, or a 2 MB-aligned part of one: `size` bytes (a multiple of 2 MB) at `base`.
+struct Mapping {
+    std::byte* base;
+    std::size_t size;
+};
+
 // Fresh 2 MB-aligned anonymous memory of `size` bytes (a multiple of 2 MB), advised for huge pages
 // where wanted.
 inline std::byte* map_fresh_huge(std::size_t size) {
@@ -101,9 +107,10 @@ inline std::byte* map_fresh_huge(std::size_t size) {
 /// The huge mappings this process has freed, kept (up to kLimit bytes) for the next ones it
 /// asks for. Memory that was touched once is already backed: reusing it skips the kernel's page
 /// faults and zeroing (on this project's VM about 0.5 ms of CPU per MB of 4 KB pages, and 1 to
-/// 1.5 ms per MB of fresh 2 MB pages once the host has taken them back). A model load frees its parse buffers just
-/// before the first frame asks for its own, so the first frame reuses them (docs/performance.md).
-/// Reused memory holds what it held: every user writes its memory before reading it.
+/// 1.5 ms per MB of fresh 2 MB pages once the host has taken them back). A model load frees its
+/// parse buffers just before the first frame asks for its own, so the first frame reuses them
+/// (docs/performance.md). Reused memory holds what it held: every user writes its memory before
+/// reading it.
 class HugePool {
   public:
     static constexpr std::size_t kLimit = std::size_t{512} << 20;
@@ -118,7 +125,10 @@ class HugePool {
     }
     /// `size` bytes (a multiple of 2 MB), 2 MB-aligned: the front of the smallest kept block that
     /// holds them, else fresh memory.
-    std::byte* take(std::size_t size) { return take(size, size, size); }
+    std::byte* take(std::size_t size) {
+        std::size_t got = 0; // (= size)
+        return take(size, size, got);
+    }
     /// Between `least` and `want` bytes (multiples of 2 MB), their number in `got`: the front of
     /// the smallest kept block of `want` bytes or more, else the largest kept block of `least`
     /// or more, whole, else fresh memory of `want` bytes.
@@ -153,7 +163,7 @@ class HugePool {
         }
         kept_ += size;
         auto at = std::lower_bound(free_.begin(), free_.end(), p,
-                                   [](const Block& b, const std::byte* q) { return b.base < q; });
+                                   [](const Mapping& b, const std::byte* q) { return b.base < q; });
         const bool after_prev = at != free_.begin() && std::prev(at)->base + std::prev(at)->size == p;
         const bool before_next = at != free_.end() && p + size == at->base;
         if (after_prev && before_next) {
@@ -177,16 +187,12 @@ class HugePool {
     /// rasterizer's buffers, once it is gone, need not stay in this process).
     void trim() noexcept {
         const std::lock_guard lock(mutex_);
-        for (const Block& b : free_) ::munmap(b.base, b.size);
+        for (const Mapping& b : free_) ::munmap(b.base, b.size);
         free_.clear();
         kept_ = 0;
     }
 
   private:
-    struct Block {
-        std::byte* base;
-        std::size_t size;
-    };
     bool grow() noexcept {
         try {
             free_.reserve(2 * free_.capacity() + 16);
@@ -196,7 +202,7 @@ class HugePool {
         }
     }
     std::mutex mutex_;
-    std::vector<Block> free_; // by address, no two adjacent
+    std::vector<Mapping> free_; // by address, no two adjacent
     std::size_t kept_ = 0;
 };
 
@@ -237,24 +243,19 @@ template <class T> using HugeVector = std::vector<T, HugePageAllocator<T>>;
 /// from frame to frame): bump allocation from blocks of the pool, 16 MB (or a larger request)
 /// where the pool keeps none so large, else the largest it keeps. So a first frame reuses what a
 /// model load freed, and small buffers share the blocks (and their 2 MB pages where those are
-/// wanted). Thread-safe. Deallocation gives nothing back before the
-/// resource is destroyed (a buffer that grows leaves its old storage behind, so use it for
-/// buffers whose size settles).
+/// wanted). Thread-safe. Deallocation gives nothing back before the resource is destroyed (a
+/// buffer that grows leaves its old storage behind, so use it for buffers whose size settles).
 class HugePageArena final : public std::pmr::memory_resource {
   public:
     HugePageArena() = default;
     HugePageArena(const HugePageArena&) = delete;
     HugePageArena& operator=(const HugePageArena&) = delete;
     ~HugePageArena() override {
-        for (const Block& b : blocks_) unmap_huge(b.base, b.size);
+        for (const Mapping& b : blocks_) unmap_huge(b.base, b.size);
     }
 
   private:
     static constexpr std::size_t kBlock = std::size_t{16} << 20;
-    struct Block {
-        std::byte* base;
-        std::size_t size;
-    };
     void* do_allocate(std::size_t bytes, std::size_t align) override {
         const std::lock_guard lock(mutex_);
         std::size_t at = (used_ + align - 1) & ~(align - 1);
@@ -273,7 +274,7 @@ class HugePageArena final : public std::pmr::memory_resource {
     bool do_is_equal(const std::pmr::memory_resource& other) const noexcept override { return this == &other; }
 
     std::mutex mutex_;
-    std::vector<Block> blocks_;
+    std::vector<Mapping> blocks_;
     std::size_t used_ = 0; // bytes taken from the newest block
 };
 
